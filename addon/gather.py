@@ -1,0 +1,157 @@
+"""Reading the Blender scene into a ``LightingState``: the only place that knows both.
+
+Nothing is changed here. The state is validated before anything uses it, so a bad value
+stops an operator before it has touched the scene.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import bpy
+from mathutils import Vector
+
+from .lighting.state import (DIRECTIONAL, POINT, SPOT, Camera, Light, LightingState,
+                             LightModel, Material, StateError)
+
+LIGHT_TYPES = {"SUN": DIRECTIONAL, "POINT": POINT, "SPOT": SPOT, "AREA": SPOT}
+
+
+@dataclass
+class Gathered:
+    state: LightingState
+    light_objects: dict = field(default_factory=dict)  # state light name -> bpy object
+    camera_object: object = None
+    warnings: list = field(default_factory=list)
+
+
+def renders(obj, view_layer) -> bool:
+    """Whether ``obj`` takes part in a render of ``view_layer``."""
+    if obj.hide_render:
+        return False
+    if view_layer is not None and obj.name not in view_layer.objects:
+        return False
+    for coll in obj.users_collection:
+        if coll.hide_render:
+            return False
+    return True
+
+
+def _floats(seq):
+    return tuple(float(x) for x in seq)
+
+
+def _parented_to(obj, target) -> bool:
+    parent = obj.parent
+    while parent is not None:
+        if parent == target:
+            return True
+        parent = parent.parent
+    return False
+
+
+def light_from_object(obj, camera_obj=None) -> Light:
+    if obj.data is None:
+        raise StateError(obj.name, "data", None, "is missing: a light object needs light data")
+    data = obj.data
+    cs = data.classic_shading
+    kind = LIGHT_TYPES.get(data.type)
+    if kind is None:
+        raise StateError(obj.name, "type", data.type, "is not a light type Classic Shading knows")
+    M = obj.matrix_world
+    R = M.to_3x3()
+    forward = R @ Vector((0.0, 0.0, -1.0))
+    light = Light(
+        name=obj.name, type=kind,
+        ambient=_floats(cs.ambient), diffuse=_floats(cs.diffuse), specular=_floats(cs.specular),
+        position=_floats(M.translation),
+        direction=_floats(-forward) if forward.length > 0 else (0.0, 0.0, 0.0),
+        spot_direction=_floats(forward) if forward.length > 0 else (0.0, 0.0, 0.0),
+        constant_attenuation=float(cs.constant_attenuation),
+        linear_attenuation=float(cs.linear_attenuation),
+        quadratic_attenuation=float(cs.quadratic_attenuation),
+        fixed_to="camera" if camera_obj is not None and _parented_to(obj, camera_obj) else "world",
+    )
+    if data.type == "SPOT":
+        light.spot_cutoff = math.degrees(float(data.spot_size)) / 2.0
+        light.spot_exponent = float(cs.spot_exponent)
+    elif data.type == "AREA":
+        light.spot_cutoff, light.spot_exponent, light.source_type = 90.0, 1.0, "AREA"
+    if kind == DIRECTIONAL:
+        light.constant_attenuation, light.linear_attenuation = 1.0, 0.0
+        light.quadratic_attenuation = 0.0
+    return light
+
+
+def material_from_blender(mat) -> Material:
+    cs = mat.classic_shading
+    return Material(
+        name=mat.name, emission=_floats(cs.emission), ambient=_floats(cs.ambient),
+        diffuse=_floats(cs.diffuse), specular=_floats(cs.specular),
+        shininess=float(cs.shininess), specular_model=cs.specular_model, mode=cs.mode)
+
+
+def light_model_from_scene(scene) -> LightModel:
+    cs = scene.classic_shading
+    return LightModel(ambient=_floats(cs.ambient), local_viewer=bool(cs.local_viewer),
+                      two_side=bool(cs.two_side), color_control=cs.color_control,
+                      clamp=bool(cs.clamp))
+
+
+def camera_from_object(cam_obj, scene) -> Camera:
+    render = scene.render
+    scale = render.resolution_percentage / 100.0
+    res = (max(1, int(render.resolution_x * scale)), max(1, int(render.resolution_y * scale)))
+    M = cam_obj.matrix_world.normalized()
+    corners = cam_obj.data.view_frame(scene=scene)
+    ortho = cam_obj.data.type == "ORTHO"
+    if ortho:
+        xs = [c.x for c in corners]
+        ys = [c.y for c in corners]
+    else:
+        xs = [c.x / -c.z for c in corners]
+        ys = [c.y / -c.z for c in corners]
+    return Camera(name=cam_obj.name, matrix_world=tuple(_floats(row) for row in M),
+                  frame=(min(xs), max(xs), min(ys), max(ys)), resolution=res, ortho=ortho,
+                  clip_start=float(cam_obj.data.clip_start), clip_end=float(cam_obj.data.clip_end))
+
+
+def classic_materials(scene, view_layer=None):
+    """Classic materials used by the rendered objects, in name order."""
+    found = {}
+    for obj in scene.objects:
+        if not renders(obj, view_layer):
+            continue
+        for slot in getattr(obj, "material_slots", ()):
+            mat = slot.material
+            if mat is not None and mat.classic_shading.use:
+                found[mat.name] = mat
+    return [found[k] for k in sorted(found)]
+
+
+def gather(scene, view_layer=None, materials=None) -> Gathered:
+    """The validated lighting state of ``scene`` (raises StateError naming the culprit)."""
+    if view_layer is None:
+        view_layer = bpy.context.view_layer if bpy.context.scene == scene else scene.view_layers[0]
+    camera_obj = scene.camera
+    result = Gathered(state=LightingState(light_model=light_model_from_scene(scene)))
+    for obj in sorted(scene.objects, key=lambda o: o.name):
+        if obj.type != "LIGHT" or not renders(obj, view_layer):
+            continue
+        if obj.data is not None and not obj.data.classic_shading.use:
+            continue
+        light = light_from_object(obj, camera_obj)
+        if light.source_type == "AREA":
+            result.warnings.append(
+                f"{obj.name}: an Area light is lit as a spot light with cutoff 90 and "
+                "exponent 1 (a Lambertian emitter)")
+        result.state.lights.append(light)
+        result.light_objects[light.name] = obj
+    mats = classic_materials(scene, view_layer) if materials is None else materials
+    result.state.materials = [material_from_blender(m) for m in mats]
+    if camera_obj is not None:
+        result.state.camera = camera_from_object(camera_obj, scene)
+        result.camera_object = camera_obj
+    result.state.validate()
+    return result

@@ -1,0 +1,273 @@
+"""The lighting equation, written once, against a small backend interface.
+
+This is OpenGL 2.1's lighting equation (section 2.14.1), with the course's Phong specular
+term as the alternative to OpenGL's Blinn-Phong:
+
+    c = e_m + a_m * a_scene
+        + sum_i att_i * spot_i * ( a_m a_i + max(n.l_i, 0) d_m d_i + f_i * S_i s_m s_i )
+
+    f_i = 1 if n.l_i > 0 else 0                     (no highlight from behind)
+    S_i = max(n.h_i, 0) ** shininess   BLINN_PHONG, h_i = normalize(l_i + v)
+    S_i = max(v.r_i, 0) ** shininess   PHONG,       r_i = 2 (n.l_i) n - l_i
+    att_i = 1 / (k_c + k_l d + k_q d^2)   for positional lights, else 1
+    spot_i = max(-l_i.s_i, 0) ** exponent if -l_i.s_i >= cos(cutoff), else 0; 1 for cutoff 180
+
+Every function takes a backend ``B`` first. A backend's values are whatever it computes with
+(numpy arrays, shader node sockets); plain Python floats and 3-tuples are constants that every
+backend accepts and that the node backend folds at build time. ``B.group(name, fn, ...)`` is
+how a term becomes a named node group in the node backend and a plain call elsewhere.
+
+What the scene does not need is left out here, once, for every backend: terms whose constant
+coefficient is zero, attenuation (1, 0, 0), the spot factor of a light without a cone, the
+power of shininess 0, lights that give a material nothing.
+
+Defined at OpenGL's undefined points, identically in every backend: normalize(0) = 0;
+0 ** shininess is 0 for shininess > 0, and shininess 0 gives 1 without evaluating a power; an
+attenuation denominator of 0 is raised to ``ATTENUATION_FLOOR``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .state import BLINN_PHONG, DIRECTIONAL, SEPARATE_SPECULAR_COLOR, Light, LightingState, Material
+
+ATTENUATION_FLOOR = 1e-30
+
+
+def cos_cutoff(degrees: float) -> float:
+    """cos of a spot cutoff, exact at 90 degrees (a half-space) where math.cos is not."""
+    import math
+
+    return 0.0 if degrees == 90.0 else math.cos(math.radians(degrees))
+
+
+def rgb(c) -> tuple:
+    return (float(c[0]), float(c[1]), float(c[2]))
+
+
+def cmul(a, b) -> tuple:
+    return (a[0] * b[0], a[1] * b[1], a[2] * b[2])
+
+
+def is_zero(c) -> bool:
+    return c[0] == 0.0 and c[1] == 0.0 and c[2] == 0.0
+
+
+# --- the terms: each one is a named node group in the node backend ------------------------
+
+def light_vector(B, P, light_position):
+    """Unit vector l from the shaded point towards a positional light, and the distance."""
+    d = B.sub(light_position, P)
+    return B.normalize(d), B.length(d)
+
+
+def directional_light(B, direction):
+    """Unit vector l towards a directional light (OpenGL position with w = 0)."""
+    return B.normalize(direction)
+
+
+def attenuation(B, distance, k_c, k_l, k_q):
+    """1 / (k_c + k_l d + k_q d^2), the denominator kept away from 0."""
+    den = B.add(k_c, B.mul(distance, B.add(k_l, B.mul(distance, k_q))))
+    return B.div(1.0, B.maximum(den, ATTENUATION_FLOOR))
+
+
+def spot_factor(B, l, spot_direction, cos_cutoff, exponent):
+    """max(-l.s, 0) ** exponent inside the cone (-l.s >= cos cutoff), 0 outside."""
+    c = B.neg(B.dot(l, spot_direction))
+    inside = B.not_less(c, cos_cutoff)
+    return B.mul(inside, B.power(B.maximum(c, 0.0), exponent))
+
+
+def point_light(B, P, light_position, k_c, k_l, k_q):
+    """A point light: its light vector and attenuation."""
+    l, d = B.group("Classic Light Vector", light_vector, P, light_position)
+    return l, B.group("Classic Attenuation", attenuation, d, k_c, k_l, k_q)
+
+
+def spot_light(B, P, light_position, spot_direction, cos_cutoff, exponent, k_c, k_l, k_q):
+    """A spot light: its light vector, attenuation and spot factor."""
+    l, d = B.group("Classic Light Vector", light_vector, P, light_position)
+    att = B.group("Classic Attenuation", attenuation, d, k_c, k_l, k_q)
+    spot = B.group("Classic Spot Factor", spot_factor, l, spot_direction, cos_cutoff, exponent)
+    return l, att, spot
+
+
+def ambient_term(B, k_a, I_a):
+    """k_a I_a: the light's (or the scene's) ambient reflected by the material."""
+    return B.mul(k_a, I_a)
+
+
+def diffuse_term(B, n, l, k_d, I_d):
+    """Lambert: k_d I_d max(n.l, 0)."""
+    return B.scale(B.mul(k_d, I_d), B.maximum(B.dot(n, l), 0.0))
+
+
+def blinn_phong_specular(B, n, l, v, k_s, I_s, n_shiny):
+    """OpenGL's specular: f k_s I_s max(n.h, 0)^n_shiny, h = normalize(l + v)."""
+    h = B.normalize(B.add(l, v))
+    f = B.greater(B.dot(n, l), 0.0)
+    s = B.mul(f, B.power(B.maximum(B.dot(n, h), 0.0), n_shiny))
+    return B.scale(B.mul(k_s, I_s), s)
+
+
+def phong_specular(B, n, l, v, k_s, I_s, n_shiny):
+    """The course's specular: f k_s I_s max(v.r, 0)^n_shiny, r = 2 (n.l) n - l."""
+    nl = B.dot(n, l)
+    r = B.sub(B.scale(n, B.mul(2.0, nl)), l)
+    f = B.greater(nl, 0.0)
+    s = B.mul(f, B.power(B.maximum(B.dot(v, r), 0.0), n_shiny))
+    return B.scale(B.mul(k_s, I_s), s)
+
+
+def front_facing_gate(B, n, l):
+    """f k_s I_s with no power: the specular term at shininess 0."""
+    return B.greater(B.dot(n, l), 0.0)
+
+
+def light_contribution(B, n, l, v, att, spot, k_a, I_a, k_d, I_d, k_s, I_s, n_shiny):
+    """One light, OpenGL's way: att spot (k_a I_a + diffuse + Blinn-Phong specular)."""
+    terms = B.add(B.group("Classic Ambient", ambient_term, k_a, I_a),
+                  B.group("Classic Diffuse", diffuse_term, n, l, k_d, I_d))
+    terms = B.add(terms, B.group("Classic Blinn-Phong Specular", blinn_phong_specular,
+                                 n, l, v, k_s, I_s, n_shiny))
+    return B.scale(terms, B.mul(att, spot))
+
+
+# --- what reaches a material ---------------------------------------------------------------
+
+@dataclass(frozen=True)
+class LightPlan:
+    """Which parts of one light's contribution a material needs."""
+
+    light: Light
+    ambient: tuple  # k_a * I_a, folded
+    diffuse: bool
+    specular: bool
+    attenuated: bool
+    cone: bool
+
+
+def plan_light(light: Light, material: Material, full: bool = False):
+    """The parts of ``light`` that ``material`` needs, or None when it gives nothing."""
+    ka_Ia = cmul(rgb(material.ambient), rgb(light.ambient))
+    plan = LightPlan(
+        light=light,
+        ambient=ka_Ia,
+        diffuse=full or not is_zero(cmul(rgb(material.diffuse), rgb(light.diffuse))),
+        specular=full or not is_zero(cmul(rgb(material.specular), rgb(light.specular))),
+        attenuated=light.positional and (full or light.attenuated),
+        cone=light.type == "SPOT" and (full or light.has_cone),
+    )
+    if not full and is_zero(ka_Ia) and not plan.diffuse and not plan.specular:
+        return None
+    return plan
+
+
+def plan_material(state: LightingState, material: Material, full: bool = False):
+    return [p for p in (plan_light(light, material, full) for light in state.lights) if p]
+
+
+# --- the whole equation --------------------------------------------------------------------
+
+@dataclass
+class Surface:
+    """What a backend knows about the shaded points.
+
+    ``n`` is the unit normal of the front face, ``backfacing`` 1 where the viewer sees the
+    back (None when it never does), ``P`` the position, ``v`` the unit vector towards the eye.
+    """
+
+    P: object
+    n: object
+    v: object
+    backfacing: object = None
+
+
+def shade(B, state: LightingState, material: Material, surface: Surface, full: bool = False):
+    """The lit colour (RGB) of ``material`` at ``surface``: (primary, secondary).
+
+    ``secondary`` is the specular sum under SEPARATE_SPECULAR_COLOR and None otherwise.
+    ``full`` keeps every term, for teaching ("show every term"); the result is the same.
+    """
+    lm = state.light_model
+    k_a, k_d, k_s = rgb(material.ambient), rgb(material.diffuse), rgb(material.specular)
+    separate = lm.color_control == SEPARATE_SPECULAR_COLOR
+
+    n = surface.n
+    if lm.two_side and surface.backfacing is not None:
+        n = B.scale(n, B.sub(1.0, B.mul(2.0, surface.backfacing)))
+    v = surface.v if lm.local_viewer else B.eye_axis()
+
+    scene_term = B.group("Classic Ambient", ambient_term, k_a, rgb(lm.ambient)) if full else \
+        cmul(k_a, rgb(lm.ambient))
+    primary = B.add(rgb(material.emission), scene_term)
+    secondary = (0.0, 0.0, 0.0)
+
+    for plan in plan_material(state, material, full):
+        light = plan.light
+        l, att, spot = _light_geometry(B, plan, surface.P)
+        weight = B.mul(att, spot)
+
+        terms = (0.0, 0.0, 0.0)
+        if full:
+            terms = B.group("Classic Ambient", ambient_term, k_a, rgb(light.ambient))
+        elif not is_zero(plan.ambient):
+            terms = plan.ambient
+        if plan.diffuse:
+            terms = B.add(terms, B.group("Classic Diffuse", diffuse_term, n, l, k_d,
+                                         rgb(light.diffuse)))
+        if plan.specular:
+            spec = _specular(B, material, n, l, v, k_s, rgb(light.specular))
+            if separate:
+                secondary = B.add(secondary, B.scale(spec, weight))
+            else:
+                terms = B.add(terms, spec)
+        primary = B.add(primary, B.scale(terms, weight))
+
+    if not separate:
+        return primary, None
+    return primary, secondary
+
+
+def _light_geometry(B, plan: LightPlan, P):
+    light = plan.light
+    if light.type == DIRECTIONAL:
+        l = B.group("Classic Directional Light", directional_light, B.light_direction(light))
+        return l, 1.0, 1.0
+    k = (light.constant_attenuation, light.linear_attenuation, light.quadratic_attenuation)
+    if plan.cone and plan.attenuated:
+        return B.group("Classic Spot Light", spot_light, P, B.light_position(light),
+                       B.spot_direction(light), B.spot_cos_cutoff(light),
+                       float(light.spot_exponent), *k)
+    if plan.attenuated:
+        l, att = B.group("Classic Point Light", point_light, P, B.light_position(light), *k)
+        return l, att, 1.0
+    l, _ = B.group("Classic Light Vector", light_vector, P, B.light_position(light))
+    if plan.cone:
+        spot = B.group("Classic Spot Factor", spot_factor, l, B.spot_direction(light),
+                       B.spot_cos_cutoff(light), float(light.spot_exponent))
+        return l, 1.0, spot
+    return l, 1.0, 1.0
+
+
+def _specular(B, material: Material, n, l, v, k_s, I_s):
+    if material.shininess == 0.0:
+        # x ** 0 is 1 (OpenGL), evaluated without a power so that no backend sees pow(0, 0).
+        return B.scale(cmul(k_s, I_s), B.group("Classic Front Facing", front_facing_gate, n, l))
+    if material.specular_model == BLINN_PHONG:
+        return B.group("Classic Blinn-Phong Specular", blinn_phong_specular, n, l, v, k_s, I_s,
+                       float(material.shininess))
+    return B.group("Classic Phong Specular", phong_specular, n, l, v, k_s, I_s,
+                   float(material.shininess))
+
+
+def finish(B, primary, secondary, clamp: bool):
+    """The colour written out: OpenGL clamps each colour to [0, 1] before summing them."""
+    if clamp:
+        primary = B.clamp01(primary)
+        if secondary is not None:
+            secondary = B.clamp01(secondary)
+    color = primary if secondary is None else B.add(primary, secondary)
+    return B.clamp01(color) if clamp and secondary is not None else color

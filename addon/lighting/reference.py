@@ -1,0 +1,180 @@
+"""The float64 reference renderer: ray casting triangle meshes, lit by the same equation.
+
+It is the ruler for every accuracy figure: a pixel (i, j), counted from the top-left, is the
+ray through raster point (i + 0.5, j + 0.5); the nearest triangle hit is shaded with the
+barycentric interpolation of its corner normals (per-pixel Phong shading), in float64.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .backend import NumpyBackend
+from .equation import Surface, finish, shade
+from .state import Camera, LightingState
+
+
+@dataclass
+class MeshData:
+    """A triangle soup in world space.
+
+    ``corners`` (T, 3, 3) are the triangles' corner positions, counter-clockwise seen from
+    the front; ``normals`` (T, 3, 3) the unit corner normals; ``material`` (T,) indexes
+    ``material_names`` (None: no classic material, drawn black).
+    """
+
+    name: str
+    corners: np.ndarray
+    normals: np.ndarray
+    material: np.ndarray
+    material_names: list = field(default_factory=list)
+
+
+@dataclass
+class RenderResult:
+    color: np.ndarray  # (H, W, 3) float64
+    mask: np.ndarray  # (H, W) bool: a triangle was hit
+    triangle: np.ndarray  # (H, W) int: index into the concatenated triangles, -1 for none
+    bary: np.ndarray  # (H, W, 3) barycentric coordinates of the hit
+    position: np.ndarray  # (H, W, 3) world position of the hit
+
+    def interior(self, margin: int = 1) -> np.ndarray:
+        """Covered pixels whose neighbours (within ``margin``) hit the same surface."""
+        tri = self.triangle
+        keep = self.mask.copy()
+        h, w = tri.shape
+        padded = np.pad(self.mask, margin, constant_values=False)
+        for dy in range(-margin, margin + 1):
+            for dx in range(-margin, margin + 1):
+                keep &= padded[margin + dy:margin + dy + h, margin + dx:margin + dx + w]
+        return keep
+
+
+def camera_rays(camera: Camera):
+    """Origins and unit directions (H*W, 3) of the pixel-centre rays, row by row from the top."""
+    w, h = int(camera.resolution[0]), int(camera.resolution[1])
+    left, right, bottom, top = camera.frame
+    x = left + (np.arange(w) + 0.5) / w * (right - left)
+    y = top - (np.arange(h) + 0.5) / h * (top - bottom)
+    xx, yy = np.meshgrid(x, y)
+    M = np.asarray(camera.matrix_world, dtype=np.float64)
+    R, C = M[:3, :3], M[:3, 3]
+    if camera.ortho:
+        local = np.stack([xx, yy, np.zeros_like(xx)], axis=-1).reshape(-1, 3)
+        origins = local @ R.T + C
+        d = R @ np.array([0.0, 0.0, -1.0])
+        dirs = np.broadcast_to(d / np.linalg.norm(d), origins.shape).copy()
+    else:
+        local = np.stack([xx, yy, -np.ones_like(xx)], axis=-1).reshape(-1, 3)
+        dirs = local @ R.T
+        dirs /= np.linalg.norm(dirs, axis=1, keepdims=True)
+        origins = np.broadcast_to(C, dirs.shape).copy()
+    return origins, dirs
+
+
+def _raster_bbox(camera: Camera, tri: np.ndarray):
+    """Pixel bounds (x0, x1, y0, y1) that can contain the triangle, or the whole image."""
+    w, h = int(camera.resolution[0]), int(camera.resolution[1])
+    M = np.asarray(camera.matrix_world, dtype=np.float64)
+    R, C = M[:3, :3], M[:3, 3]
+    p = (tri - C) @ R  # camera-local coordinates
+    left, right, bottom, top = camera.frame
+    if camera.ortho:
+        u, v = p[:, 0], p[:, 1]
+    else:
+        if np.any(p[:, 2] > -1e-9):
+            return 0, w, 0, h
+        u, v = p[:, 0] / -p[:, 2], p[:, 1] / -p[:, 2]
+    rx = (u - left) / (right - left) * w
+    ry = (top - v) / (top - bottom) * h
+    x0 = max(int(np.floor(rx.min())) - 1, 0)
+    x1 = min(int(np.ceil(rx.max())) + 1, w)
+    y0 = max(int(np.floor(ry.min())) - 1, 0)
+    y1 = min(int(np.ceil(ry.max())) + 1, h)
+    return x0, x1, y0, y1
+
+
+def cast(camera: Camera, meshes: list):
+    """Nearest hits: triangle index (-1 for none), barycentrics and ray parameter per pixel."""
+    w, h = int(camera.resolution[0]), int(camera.resolution[1])
+    origins, dirs = camera_rays(camera)
+    O, D = origins.reshape(h, w, 3), dirs.reshape(h, w, 3)
+    best_t = np.full((h, w), np.inf)
+    best_tri = np.full((h, w), -1, dtype=np.int64)
+    best_uv = np.zeros((h, w, 2))
+    corners = np.concatenate([m.corners for m in meshes]) if meshes else np.zeros((0, 3, 3))
+    for index, tri in enumerate(corners):
+        x0, x1, y0, y1 = _raster_bbox(camera, tri)
+        if x0 >= x1 or y0 >= y1:
+            continue
+        o, d = O[y0:y1, x0:x1], D[y0:y1, x0:x1]
+        e1, e2 = tri[1] - tri[0], tri[2] - tri[0]
+        pvec = np.cross(d, e2)
+        det = pvec @ e1
+        with np.errstate(divide="ignore", invalid="ignore"):
+            inv = 1.0 / det
+            s = o - tri[0]
+            u = np.einsum("...i,...i->...", s, pvec) * inv
+            q = np.cross(s, e1)
+            v = np.einsum("...i,...i->...", d, q) * inv
+            t = (q @ e2) * inv
+        hit = (np.abs(det) > 1e-300) & (u >= 0) & (v >= 0) & (u + v <= 1) & (t > 1e-12)
+        closer = hit & (t < best_t[y0:y1, x0:x1])
+        if not closer.any():
+            continue
+        best_t[y0:y1, x0:x1] = np.where(closer, t, best_t[y0:y1, x0:x1])
+        best_tri[y0:y1, x0:x1] = np.where(closer, index, best_tri[y0:y1, x0:x1])
+        best_uv[y0:y1, x0:x1] = np.where(closer[..., None], np.stack([u, v], -1),
+                                         best_uv[y0:y1, x0:x1])
+    u, v = best_uv[..., 0], best_uv[..., 1]
+    bary = np.stack([1.0 - u - v, u, v], axis=-1)
+    return best_tri, bary, D, corners
+
+
+def render(state: LightingState, meshes: list, full: bool = False) -> RenderResult:
+    """Per-pixel (Phong-shaded) reference image of ``meshes`` under ``state``, float64."""
+    state.validate()
+    camera = state.camera
+    if camera is None:
+        raise ValueError("the reference renderer needs a camera")
+    tri, bary, D, corners = cast(camera, meshes)
+    h, w = tri.shape
+    color = np.zeros((h, w, 3))
+    position = np.zeros((h, w, 3))
+    if not meshes:
+        return RenderResult(color, tri >= 0, tri, bary, position)
+
+    normals = np.concatenate([m.normals for m in meshes])
+    names, mat_of_tri = [], []
+    for m in meshes:
+        offset = len(names)
+        names.extend(m.material_names)
+        mat_of_tri.append(np.where(m.material >= 0, m.material + offset, -1))
+    mat_of_tri = np.concatenate(mat_of_tri)
+
+    hit = tri >= 0
+    t_hit, b_hit, d_hit = tri[hit], bary[hit], D[hit]
+    P = np.einsum("pk,pki->pi", b_hit, corners[t_hit])
+    n = np.einsum("pk,pki->pi", b_hit, normals[t_hit])
+    n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
+    ng = np.cross(corners[t_hit, 1] - corners[t_hit, 0], corners[t_hit, 2] - corners[t_hit, 0])
+    backfacing = (np.einsum("pi,pi->p", ng, d_hit) > 0).astype(np.float64)
+    v = -d_hit
+    position[hit] = P
+
+    out = np.zeros((len(t_hit), 3))
+    B = NumpyBackend(state, np.float64)
+    by_name = {m.name: m for m in state.materials}
+    mats = mat_of_tri[t_hit]
+    for index in np.unique(mats):
+        if index < 0 or names[index] not in by_name:
+            continue
+        sel = mats == index
+        surface = Surface(P=P[sel], n=n[sel], v=v[sel], backfacing=backfacing[sel])
+        primary, secondary = shade(B, state, by_name[names[index]], surface, full=full)
+        c = finish(B, primary, secondary, state.light_model.clamp)
+        out[sel] = np.broadcast_to(np.asarray(c, dtype=np.float64), (sel.sum(), 3))
+    color[hit] = out
+    return RenderResult(color, hit, tri, bary, position)

@@ -1,0 +1,101 @@
+"""Keeping classic materials current without the user pressing anything.
+
+A change of a classic setting (an RNA update) or of anything else the trees are built from
+(a light added, removed or retyped; a new camera) marks the trees stale: each tree stores a
+fingerprint of the state it was built for. In the interface the refresh waits for a short
+timer, so a slider drag regenerates once; in background mode (scripts, farms) it runs at
+once. Light and camera transforms are not among these: drivers carry them.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import sys
+
+import bpy
+from bpy.app.handlers import persistent
+
+DEBOUNCE_S = 0.1
+_suspend = 0
+_timer_pending = False
+last_error = ""
+
+
+@contextlib.contextmanager
+def suspended():
+    """Changes made inside do not trigger a refresh (the caller is refreshing)."""
+    global _suspend
+    _suspend += 1
+    try:
+        yield
+    finally:
+        _suspend -= 1
+
+
+def refresh_now(scenes=None):
+    """Regenerate every stale classic tree; errors are kept, printed once, never raised."""
+    global last_error
+    from . import update
+    from .lighting.state import StateError
+
+    if _suspend:
+        return
+    for scene in scenes or list(bpy.data.scenes):
+        try:
+            stale = update.stale_materials(scene)
+            if stale:
+                update.update_materials(scene, stale)
+            last_error = ""
+        except StateError as exc:
+            message = f"Classic Shading: not updated: {exc}"
+            if message != last_error:
+                print(message, file=sys.stderr)
+            last_error = message
+
+
+def _on_timer():
+    global _timer_pending
+    _timer_pending = False
+    refresh_now()
+    return None
+
+
+def request_rebuild():
+    global _timer_pending
+    if _suspend:
+        return
+    if bpy.app.background:
+        refresh_now()
+    elif not _timer_pending:
+        _timer_pending = True
+        bpy.app.timers.register(_on_timer, first_interval=DEBOUNCE_S)
+
+
+@persistent
+def _on_depsgraph_update(scene, depsgraph=None):
+    if _suspend:
+        return
+    if any(isinstance(u.id, (bpy.types.Light, bpy.types.Object, bpy.types.Scene,
+                             bpy.types.Material)) for u in depsgraph.updates):
+        request_rebuild()
+
+
+@persistent
+def _on_load(*_args):
+    request_rebuild()
+
+
+def register():
+    bpy.app.handlers.depsgraph_update_post.append(_on_depsgraph_update)
+    bpy.app.handlers.load_post.append(_on_load)
+
+
+def unregister():
+    global _timer_pending
+    for handlers, fn in ((bpy.app.handlers.depsgraph_update_post, _on_depsgraph_update),
+                         (bpy.app.handlers.load_post, _on_load)):
+        while fn in handlers:
+            handlers.remove(fn)
+    if _timer_pending and bpy.app.timers.is_registered(_on_timer):
+        bpy.app.timers.unregister(_on_timer)
+    _timer_pending = False

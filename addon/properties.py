@@ -1,0 +1,113 @@
+"""The classic settings stored on lights, materials and the scene.
+
+Defaults are OpenGL's own (GL_LIGHT0 for lights, glMaterial's for materials, glLightModel's
+for the scene); where and how a light shines comes from the Blender light itself (its type,
+transform and spot size), so the viewport shows what the equation uses.
+"""
+
+import bpy
+from bpy.props import (BoolProperty, EnumProperty, FloatProperty, FloatVectorProperty,
+                       PointerProperty)
+
+from . import live
+
+
+def _changed(self, context):
+    live.request_rebuild()
+
+
+def _rgba(name, default, description):
+    return FloatVectorProperty(
+        name=name, description=description, size=4, subtype="COLOR", default=default,
+        soft_min=0.0, soft_max=1.0, update=_changed)
+
+
+class ClassicLightSettings(bpy.types.PropertyGroup):
+    """glLightfv: the light's ambient, diffuse and specular intensities and attenuation."""
+
+    use: BoolProperty(name="Classic Light", default=True, update=_changed,
+                      description="Light classic materials with this light")
+    ambient: _rgba("Ambient", (0.0, 0.0, 0.0, 1.0), "GL_AMBIENT: light's ambient intensity I_a")
+    diffuse: _rgba("Diffuse", (1.0, 1.0, 1.0, 1.0), "GL_DIFFUSE: light's diffuse intensity I_d")
+    specular: _rgba("Specular", (1.0, 1.0, 1.0, 1.0),
+                    "GL_SPECULAR: light's specular intensity I_s")
+    constant_attenuation: FloatProperty(
+        name="Constant", default=1.0, min=0.0, soft_max=10.0, update=_changed,
+        description="GL_CONSTANT_ATTENUATION k_c in 1 / (k_c + k_l d + k_q d^2)")
+    linear_attenuation: FloatProperty(
+        name="Linear", default=0.0, min=0.0, soft_max=10.0, update=_changed,
+        description="GL_LINEAR_ATTENUATION k_l")
+    quadratic_attenuation: FloatProperty(
+        name="Quadratic", default=0.0, min=0.0, soft_max=10.0, update=_changed,
+        description="GL_QUADRATIC_ATTENUATION k_q")
+    spot_exponent: FloatProperty(
+        name="Spot Exponent", default=0.0, min=0.0, soft_max=128.0, update=_changed,
+        description="GL_SPOT_EXPONENT: falloff towards the cone's edge (OpenGL accepts 0..128)")
+
+
+class ClassicMaterialSettings(bpy.types.PropertyGroup):
+    """glMaterialfv: the material's reflectances, and how it is shaded."""
+
+    use: BoolProperty(name="Classic Material", default=False, update=_changed,
+                      description="Shade this material with the classic lighting equation")
+    emission: _rgba("Emission", (0.0, 0.0, 0.0, 1.0), "GL_EMISSION: emitted colour e_m")
+    ambient: _rgba("Ambient", (0.2, 0.2, 0.2, 1.0), "GL_AMBIENT: ambient reflectance k_a")
+    diffuse: _rgba("Diffuse", (0.8, 0.8, 0.8, 1.0), "GL_DIFFUSE: diffuse reflectance k_d")
+    specular: _rgba("Specular", (0.0, 0.0, 0.0, 1.0), "GL_SPECULAR: specular reflectance k_s")
+    shininess: FloatProperty(
+        name="Shininess", default=0.0, min=0.0, soft_max=128.0, update=_changed,
+        description="GL_SHININESS n_shiny: the specular exponent (OpenGL accepts 0..128)")
+    specular_model: EnumProperty(
+        name="Specular", default="BLINN_PHONG", update=_changed,
+        items=[("BLINN_PHONG", "Blinn-Phong (OpenGL)", "(n.h)^n_shiny, as fixed-function OpenGL"),
+               ("PHONG", "Phong (course)", "(v.r)^n_shiny, the course's Phong lighting")])
+    full_tree: BoolProperty(
+        name="Show Every Term", default=False, update=_changed,
+        description="Keep every term in the generated tree, even those that add nothing "
+                    "(for teaching); the result is the same, the tree larger and slower")
+    mode: EnumProperty(
+        name="Shading", default="pixel", update=_changed,
+        items=[("pixel", "Per-Pixel (Phong)", "Interpolated normals, lit at every sample"),
+               ("gouraud", "Gouraud", "Lit per vertex, colours interpolated"),
+               ("flat", "Flat", "Lit once per polygon")])
+
+
+class ClassicSceneSettings(bpy.types.PropertyGroup):
+    """glLightModel: the scene's ambient light and the lighting model's switches."""
+
+    ambient: _rgba("Ambient", (0.2, 0.2, 0.2, 1.0),
+                   "GL_LIGHT_MODEL_AMBIENT: the scene's ambient intensity")
+    local_viewer: BoolProperty(
+        name="Local Viewer", default=False, update=_changed,
+        description="GL_LIGHT_MODEL_LOCAL_VIEWER: the specular term uses the true direction "
+                    "to the camera (on), or the camera's axis, an infinite viewer (off)")
+    two_side: BoolProperty(
+        name="Two-Sided", default=False, update=_changed,
+        description="GL_LIGHT_MODEL_TWO_SIDE: back faces are lit with the reversed normal")
+    color_control: EnumProperty(
+        name="Colour Control", default="SINGLE_COLOR", update=_changed,
+        items=[("SINGLE_COLOR", "Single Colour", "GL_SINGLE_COLOR"),
+               ("SEPARATE_SPECULAR_COLOR", "Separate Specular",
+                "GL_SEPARATE_SPECULAR_COLOR: the specular sum is clamped on its own")])
+    clamp: BoolProperty(
+        name="Clamp", default=True, update=_changed,
+        description="Clamp colours to [0, 1] as fixed-function OpenGL does (off: HDR)")
+
+
+CLASSES = (ClassicLightSettings, ClassicMaterialSettings, ClassicSceneSettings)
+OWNERS = ((bpy.types.Light, ClassicLightSettings), (bpy.types.Material, ClassicMaterialSettings),
+          (bpy.types.Scene, ClassicSceneSettings))
+
+
+def register():
+    for cls in CLASSES:
+        bpy.utils.register_class(cls)
+    for owner, cls in OWNERS:
+        owner.classic_shading = PointerProperty(type=cls)
+
+
+def unregister():
+    for owner, _ in OWNERS:
+        del owner.classic_shading
+    for cls in reversed(CLASSES):
+        bpy.utils.unregister_class(cls)

@@ -1,0 +1,71 @@
+"""Making and refreshing classic materials: validate everything first, then change.
+
+Used by the operator ``classic_shading.update_materials``, by the automatic refresh and by
+the command-line scripts, so that all three do exactly the same thing.
+"""
+
+from __future__ import annotations
+
+from . import gather as gather_mod
+from . import live
+from .lighting.signature import structure_key
+from .material_builder import SIGNATURE_KEY, build_material_tree
+
+VERSION = "0.1.0"
+
+
+def scene_materials(scene, view_layer=None, selected_only=False, context=None):
+    """Materials on the scene's rendered objects (or the selected ones)."""
+    found = {}
+    objects = scene.objects
+    if selected_only and context is not None:
+        objects = context.selected_objects
+    for obj in objects:
+        if not gather_mod.renders(obj, view_layer):
+            continue
+        for slot in getattr(obj, "material_slots", ()):
+            if slot.material is not None:
+                found[slot.material.name] = slot.material
+    return [found[k] for k in sorted(found)]
+
+
+def tree_key(gathered, full=False) -> str:
+    return structure_key(gathered.state, extra=f"{VERSION} full={full}")
+
+
+def update_materials(scene, targets=None, view_layer=None):
+    """Make ``targets`` classic (all classic materials when None) and regenerate the trees.
+
+    Raises StateError (naming the object and value) before changing anything.
+    Returns the list of materials updated.
+    """
+    current = gather_mod.classic_materials(scene, view_layer)
+    targets = list(current) if targets is None else list(targets)
+    linked = [m for m in targets if m.library is not None]
+    if linked:
+        raise gather_mod.StateError(linked[0].name, "library", linked[0].library.filepath,
+                                    "is linked from another file and cannot be changed")
+    wanted = {m.name: m for m in current}
+    wanted.update({m.name: m for m in targets})
+    mats = [wanted[k] for k in sorted(wanted)]
+    gathered = gather_mod.gather(scene, view_layer, materials=mats)  # validates
+    with live.suspended():
+        for mat in targets:
+            if not mat.classic_shading.use:
+                mat.classic_shading.use = True
+        for mat in targets:
+            full = mat.classic_shading.full_tree
+            build_material_tree(mat, gathered, VERSION, full=full)
+            mat.node_tree[SIGNATURE_KEY] = tree_key(gathered, full)
+    return targets
+
+
+def stale_materials(scene, view_layer=None):
+    """Classic materials whose tree was made for another state than the scene's now."""
+    mats = gather_mod.classic_materials(scene, view_layer)
+    if not mats:
+        return []
+    gathered = gather_mod.gather(scene, view_layer, materials=mats)
+    return [m for m in mats if m.library is None and (
+        m.node_tree is None
+        or m.node_tree.get(SIGNATURE_KEY) != tree_key(gathered, m.classic_shading.full_tree))]

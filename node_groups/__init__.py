@@ -1,0 +1,30 @@
+"""The node backend and the named node groups users see in the shader editor.
+
+Every group is built from the equation's own term functions (``addon/lighting/equation.py``),
+so a group can never disagree with the numpy backend about the model.
+"""
+
+from ..addon.lighting import equation
+
+# The groups a user can add by hand (Add > Group), with the term each is built from.
+TERMS = {
+    "Classic Ambient": equation.ambient_term,
+    "Classic Diffuse": equation.diffuse_term,
+    "Classic Phong Specular": equation.phong_specular,
+    "Classic Blinn-Phong Specular": equation.blinn_phong_specular,
+    "Classic Front Facing": equation.front_facing_gate,
+    "Classic Directional Light": equation.directional_light,
+    "Classic Point Light": equation.point_light,
+    "Classic Spot Light": equation.spot_light,
+    "Classic Light Vector": equation.light_vector,
+    "Classic Attenuation": equation.attenuation,
+    "Classic Spot Factor": equation.spot_factor,
+    "Classic Shading": equation.light_contribution,
+}
+
+
+def ensure_all(version):
+    """Make every named group (for wiring by hand); returns them by name."""
+    from .node_backend import ensure_group
+
+    return {name: ensure_group(name, fn, version) for name, fn in TERMS.items()}

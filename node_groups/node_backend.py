@@ -1,0 +1,275 @@
+"""The node backend: the equation's operations emitted as shader nodes.
+
+A value is a ``NodeValue`` (an output socket and whether it carries a vector or a scalar) or
+a constant; constants are folded by ``FoldingBackend`` or written into input sockets, so no
+node is made for them. ``group`` turns a term of the equation into a named ``ShaderNodeTree``
+group (built once, from the same function) and instances it. Only native nodes are used, so a
+saved file renders without the extension.
+"""
+
+from __future__ import annotations
+
+from ..addon.lighting.backend import FoldingBackend, is_const
+from . import signatures
+
+PREFIX = "Classic:"  # every node the extension makes is named so; the user's nodes are kept
+
+
+class NodeValue:
+    __slots__ = ("socket", "kind")
+
+    def __init__(self, socket, kind):
+        self.socket, self.kind = socket, kind  # kind: "V" vector/colour, "S" scalar
+
+    def __repr__(self):
+        return f"NodeValue({self.socket.node.name}.{self.socket.identifier}, {self.kind})"
+
+
+def kind_of(x) -> str:
+    if isinstance(x, NodeValue):
+        return x.kind
+    return "V" if isinstance(x, tuple) else "S"
+
+
+def socket_by_id(sockets, identifier):
+    for s in sockets:
+        if s.identifier == identifier:
+            return s
+    raise KeyError(identifier)
+
+
+def socket_by_name(sockets, name):
+    for s in sockets:
+        if s.name == name and s.enabled:
+            return s
+    for s in sockets:
+        if s.name == name:
+            return s
+    raise KeyError(name)
+
+
+class NodeBackend(FoldingBackend):
+    """Builds nodes into ``tree``. ``sources`` answers light_position() and the like."""
+
+    def __init__(self, tree, sources=None, full=False, version=""):
+        self.tree = tree
+        self.sources = sources
+        self.full = full
+        self.version = version
+        self.made = []  # nodes in creation order, for the layout
+        self.depth = {}
+
+    # --- making nodes -----------------------------------------------------------------------
+    def node(self, bl_idname, label="", inputs=(), **props):
+        node = self.tree.nodes.new(bl_idname)
+        node.name = f"{PREFIX}{label or bl_idname}"
+        if label:
+            node.label = label
+        for key, value in props.items():
+            setattr(node, key, value)
+        depth = 0
+        for sock, value in inputs:
+            self.feed(sock, value)
+            if isinstance(value, NodeValue):
+                depth = max(depth, self.depth.get(value.socket.node.name, 0) + 1)
+        self.depth[node.name] = depth
+        self.made.append(node)
+        return node
+
+    def feed(self, sock, value):
+        if isinstance(value, NodeValue):
+            self.tree.links.new(value.socket, sock)
+        elif isinstance(value, tuple):
+            size = len(sock.default_value)
+            sock.default_value = (tuple(value) + (1.0,))[:size] if size == 4 else value
+        else:
+            sock.default_value = float(value)
+
+    def _vmath(self, op, a, b=None, s=None, out="Vector"):
+        node = self.node("ShaderNodeVectorMath", operation=op)
+        pairs = [(socket_by_id(node.inputs, "Vector"), a)]
+        if b is not None:
+            pairs.append((socket_by_id(node.inputs, "Vector_001"), b))
+        if s is not None:
+            pairs.append((socket_by_id(node.inputs, "Scale"), s))
+        self._wire(node, pairs)
+        return NodeValue(socket_by_id(node.outputs, out), "V" if out == "Vector" else "S")
+
+    def _math(self, op, a, b=None, clamp=False):
+        node = self.node("ShaderNodeMath", operation=op, use_clamp=clamp)
+        pairs = [(socket_by_id(node.inputs, "Value"), a)]
+        if b is not None:
+            pairs.append((socket_by_id(node.inputs, "Value_001"), b))
+        self._wire(node, pairs)
+        return NodeValue(socket_by_id(node.outputs, "Value"), "S")
+
+    def _wire(self, node, pairs):
+        depth = 0
+        for sock, value in pairs:
+            self.feed(sock, value)
+            if isinstance(value, NodeValue):
+                depth = max(depth, self.depth.get(value.socket.node.name, 0) + 1)
+        self.depth[node.name] = depth
+
+    def _binary(self, vop, sop, a, b):
+        if kind_of(a) == "V" or kind_of(b) == "V":
+            return self._vmath(vop, a, b)
+        return self._math(sop, a, b)
+
+    # --- the operations ---------------------------------------------------------------------
+    def _add(self, a, b):
+        return self._binary("ADD", "ADD", a, b)
+
+    def _sub(self, a, b):
+        return self._binary("SUBTRACT", "SUBTRACT", a, b)
+
+    def _mul(self, a, b):
+        return self._binary("MULTIPLY", "MULTIPLY", a, b)
+
+    def _scale(self, v, s):
+        if kind_of(v) == "S":  # a scalar times a scalar
+            return self._math("MULTIPLY", v, s)
+        return self._vmath("SCALE", v, s=s)
+
+    def _div(self, a, b):
+        return self._math("DIVIDE", a, b)
+
+    def _neg(self, a):
+        if kind_of(a) == "V":
+            return self._vmath("SCALE", a, s=-1.0)
+        return self._math("MULTIPLY", a, -1.0)
+
+    def _maximum(self, a, b):
+        return self._binary("MAXIMUM", "MAXIMUM", a, b)
+
+    def _power(self, a, b):
+        return self._math("POWER", a, b)
+
+    def _greater(self, a, b):
+        return self._math("GREATER_THAN", a, b)
+
+    def _not_less(self, a, b):
+        return self._math("SUBTRACT", 1.0, self._math("LESS_THAN", a, b))
+
+    def _dot(self, a, b):
+        return self._vmath("DOT_PRODUCT", a, b, out="Value")
+
+    def _length(self, a):
+        return self._vmath("LENGTH", a, out="Value")
+
+    def _normalize(self, a):
+        return self._vmath("NORMALIZE", a)
+
+    def _clamp01(self, a):
+        if kind_of(a) == "S":
+            return self._math("ADD", a, 0.0, clamp=True)
+        return self._vmath("MINIMUM", self._vmath("MAXIMUM", a, (0.0, 0.0, 0.0)), (1.0, 1.0, 1.0))
+
+    # --- sources: live values of the scene --------------------------------------------------
+    def light_position(self, light):
+        return self.sources.light_position(self, light)
+
+    def light_direction(self, light):
+        return self.sources.light_direction(self, light)
+
+    def spot_direction(self, light):
+        return self.sources.spot_direction(self, light)
+
+    def spot_cos_cutoff(self, light):
+        return self.sources.spot_cos_cutoff(self, light)
+
+    def eye_axis(self):
+        return self.sources.eye_axis(self)
+
+    # --- named terms as node groups ---------------------------------------------------------
+    def group(self, name, fn, *args):
+        if not self.full and all(is_const(a) for a in args):
+            return fn(self, *args)  # folds to a constant: no node at all
+        tree = ensure_group(name, fn, self.version)
+        node = self.node("ShaderNodeGroup", label=name)
+        node.node_tree = tree
+        pairs = []
+        for item, value in zip(_interface_sockets(tree, "INPUT"), args):
+            pairs.append((socket_by_id(node.inputs, item.identifier), value))
+        self._wire(node, pairs)
+        values = tuple(
+            NodeValue(socket_by_id(node.outputs, item.identifier),
+                      "S" if item.socket_type == "NodeSocketFloat" else "V")
+            for item in _interface_sockets(tree, "OUTPUT"))
+        return values[0] if len(values) == 1 else values
+
+    # --- layout -----------------------------------------------------------------------------
+    def layout(self, x0=0.0, y0=0.0, dx=220.0, dy=-170.0):
+        """Left to right by dependency depth, one column per depth."""
+        rows = {}
+        for node in self.made:
+            d = self.depth.get(node.name, 0)
+            row = rows.get(d, 0)
+            rows[d] = row + 1
+            node.location = (x0 + d * dx, y0 + row * dy)
+
+
+VERSION_KEY = "classic_shading_version"
+
+
+GROUP_KEY = "classic_shading_group"
+
+
+def _interface_sockets(tree, in_out):
+    return [i for i in tree.interface.items_tree if i.item_type == "SOCKET" and i.in_out == in_out]
+
+
+def find_group(name):
+    """The extension's own group for ``name`` (a user's group of the same name is not ours)."""
+    import bpy
+
+    for tree in bpy.data.node_groups:
+        if tree.get(GROUP_KEY) == name and tree.bl_idname == "ShaderNodeTree" and \
+                not getattr(tree, "library", None):
+            return tree
+    return None
+
+
+def ensure_group(name, fn, version=""):
+    """The node group for term ``fn``, built from the equation if missing or outdated."""
+    import bpy
+
+    tree = find_group(name)
+    if tree is not None and tree.get(VERSION_KEY) == version:
+        return tree
+    if tree is None:
+        tree = bpy.data.node_groups.new(name, "ShaderNodeTree")
+    else:
+        tree.nodes.clear()
+        tree.interface.clear()
+    sig = signatures.signature(name, fn)
+    tree.description = sig.description
+    for sock in sig.inputs:
+        item = tree.interface.new_socket(sock.name, in_out="INPUT", socket_type=sock.socket_type)
+        item.description = sock.description
+        default = sock.default
+        if sock.socket_type == "NodeSocketColor" and len(default) == 3:
+            default = tuple(default) + (1.0,)
+        item.default_value = default
+    for sock in sig.outputs:
+        item = tree.interface.new_socket(sock.name, in_out="OUTPUT", socket_type=sock.socket_type)
+        item.description = sock.description
+
+    inner = NodeBackend(tree, version=version)
+    gin = tree.nodes.new("NodeGroupInput")
+    gout = tree.nodes.new("NodeGroupOutput")
+    inner.depth[gin.name] = 0
+    args = [NodeValue(socket_by_id(gin.outputs, item.identifier),
+                      "S" if sock.socket_type == "NodeSocketFloat" else "V")
+            for item, sock in zip(_interface_sockets(tree, "INPUT"), sig.inputs)]
+    result = fn(inner, *args)
+    if len(sig.outputs) == 1:
+        result = (result,)
+    for item, value in zip(_interface_sockets(tree, "OUTPUT"), result):
+        inner.feed(socket_by_id(gout.inputs, item.identifier), value)
+    inner.layout(x0=220.0)
+    gin.location = (0.0, 0.0)
+    gout.location = (220.0 + (max(inner.depth.values(), default=0) + 1) * 220.0, 0.0)
+    tree[VERSION_KEY] = version
+    tree[GROUP_KEY] = name
+    return tree

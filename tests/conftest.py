@@ -1,0 +1,34 @@
+"""Load the checkout as ``classic_shading`` (whatever the folder is called) and register it."""
+
+import os
+import sys
+
+import pytest
+
+TESTS = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(TESTS)
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+sys.path.insert(0, TESTS)
+
+import classic_loader  # noqa: E402
+
+classic_loader.load()
+
+
+@pytest.fixture(scope="session")
+def registered():
+    """bpy with the extension registered (once per session)."""
+    classic_loader.ensure_registered()
+    import bpy
+
+    return bpy
+
+
+@pytest.fixture
+def bpy_clean(registered, tmp_path):
+    """An empty scene, the extension registered."""
+    import scenes
+
+    scenes.clear()
+    yield registered
+    scenes.clear()
