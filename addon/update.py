@@ -29,6 +29,18 @@ def scene_materials(scene, view_layer=None, selected_only=False, context=None):
     return [found[k] for k in sorted(found)]
 
 
+def _context_scene():
+    import bpy
+
+    return bpy.context.scene
+
+
+def _context_view_layer():
+    import bpy
+
+    return bpy.context.view_layer
+
+
 def tree_key(gathered, full=False) -> str:
     return structure_key(gathered.state, extra=f"{VERSION} full={full}")
 
@@ -39,6 +51,10 @@ def update_materials(scene, targets=None, view_layer=None):
     Raises StateError (naming the object and value) before changing anything.
     Returns the list of materials updated.
     """
+    if view_layer is None:
+        view_layer = scene.view_layers[0] if scene != _context_scene() else _context_view_layer()
+    with live.suspended():
+        view_layer.update()  # matrix_world of objects moved since the last evaluation
     current = gather_mod.classic_materials(scene, view_layer)
     targets = list(current) if targets is None else list(targets)
     linked = [m for m in targets if m.library is not None]

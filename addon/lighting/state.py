@@ -171,6 +171,27 @@ def _vector(owner, key, value, size):
         _finite(owner, f"{key}[{i}]", x)
 
 
+MAX_COORDINATE = 1e18  # squared distances stay inside float32 (3.4e38) in the node trees
+
+
+def _coordinates(owner, key, value):
+    _vector(owner, key, value, 3)
+    for i, x in enumerate(value):
+        if abs(float(x)) > MAX_COORDINATE:
+            raise StateError(owner, f"{key}[{i}]", x,
+                             f"is too far from the origin (more than {MAX_COORDINATE:g})")
+
+
+MAX_COLOR = 1e30
+
+
+def _color(owner, key, value):
+    _vector(owner, key, value, 4)
+    for i, x in enumerate(value):
+        if abs(float(x)) > MAX_COLOR:
+            raise StateError(owner, f"{key}[{i}]", x, f"is beyond +-{MAX_COLOR:g}")
+
+
 def _nonzero_direction(owner, key, value):
     _vector(owner, key, value, 3)
     if not any(float(x) != 0.0 for x in value) or not math.isfinite(math.hypot(*value)):
@@ -184,8 +205,8 @@ def validate_light(light: Light) -> None:
     if light.type not in LIGHT_TYPES:
         raise StateError(o, "type", light.type, f"is not one of {', '.join(LIGHT_TYPES)}")
     for key in ("ambient", "diffuse", "specular"):
-        _vector(o, key, getattr(light, key), 4)
-    _vector(o, "position", light.position, 3)
+        _color(o, key, getattr(light, key))
+    _coordinates(o, "position", light.position)
     _nonzero_direction(o, "direction", light.direction)
     _nonzero_direction(o, "spot_direction", light.spot_direction)
     for key in ("constant_attenuation", "linear_attenuation", "quadratic_attenuation"):
@@ -208,7 +229,7 @@ def validate_material(m: Material) -> None:
     if not isinstance(m.name, str) or not m.name:
         raise StateError(o, "name", m.name, "must be a non-empty string")
     for key in ("emission", "ambient", "diffuse", "specular"):
-        _vector(o, key, getattr(m, key), 4)
+        _color(o, key, getattr(m, key))
     _finite(o, "shininess", m.shininess)
     if m.shininess < 0:
         raise StateError(o, "shininess", m.shininess, "is negative")
@@ -219,7 +240,7 @@ def validate_material(m: Material) -> None:
 
 
 def validate_light_model(lm: LightModel) -> None:
-    _vector("light model", "ambient", lm.ambient, 4)
+    _color("light model", "ambient", lm.ambient)
     if lm.color_control not in COLOR_CONTROLS:
         raise StateError("light model", "color_control", lm.color_control, "is unknown")
 

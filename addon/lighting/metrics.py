@@ -1,0 +1,32 @@
+"""Error figures between a render and the reference, over stated pixel sets."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+# Where Cycles (1 sample, Box filter 0.01) really samples a pixel, relative to its centre,
+# in pixels (x right, y down); measured on 4.2 and 5.3, the same for every seed and pattern.
+CYCLES_SAMPLE_OFFSET = (0.000526, -0.000515)
+
+
+@dataclass
+class ErrorFigures:
+    pixels: int
+    max_abs: float
+    rmse: float
+
+    def __str__(self):
+        return f"max {self.max_abs:.3g}, RMSE {self.rmse:.3g} over {self.pixels} px"
+
+
+def figures(image, reference, mask) -> ErrorFigures:
+    """Max abs and RMSE of RGB over ``mask``; a NaN anywhere in the image counts as inf."""
+    a = np.asarray(image, dtype=np.float64)[..., :3][mask]
+    b = np.asarray(reference, dtype=np.float64)[..., :3][mask]
+    if a.size == 0:
+        return ErrorFigures(0, 0.0, 0.0)
+    d = np.abs(a - b)
+    d[~np.isfinite(d)] = np.inf
+    return ErrorFigures(int(mask.sum()), float(d.max()), float(np.sqrt(np.mean(d * d))))

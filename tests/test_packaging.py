@@ -1,0 +1,218 @@
+"""The extension as users get it: the zip that Blender's own extension CLI builds.
+
+It must build and validate, hold only what ships (and all of it), and install into a fresh
+``bpy`` (its own user folder, in a subprocess), enable, work there, then disable cleanly.
+bpy is not imported in this process: the build tool runs standalone and the install needs a
+Blender that has never seen the checkout.
+"""
+
+import glob
+import importlib.util
+import json
+import os
+import subprocess
+import sys
+import tomllib
+import zipfile
+
+import pytest
+
+pytestmark = pytest.mark.bpy
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+EXT_ID = "classic_shading"
+
+# Files and folders that ship; anything else in the zip is a leak.
+SHIPPED_FILES = {"__init__.py", "blender_manifest.toml"}
+SHIPPED_PREFIXES = ("addon/", "node_groups/", "presets/", "LICENSE")
+REQUIRED = ("blender_manifest.toml", "__init__.py", "addon/__init__.py",
+            "addon/lighting/equation.py", "node_groups/node_backend.py")
+FORBIDDEN_TOP = {"tests", "scripts", "out", "dist", "docs", "dev", "README.md", "Makefile",
+                 "requirements.txt"}
+
+
+def _blender_ext():
+    """``bl_pkg/cli/blender_ext.py`` of the bpy this interpreter has, found without importing bpy."""
+    spec = importlib.util.find_spec("bpy")
+    if spec is None or not spec.submodule_search_locations:
+        pytest.skip("bpy is not installed")
+    found = []
+    for location in spec.submodule_search_locations:
+        found += glob.glob(os.path.join(
+            location, "[0-9]*.[0-9]*", "scripts", "addons_core", "bl_pkg", "cli", "blender_ext.py"))
+    assert len(found) == 1, f"expected one blender_ext.py under bpy, found {found}"
+    return found[0]
+
+
+def _run(args, **kwargs):
+    """Run a command; its output is in the assertion message when it fails."""
+    proc = subprocess.run(args, capture_output=True, text=True, timeout=120, **kwargs)
+    output = f"$ {' '.join(map(str, args))}\n--- stdout\n{proc.stdout}--- stderr\n{proc.stderr}"
+    return proc, output
+
+
+def _manifest():
+    with open(os.path.join(ROOT, "blender_manifest.toml"), "rb") as f:
+        return tomllib.load(f)
+
+
+@pytest.fixture(scope="module")
+def package(tmp_path_factory):
+    """The zip built from the checkout into a temporary folder (never into the repo)."""
+    out = tmp_path_factory.mktemp("dist")
+    proc, output = _run([sys.executable, _blender_ext(), "build",
+                         "--source-dir", ROOT, "--output-dir", str(out)])
+    assert proc.returncode == 0, output
+    zips = sorted(out.glob("*.zip"))
+    assert len(zips) == 1, f"expected one zip in {out}, found {zips}\n{output}"
+    return zips[0]
+
+
+def _names(zip_path):
+    with zipfile.ZipFile(zip_path) as z:
+        return [n for n in z.namelist() if not n.endswith("/")]
+
+
+def test_zip_validates(package):
+    manifest = _manifest()
+    assert package.name == f"{manifest['id']}-{manifest['version']}.zip"
+    proc, output = _run([sys.executable, _blender_ext(), "validate", str(package)])
+    assert proc.returncode == 0, output
+    assert "Success" in proc.stdout, output
+
+
+def test_zip_manifest_is_the_checkouts(package):
+    with zipfile.ZipFile(package) as z:
+        shipped = tomllib.loads(z.read("blender_manifest.toml").decode("utf-8"))
+    assert shipped == _manifest()
+    assert shipped["id"] == EXT_ID
+
+
+def test_zip_holds_only_what_ships(package):
+    names = _names(package)
+    missing = [n for n in REQUIRED if n not in names]
+    assert not missing, f"missing from the zip: {missing}"
+
+    leaked = []
+    for name in names:
+        parts = name.split("/")
+        if (parts[0] in FORBIDDEN_TOP or parts[0].startswith("requirements")
+                or any(p.startswith(".") or p == "__pycache__" for p in parts)
+                or name.endswith((".pyc", ".zip", ".blend", ".blend1"))):
+            leaked.append(name)
+        elif name not in SHIPPED_FILES and not name.startswith(SHIPPED_PREFIXES):
+            leaked.append(name)
+    assert not leaked, f"not meant to ship: {leaked}"
+
+
+def test_zip_holds_all_shipped_code(package):
+    """Every source file of addon/ and node_groups/ in the checkout is in the zip."""
+    names = set(_names(package))
+    expected = set()
+    for folder in ("addon", "node_groups"):
+        for dirpath, dirnames, filenames in os.walk(os.path.join(ROOT, folder)):
+            dirnames[:] = [d for d in dirnames if d != "__pycache__" and not d.startswith(".")]
+            for filename in filenames:
+                if not filename.startswith(".") and not filename.endswith(".pyc"):
+                    expected.add(os.path.relpath(os.path.join(dirpath, filename), ROOT)
+                                 .replace(os.sep, "/"))
+    assert expected, "no source files found under addon/ and node_groups/"
+    assert sorted(expected - names) == [], "source files left out of the zip"
+
+
+# Runs in a fresh interpreter: BLENDER_USER_RESOURCES must be set before bpy is imported.
+INSTALL_SCRIPT = r'''
+import json
+import os
+import sys
+
+zip_path, resources = sys.argv[1], sys.argv[2]
+os.environ["BLENDER_USER_RESOURCES"] = resources
+
+import bpy  # first: it puts addon_utils on the path
+import addon_utils  # noqa: E402
+
+EXT_ID = "classic_shading"
+facts = {"user_resources": bpy.utils.resource_path("USER")}
+
+
+def ours(module_name):
+    return module_name == key or module_name.startswith(key + ".")
+
+
+def state():
+    handlers = [fn.__module__ for name in ("depsgraph_update_post", "load_post")
+                for fn in getattr(bpy.app.handlers, name)]
+    return {
+        "enabled": key in bpy.context.preferences.addons,
+        "operators": sorted(dir(bpy.ops.classic_shading)),
+        "owners": [t for t in ("Scene", "Light", "Material")
+                   if hasattr(getattr(bpy.types, t), "classic_shading")],
+        "handlers": sorted(m for m in handlers if ours(m)),
+    }
+
+
+key = "bl_ext.user_default." + EXT_ID
+facts["before"] = state()
+facts["install"] = sorted(bpy.ops.extensions.package_install_files(
+    filepath=zip_path, repo="user_default", enable_on_install=True))
+facts["addon_keys"] = [k for k in bpy.context.preferences.addons.keys() if k.endswith(EXT_ID)]
+facts["enabled"] = state()
+module = sys.modules.get(key)
+facts["module_file"] = getattr(module, "__file__", None)
+# Modules of the extension that came from anywhere but the installed copy.
+install_dir = os.path.dirname(facts["module_file"] or "") + os.sep
+facts["foreign_modules"] = sorted(
+    name for name, m in list(sys.modules.items())
+    if (ours(name) or name == EXT_ID or name.startswith(EXT_ID + "."))
+    and getattr(m, "__file__", None) and not m.__file__.startswith(install_dir))
+
+# The installed code works: node groups (node_groups/) and materials (addon/).
+if facts["enabled"]["enabled"]:
+    facts["add_node_groups"] = sorted(bpy.ops.classic_shading.add_node_groups())
+    facts["node_groups"] = len(bpy.data.node_groups)
+    facts["update_materials"] = sorted(bpy.ops.classic_shading.update_materials(scope="ALL"))
+    facts["classic_materials"] = sorted(m.name for m in bpy.data.materials
+                                        if m.classic_shading.use)
+    addon_utils.disable(key, default_set=True)
+facts["disabled"] = state()
+print("FACTS=" + json.dumps(facts))
+'''
+
+
+def test_installs_enables_and_disables(package, tmp_path):
+    resources = tmp_path / "blender_user"
+    resources.mkdir()
+    script = tmp_path / "install_check.py"
+    script.write_text(INSTALL_SCRIPT)
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "PYTHONSTARTUP")}
+    env["BLENDER_USER_RESOURCES"] = str(resources)
+    proc, output = _run([sys.executable, str(script), str(package), str(resources)],
+                        cwd=tmp_path, env=env)
+    assert proc.returncode == 0, output
+    lines = [ln for ln in proc.stdout.splitlines() if ln.startswith("FACTS=")]
+    assert len(lines) == 1, output
+    facts = json.loads(lines[0][len("FACTS="):])
+    key = "bl_ext.user_default." + EXT_ID
+    idle = {"enabled": False, "operators": [], "owners": [], "handlers": []}
+
+    assert os.path.realpath(facts["user_resources"]) == os.path.realpath(resources), output
+    assert facts["before"] == idle, output
+    assert facts["install"] == ["FINISHED"], output
+    assert facts["addon_keys"] == [key], output
+    enabled = facts["enabled"]
+    assert enabled["enabled"], output
+    assert enabled["operators"] == ["add_node_groups", "update_materials"], output
+    assert enabled["owners"] == ["Scene", "Light", "Material"], output
+    assert enabled["handlers"], output
+    # Loaded from the installed copy under the temporary user folder, not from the checkout.
+    installed = os.path.join(os.path.realpath(resources), "extensions", "user_default", EXT_ID)
+    assert os.path.realpath(facts["module_file"]) == os.path.join(installed, "__init__.py"), output
+    assert facts["foreign_modules"] == [], output
+
+    assert facts["add_node_groups"] == ["FINISHED"], output
+    assert facts["node_groups"] > 0, output
+    assert facts["update_materials"] == ["FINISHED"], output
+    assert facts["classic_materials"], output
+
+    assert facts["disabled"] == idle, output

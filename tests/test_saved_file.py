@@ -1,0 +1,60 @@
+"""A saved file renders the same in a fresh process with the extension absent, auto-exec off."""
+
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+
+import scenes
+from classic_shading.addon import measure, render_setup
+
+FRESH = textwrap.dedent("""
+    import sys
+    import bpy
+    bpy.context.preferences.filepaths.use_scripts_auto_execute = False
+    bpy.ops.wm.open_mainfile(filepath=sys.argv[1], load_ui=False)
+    assert not hasattr(bpy.types.Scene, "classic_shading"), "the extension is loaded"
+    scene = bpy.context.scene
+    if len(sys.argv) > 3:  # move the point light: the drivers must follow
+        bpy.data.objects["Point"].location = tuple(float(x) for x in sys.argv[3].split(","))
+    scene.render.filepath = sys.argv[2]
+    bpy.ops.render.render(write_still=True)
+""")
+
+
+def render_fresh(blend, exr, move=None):
+    args = [sys.executable, "-c", FRESH, str(blend), str(exr)] + ([move] if move else [])
+    run = subprocess.run(args, capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stdout[-3000:] + run.stderr[-3000:]
+    return measure.read_exr(exr)
+
+
+def test_saved_file_renders_identically_without_the_extension(bpy_clean, tmp_path):
+    bpy = bpy_clean
+    scene = scenes.three_lights_scene()
+    bpy.ops.classic_shading.update_materials()
+    here = measure.render_exr(scene, str(tmp_path / "here.exr"))
+    blend = tmp_path / "scene.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(blend))
+    there = render_fresh(blend, tmp_path / "there.exr")
+    diff = float(np.abs(here - there).max())
+    print(f"\nsame file, fresh process, no extension, auto-exec off: max difference {diff:.3g}")
+    assert diff <= 1e-6
+
+
+def test_saved_file_follows_a_moved_light_without_the_extension(bpy_clean, tmp_path):
+    bpy = bpy_clean
+    scene = scenes.three_lights_scene()
+    bpy.ops.classic_shading.update_materials()
+    render_setup.configure(scene, "cycles")
+    blend = tmp_path / "scene.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(blend))
+    there = render_fresh(blend, tmp_path / "moved.exr", move="-1.0,-2.5,-1.5")
+    bpy.data.objects["Point"].location = (-1.0, -2.5, -1.5)
+    bpy.context.view_layer.update()
+    ref = measure.reference_of(scene)
+    covered = ref.interior() & (there[..., 3] > 0.999)
+    err = float(np.abs(there[..., :3] - ref.color)[covered].max())
+    print(f"\nmoved light in a fresh process without the extension: interior max {err:.3g}")
+    assert err <= 3e-4
