@@ -64,6 +64,54 @@ def reference_of(scene, offset=(0.0, 0.0), full=False):
     return reference.render(g.state, meshes, full=full)
 
 
+_offsets = {}
+
+
+def cycles_sample_offset():
+    """Where Cycles (1 sample, Box filter 0.01) samples a pixel, from its centre, in pixels
+    (x right, y down): read off a calibration render whose emission is the hit position.
+
+    Measured (+1/2048, -1/2048) on 4.2 and 5.3, the same for every seed and pattern: the
+    quantization of Cycles' filter table, not noise."""
+    if "cycles" in _offsets:
+        return _offsets["cycles"]
+    scene = bpy.data.scenes.new("Classic Calibration")
+    try:
+        size, width = 4.0, 8
+        cam = bpy.data.objects.new("Classic Calibration Camera", bpy.data.cameras.new("cal"))
+        cam.data.type, cam.data.ortho_scale = "ORTHO", size
+        cam.location = (0.0, 0.0, 5.0)
+        scene.collection.objects.link(cam)
+        scene.camera = cam
+        mesh = bpy.data.meshes.new("cal")
+        mesh.from_pydata([(-9, -9, 0), (9, -9, 0), (9, 9, 0), (-9, 9, 0)], [], [(0, 1, 2, 3)])
+        plane = bpy.data.objects.new("Classic Calibration Plane", mesh)
+        scene.collection.objects.link(plane)
+        mat = bpy.data.materials.new("Classic Calibration")
+        if bpy.app.version < (5, 0, 0):
+            mat.use_nodes = True
+        nodes, links = mat.node_tree.nodes, mat.node_tree.links
+        nodes.clear()
+        geo = nodes.new("ShaderNodeNewGeometry")
+        emit = nodes.new("ShaderNodeEmission")
+        out = nodes.new("ShaderNodeOutputMaterial")
+        links.new(geo.outputs["Position"], emit.inputs["Color"])
+        links.new(emit.outputs["Emission"], out.inputs["Surface"])
+        mesh.materials.append(mat)
+        image = render_exr(scene, engine="cycles", resolution=(width, width))
+        x = (image[..., 0].astype(np.float64) + size / 2) / size * width
+        y = (size / 2 - image[..., 1].astype(np.float64)) / size * width
+        centres = np.arange(width) + 0.5
+        dx = float(np.median(x - centres[None, :]))
+        dy = float(np.median(y - centres[:, None]))
+        _offsets["cycles"] = (dx, dy)
+    finally:
+        for obj in list(scene.objects):
+            bpy.data.objects.remove(obj)
+        bpy.data.scenes.remove(scene)
+    return _offsets["cycles"]
+
+
 def measure(scene, engine="cycles", resolution=None, samples=1, offset=(0.0, 0.0), path=None):
     start = time.perf_counter()
     image = render_exr(scene, path, engine, resolution, samples)

@@ -95,3 +95,68 @@ def three_lights_scene(resolution=(64, 64)):
               specular=(0.4, 0.4, 1.0, 1.0))
     bpy.context.scene.classic_shading.local_viewer = True
     return bpy.context.scene
+
+
+def add_torus(name="Torus", location=(0.0, 0.0, 0.0), major=1.0, minor=0.35, material=None,
+              rotation=(0.0, 0.0, 0.0), segments=64, sides=32):
+    import bmesh
+
+    mesh = bpy.data.meshes.new(name)
+    bm = bmesh.new()
+    # a circle swept around Z, made by hand (no operator context needed)
+    verts = []
+    for i in range(segments):
+        a = 2 * math.pi * i / segments
+        ring = []
+        for j in range(sides):
+            b = 2 * math.pi * j / sides
+            r = major + minor * math.cos(b)
+            ring.append(bm.verts.new((r * math.cos(a), r * math.sin(a), minor * math.sin(b))))
+        verts.append(ring)
+    for i in range(segments):
+        for j in range(sides):
+            a, b = verts[i][j], verts[(i + 1) % segments][j]
+            c, d = verts[(i + 1) % segments][(j + 1) % sides], verts[i][(j + 1) % sides]
+            bm.faces.new((a, b, c, d))
+    bm.to_mesh(mesh)
+    bm.free()
+    for poly in mesh.polygons:
+        poly.use_smooth = True
+    obj = bpy.data.objects.new(name, mesh)
+    bpy.context.scene.collection.objects.link(obj)
+    obj.location, obj.rotation_euler = location, rotation
+    if material is not None:
+        mesh.materials.append(material)
+    return obj
+
+
+def demo_scene(resolution=(480, 270)):
+    """Curved and flat surfaces, one light of each type, a shiny and a matte material."""
+    clear()
+    add_camera(location=(0.0, -7.5, 2.6), rotation=(math.radians(72), 0.0, 0.0), lens=35.0,
+               resolution=resolution)
+    shiny = add_material("Shiny Red", use=True, ambient=(0.2, 0.05, 0.05, 1.0),
+                         diffuse=(0.75, 0.12, 0.1, 1.0), specular=(0.9, 0.9, 0.9, 1.0),
+                         shininess=60.0)
+    gold = add_material("Shiny Gold", use=True, ambient=(0.25, 0.2, 0.07, 1.0),
+                        diffuse=(0.75, 0.61, 0.23, 1.0), specular=(0.63, 0.56, 0.37, 1.0),
+                        shininess=51.2)
+    matte = add_material("Matte Floor", use=True, ambient=(0.2, 0.2, 0.2, 1.0),
+                         diffuse=(0.55, 0.6, 0.65, 1.0), specular=(0.0, 0.0, 0.0, 1.0))
+    add_sphere("Sphere", location=(-1.3, 0.0, 1.0), material=shiny, segments=64, rings=32)
+    add_torus("Torus", location=(1.5, 0.4, 0.75), material=gold,
+              rotation=(math.radians(60), 0.0, math.radians(20)))
+    add_plane("Floor", location=(0.0, 0.0, 0.0), size=9.0, material=matte)
+    add_light("Sun", "SUN", (0, 0, 6), rotation=(math.radians(35), math.radians(-25), 0),
+              diffuse=(0.45, 0.45, 0.5, 1.0), specular=(0.6, 0.6, 0.6, 1.0))
+    add_light("Point", "POINT", (2.5, -2.0, 2.5), diffuse=(0.7, 0.6, 0.45, 1.0),
+              specular=(0.8, 0.7, 0.5, 1.0), linear_attenuation=0.1,
+              quadratic_attenuation=0.03)
+    add_light("Spot", "SPOT", (-2.0, -3.0, 4.0),
+              rotation=(math.radians(40), 0.0, math.radians(-30)),
+              spot_size=math.radians(45), spot_exponent=10.0, diffuse=(0.3, 0.45, 0.9, 1.0),
+              specular=(0.5, 0.6, 1.0, 1.0), ambient=(0.05, 0.05, 0.1, 1.0))
+    scene = bpy.context.scene
+    scene.classic_shading.local_viewer = True
+    scene.classic_shading.ambient = (0.15, 0.15, 0.15, 1.0)
+    return scene

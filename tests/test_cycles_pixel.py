@@ -1,7 +1,7 @@
 """Per-pixel mode in Cycles against the float64 reference renderer.
 
 Cycles with 1 sample and a Box filter of 0.01 samples each pixel a fixed 0.0005 px from its
-centre (metrics.CYCLES_SAMPLE_OFFSET). Against pixel-centre rays that offset times the image
+centre (1/2048 px, read off a calibration render). Against pixel-centre rays that offset times the image
 gradient is the whole error; against rays through Cycles' own sample point what is left is
 float32 arithmetic in the nodes.
 """
@@ -13,10 +13,19 @@ import pytest
 
 import scenes
 from classic_shading.addon import measure
-from classic_shading.addon.lighting.metrics import CYCLES_SAMPLE_OFFSET, figures
+from classic_shading.addon.lighting.metrics import figures
 
 PIXEL_CENTRE_INTERIOR_TOL = 3e-4  # sub-pixel offset x gradient inside the silhouette
-SAMPLE_POINT_TOL = 1e-4  # float32 nodes, every covered pixel
+
+
+def sample_point_tolerance():
+    """At Cycles' own sample point only arithmetic is left. 4.x: float32 nodes (measured
+    3.6e-6). 5.x: Cycles stores smooth normals compactly: a Normal emission differs from the
+    float64 interpolated normal by up to 3.8e-5, and this sphere's highlight (shininess 40)
+    multiplies a normal error by up to ~n_shiny k_s I_s ~ 30: measured 1.3e-4."""
+    import bpy
+
+    return 2e-5 if bpy.app.version < (5, 0, 0) else 2.5e-4
 
 
 def check(scene, label):
@@ -25,7 +34,7 @@ def check(scene, label):
     m = measure.measure(scene, "cycles")
     centre_all = figures(m.image, m.reference.color, m.covered)
     centre_in = figures(m.image, m.reference.color, m.interior)
-    at_sample = measure.reference_of(scene, CYCLES_SAMPLE_OFFSET)
+    at_sample = measure.reference_of(scene, measure.cycles_sample_offset())
     both = m.covered & at_sample.mask
     sample_all = figures(m.image, at_sample.color, both)
     print(f"\n{label} (bpy {bpy.app.version_string}): pixel centres, covered: {centre_all}; "
@@ -34,7 +43,7 @@ def check(scene, label):
     assert m.covered.sum() > 200
     assert abs(int(m.reference.mask.sum()) - int((m.image[..., 3] > 0.5).sum())) <= 2
     assert centre_in.max_abs <= PIXEL_CENTRE_INTERIOR_TOL
-    assert sample_all.max_abs <= SAMPLE_POINT_TOL
+    assert sample_all.max_abs <= sample_point_tolerance()
     return m
 
 

@@ -32,7 +32,7 @@ FORBIDDEN_TOP = {"tests", "scripts", "out", "dist", "docs", "dev", "README.md", 
 
 
 def _blender_ext():
-    """``bl_pkg/cli/blender_ext.py`` of the bpy this interpreter has, found without importing bpy."""
+    """The bpy build tool ``bl_pkg/cli/blender_ext.py``, found without importing bpy."""
     spec = importlib.util.find_spec("bpy")
     if spec is None or not spec.submodule_search_locations:
         pytest.skip("bpy is not installed")

@@ -6,11 +6,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-# Where Cycles (1 sample, Box filter 0.01) really samples a pixel, relative to its centre,
-# in pixels (x right, y down); measured on 4.2 and 5.3, the same for every seed and pattern.
-CYCLES_SAMPLE_OFFSET = (0.000526, -0.000515)
-
-
 @dataclass
 class ErrorFigures:
     pixels: int

@@ -1,0 +1,96 @@
+"""The main job: build the demo scene, render it with Cycles, measure it against the
+float64 reference, and write the pictures and the report into out/.
+
+    python scripts/demo.py [--resolution W H] [--out DIR]
+    blender -b --python scripts/demo.py -- [options]
+
+Writes out/demo.blend, out/demo.exr, out/demo.png (the lit values as an OpenGL
+framebuffer holds them), out/demo_compare.png (render | reference | error x 1000) and
+out/demo_report.md.
+"""
+
+import argparse
+import os
+import platform
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import classic_loader  # noqa: E402
+
+
+def parse(argv):
+    p = argparse.ArgumentParser(prog="demo.py", description=__doc__.split("\n\n")[0])
+    p.add_argument("--resolution", nargs=2, type=int, default=(480, 270), metavar=("W", "H"))
+    p.add_argument("--out", default=os.path.join(classic_loader.ROOT, "out"))
+    return p.parse_args(argv)
+
+
+def main(argv=None):
+    args = parse(classic_loader.script_args(argv))
+    classic_loader.ensure_registered()
+    import bpy
+    import numpy as np
+
+    import png
+    import scenes
+    from classic_shading.addon import measure
+    from classic_shading.addon.lighting.metrics import figures
+
+    out = os.path.abspath(args.out)
+    os.makedirs(out, exist_ok=True)
+    scene = scenes.demo_scene(tuple(args.resolution))
+    t0 = time.perf_counter()
+    bpy.ops.classic_shading.update_materials()
+    build_s = time.perf_counter() - t0
+    nodes = {m.name: len(m.node_tree.nodes) for m in bpy.data.materials if m.classic_shading.use}
+    blend = os.path.join(out, "demo.blend")
+    exr = os.path.join(out, "demo.exr")
+    m = measure.measure(scene, "cycles", path=exr)
+    bpy.ops.wm.save_as_mainfile(filepath=blend)
+    t0 = time.perf_counter()
+    ref_centre = m.reference
+    ref_s = time.perf_counter() - t0
+    ref_sample = measure.reference_of(scene, measure.cycles_sample_offset())
+
+    img = m.image[..., :3].astype(np.float64)
+    png.write_png(os.path.join(out, "demo.png"), img)
+    err = np.abs(img - ref_centre.color).max(-1)
+    heat = np.clip(err * 1000.0, 0, 1)[..., None] * np.array([1.0, 0.3, 0.1])
+    png.write_png(os.path.join(out, "demo_compare.png"),
+                  np.concatenate([img, ref_centre.color, heat], axis=1))
+
+    covered = m.covered
+    rows = [
+        ("pixel-centre rays, every covered pixel", figures(img, ref_centre.color, covered)),
+        ("pixel-centre rays, interior pixels (not on a silhouette)",
+         figures(img, ref_centre.color, m.interior)),
+        ("rays through Cycles' sample point (+0.0005 px), every covered pixel",
+         figures(img, ref_sample.color, covered & ref_sample.mask)),
+    ]
+    report = [
+        "# Classic Shading demo: Cycles against the float64 reference",
+        "",
+        f"Blender (bpy) {bpy.app.version_string}, {platform.processor() or platform.machine()}, "
+        f"{os.cpu_count()} cores; {args.resolution[0]}x{args.resolution[1]}, 1 sample, "
+        "Box filter 0.01, emission only.",
+        "",
+        f"Trees built in {build_s:.2f} s ({', '.join(f'{k}: {v} nodes' for k, v in nodes.items())}); "
+        f"Cycles render + EXR {m.seconds:.2f} s.",
+        "",
+        "| comparison | pixels | max abs error | RMSE |",
+        "|---|---|---|---|",
+    ]
+    for label, f in rows:
+        report.append(f"| {label} | {f.pixels} | {f.max_abs:.2e} | {f.rmse:.2e} |")
+    report += ["", "Picture: `demo.png`; render | reference | error x 1000: `demo_compare.png`.", ""]
+    with open(os.path.join(out, "demo_report.md"), "w") as fh:
+        fh.write("\n".join(report))
+    print("\n".join(report))
+    del ref_s
+    if not np.isfinite(m.image).all():
+        raise SystemExit("demo.py: error: the render holds NaN or infinity")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,78 @@
+"""Render a scene's classic materials headless.
+
+    python scripts/render.py SCENE.blend --output OUT.exr [options]
+    blender -b SCENE.blend --python scripts/render.py -- --output OUT.exr [options]
+
+The classic trees are brought up to date for the file's lights first (what the extension
+does by itself in the interface). An .exr output is scene-linear float; a .png is 8-bit.
+Exits non-zero with a one-line message on any error.
+"""
+
+import argparse
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import classic_loader  # noqa: E402
+
+MODES = ("pixel",)
+
+
+def parse(argv):
+    p = argparse.ArgumentParser(prog="render.py", description=__doc__.split("\n\n")[0])
+    p.add_argument("scene", nargs="?", help="the .blend file (omit under blender -b FILE)")
+    p.add_argument("--mode", choices=MODES, help="override every classic material's mode")
+    p.add_argument("--engine", choices=("cycles", "eevee"), default="cycles")
+    p.add_argument("--resolution", nargs=2, type=int, metavar=("W", "H"))
+    p.add_argument("--samples", type=int, default=1, help="samples per pixel (default 1)")
+    p.add_argument("--output", required=True, help="OUT.exr (float) or OUT.png (8-bit)")
+    args = p.parse_args(argv)
+    ext = os.path.splitext(args.output)[1].lower()
+    if ext not in (".exr", ".png"):
+        p.error(f"--output must end in .exr or .png, not {ext or 'nothing'!r}")
+    if args.samples < 1:
+        p.error(f"--samples must be at least 1, not {args.samples}")
+    if args.resolution and min(args.resolution) < 1:
+        p.error(f"--resolution must be positive, not {args.resolution}")
+    return args
+
+
+def main(argv=None):
+    args = parse(classic_loader.script_args(argv))
+    import bpy
+
+    if args.scene:
+        if not os.path.isfile(args.scene):
+            raise SystemExit(f"render.py: error: no such file: {args.scene}")
+        bpy.ops.wm.open_mainfile(filepath=os.path.abspath(args.scene), load_ui=False)
+    elif not bpy.data.filepath:
+        raise SystemExit("render.py: error: give SCENE.blend (or run under blender -b FILE)")
+    classic_loader.ensure_registered()
+    from classic_shading.addon import render_setup, update
+    from classic_shading.addon.lighting.state import StateError
+
+    scene = bpy.context.scene
+    if scene.camera is None:
+        raise SystemExit(f"render.py: error: scene {scene.name!r} has no camera")
+    try:
+        if args.mode:
+            for mat in bpy.data.materials:
+                if mat.classic_shading.use and mat.library is None:
+                    mat.classic_shading.mode = args.mode
+        done = update.update_materials(scene)
+    except StateError as exc:
+        raise SystemExit(f"render.py: error: {exc}") from None
+    if not done:
+        print("render.py: warning: no classic materials in this scene", file=sys.stderr)
+    output = os.path.abspath(args.output)
+    os.makedirs(os.path.dirname(output), exist_ok=True)
+    render_setup.configure(scene, args.engine, args.resolution, args.samples,
+                           exr=output.lower().endswith(".exr"))
+    render_setup.render_to(scene, output)
+    if not os.path.isfile(output):
+        raise SystemExit(f"render.py: error: Blender wrote no file at {output}")
+    print(f"render.py: wrote {output}")
+
+
+if __name__ == "__main__":
+    main()
