@@ -34,6 +34,34 @@ def ensure_registered():
     return module
 
 
+def exit_now(code=0):
+    """Leave the process without Python's teardown, keeping the exit code.
+
+    bpy 4.2 crashes (SIGSEGV) during interpreter shutdown once a Python update callback has
+    been registered on an RNA property, even after unregistering it; bpy 5.x does not. The
+    work is done and flushed by then, so the teardown is skipped instead."""
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)
+
+
+def run_main(main):
+    """Run a script's ``main`` and exit with its status, skipping bpy's teardown."""
+    try:
+        main()
+        code = 0
+    except SystemExit as exc:
+        if exc.code not in (None, 0):
+            print(exc.code if isinstance(exc.code, str) else "", file=sys.stderr)
+        code = exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
+    except BaseException:
+        import traceback
+
+        traceback.print_exc()
+        code = 1
+    exit_now(code)
+
+
 def script_args(argv=None):
     """The script's own arguments, under ``blender ... --python X.py -- args`` or ``python X.py``."""
     argv = sys.argv if argv is None else argv

@@ -32,3 +32,17 @@ def bpy_clean(registered, tmp_path):
     scenes.clear()
     yield registered
     scenes.clear()
+
+
+_status = {"code": 0}
+
+
+def pytest_sessionfinish(session, exitstatus):
+    _status["code"] = int(exitstatus)
+
+
+def pytest_unconfigure(config):
+    """After pytest's summary: leave without bpy 4.2's crashing teardown (see
+    classic_loader.exit_now), keeping pytest's exit status, 5 for "no tests" included."""
+    if "bpy" in sys.modules:
+        classic_loader.exit_now(_status["code"])

@@ -1,0 +1,92 @@
+"""The command-line tools, run as a user runs them: ``python scripts/X.py ...``."""
+
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import scenes
+from classic_shading.addon import measure
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def run(*args, timeout=300):
+    return subprocess.run([sys.executable, os.path.join(ROOT, "scripts", args[0]), *args[1:]],
+                          capture_output=True, text=True, timeout=timeout, cwd=ROOT)
+
+
+@pytest.fixture
+def saved_scene(bpy_clean, tmp_path):
+    scenes.three_lights_scene()
+    bpy_clean.ops.classic_shading.update_materials()
+    path = tmp_path / "three.blend"
+    bpy_clean.ops.wm.save_as_mainfile(filepath=str(path))
+    return path
+
+
+def test_render_py_writes_the_exr_the_reference_predicts(saved_scene, tmp_path, bpy_clean):
+    out = tmp_path / "r.exr"
+    r = run("render.py", str(saved_scene), "--mode", "pixel", "--engine", "cycles",
+            "--resolution", "48", "40", "--samples", "1", "--output", str(out))
+    assert r.returncode == 0, r.stderr[-2000:]
+    img = measure.read_exr(out)
+    assert img.shape == (40, 48, 4)
+    bpy_clean.context.scene.render.resolution_x, bpy_clean.context.scene.render.resolution_y = 48, 40
+    ref = measure.reference_of(bpy_clean.context.scene)
+    inner = ref.interior() & (img[..., 3] > 0.999)
+    assert inner.sum() > 100
+    assert np.abs(img[..., :3] - ref.color)[inner].max() <= 3e-4
+
+
+def test_render_py_png(saved_scene, tmp_path):
+    out = tmp_path / "r.png"
+    r = run("render.py", str(saved_scene), "--output", str(out))
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.parametrize("args, message", [
+    (["missing.blend", "--output", "x.exr"], "no such file: missing.blend"),
+    (["SCENE", "--output", "x.tiff"], "--output must end in .exr or .png"),
+    (["SCENE", "--output", "x.exr", "--samples", "0"], "--samples must be at least 1"),
+    (["SCENE"], "the following arguments are required: --output"),
+])
+def test_render_py_refuses_bad_arguments(saved_scene, args, message):
+    args = [str(saved_scene) if a == "SCENE" else a for a in args]
+    r = run("render.py", *args)
+    assert r.returncode != 0
+    assert message in r.stderr, r.stderr[-2000:]
+
+
+def test_render_py_names_a_bad_light(bpy_clean, tmp_path):
+    scenes.three_lights_scene()
+    bpy_clean.ops.classic_shading.update_materials()
+    bpy_clean.data.lights["Spot"].classic_shading["quadratic_attenuation"] = -2.0
+    path = tmp_path / "bad.blend"
+    bpy_clean.ops.wm.save_as_mainfile(filepath=str(path))
+    out = tmp_path / "never.exr"
+    r = run("render.py", str(path), "--output", str(out))
+    assert r.returncode != 0
+    assert "Spot: quadratic_attenuation = -2.0 is negative" in r.stderr, r.stderr[-2000:]
+    assert not out.exists()
+
+
+def test_scripts_have_help():
+    for script in ("render.py", "demo.py"):
+        r = run(script, "--help", timeout=60)
+        assert r.returncode == 0 and "usage:" in r.stdout, script
+
+
+def test_pure_package_never_imports_bpy():
+    code = (
+        "import sys; sys.modules['bpy'] = None; sys.modules['mathutils'] = None\n"
+        f"sys.path.insert(0, {os.path.join(ROOT, 'scripts')!r})\n"
+        "import classic_loader; classic_loader.load()\n"
+        "import classic_shading.addon.lighting.reference, classic_shading.addon.lighting.metrics\n"
+        "import classic_shading.addon.lighting.signature\n"
+        "print('ok')\n")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert r.returncode == 0 and r.stdout.strip() == "ok", r.stderr
