@@ -89,7 +89,8 @@ def material_from_blender(mat) -> Material:
     return Material(
         name=mat.name, emission=_floats(cs.emission), ambient=_floats(cs.ambient),
         diffuse=_floats(cs.diffuse), specular=_floats(cs.specular),
-        shininess=float(cs.shininess), specular_model=cs.specular_model, mode=cs.mode)
+        shininess=float(cs.shininess), specular_model=cs.specular_model, mode=cs.mode,
+        flat_rule=cs.flat_rule, vertex_normals=cs.vertex_normals)
 
 
 def light_model_from_scene(scene) -> LightModel:

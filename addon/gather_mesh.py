@@ -5,49 +5,61 @@ from __future__ import annotations
 import numpy as np
 
 from .gather import renders
+from .lighting import mesh_geometry as mg
 from .lighting.reference import MeshData
+from .mesh_read import read_evaluated
 
 
-def _array(collection, attr, width, dtype=np.float64):
-    out = np.empty(len(collection) * width, dtype=np.float32 if dtype == np.float64 else dtype)
-    collection.foreach_get(attr, out)
-    return out.reshape(-1, width).astype(dtype)
+def _settings(slot_material):
+    if slot_material is None or not slot_material.classic_shading.use:
+        return None
+    cs = slot_material.classic_shading
+    return slot_material.name, cs.vertex_normals, cs.flat_rule
 
 
 def mesh_data(obj, depsgraph) -> MeshData | None:
-    """The evaluated mesh of ``obj`` (modifiers applied) in world space, or None if empty."""
-    evaluated = obj.evaluated_get(depsgraph)
-    mesh = evaluated.to_mesh()
-    try:
-        mesh.calc_loop_triangles()
-        if len(mesh.loop_triangles) == 0:
-            return None
-        co = _array(mesh.vertices, "co", 3)
-        tri_verts = _array(mesh.loop_triangles, "vertices", 3, np.int64)
-        tri_loops = _array(mesh.loop_triangles, "loops", 3, np.int64)
-        tri_mat = _array(mesh.loop_triangles, "material_index", 1, np.int64)[:, 0]
-        corner_n = _array(mesh.corner_normals, "vector", 3)
-    finally:
-        evaluated.to_mesh_clear()
-    M = np.array(obj.matrix_world, dtype=np.float64)
-    world = co @ M[:3, :3].T + M[:3, 3]
-    normal_matrix = np.linalg.inv(M[:3, :3]).T
-    n = corner_n @ normal_matrix.T
-    n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
-    corners = world[tri_verts]
-    normals = n[tri_loops]
+    """The evaluated mesh of ``obj`` in world space with, per triangle, the normals its
+    material asks for and the point its flat polygon is lit at; None if it has no faces."""
+    arrays = read_evaluated(obj, depsgraph)
+    return mesh_data_of(arrays, [_settings(s.material) for s in obj.material_slots])
+
+
+def mesh_data_of(arrays, slots) -> MeshData | None:
+    """``slots``: per material slot, (material name, normal method, flat rule) or None."""
+    T = len(arrays.tri_corners)
+    if T == 0:
+        return None
+    M = arrays.matrix_world
+    world = mg.transform_points(M, arrays.poly.positions)
+    tri_slot = arrays.poly_material[arrays.tri_poly] if len(slots) else np.zeros(T, np.int64)
+    tri_slot = np.clip(tri_slot, 0, max(len(slots) - 1, 0))
+    names, index = [], np.full(max(len(slots), 1), -1, dtype=np.int64)
+    normals = np.zeros((T, 3, 3))
+    face_points = np.zeros((T, 3))
+    face_normals = np.zeros((T, 3))
+    methods = {}
+    for i, s in enumerate(slots):
+        if s is None:
+            continue
+        name, method, rule = s
+        index[i] = len(names)
+        names.append(name)
+        sel = tri_slot == i
+        if not sel.any():
+            continue
+        if method not in methods:
+            methods[method] = mg.corner_normals_by(arrays, method)
+        cn = methods[method]
+        normals[sel] = mg.transform_normals(M, cn[arrays.tri_corners[sel]].reshape(-1, 3)) \
+            .reshape(-1, 3, 3)
+        fp, fn = mg.flat_points(arrays, rule, cn)
+        face_points[sel] = mg.transform_points(M, fp[arrays.tri_poly[sel]])
+        face_normals[sel] = mg.transform_normals(M, fn[arrays.tri_poly[sel]])
+    corners = world[arrays.poly.corner_vert[arrays.tri_corners]]
     if np.linalg.det(M[:3, :3]) < 0:  # a mirroring transform reverses the winding
-        corners = corners[:, ::-1]
-        normals = normals[:, ::-1]
-    names = []
-    index = np.full(len(obj.material_slots), -1, dtype=np.int64)
-    for i, slot in enumerate(obj.material_slots):
-        if slot.material is not None and slot.material.classic_shading.use:
-            index[i] = len(names)
-            names.append(slot.material.name)
-    mat = index[np.clip(tri_mat, 0, len(index) - 1)] if len(index) else \
-        np.full(len(tri_mat), -1, dtype=np.int64)
-    return MeshData(obj.name, corners, normals, mat, names)
+        corners, normals = corners[:, ::-1], normals[:, ::-1]
+    mat = index[tri_slot] if len(slots) else np.full(T, -1, dtype=np.int64)
+    return MeshData(arrays.name, corners, normals, mat, names, face_points, face_normals)
 
 
 def scene_meshes(scene, depsgraph, view_layer=None) -> list:

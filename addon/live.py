@@ -41,10 +41,11 @@ def refresh_now(scenes=None):
     if _suspend:
         return
     for scene in scenes or list(bpy.data.scenes):
+        if not bpy.app.background and bpy.app.is_job_running("RENDER"):
+            request_rebuild()  # never while a render reads the meshes: try again later
+            return
         try:
-            stale = update.stale_materials(scene)
-            if stale:
-                update.update_materials(scene, stale)
+            update.refresh(scene)
             last_error = ""
         except StateError as exc:
             message = f"Classic Shading: not updated: {exc}"
@@ -76,7 +77,8 @@ def _on_depsgraph_update(scene, depsgraph=None):
     if _suspend:
         return
     if any(isinstance(u.id, (bpy.types.Light, bpy.types.Object, bpy.types.Scene,
-                             bpy.types.Material)) for u in depsgraph.updates):
+                             bpy.types.Material, bpy.types.Mesh, bpy.types.Camera))
+           for u in depsgraph.updates):
         request_rebuild()
 
 
@@ -85,15 +87,38 @@ def _on_load(*_args):
     request_rebuild()
 
 
+@persistent
+def _on_frame_change(scene, depsgraph=None):
+    """Animations: lights and objects move between frames; Gouraud colours must follow.
+    In background mode (``blender -b -a``, farms) this runs before each frame renders."""
+    if bpy.app.background:
+        refresh_now([scene])
+    else:
+        request_rebuild()
+
+
+@persistent
+def _on_render_pre(scene, *_args):
+    """Background renders (scripts, farms): bring everything up to date first. In the
+    interface a render runs in a job thread, where data must not change; there the
+    depsgraph handler has already refreshed."""
+    if bpy.app.background:
+        refresh_now([scene])
+
+
+HANDLERS = (("depsgraph_update_post", _on_depsgraph_update), ("load_post", _on_load),
+            ("frame_change_post", _on_frame_change), ("render_pre", _on_render_pre))
+
+
 def register():
-    bpy.app.handlers.depsgraph_update_post.append(_on_depsgraph_update)
-    bpy.app.handlers.load_post.append(_on_load)
+    for name, fn in HANDLERS:
+        getattr(bpy.app.handlers, name).append(fn)
 
 
 def unregister():
     global _timer_pending
-    for handlers, fn in ((bpy.app.handlers.depsgraph_update_post, _on_depsgraph_update),
-                         (bpy.app.handlers.load_post, _on_load)):
+    for name, fn in HANDLERS:
+        handlers = getattr(bpy.app.handlers, name)
         while fn in handlers:
             handlers.remove(fn)
     if _timer_pending and bpy.app.timers.is_registered(_on_timer):

@@ -10,6 +10,7 @@ Only nodes named ``Classic:...`` are the extension's: regenerating keeps the use
 from __future__ import annotations
 
 from ..node_groups.node_backend import PREFIX, NodeBackend, NodeValue, socket_by_name
+from . import bake
 from .lighting.equation import Surface, finish, shade
 
 SIGNATURE_KEY = "classic_shading_signature"
@@ -89,6 +90,11 @@ class DrivenSources:
             return B._math("COSINE", half)
         return self._once(("cos", light.name), make)
 
+    def camera_position(self, B):
+        cam = self.gathered.camera_object
+        return self._once(("campos",), lambda: self._transform_vector(
+            B, cam, "LOC", "camera position"))
+
     def eye_axis(self, B):
         cam = self.gathered.camera_object
         if cam is None:
@@ -124,6 +130,69 @@ def _geometry_surface(B, two_side):
     return Surface(P=P, n=front, v=v, backfacing=None)
 
 
+def _attribute(B, name, output="Vector", label=""):
+    node = B.node("ShaderNodeAttribute", label=label or name, attribute_type="GEOMETRY",
+                  attribute_name=name)
+    B.depth[node.name] = 0
+    return NodeValue(socket_by_name(node.outputs, output), "V")
+
+
+def _to_world(B, value, kind, label):
+    node = B.node("ShaderNodeVectorTransform", label=label, vector_type=kind,
+                  convert_from="OBJECT", convert_to="WORLD")
+    B._wire(node, [(socket_by_name(node.inputs, "Vector"), value)])
+    return NodeValue(socket_by_name(node.outputs, "Vector"), "V")
+
+
+def _backfacing(B):
+    geo = B.node("ShaderNodeNewGeometry", label="Geometry")
+    B.depth[geo.name] = 0
+    return NodeValue(socket_by_name(geo.outputs, "Backfacing"), "S")
+
+
+def _attribute_normal_surface(B, two_side):
+    """Per-pixel with recomputed vertex normals: the baked corner normals, interpolated."""
+    geo = B.node("ShaderNodeNewGeometry", label="Geometry")
+    B.depth[geo.name] = 0
+    n = B.normalize(_to_world(B, _attribute(B, bake.NORMAL, label="vertex normal"), "NORMAL",
+                              "normal to world"))
+    return Surface(P=NodeValue(socket_by_name(geo.outputs, "Position"), "V"), n=n,
+                   v=NodeValue(socket_by_name(geo.outputs, "Incoming"), "V"),
+                   backfacing=NodeValue(socket_by_name(geo.outputs, "Backfacing"), "S")
+                   if two_side else None)
+
+
+def _flat_surface(B, sources, two_side, local_viewer):
+    """Flat: the polygon's lighting point and normal (face attributes), lit live."""
+    P = _to_world(B, _attribute(B, bake.FACE_POINT, label="face point"), "POINT",
+                  "face point to world")
+    n = B.normalize(_to_world(B, _attribute(B, bake.FACE_NORMAL, label="face normal"),
+                              "NORMAL", "face normal to world"))
+    v = B.normalize(B.sub(sources.camera_position(B), P)) \
+        if local_viewer and sources.gathered.camera_object is not None else (0.0, 0.0, 1.0)
+    return Surface(P=P, n=n, v=v, backfacing=_backfacing(B) if two_side else None)
+
+
+def _gouraud_color(B, state):
+    """Gouraud: the baked colours, interpolated by the renderer; back colours on back faces
+    under two-sided lighting; the separate specular colour added after clamping."""
+    lm = state.light_model
+    separate = lm.color_control == "SEPARATE_SPECULAR_COLOR"
+    front = _attribute(B, bake.GOURAUD, "Color", "Gouraud colour")
+    spec = _attribute(B, bake.GOURAUD_SPECULAR, "Color", "Gouraud specular") if separate else None
+    if lm.two_side:
+        bf = _backfacing(B)
+        back = _attribute(B, bake.GOURAUD_BACK, "Color", "Gouraud back colour")
+        front = B.add(front, B.scale(B.sub(back, front), bf))
+        if separate:
+            bspec = _attribute(B, bake.GOURAUD_BACK_SPECULAR, "Color", "Gouraud back specular")
+            spec = B.add(spec, B.scale(B.sub(bspec, spec), bf))
+    if spec is None:
+        return front
+    color = B.add(front, spec)
+    return B.clamp01(color) if lm.clamp else color
+
+
 def build_material_tree(mat, gathered, version, full=False):
     """(Re)generate ``mat``'s classic tree for the gathered state; returns the node count."""
     if mat.node_tree is None:
@@ -132,10 +201,20 @@ def build_material_tree(mat, gathered, version, full=False):
     remove_generated(tree)
     state = gathered.state
     material = state.material(mat.name)
-    B = NodeBackend(tree, sources=DrivenSources(gathered), full=full, version=version)
-    surface = _geometry_surface(B, state.light_model.two_side)
-    primary, secondary = shade(B, state, material, surface, full=full)
-    color = finish(B, primary, secondary, state.light_model.clamp)
+    sources = DrivenSources(gathered)
+    B = NodeBackend(tree, sources=sources, full=full, version=version)
+    two_side = state.light_model.two_side
+    if material.mode == "gouraud":
+        color = _gouraud_color(B, state)
+    else:
+        if material.mode == "flat":
+            surface = _flat_surface(B, sources, two_side, state.light_model.local_viewer)
+        elif material.vertex_normals != "BLENDER":
+            surface = _attribute_normal_surface(B, two_side)
+        else:
+            surface = _geometry_surface(B, two_side)
+        primary, secondary = shade(B, state, material, surface, full=full)
+        color = finish(B, primary, secondary, state.light_model.clamp)
 
     emission = B.node("ShaderNodeEmission", label="Classic Emission")
     B._wire(emission, [(socket_by_name(emission.inputs, "Color"), color)])

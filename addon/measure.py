@@ -28,6 +28,11 @@ class Measured:
     def interior(self):
         return self.reference.interior() & self.covered
 
+    @property
+    def off_edges(self):
+        """Covered pixels not on a triangle edge (nor on a silhouette)."""
+        return self.reference.triangle_interior() & self.covered
+
 
 def read_exr(path):
     import OpenEXR
@@ -51,7 +56,7 @@ def render_exr(scene, path=None, engine="cycles", resolution=None, samples=1):
             os.remove(path)
 
 
-def reference_of(scene, offset=(0.0, 0.0), full=False):
+def reference_of(scene, offset=(0.0, 0.0), full=False, interpolation="perspective", mode=None):
     """The float64 reference of ``scene`` as it is now; ``offset`` moves the sample point."""
     g = gather.gather(scene)
     cam = g.state.camera
@@ -61,7 +66,7 @@ def reference_of(scene, offset=(0.0, 0.0), full=False):
         sx, sy = offset[0] * (right - left) / w, -offset[1] * (top - bottom) / h
         g.state.camera = replace(cam, frame=(left + sx, right + sx, bottom + sy, top + sy))
     meshes = gather_mesh.scene_meshes(scene, bpy.context.evaluated_depsgraph_get())
-    return reference.render(g.state, meshes, full=full)
+    return reference.render(g.state, meshes, full=full, interpolation=interpolation, mode=mode)
 
 
 _offsets = {}

@@ -70,6 +70,18 @@ class ClassicMaterialSettings(bpy.types.PropertyGroup):
         items=[("pixel", "Per-Pixel (Phong)", "Interpolated normals, lit at every sample"),
                ("gouraud", "Gouraud", "Lit per vertex, colours interpolated"),
                ("flat", "Flat", "Lit once per polygon")])
+    flat_rule: EnumProperty(
+        name="Flat Rule", default="CENTER", update=_changed,
+        items=[("CENTER", "Polygon Centre", "Lit at the polygon's centre with its facet normal"),
+               ("PROVOKING", "OpenGL Provoking Vertex",
+                "The lit colour of the polygon's last vertex, with that vertex's normal, "
+                "as glShadeModel(GL_FLAT) does for triangles and quads")])
+    vertex_normals: EnumProperty(
+        name="Vertex Normals", default="BLENDER", update=_changed,
+        items=[("BLENDER", "Blender's", "The mesh's own normals, custom split normals included"),
+               ("AVERAGE", "Average", "Plain average of the facet normals around a vertex"),
+               ("AREA", "Area-Weighted", "Facet normals weighted by the facets' areas"),
+               ("ANGLE", "Angle-Weighted", "Facet normals weighted by the corner angles")])
 
 
 class ClassicSceneSettings(bpy.types.PropertyGroup):

@@ -60,6 +60,9 @@ class CLASSIC_SHADING_PT_material(bpy.types.Panel):
         layout.use_property_split = True
         layout.active = cs.use
         layout.prop(cs, "mode")
+        if cs.mode == "flat":
+            layout.prop(cs, "flat_rule")
+        layout.prop(cs, "vertex_normals")
         col = layout.column()
         for key in ("emission", "ambient", "diffuse", "specular", "shininess",
                     "specular_model", "full_tree"):

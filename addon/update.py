@@ -6,8 +6,10 @@ the command-line scripts, so that all three do exactly the same thing.
 
 from __future__ import annotations
 
+from . import bake as bake_mod
 from . import gather as gather_mod
 from . import live
+from .mesh_read import read_evaluated
 from .lighting.signature import structure_key
 from .material_builder import SIGNATURE_KEY, build_material_tree
 
@@ -66,14 +68,77 @@ def update_materials(scene, targets=None, view_layer=None):
     mats = [wanted[k] for k in sorted(wanted)]
     gathered = gather_mod.gather(scene, view_layer, materials=mats)  # validates
     with live.suspended():
-        for mat in targets:
-            if not mat.classic_shading.use:
-                mat.classic_shading.use = True
+        changed = [m for m in targets if not m.classic_shading.use]
+        for mat in changed:
+            mat.classic_shading.use = True
+        try:
+            bakes = plan_bakes(scene, gathered, view_layer, force=True)
+        except Exception:
+            for mat in changed:  # refused: leave the materials as they were
+                mat.classic_shading.use = False
+            raise
         for mat in targets:
             full = mat.classic_shading.full_tree
             build_material_tree(mat, gathered, VERSION, full=full)
             mat.node_tree[SIGNATURE_KEY] = tree_key(gathered, full)
+        write_bakes(bakes)
     return targets
+
+
+def bake_objects(scene, view_layer=None, objects=None):
+    """Bake the flat and Gouraud lighting of ``objects`` (every object that needs it when
+    None); all are computed before any is written. Returns the objects baked."""
+    import bpy
+
+    view_layer = view_layer or _context_view_layer()
+    with live.suspended():
+        view_layer.update()
+    gathered = gather_mod.gather(scene, view_layer)
+    with live.suspended():
+        bakes = plan_bakes(scene, gathered, view_layer, objects=objects, force=True)
+        write_bakes(bakes)
+    del bpy
+    return [b.obj for b, _ in bakes]
+
+
+def plan_bakes(scene, gathered, view_layer, objects=None, force=False):
+    """(bake, key) for every object whose bake is out of date (all of them when ``force``).
+
+    Raises StateError naming the object for a mesh that cannot be baked."""
+    depsgraph = view_layer.depsgraph
+    out = []
+    candidates = objects if objects is not None else [
+        o for o in scene.objects if gather_mod.renders(o, view_layer)]
+    for obj in sorted(candidates, key=lambda o: o.name):
+        if not bake_mod.wants_bake(obj):
+            continue
+        bake_mod.check_bakeable(obj)
+        arrays = read_evaluated(obj, depsgraph)
+        key = bake_mod.bake_key(obj, gathered, arrays)
+        if not force and obj.get(bake_mod.KEY) == key:
+            continue
+        b = bake_mod.plan(obj, gathered, depsgraph, arrays)
+        if b is not None:
+            out.append((b, key))
+    return out
+
+
+def write_bakes(bakes):
+    for b, key in bakes:
+        b.write()
+        b.obj[bake_mod.KEY] = key
+
+
+def refresh(scene, view_layer=None):
+    """Regenerate stale trees and re-bake stale objects (the automatic refresh)."""
+    stale = stale_materials(scene, view_layer)
+    if stale:
+        update_materials(scene, stale, view_layer)
+    view_layer = view_layer or (scene.view_layers[0] if scene != _context_scene()
+                                else _context_view_layer())
+    gathered = gather_mod.gather(scene, view_layer)
+    with live.suspended():
+        write_bakes(plan_bakes(scene, gathered, view_layer))
 
 
 def stale_materials(scene, view_layer=None):

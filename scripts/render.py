@@ -15,7 +15,7 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import classic_loader  # noqa: E402
 
-MODES = ("pixel",)
+MODES = ("pixel", "flat", "gouraud")
 
 
 def parse(argv):

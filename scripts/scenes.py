@@ -160,3 +160,16 @@ def demo_scene(resolution=(480, 270)):
     scene.classic_shading.local_viewer = True
     scene.classic_shading.ambient = (0.15, 0.15, 0.15, 1.0)
     return scene
+
+
+def coarse_sphere_scene(mode="gouraud", resolution=(128, 128), segments=16, rings=8,
+                        **material):
+    """A coarse smooth sphere under one light of each type, in ``mode``."""
+    scene = three_lights_scene(resolution)
+    bpy.data.objects.remove(bpy.data.objects["Sphere"])
+    mat = bpy.data.materials["Shiny"]
+    mat.classic_shading.mode = mode
+    for key, value in material.items():
+        setattr(mat.classic_shading, key, value)
+    add_sphere(material=mat, segments=segments, rings=rings)
+    return scene

@@ -1,8 +1,15 @@
 """The float64 reference renderer: ray casting triangle meshes, lit by the same equation.
 
 It is the ruler for every accuracy figure: a pixel (i, j), counted from the top-left, is the
-ray through raster point (i + 0.5, j + 0.5); the nearest triangle hit is shaded with the
-barycentric interpolation of its corner normals (per-pixel Phong shading), in float64.
+ray through raster point (i + 0.5, j + 0.5), and the nearest triangle hit is shaded by its
+material's mode, in float64:
+
+- pixel: the barycentric interpolation of the corner normals, lit at the hit (Phong shading);
+- gouraud: the corners lit (clamped like OpenGL, unless the light model is HDR), the colours
+  interpolated, perspective-correct (barycentric on the 3D triangle, what Blender does) or,
+  as a teaching option, affine in screen space (the "swimming colours" artifact);
+- flat: each polygon lit once, at its face point with its face normal (its centre and facet
+  normal, or OpenGL's provoking vertex).
 """
 
 from __future__ import annotations
@@ -14,6 +21,7 @@ import numpy as np
 from .backend import NumpyBackend
 from .equation import Surface, finish, shade
 from .state import Camera, LightingState
+from .vertex_lighting import combine, light_points
 
 
 @dataclass
@@ -22,7 +30,8 @@ class MeshData:
 
     ``corners`` (T, 3, 3) are the triangles' corner positions, counter-clockwise seen from
     the front; ``normals`` (T, 3, 3) the unit corner normals; ``material`` (T,) indexes
-    ``material_names`` (None: no classic material, drawn black).
+    ``material_names`` (-1: no classic material, drawn black). ``face_points`` and
+    ``face_normals`` (T, 3) are where each triangle's polygon is lit in flat mode.
     """
 
     name: str
@@ -30,6 +39,8 @@ class MeshData:
     normals: np.ndarray
     material: np.ndarray
     material_names: list = field(default_factory=list)
+    face_points: np.ndarray | None = None
+    face_normals: np.ndarray | None = None
 
 
 @dataclass
@@ -49,6 +60,19 @@ class RenderResult:
         for dy in range(-margin, margin + 1):
             for dx in range(-margin, margin + 1):
                 keep &= padded[margin + dy:margin + dy + h, margin + dx:margin + dx + w]
+        return keep
+
+
+    def triangle_interior(self, margin: int = 1) -> np.ndarray:
+        """Covered pixels whose neighbours (within ``margin``) hit the same triangle: the
+        pixels not on a triangle edge."""
+        tri = self.triangle
+        keep = self.mask.copy()
+        h, w = tri.shape
+        padded = np.pad(tri, margin, constant_values=-2)
+        for dy in range(-margin, margin + 1):
+            for dx in range(-margin, margin + 1):
+                keep &= padded[margin + dy:margin + dy + h, margin + dx:margin + dx + w] == tri
         return keep
 
 
@@ -133,8 +157,39 @@ def cast(camera: Camera, meshes: list):
     return best_tri, bary, D, corners
 
 
-def render(state: LightingState, meshes: list, full: bool = False) -> RenderResult:
-    """Per-pixel (Phong-shaded) reference image of ``meshes`` under ``state``, float64."""
+def _project(camera: Camera, points: np.ndarray) -> np.ndarray:
+    """Raster coordinates (x right, y down, in pixels) of world points."""
+    w, h = int(camera.resolution[0]), int(camera.resolution[1])
+    M = np.asarray(camera.matrix_world, dtype=np.float64)
+    p = (points - M[:3, 3]) @ M[:3, :3]
+    left, right, bottom, top = camera.frame
+    if camera.ortho:
+        u, v = p[..., 0], p[..., 1]
+    else:
+        with np.errstate(divide="ignore", invalid="ignore"):
+            u, v = p[..., 0] / -p[..., 2], p[..., 1] / -p[..., 2]
+    return np.stack([(u - left) / (right - left) * w, (top - v) / (top - bottom) * h], -1)
+
+
+def affine_bary(camera: Camera, tri_corners: np.ndarray, pixels: np.ndarray) -> np.ndarray:
+    """Barycentric coordinates in screen space (affine, not perspective-correct) of pixel
+    centres ``pixels`` (P, 2) within the projected triangles ``tri_corners`` (P, 3, 3)."""
+    q = _project(camera, tri_corners)  # (P, 3, 2)
+    e1, e2, d = q[:, 1] - q[:, 0], q[:, 2] - q[:, 0], pixels - q[:, 0]
+    det = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        b1 = (d[:, 0] * e2[:, 1] - d[:, 1] * e2[:, 0]) / det
+        b2 = (e1[:, 0] * d[:, 1] - e1[:, 1] * d[:, 0]) / det
+    b = np.stack([1 - b1 - b2, b1, b2], -1)
+    return np.nan_to_num(b, nan=1.0 / 3.0)
+
+
+def render(state: LightingState, meshes: list, full: bool = False,
+           interpolation: str = "perspective", mode: str | None = None) -> RenderResult:
+    """The reference image of ``meshes`` under ``state``, float64.
+
+    ``mode`` overrides every material's mode; ``interpolation`` ("perspective" or "affine")
+    is how Gouraud colours are interpolated."""
     state.validate()
     camera = state.camera
     if camera is None:
@@ -147,6 +202,9 @@ def render(state: LightingState, meshes: list, full: bool = False) -> RenderResu
         return RenderResult(color, tri >= 0, tri, bary, position)
 
     normals = np.concatenate([m.normals for m in meshes])
+    with_faces = all(m.face_points is not None for m in meshes)
+    face_points = np.concatenate([m.face_points for m in meshes]) if with_faces else None
+    face_normals = np.concatenate([m.face_normals for m in meshes]) if with_faces else None
     names, mat_of_tri = [], []
     for m in meshes:
         offset = len(names)
@@ -163,18 +221,55 @@ def render(state: LightingState, meshes: list, full: bool = False) -> RenderResu
     backfacing = (np.einsum("pi,pi->p", ng, d_hit) > 0).astype(np.float64)
     v = -d_hit
     position[hit] = P
+    if interpolation == "affine":
+        ys, xs = np.nonzero(hit)
+        b_interp = affine_bary(camera, corners[t_hit], np.stack([xs + 0.5, ys + 0.5], -1))
+    elif interpolation == "perspective":
+        b_interp = b_hit
+    else:
+        raise ValueError(f"interpolation must be perspective or affine, not {interpolation!r}")
 
     out = np.zeros((len(t_hit), 3))
     B = NumpyBackend(state, np.float64)
     by_name = {m.name: m for m in state.materials}
     mats = mat_of_tri[t_hit]
+    clamp = state.light_model.clamp
     for index in np.unique(mats):
         if index < 0 or names[index] not in by_name:
             continue
+        material = by_name[names[index]]
+        how = mode or material.mode
         sel = mats == index
-        surface = Surface(P=P[sel], n=n[sel], v=v[sel], backfacing=backfacing[sel])
-        primary, secondary = shade(B, state, by_name[names[index]], surface, full=full)
-        c = finish(B, primary, secondary, state.light_model.clamp)
-        out[sel] = np.broadcast_to(np.asarray(c, dtype=np.float64), (sel.sum(), 3))
+        if how == "pixel":
+            surface = Surface(P=P[sel], n=n[sel], v=v[sel], backfacing=backfacing[sel])
+            primary, secondary = shade(B, state, material, surface, full=full)
+            c = finish(B, primary, secondary, clamp)
+            out[sel] = np.broadcast_to(np.asarray(c, dtype=np.float64), (sel.sum(), 3))
+        elif how == "gouraud":
+            tris = np.unique(t_hit[sel])
+            lit = light_points(state, material, corners[tris].reshape(-1, 3),
+                               normals[tris].reshape(-1, 3), dtype=np.float64)
+            where = np.searchsorted(tris, t_hit[sel])
+            b = b_interp[sel]
+
+            def interp(a, where=where, b=b):
+                return None if a is None else \
+                    np.einsum("pk,pki->pi", b, a.reshape(-1, 3, 3)[where])
+
+            lit_px = type(lit)(interp(lit.front), interp(lit.back), interp(lit.specular),
+                               interp(lit.back_specular))
+            out[sel] = combine(lit_px, backfacing[sel], clamp)
+        elif how == "flat":
+            if face_points is None:
+                raise ValueError("flat shading needs the meshes' face points")
+            tris = np.unique(t_hit[sel])
+            lit = light_points(state, material, face_points[tris], face_normals[tris],
+                               dtype=np.float64)
+            where = np.searchsorted(tris, t_hit[sel])
+            pick = type(lit)(*(None if a is None else a[where] for a in
+                               (lit.front, lit.back, lit.specular, lit.back_specular)))
+            out[sel] = combine(pick, backfacing[sel], clamp)
+        else:
+            raise ValueError(f"unknown shading mode {how!r}")
     color[hit] = out
     return RenderResult(color, hit, tri, bary, position)

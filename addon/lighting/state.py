@@ -16,6 +16,8 @@ LIGHT_TYPES = (DIRECTIONAL, POINT, SPOT)
 PHONG, BLINN_PHONG = "PHONG", "BLINN_PHONG"
 SPECULAR_MODELS = (PHONG, BLINN_PHONG)
 SHADING_MODES = ("flat", "gouraud", "pixel")
+FLAT_RULES = ("CENTER", "PROVOKING")  # the polygon's centre and facet normal, or OpenGL's
+NORMAL_METHODS = ("BLENDER", "AVERAGE", "AREA", "ANGLE")
 SINGLE_COLOR, SEPARATE_SPECULAR_COLOR = "SINGLE_COLOR", "SEPARATE_SPECULAR_COLOR"
 COLOR_CONTROLS = (SINGLE_COLOR, SEPARATE_SPECULAR_COLOR)
 
@@ -82,6 +84,8 @@ class Material:
     shininess: float = 0.0
     specular_model: str = BLINN_PHONG
     mode: str = "pixel"
+    flat_rule: str = "CENTER"
+    vertex_normals: str = "BLENDER"
 
 
 @dataclass
@@ -237,6 +241,11 @@ def validate_material(m: Material) -> None:
         raise StateError(o, "specular_model", m.specular_model, "is not PHONG or BLINN_PHONG")
     if m.mode not in SHADING_MODES:
         raise StateError(o, "mode", m.mode, f"is not one of {', '.join(SHADING_MODES)}")
+    if m.flat_rule not in FLAT_RULES:
+        raise StateError(o, "flat_rule", m.flat_rule, f"is not one of {', '.join(FLAT_RULES)}")
+    if m.vertex_normals not in NORMAL_METHODS:
+        raise StateError(o, "vertex_normals", m.vertex_normals,
+                         f"is not one of {', '.join(NORMAL_METHODS)}")
 
 
 def validate_light_model(lm: LightModel) -> None:

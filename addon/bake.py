@@ -1,0 +1,238 @@
+"""Baking per-vertex (Gouraud) colours and per-face (flat) lighting points into mesh attributes.
+
+Gouraud colours are computed by the numpy backend (float32) and written as colour
+attributes; flat polygons get their lighting point and normal as face attributes (object
+space), which the node tree lights live. Everything is computed before anything is written,
+so a bake that fails or is cancelled leaves no half-written attribute. Only attributes of the
+extension's own names are written, and only ones it made itself; the user's are never touched.
+"""
+
+from __future__ import annotations
+
+import hashlib
+
+import numpy as np
+
+from .lighting import mesh_geometry as mg
+from .lighting.state import StateError
+from .lighting.vertex_lighting import light_points
+from .mesh_read import read_evaluated
+
+GOURAUD = "classic_shading_gouraud"
+GOURAUD_SPECULAR = "classic_shading_gouraud_specular"
+GOURAUD_BACK = "classic_shading_gouraud_back"
+GOURAUD_BACK_SPECULAR = "classic_shading_gouraud_back_specular"
+FACE_POINT = "classic_shading_face_point"
+FACE_NORMAL = "classic_shading_face_normal"
+NORMAL = "classic_shading_normal"
+OWN = "classic_shading_attributes"  # mesh ID property: names of the attributes we made
+KEY = "classic_shading_bake_key"
+
+
+def needs_bake(material) -> bool:
+    cs = material.classic_shading
+    return cs.use and (cs.mode in ("gouraud", "flat") or cs.vertex_normals != "BLENDER")
+
+
+def _slot_materials(obj):
+    return [s.material for s in obj.material_slots]
+
+
+def check_bakeable(obj, depsgraph=None):
+    """Raise StateError naming the object when its mesh cannot hold a bake."""
+    if obj.type != "MESH":
+        raise StateError(obj.name, "type", obj.type,
+                         "is not a mesh: flat and Gouraud modes store lighting on mesh data; "
+                         "convert it to a mesh or use per-pixel mode")
+    mesh = obj.data
+    if obj.library is not None or mesh.library is not None or \
+            getattr(mesh, "override_library", None) is not None:
+        raise StateError(obj.name, "mesh", mesh.name,
+                         "is linked from another file (read-only): make it local to bake")
+    users = [o.name for o in _users_of(mesh)]
+    if len(users) > 1:
+        raise StateError(obj.name, "mesh", mesh.name,
+                         f"is shared by {', '.join(sorted(users))}: a bake is stored on the "
+                         "mesh, so make it single-user (Object > Relations > Make Single User)")
+
+
+def _users_of(mesh):
+    import bpy
+
+    return [o for o in bpy.data.objects if o.type == "MESH" and o.data == mesh]
+
+
+def _own(mesh):
+    return set(mesh.get(OWN, []))
+
+
+def _check_name_free(obj, mesh, name):
+    attr = mesh.attributes.get(name)
+    if attr is not None and name not in _own(mesh):
+        raise StateError(obj.name, "attribute", name,
+                         "exists on the mesh but was not made by Classic Shading; rename it")
+
+
+class Bake:
+    """What one object's bake will write: computed first, written by ``write``."""
+
+    def __init__(self, obj):
+        self.obj = obj
+        self.writes = []  # (name, data_type, domain, values (N, k) float32)
+
+    def add(self, name, data_type, domain, values):
+        self.writes.append((name, data_type, domain, np.ascontiguousarray(values, np.float32)))
+
+    def write(self):
+        mesh = self.obj.data
+        for name, *_ in self.writes:
+            _check_name_free(self.obj, mesh, name)
+        own = _own(mesh)
+        wanted = {name for name, *_ in self.writes}
+        for name in sorted(own - wanted):  # ours, no longer needed
+            attr = mesh.attributes.get(name)
+            if attr is not None:
+                mesh.attributes.remove(attr)
+        for name, data_type, domain, values in self.writes:
+            attr = mesh.attributes.get(name)
+            if attr is not None and (attr.domain != domain or attr.data_type != data_type):
+                mesh.attributes.remove(attr)
+                attr = None
+            if attr is None:
+                attr = mesh.attributes.new(name, data_type, domain)
+            key = "color" if data_type == "FLOAT_COLOR" else "vector"
+            attr.data.foreach_set(key, values.ravel())
+        mesh[OWN] = sorted(wanted)
+        mesh.update_tag()
+
+
+def _rgba(rgb):
+    out = np.ones((len(rgb), 4), np.float32)
+    out[:, :3] = rgb
+    return out
+
+
+def wants_bake(obj) -> bool:
+    return any(m is not None and needs_bake(m) for m in _slot_materials(obj))
+
+
+def plan(obj, gathered, depsgraph, arrays=None):
+    """The bake of ``obj`` for the gathered state (nothing written yet), or None."""
+    mats = _slot_materials(obj)
+    classic = {m.name: m for m in mats if m is not None and m.classic_shading.use}
+    if not any(needs_bake(m) for m in classic.values()):
+        return None
+    check_bakeable(obj)
+    if arrays is None:
+        arrays = read_evaluated(obj, depsgraph)
+    base = obj.data
+    if (len(arrays.poly.positions), len(arrays.poly.corner_vert)) != \
+            (len(base.vertices), len(base.loops)):
+        mods = [m.name for m in obj.modifiers if m.show_render]
+        raise StateError(obj.name, "modifiers", mods,
+                         "change the number of vertices or corners: the bake is stored on the "
+                         "mesh, so apply them (or use per-pixel mode)")
+    bake = Bake(obj)
+    state = gathered.state
+    M = arrays.matrix_world
+    poly_slot = np.clip(arrays.poly_material, 0, max(len(mats) - 1, 0))
+    corner_slot = poly_slot[arrays.poly.corner_poly] if len(arrays.poly.corner_vert) else \
+        np.zeros(0, np.int64)
+    normals_by = {}
+
+    def corner_normals(method):
+        if method not in normals_by:
+            normals_by[method] = mg.corner_normals_by(arrays, method)
+        return normals_by[method]
+
+    gouraud_slots = [i for i, m in enumerate(mats) if m is not None and m.name in classic
+                     and m.classic_shading.mode == "gouraud"]
+    if gouraud_slots:
+        _plan_gouraud(bake, arrays, state, mats, gouraud_slots, corner_slot, corner_normals, M)
+    flat_slots = [i for i, m in enumerate(mats) if m is not None and m.name in classic
+                  and m.classic_shading.mode == "flat"]
+    if flat_slots:
+        F = len(arrays.poly.loop_start)
+        points, normals = np.zeros((F, 3)), np.zeros((F, 3))
+        for i in flat_slots:
+            cs = mats[i].classic_shading
+            p, n = mg.flat_points(arrays, cs.flat_rule, corner_normals(cs.vertex_normals))
+            sel = poly_slot == i
+            points[sel], normals[sel] = p[sel], n[sel]
+        bake.add(FACE_POINT, "FLOAT_VECTOR", "FACE", points)
+        bake.add(FACE_NORMAL, "FLOAT_VECTOR", "FACE", normals)
+    pixel_slots = [i for i, m in enumerate(mats) if m is not None and m.name in classic
+                   and m.classic_shading.mode == "pixel"
+                   and m.classic_shading.vertex_normals != "BLENDER"]
+    if pixel_slots:
+        C = len(arrays.poly.corner_vert)
+        normals = np.zeros((C, 3))
+        for i in pixel_slots:
+            sel = corner_slot == i
+            normals[sel] = corner_normals(mats[i].classic_shading.vertex_normals)[sel]
+        bake.add(NORMAL, "FLOAT_VECTOR", "CORNER", normals)
+    return bake
+
+
+def _plan_gouraud(bake, arrays, state, mats, slots, corner_slot, corner_normals, M):
+    """Per corner colours, or per vertex where every corner of a vertex agrees."""
+    C, V = len(arrays.poly.corner_vert), len(arrays.poly.positions)
+    single = len(slots) == 1 and (len(mats) == 1 or np.all(corner_slot == slots[0]))
+    method = mats[slots[0]].classic_shading.vertex_normals
+    per_vertex = single and (method != "BLENDER" or _normals_agree(arrays))
+    sep = state.light_model.color_control == "SEPARATE_SPECULAR_COLOR"
+    two = state.light_model.two_side
+    names = [GOURAUD] + ([GOURAUD_SPECULAR] if sep else []) + ([GOURAUD_BACK] if two else []) \
+        + ([GOURAUD_BACK_SPECULAR] if sep and two else [])
+    size = V if per_vertex else C
+    out = {name: np.zeros((size, 3), np.float32) for name in names}
+    world = mg.transform_points(M, arrays.poly.positions)
+    for i in slots:
+        material = state.material(mats[i].name)
+        cn = corner_normals(mats[i].classic_shading.vertex_normals)
+        if per_vertex:
+            normals = np.zeros((V, 3))
+            normals[arrays.poly.corner_vert] = cn
+            P, n, sel = world, mg.transform_normals(M, normals), slice(None)
+        else:
+            sel = corner_slot == i
+            P = world[arrays.poly.corner_vert[sel]]
+            n = mg.transform_normals(M, cn[sel])
+        lit = light_points(state, material, P, n, dtype=np.float32)
+        out[GOURAUD][sel] = lit.front
+        if sep:
+            out[GOURAUD_SPECULAR][sel] = lit.specular
+        if two:
+            out[GOURAUD_BACK][sel] = lit.back
+            if sep:
+                out[GOURAUD_BACK_SPECULAR][sel] = lit.back_specular
+    domain = "POINT" if per_vertex else "CORNER"
+    for name in names:
+        bake.add(name, "FLOAT_COLOR", domain, _rgba(np.nan_to_num(out[name], nan=0.0)))
+
+
+def _normals_agree(arrays) -> bool:
+    cn = arrays.corner_normals
+    if len(cn) == 0:
+        return True
+    first = np.zeros((len(arrays.poly.positions), 3))
+    first[arrays.poly.corner_vert[::-1]] = cn[::-1]
+    return bool(np.abs(first[arrays.poly.corner_vert] - cn).max() <= 1e-6)
+
+
+def bake_key(obj, gathered, arrays) -> str:
+    """Everything a bake depends on: the state (lights and camera included), the object's
+    transform, its materials' settings and its evaluated mesh."""
+    from dataclasses import asdict
+
+    h = hashlib.blake2b(digest_size=16)
+    h.update(repr(asdict(gathered.state)).encode())
+    h.update(np.asarray(obj.matrix_world, dtype=np.float64).tobytes())
+    for m in _slot_materials(obj):
+        if m is not None:
+            cs = m.classic_shading
+            h.update(f"{m.name}:{cs.use}:{cs.mode}:{cs.flat_rule}:{cs.vertex_normals}".encode())
+    for a in (arrays.poly.positions, arrays.poly.loop_total, arrays.poly.corner_vert,
+              arrays.corner_normals, arrays.poly_material):
+        h.update(np.ascontiguousarray(a).tobytes())
+    return h.hexdigest()

@@ -1,0 +1,128 @@
+"""Flat and Gouraud modes in Cycles against the float64 reference renderer.
+
+The reference lights the same vertices (or face points) in float64 and interpolates the
+colours barycentrically on the 3D triangle, as Blender does. Pixels on a triangle edge are
+left out (a sub-pixel offset may put them on the other triangle); at Cycles' own sample point
+what remains is float32 arithmetic and colour storage.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+import scenes
+from classic_shading.addon import bake, measure
+from classic_shading.addon.lighting.metrics import figures
+
+TOL = 1e-4  # the issue's target, pixels off triangle edges, pixel-centre rays
+
+
+def check(scene, label, tol=TOL):
+    import bpy
+
+    m = measure.measure(scene, "cycles")
+    at_sample = measure.reference_of(scene, measure.cycles_sample_offset())
+    centre = figures(m.image, m.reference.color, m.off_edges)
+    sample = figures(m.image, at_sample.color, m.off_edges & at_sample.mask)
+    print(f"\n{label} (bpy {bpy.app.version_string}): pixel centres, off triangle edges: "
+          f"{centre}; at Cycles' sample point: {sample}")
+    assert np.isfinite(m.image).all()
+    assert m.off_edges.sum() > 150
+    assert centre.max_abs <= tol
+    assert sample.max_abs <= 2e-5
+    return m
+
+
+@pytest.mark.parametrize("clamp", [True, False])
+def test_gouraud_clamped_and_hdr(bpy_clean, clamp):
+    scene = scenes.coarse_sphere_scene("gouraud")
+    scene.classic_shading.clamp = clamp
+    bpy_clean.data.lights["Point"].classic_shading.diffuse = (2.5, 2.0, 1.5, 1.0)
+    bpy_clean.ops.classic_shading.update_materials()
+    m = check(scene, f"Gouraud, clamp={clamp}")
+    peak = float(m.image[..., :3][m.covered].max())
+    assert (peak <= 1.0 + 1e-6) if clamp else (peak > 1.2)  # interpolation rounds
+
+
+@pytest.mark.parametrize("rule", ["CENTER", "PROVOKING"])
+def test_flat_both_rules_one_colour_per_polygon(bpy_clean, rule):
+    scene = scenes.coarse_sphere_scene("flat", flat_rule=rule)
+    bpy_clean.ops.classic_shading.update_materials()
+    m = check(scene, f"flat, {rule}")
+    # every polygon's pixels carry one colour: the spread inside each polygon, measured
+    tri = m.reference.triangle
+    mesh = bpy_clean.data.objects["Sphere"].data
+    mesh.calc_loop_triangles()
+    poly_of_tri = np.array([t.polygon_index for t in mesh.loop_triangles])
+    spread = 0.0
+    inside = m.off_edges
+    polys = poly_of_tri[tri[inside]]
+    colors = m.image[..., :3][inside]
+    for p in np.unique(polys):
+        c = colors[polys == p]
+        spread = max(spread, float((c.max(0) - c.min(0)).max()))
+    print(f"flat {rule}: largest colour spread inside a polygon {spread:.3g} "
+          f"over {len(np.unique(polys))} polygons")
+    assert spread <= 1e-6
+
+
+def test_flat_rules_differ(bpy_clean):
+    scene = scenes.coarse_sphere_scene("flat")
+    centre = measure.reference_of(scene).color
+    scene.objects["Sphere"].material_slots[0].material.classic_shading.flat_rule = "PROVOKING"
+    provoking = measure.reference_of(scene).color
+    assert np.abs(centre - provoking).max() > 0.05
+
+
+def test_gouraud_follows_lights_camera_and_mesh_by_itself(bpy_clean):
+    scene = scenes.coarse_sphere_scene("gouraud")
+    bpy_clean.ops.classic_shading.update_materials()
+    check(scene, "Gouraud before")
+    objs = bpy_clean.data.objects
+    objs["Point"].location = (-1.5, -2.0, -1.0)
+    objs["Spot"].rotation_euler = (math.radians(50), 0.0, math.radians(20))
+    objs["Camera"].location = (0.4, -6.0, 0.2)
+    objs["Sphere"].rotation_euler = (0.3, 0.2, 0.1)
+    mesh = objs["Sphere"].data
+    co = np.empty(len(mesh.vertices) * 3, np.float32)
+    mesh.vertices.foreach_get("co", co)
+    mesh.vertices.foreach_set("co", co * 1.1)
+    mesh.update()
+    bpy_clean.data.materials["Shiny"].classic_shading.diffuse = (0.2, 0.8, 0.3, 1.0)
+    check(scene, "Gouraud after moving lights, camera and mesh (no operator called)")
+
+
+@pytest.mark.parametrize("two_side, separate", [(True, False), (False, True), (True, True)])
+def test_gouraud_two_sided_and_separate_specular(bpy_clean, two_side, separate):
+    scene = scenes.coarse_sphere_scene("gouraud")
+    scene.classic_shading.two_side = two_side
+    scene.classic_shading.color_control = \
+        "SEPARATE_SPECULAR_COLOR" if separate else "SINGLE_COLOR"
+    scene.classic_shading.local_viewer = False
+    bpy_clean.ops.classic_shading.update_materials()
+    check(scene, f"Gouraud two_side={two_side} separate={separate}")
+
+
+def test_user_colour_attributes_are_kept(bpy_clean):
+    scene = scenes.coarse_sphere_scene("gouraud")
+    mesh = bpy_clean.data.objects["Sphere"].data
+    mine = mesh.color_attributes.new("Paint", "FLOAT_COLOR", "POINT")
+    mine.data.foreach_set("color", np.full(len(mesh.vertices) * 4, 0.25, np.float32))
+    mesh.color_attributes.active_color = mine
+    bpy_clean.ops.classic_shading.update_materials()
+    check(scene, "Gouraud beside a user colour attribute")
+    values = np.empty(len(mesh.vertices) * 4, np.float32)
+    mesh.color_attributes["Paint"].data.foreach_get("color", values)
+    assert np.all(values == 0.25)
+    assert mesh.color_attributes.active_color.name == "Paint"
+    assert bake.GOURAUD in mesh.color_attributes
+
+
+def test_a_user_attribute_with_our_name_is_not_overwritten(bpy_clean):
+    scenes.coarse_sphere_scene("gouraud")
+    mesh = bpy_clean.data.objects["Sphere"].data
+    mesh.attributes.new(bake.GOURAUD, "FLOAT", "POINT")
+    with pytest.raises(RuntimeError, match="Sphere: attribute = 'classic_shading_gouraud'"):
+        bpy_clean.ops.classic_shading.update_materials()
+    assert mesh.attributes[bake.GOURAUD].data_type == "FLOAT"
