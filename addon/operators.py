@@ -32,13 +32,107 @@ class CLASSIC_SHADING_OT_update_materials(bpy.types.Operator):
             targets = update.scene_materials(scene, context.view_layer,
                                              selected_only=self.scope == "SELECTED",
                                              context=context)
+        warnings = []
         try:
-            done = update.update_materials(scene, targets, context.view_layer)
+            done = update.update_materials(scene, targets, context.view_layer, warnings)
         except StateError as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
+        for w in warnings:
+            self.report({"WARNING"}, w)
         self.report({"INFO"}, f"Classic Shading: {len(done)} material(s) updated")
         return {"FINISHED"}
+
+
+class CLASSIC_SHADING_OT_bake_gouraud(bpy.types.Operator):
+    """Bake the Gouraud colours (and flat lighting points) of the selected objects, or of
+    all objects with classic Gouraud or flat materials. Esc cancels a long bake; an object
+    is written whole or not at all"""
+
+    bl_idname = "classic_shading.bake_gouraud"
+    bl_label = "Bake Classic Lighting"
+    bl_options = {"REGISTER", "UNDO"}
+
+    scope: EnumProperty(
+        name="Objects", default="AUTO",
+        items=[("AUTO", "Selected or All", "The selected objects that need a bake, or all"),
+               ("SELECTED", "Selected", "Only the selected objects"),
+               ("ALL", "All", "Every object with a classic Gouraud or flat material")])
+
+    _timer = None
+
+    @classmethod
+    def poll(cls, context):
+        return context.scene is not None
+
+    def _objects(self, context):
+        from . import bake
+
+        scene, layer = context.scene, context.view_layer
+        wanted = [o for o in scene.objects if bake.wants_bake(o) and update.renders(o, layer)]
+        selected = [o for o in wanted if o.select_get(view_layer=layer)]
+        if self.scope == "SELECTED" or (self.scope == "AUTO" and selected):
+            return selected
+        return wanted
+
+    def execute(self, context):
+        warnings = []
+        try:
+            done = update.bake_objects(context.scene, context.view_layer,
+                                       self._objects(context), warnings)
+        except StateError as exc:
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
+        for w in warnings:
+            self.report({"WARNING"}, w)
+        self.report({"INFO"}, f"Classic Shading: baked {len(done)} object(s)")
+        return {"FINISHED"}
+
+    def invoke(self, context, event):
+        """Interactively: one object per step, with progress in the status bar."""
+        self._queue = self._objects(context)
+        total = sum(len(o.data.vertices) for o in self._queue if o.type == "MESH")
+        if len(self._queue) <= 1 or total < 200_000:
+            return self.execute(context)
+        self._done, self._count = [], len(self._queue)
+        wm = context.window_manager
+        wm.progress_begin(0, self._count)
+        self._timer = wm.event_timer_add(0.01, window=context.window)
+        wm.modal_handler_add(self)
+        return {"RUNNING_MODAL"}
+
+    def modal(self, context, event):
+        wm = context.window_manager
+        if event.type == "ESC":
+            self._finish(context)
+            self.report({"WARNING"}, f"Classic Shading: bake cancelled after "
+                                     f"{len(self._done)} of {self._count} object(s)")
+            return {"CANCELLED"}
+        if event.type != "TIMER":
+            return {"PASS_THROUGH"}
+        obj = self._queue.pop(0)
+        try:
+            self._done += update.bake_objects(context.scene, context.view_layer, [obj])
+        except StateError as exc:
+            self._finish(context)
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
+        wm.progress_update(self._count - len(self._queue))
+        context.workspace.status_text_set(
+            f"Classic Shading: baked {len(self._done)} of {self._count} (Esc to cancel)")
+        if self._queue:
+            return {"RUNNING_MODAL"}
+        self._finish(context)
+        self.report({"INFO"}, f"Classic Shading: baked {len(self._done)} object(s)")
+        return {"FINISHED"}
+
+    def _finish(self, context):
+        wm = context.window_manager
+        if self._timer is not None:
+            wm.event_timer_remove(self._timer)
+            self._timer = None
+        wm.progress_end()
+        context.workspace.status_text_set(None)
 
 
 class CLASSIC_SHADING_OT_add_node_groups(bpy.types.Operator):
@@ -58,7 +152,8 @@ class CLASSIC_SHADING_OT_add_node_groups(bpy.types.Operator):
         return {"FINISHED"}
 
 
-CLASSES = (CLASSIC_SHADING_OT_update_materials, CLASSIC_SHADING_OT_add_node_groups)
+CLASSES = (CLASSIC_SHADING_OT_update_materials, CLASSIC_SHADING_OT_bake_gouraud,
+           CLASSIC_SHADING_OT_add_node_groups)
 
 
 def register():

@@ -86,7 +86,8 @@ class CLASSIC_SHADING_PT_scene(bpy.types.Panel):
             layout.prop(cs, key)
         row = layout.row()
         row.operator("classic_shading.update_materials", icon="FILE_REFRESH").scope = "ALL"
-        row.operator("classic_shading.add_node_groups", icon="NODE")
+        row.operator("classic_shading.bake_gouraud", icon="RENDER_STILL")
+        layout.operator("classic_shading.add_node_groups", icon="NODE")
         if live.last_error:
             layout.label(text=live.last_error, icon="ERROR")
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 from . import bake as bake_mod
 from . import gather as gather_mod
 from . import live
+from .gather import renders  # noqa: F401  (operators select objects with it)
 from .mesh_read import read_evaluated
 from .lighting.signature import structure_key
 from .material_builder import SIGNATURE_KEY, build_material_tree
@@ -47,11 +48,11 @@ def tree_key(gathered, full=False) -> str:
     return structure_key(gathered.state, extra=f"{VERSION} full={full}")
 
 
-def update_materials(scene, targets=None, view_layer=None):
+def update_materials(scene, targets=None, view_layer=None, warnings=None):
     """Make ``targets`` classic (all classic materials when None) and regenerate the trees.
 
     Raises StateError (naming the object and value) before changing anything.
-    Returns the list of materials updated.
+    Returns the list of materials updated; ``warnings`` (a list) receives what was skipped.
     """
     if view_layer is None:
         view_layer = scene.view_layers[0] if scene != _context_scene() else _context_view_layer()
@@ -72,7 +73,7 @@ def update_materials(scene, targets=None, view_layer=None):
         for mat in changed:
             mat.classic_shading.use = True
         try:
-            bakes = plan_bakes(scene, gathered, view_layer, force=True)
+            bakes = plan_bakes(scene, gathered, view_layer, force=True, warnings=warnings)
         except Exception:
             for mat in changed:  # refused: leave the materials as they were
                 mat.classic_shading.use = False
@@ -85,32 +86,37 @@ def update_materials(scene, targets=None, view_layer=None):
     return targets
 
 
-def bake_objects(scene, view_layer=None, objects=None):
+def bake_objects(scene, view_layer=None, objects=None, warnings=None):
     """Bake the flat and Gouraud lighting of ``objects`` (every object that needs it when
     None); all are computed before any is written. Returns the objects baked."""
-    import bpy
-
     view_layer = view_layer or _context_view_layer()
     with live.suspended():
         view_layer.update()
     gathered = gather_mod.gather(scene, view_layer)
     with live.suspended():
-        bakes = plan_bakes(scene, gathered, view_layer, objects=objects, force=True)
+        bakes = plan_bakes(scene, gathered, view_layer, objects=objects, force=True,
+                           warnings=warnings)
         write_bakes(bakes)
-    del bpy
     return [b.obj for b, _ in bakes]
 
 
-def plan_bakes(scene, gathered, view_layer, objects=None, force=False):
+def plan_bakes(scene, gathered, view_layer, objects=None, force=False, warnings=None):
     """(bake, key) for every object whose bake is out of date (all of them when ``force``).
 
-    Raises StateError naming the object for a mesh that cannot be baked."""
+    Raises StateError naming the object for a mesh that cannot be baked; an object that is
+    not a mesh (curves, text) is skipped with a warning: it renders black in those modes."""
     depsgraph = view_layer.depsgraph
     out = []
     candidates = objects if objects is not None else [
         o for o in scene.objects if gather_mod.renders(o, view_layer)]
     for obj in sorted(candidates, key=lambda o: o.name):
         if not bake_mod.wants_bake(obj):
+            continue
+        if obj.type != "MESH":
+            if warnings is not None:
+                warnings.append(
+                    f"{obj.name}: a {obj.type.lower()} object cannot hold flat or Gouraud "
+                    "lighting (it renders black); convert it to a mesh or use per-pixel mode")
             continue
         bake_mod.check_bakeable(obj)
         arrays = read_evaluated(obj, depsgraph)

@@ -173,3 +173,59 @@ def coarse_sphere_scene(mode="gouraud", resolution=(128, 128), segments=16, ring
         setattr(mat.classic_shading, key, value)
     add_sphere(material=mat, segments=segments, rings=rings)
     return scene
+
+
+# --- scene builders for scripts/course_pictures.py ---------------------------------------
+
+def add_mesh(name, verts, faces, location=(0.0, 0.0, 0.0), rotation=(0.0, 0.0, 0.0),
+             material=None, smooth=True):
+    """A mesh object from vertex positions and polygons (vertex index tuples)."""
+    mesh = bpy.data.meshes.new(name)
+    mesh.from_pydata([tuple(v) for v in verts], [], [tuple(f) for f in faces])
+    mesh.update()
+    for poly in mesh.polygons:
+        poly.use_smooth = smooth
+    obj = bpy.data.objects.new(name, mesh)
+    bpy.context.scene.collection.objects.link(obj)
+    obj.location, obj.rotation_euler = location, rotation
+    if material is not None:
+        mesh.materials.append(material)
+    return obj
+
+
+def add_grid(name="Grid", location=(0.0, 0.0, 0.0), size=2.0, cuts=4, rotation=(0.0, 0.0, 0.0),
+             material=None):
+    """A flat square of ``cuts`` x ``cuts`` quads in the XY plane, facing +Z."""
+    half = size / 2.0
+    n = cuts + 1
+    verts = [(-half + size * i / cuts, -half + size * j / cuts, 0.0)
+             for j in range(n) for i in range(n)]
+    faces = [(j * n + i, j * n + i + 1, (j + 1) * n + i + 1, (j + 1) * n + i)
+             for j in range(cuts) for i in range(cuts)]
+    return add_mesh(name, verts, faces, location, rotation, material, smooth=True)
+
+
+def add_cylinder(name="Cylinder", location=(0.0, 0.0, 0.0), radius=1.0, depth=2.0,
+                 segments=8, rotation=(0.0, 0.0, 0.0), material=None, smooth=True,
+                 caps="FAN", side_triangles=False):
+    """A cylinder along Z: ``segments`` side quads (or two triangles each, the diagonal from
+    the lower left to the upper right, when ``side_triangles``), and caps that are triangle
+    fans around a centre vertex ("FAN"), one n-gon each ("NGON") or none (None)."""
+    h = depth / 2.0
+    ring = [(radius * math.cos(2 * math.pi * i / segments),
+             radius * math.sin(2 * math.pi * i / segments)) for i in range(segments)]
+    verts = [(x, y, -h) for x, y in ring] + [(x, y, h) for x, y in ring]
+    faces = []
+    for i in range(segments):
+        a, b = i, (i + 1) % segments
+        c, d = b + segments, a + segments
+        faces += [(a, b, c), (a, c, d)] if side_triangles else [(a, b, c, d)]
+    if caps == "FAN":
+        bottom, top = len(verts), len(verts) + 1
+        verts += [(0.0, 0.0, -h), (0.0, 0.0, h)]
+        for i in range(segments):
+            j = (i + 1) % segments
+            faces += [(bottom, j, i), (top, i + segments, j + segments)]
+    elif caps == "NGON":
+        faces += [tuple(reversed(range(segments))), tuple(range(segments, 2 * segments))]
+    return add_mesh(name, verts, faces, location, rotation, material, smooth)

@@ -1,0 +1,63 @@
+"""The course's three vertex normals, against values worked out by hand."""
+
+import math
+
+import numpy as np
+import pytest
+
+from classic_shading.addon.lighting import mesh_geometry as mg
+
+# Vertex 0 at the origin is shared by two triangles:
+#   A = (0, (2,0,0), (0,2,0)): facet normal +Z, area 2, angle at the origin 90 degrees;
+#   B = (0, (1,0,1), (1,0,0)): facet normal +Y, area 1/2, angle at the origin 45 degrees.
+POSITIONS = np.array([[0, 0, 0], [2, 0, 0], [0, 2, 0], [1, 0, 1], [1, 0, 0]], float)
+TENT = mg.PolyMesh(POSITIONS, np.array([0, 3]), np.array([3, 3]), np.array([0, 1, 2, 0, 3, 4]))
+
+
+def unit(v):
+    v = np.asarray(v, float)
+    return v / np.linalg.norm(v)
+
+
+@pytest.mark.parametrize("method, expected", [
+    ("AVERAGE", unit([0, 1, 1])),  # (0,0,1) + (0,1,0)
+    ("AREA", unit([0, 0.5, 2])),  # 2 (0,0,1) + 1/2 (0,1,0)
+    ("ANGLE", unit([0, math.pi / 4, math.pi / 2])),  # pi/2 (0,0,1) + pi/4 (0,1,0)
+])
+def test_three_methods_by_hand(method, expected):
+    n = mg.vertex_normals(TENT, method)
+    assert np.allclose(n[0], expected, atol=1e-12), (method, n[0])
+    assert np.allclose(n[1], [0, 0, 1]) and np.allclose(n[3], [0, 1, 0])
+
+
+def test_the_three_differ():
+    a, b, c = (mg.vertex_normals(TENT, m)[0] for m in ("AVERAGE", "AREA", "ANGLE"))
+    assert min(np.linalg.norm(a - b), np.linalg.norm(b - c), np.linalg.norm(a - c)) > 0.1
+
+
+def test_facet_normal_area_and_centre_of_a_quad():
+    quad = mg.PolyMesh(np.array([[0, 0, 0], [3, 0, 0], [3, 2, 0], [0, 2, 0]], float),
+                       np.array([0]), np.array([4]), np.array([0, 1, 2, 3]))
+    assert np.allclose(mg.face_normals(quad), [[0, 0, 1]])
+    assert np.allclose(mg.face_areas(quad), [6.0])
+    assert np.allclose(mg.face_centers(quad), [[1.5, 1.0, 0.0]])
+    assert np.allclose(mg.corner_angles(quad), [math.pi / 2] * 4)
+    assert list(mg.last_corner(quad)) == [3]
+
+
+def test_degenerate_faces_and_loose_vertices_give_no_nan():
+    # a zero-area triangle (collinear), and vertex 4 used by no face
+    mesh = mg.PolyMesh(np.array([[0, 0, 0], [1, 0, 0], [2, 0, 0], [0, 1, 0], [5, 5, 5]], float),
+                       np.array([0, 3]), np.array([3, 3]), np.array([0, 1, 2, 0, 1, 3]))
+    for method in ("AVERAGE", "AREA", "ANGLE"):
+        n = mg.vertex_normals(mesh, method)
+        assert np.isfinite(n).all()
+        assert np.allclose(n[4], 0.0)  # loose: no normal
+        assert np.allclose(n[3], [0, 0, 1])
+    assert np.allclose(mg.face_normals(mesh)[0], 0.0)
+
+
+def test_normals_follow_the_normal_matrix():
+    M = np.diag([2.0, 1.0, 1.0, 1.0])  # stretching x halves a normal's x component
+    n = mg.transform_normals(M, np.array([unit([1, 0, 1])]))
+    assert np.allclose(n[0], unit([0.5, 0, 1]))
