@@ -126,3 +126,46 @@ def test_a_user_attribute_with_our_name_is_not_overwritten(bpy_clean):
     with pytest.raises(RuntimeError, match="Sphere: attribute = 'classic_shading_gouraud'"):
         bpy_clean.ops.classic_shading.update_materials()
     assert mesh.attributes[bake.GOURAUD].data_type == "FLOAT"
+
+
+@pytest.mark.parametrize("method", ["AVERAGE", "AREA", "ANGLE"])
+@pytest.mark.parametrize("mode", ["pixel", "gouraud"])
+def test_recomputed_vertex_normals_match_the_reference(bpy_clean, method, mode):
+    scene = scenes.coarse_sphere_scene(mode, vertex_normals=method)
+    # squash the sphere unevenly so that the three recipes give different normals
+    mesh = bpy_clean.data.objects["Sphere"].data
+    co = np.empty(len(mesh.vertices) * 3, np.float32)
+    mesh.vertices.foreach_get("co", co)
+    co = co.reshape(-1, 3)
+    co[:, 0] *= np.where(co[:, 0] > 0, 1.4, 0.8)
+    mesh.vertices.foreach_set("co", co.ravel())
+    mesh.update()
+    bpy_clean.ops.classic_shading.update_materials()
+    m = measure.measure(scene, "cycles")
+    mask = m.off_edges if mode == "gouraud" else m.interior
+    f = figures(m.image, m.reference.color, mask)
+    print(f"\n{mode} with {method} vertex normals: {f}")
+    assert f.max_abs <= (TOL if mode == "gouraud" else 3e-4)
+
+
+def test_render_py_mode_override(bpy_clean, tmp_path):
+    import subprocess
+    import sys
+
+    scene = scenes.coarse_sphere_scene("pixel")
+    bpy_clean.ops.classic_shading.update_materials()
+    blend = tmp_path / "s.blend"
+    bpy_clean.ops.wm.save_as_mainfile(filepath=str(blend))
+    script = str(__import__("pathlib").Path(__file__).parents[1] / "scripts" / "render.py")
+    for mode in ("flat", "gouraud"):
+        out = tmp_path / f"{mode}.exr"
+        r = subprocess.run([sys.executable, script, str(blend), "--mode", mode, "--output",
+                            str(out)], capture_output=True, text=True, timeout=300)
+        assert r.returncode == 0, r.stderr[-2000:]
+        img = measure.read_exr(out)
+        ref = measure.reference_of(scene, mode=mode)
+        # the reference needs the flat rule/normals the file has; the mode is the override
+        inside = ref.triangle_interior() & (img[..., 3] > 0.999)
+        err = float(np.abs(img[..., :3] - ref.color)[inside].max())
+        print(f"\nrender.py --mode {mode}: {err:.3g} max over {inside.sum()} px")
+        assert err <= TOL
