@@ -24,6 +24,7 @@ class Gathered:
     light_objects: dict = field(default_factory=dict)  # state light name -> bpy object
     camera_object: object = None
     warnings: list = field(default_factory=list)
+    excluded: list = field(default_factory=list)  # (light name, why it takes no part)
 
 
 def renders(obj, view_layer) -> bool:
@@ -138,9 +139,13 @@ def gather(scene, view_layer=None, materials=None) -> Gathered:
     camera_obj = scene.camera
     result = Gathered(state=LightingState(light_model=light_model_from_scene(scene)))
     for obj in sorted(scene.objects, key=lambda o: o.name):
-        if obj.type != "LIGHT" or not renders(obj, view_layer):
+        if obj.type != "LIGHT":
+            continue
+        if not renders(obj, view_layer):
+            result.excluded.append((obj.name, "is hidden or disabled for rendering"))
             continue
         if obj.data is not None and not obj.data.classic_shading.use:
+            result.excluded.append((obj.name, "has Classic Light switched off"))
             continue
         light = light_from_object(obj, camera_obj)
         if light.source_type == "AREA":

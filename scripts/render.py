@@ -26,6 +26,8 @@ def parse(argv):
     p.add_argument("--resolution", nargs=2, type=int, metavar=("W", "H"))
     p.add_argument("--samples", type=int, default=1, help="samples per pixel (default 1)")
     p.add_argument("--output", required=True, help="OUT.exr (float) or OUT.png (8-bit)")
+    p.add_argument("--lighting", metavar="STATE.json",
+                   help="apply an OpenGL lighting file first (replacing the scene's lights)")
     args = p.parse_args(argv)
     ext = os.path.splitext(args.output)[1].lower()
     if ext not in (".exr", ".png"):
@@ -55,6 +57,12 @@ def main(argv=None):
     if scene.camera is None:
         raise SystemExit(f"render.py: error: scene {scene.name!r} has no camera")
     try:
+        if args.lighting:
+            from classic_shading.addon import gl_io
+
+            for w in gl_io.import_file(scene, os.path.abspath(args.lighting),
+                                       replace_lights=True):
+                print(f"render.py: warning: {w}", file=sys.stderr)
         if args.mode:
             for mat in bpy.data.materials:
                 if mat.classic_shading.use and mat.library is None:

@@ -210,7 +210,9 @@ def add_cylinder(name="Cylinder", location=(0.0, 0.0, 0.0), radius=1.0, depth=2.
                  caps="FAN", side_triangles=False):
     """A cylinder along Z: ``segments`` side quads (or two triangles each, the diagonal from
     the lower left to the upper right, when ``side_triangles``), and caps that are triangle
-    fans around a centre vertex ("FAN"), one n-gon each ("NGON") or none (None)."""
+    fans around a centre vertex ("FAN"), triangle fans from the rim's first vertex
+    ("RIM_FAN", as a naive n-gon triangulation makes), one n-gon each ("NGON") or none
+    (None)."""
     h = depth / 2.0
     ring = [(radius * math.cos(2 * math.pi * i / segments),
              radius * math.sin(2 * math.pi * i / segments)) for i in range(segments)]
@@ -226,6 +228,9 @@ def add_cylinder(name="Cylinder", location=(0.0, 0.0, 0.0), radius=1.0, depth=2.
         for i in range(segments):
             j = (i + 1) % segments
             faces += [(bottom, j, i), (top, i + segments, j + segments)]
+    elif caps == "RIM_FAN":
+        for i in range(1, segments - 1):
+            faces += [(0, i + 1, i), (segments, segments + i, segments + i + 1)]
     elif caps == "NGON":
         faces += [tuple(reversed(range(segments))), tuple(range(segments, 2 * segments))]
     return add_mesh(name, verts, faces, location, rotation, material, smooth)

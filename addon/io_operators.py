@@ -1,0 +1,111 @@
+"""File > Export > OpenGL Lighting and File > Import > OpenGL Lighting."""
+
+import os
+
+import bpy
+from bpy.props import BoolProperty, EnumProperty, StringProperty
+from bpy_extras.io_utils import ExportHelper, ImportHelper
+
+from . import gl_io
+from .lighting.state import StateError
+
+
+class EXPORT_SCENE_OT_classic_gl_lighting(bpy.types.Operator, ExportHelper):
+    """Export the scene's classic lighting as OpenGL fixed-function state (JSON, C or GLSL)"""
+
+    bl_idname = "export_scene.classic_gl_lighting"
+    bl_label = "Export OpenGL Lighting"
+    bl_options = {"PRESET"}
+
+    filename_ext = ".json"
+    filter_glob: StringProperty(default="*.json;*.c;*.glsl", options={"HIDDEN"})
+    form: EnumProperty(name="Form", default="json", items=[
+        ("json", "JSON", "The reference form (classic-shading.gl-lighting, version 1)"),
+        ("c", "C", "A compilable C function of glLight/glMaterial/glLightModel calls"),
+        ("glsl", "GLSL", "GLSL constants of the same numbers and an emulation function")])
+    frame: EnumProperty(name="Frame", default="world", items=[
+        ("world", "World", "Positions in world space; load the view matrix before them"),
+        ("eye", "Eye", "Positions in eye (camera) space; load the identity before them")])
+    axes: EnumProperty(name="Axes", default="blender", items=[
+        ("blender", "Blender (Z up)", "Keep Blender's axes"),
+        ("gl", "OpenGL (Y up)", "Convert to Y up: (x, y, z) -> (x, z, -y)")])
+    keep_strongest: BoolProperty(
+        name="Keep 8 Strongest", default=False,
+        description="C form: with more than 8 lights, keep the 8 strongest (else refuse)")
+
+    def check(self, context):
+        ext = gl_io.EXTENSIONS[self.form]
+        self.filename_ext = ext
+        root, old = os.path.splitext(self.filepath)
+        if old.lower() in gl_io.EXTENSIONS.values() and old.lower() != ext:
+            self.filepath = root + ext
+            return True
+        return super().check(context)
+
+    def execute(self, context):
+        try:
+            doc = gl_io.export_file(context.scene, self.filepath, form=self.form,
+                                    frame=self.frame, axes=self.axes,
+                                    keep_strongest=self.keep_strongest,
+                                    view_layer=context.view_layer)
+        except (StateError, OSError) as exc:
+            self.report({"ERROR"}, f"Nothing written: {exc}")
+            return {"CANCELLED"}
+        for w in doc["warnings"]:
+            self.report({"WARNING"}, w)
+        self.report({"INFO"}, f"Exported {len(doc['lights'])} light(s), "
+                              f"{len(doc['materials'])} material(s) to {self.filepath}")
+        return {"FINISHED"}
+
+
+class IMPORT_SCENE_OT_classic_gl_lighting(bpy.types.Operator, ImportHelper):
+    """Import OpenGL lighting state (version-1 JSON): create or update lights and the
+    classic settings of materials with the same names"""
+
+    bl_idname = "import_scene.classic_gl_lighting"
+    bl_label = "Import OpenGL Lighting"
+    bl_options = {"REGISTER", "UNDO"}
+
+    filename_ext = ".json"
+    filter_glob: StringProperty(default="*.json", options={"HIDDEN"})
+    replace_lights: BoolProperty(
+        name="Replace Lights", default=False,
+        description="Remove the scene's lights that the file does not name")
+
+    def execute(self, context):
+        try:
+            warnings = gl_io.import_file(context.scene, self.filepath, self.replace_lights)
+        except StateError as exc:
+            self.report({"ERROR"}, f"Nothing changed: {exc}")
+            return {"CANCELLED"}
+        for w in warnings:
+            self.report({"WARNING"}, w)
+        self.report({"INFO"}, f"Imported {self.filepath}")
+        return {"FINISHED"}
+
+
+def _export_menu(self, context):
+    self.layout.operator(EXPORT_SCENE_OT_classic_gl_lighting.bl_idname,
+                         text="OpenGL Lighting (.json, .c, .glsl)")
+
+
+def _import_menu(self, context):
+    self.layout.operator(IMPORT_SCENE_OT_classic_gl_lighting.bl_idname,
+                         text="OpenGL Lighting (.json)")
+
+
+CLASSES = (EXPORT_SCENE_OT_classic_gl_lighting, IMPORT_SCENE_OT_classic_gl_lighting)
+
+
+def register():
+    for cls in CLASSES:
+        bpy.utils.register_class(cls)
+    bpy.types.TOPBAR_MT_file_export.append(_export_menu)
+    bpy.types.TOPBAR_MT_file_import.append(_import_menu)
+
+
+def unregister():
+    bpy.types.TOPBAR_MT_file_import.remove(_import_menu)
+    bpy.types.TOPBAR_MT_file_export.remove(_export_menu)
+    for cls in reversed(CLASSES):
+        bpy.utils.unregister_class(cls)

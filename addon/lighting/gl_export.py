@@ -1,0 +1,319 @@
+"""The OpenGL lighting state of a ``LightingState``, in the exchange format (version 1).
+
+``document`` builds the JSON document (``shared/spec/gl-lighting-json.md``); ``gl_calls``
+turns a document into the fixed-function calls a program makes (``glLightfv``, ...), which
+the C writer prints and the OpenGL replay executes, so both issue exactly the same calls.
+Pure Python and numpy: no bpy.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .equation import plan_light
+from .state import DIRECTIONAL, SPOT, LightingState, StateError
+
+SCHEMA, VERSION = "classic-shading.gl-lighting", 1
+MAX_GL_LIGHTS = 8
+GL_MAX_EXPONENT = 128.0
+# (x, y, z) Blender (Z up) -> (x, z, -y) OpenGL (Y up)
+TO_GL = np.array([[1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, -1.0, 0.0, 0.0],
+                  [0.0, 0.0, 0.0, 1.0]])
+
+
+class ExportError(StateError):
+    pass
+
+
+def view_matrix(camera) -> np.ndarray:
+    """World (Blender axes) -> eye: the inverse of the camera's rigid world matrix."""
+    return np.linalg.inv(np.asarray(camera.matrix_world, dtype=np.float64))
+
+
+def projection_matrix(camera) -> np.ndarray:
+    """OpenGL clip-space projection (depth -1..1) of the camera, as glFrustum/glOrtho."""
+    left, right, bottom, top = camera.frame
+    n, f = float(camera.clip_start), float(camera.clip_end)
+    if camera.ortho:
+        return np.array([
+            [2 / (right - left), 0, 0, -(right + left) / (right - left)],
+            [0, 2 / (top - bottom), 0, -(top + bottom) / (top - bottom)],
+            [0, 0, -2 / (f - n), -(f + n) / (f - n)],
+            [0, 0, 0, 1.0]])
+    l, r, b, t = left * n, right * n, bottom * n, top * n
+    return np.array([
+        [2 * n / (r - l), 0, (r + l) / (r - l), 0],
+        [0, 2 * n / (t - b), (t + b) / (t - b), 0],
+        [0, 0, -(f + n) / (f - n), -2 * f * n / (f - n)],
+        [0, 0, -1.0, 0]])
+
+
+def _f(x) -> float:
+    """The shortest decimal that is the same float32: what a GL program receives, written
+    without float64 noise (0.2, not 0.20000000298023224)."""
+    return float(str(np.float32(x)))
+
+
+def _rows(M):
+    return [[_f(x) for x in row] for row in np.asarray(M)]
+
+
+def _floats(v):
+    return [_f(x) for x in v]
+
+
+def _unit(v):
+    v = np.asarray(v, dtype=np.float64)
+    n = np.linalg.norm(v)
+    return v / n if n > 0 else v
+
+
+def document(state: LightingState, frame="world", axes="blender", generator="classic_shading",
+             excluded=(), extra_warnings=()):
+    """The version-1 document of ``state``. ``excluded``: (light name, reason) of lights
+    that do not take part in the render, listed in ``warnings``."""
+    if frame not in ("eye", "world"):
+        raise ExportError("export", "frame", frame, "is not 'eye' or 'world'")
+    if axes not in ("blender", "gl"):
+        raise ExportError("export", "axes", axes, "is not 'blender' or 'gl'")
+    state.validate()
+    camera = state.camera
+    if camera is None and frame == "eye":
+        raise ExportError("export", "frame", frame,
+                          "needs a scene camera (eye space is the camera's); add one or "
+                          "export in the world frame")
+    warnings = [f"{name}: {why}; left out" for name, why in excluded] + list(extra_warnings)
+    V = view_matrix(camera) if camera is not None else np.eye(4)
+    C = TO_GL if axes == "gl" else np.eye(4)
+
+    def place(v4):
+        """A homogeneous world point/direction into the document's frame and axes."""
+        v4 = np.asarray(v4, dtype=np.float64)
+        return V @ v4 if frame == "eye" else C @ v4
+
+    lights = []
+    if not state.materials:
+        warnings += [f"{light.name}: no classic material in the scene can be lit by it; left out"
+                     for light in state.lights]
+    for light in state.lights if state.materials else []:
+        if not any(plan_light(light, m) for m in state.materials):
+            warnings.append(f"{light.name}: gives no classic material anything (its colours, "
+                            "or the materials' matching coefficients, are zero); left out")
+            continue
+        lights.append(_light_entry(light, place, V, camera, warnings))
+    for i, entry in enumerate(lights):
+        entry["gl_light"] = i if i < MAX_GL_LIGHTS else None
+    if len(lights) > MAX_GL_LIGHTS:
+        warnings.append(f"{len(lights)} lights: fixed-function OpenGL has 8; lights past the "
+                        "eighth have gl_light null")
+
+    lm = state.light_model
+    if not lm.clamp:
+        warnings.append("light model: colours are not clamped (HDR) in Blender; fixed-function "
+                        "OpenGL clamps them to [0, 1]")
+    doc = {
+        "schema": SCHEMA,
+        "version": VERSION,
+        "generator": generator,
+        "frame": frame,
+        "axes": axes,
+        "camera": None if camera is None else {
+            "name": camera.name,
+            "view_matrix": _rows(V @ np.linalg.inv(C)),
+            "projection_matrix": _rows(projection_matrix(camera)),
+            "resolution": [int(camera.resolution[0]), int(camera.resolution[1])],
+        },
+        "light_model": {
+            "ambient": _floats(lm.ambient),
+            "local_viewer": bool(lm.local_viewer),
+            "two_side": bool(lm.two_side),
+            "color_control": lm.color_control,
+        },
+        "lights": lights,
+        "materials": [_material_entry(m, warnings) for m in state.materials],
+        "warnings": warnings,
+    }
+    check_finite(doc)
+    return doc
+
+
+def _light_entry(light, place, V, camera, warnings):
+    if light.type == DIRECTIONAL:
+        position = place(list(_unit(light.direction)) + [0.0])
+    else:
+        position = place(list(light.position) + [1.0])
+    if light.type == SPOT:
+        spot_dir = place(list(_unit(light.spot_direction)) + [0.0])[:3]
+        cutoff, exponent = float(light.spot_cutoff), float(light.spot_exponent)
+    else:
+        # OpenGL's default (0, 0, -1) in eye space: the camera's view direction in the world
+        eye_default = np.array([0.0, 0.0, -1.0, 0.0])
+        world = np.linalg.inv(V) @ eye_default if camera is not None else eye_default
+        spot_dir = place(world)[:3]
+        cutoff, exponent = 180.0, 0.0
+    if exponent > GL_MAX_EXPONENT:
+        warnings.append(f"{light.name}: spot exponent {exponent:g} is beyond OpenGL's 128; "
+                        "written as 128")
+        exponent = GL_MAX_EXPONENT
+    if light.source_type == "AREA":
+        warnings.append(f"{light.name}: an Area light is exported as a SPOT with cutoff 90 and "
+                        "exponent 1 (a Lambertian emitter)")
+    if light.type == DIRECTIONAL:
+        k = (1.0, 0.0, 0.0)
+    else:
+        k = (light.constant_attenuation, light.linear_attenuation, light.quadratic_attenuation)
+    return {
+        "gl_light": None,
+        "name": light.name,
+        "type": light.type,
+        "ambient": _floats(light.ambient),
+        "diffuse": _floats(light.diffuse),
+        "specular": _floats(light.specular),
+        "position": _floats(position),
+        "spot_direction": _floats(_unit(spot_dir)),
+        "spot_exponent": _f(exponent),
+        "spot_cutoff": _f(cutoff),
+        "constant_attenuation": _f(k[0]),
+        "linear_attenuation": _f(k[1]),
+        "quadratic_attenuation": _f(k[2]),
+        "fixed_to": light.fixed_to,
+    }
+
+
+def _material_entry(m, warnings):
+    if m.shininess > GL_MAX_EXPONENT:
+        warnings.append(f"{m.name}: shininess {m.shininess:g} is beyond OpenGL's 0..128 "
+                        "(glMaterialf refuses it); the C form writes 128")
+    if m.shininess == 0.0:
+        warnings.append(f"{m.name}: shininess 0: Mesa departs from the OpenGL specification "
+                        "there for attenuated and spot lights")
+    if m.specular_model == "PHONG":
+        warnings.append(f"{m.name}: Phong specular (v.r); fixed-function OpenGL computes "
+                        "Blinn-Phong (n.h)")
+    if m.mode == "pixel":
+        warnings.append(f"{m.name}: per-pixel (Phong) shading has no fixed-function form; "
+                        "exported as SMOOTH (Gouraud)")
+    if m.mode == "flat" and m.flat_rule == "CENTER":
+        warnings.append(f"{m.name}: flat polygons are lit at their centre in Blender; OpenGL's "
+                        "FLAT takes the lit colour of each triangle's last vertex")
+    if m.vertex_normals != "BLENDER":
+        warnings.append(f"{m.name}: vertex normals are recomputed ({m.vertex_normals.lower()} "
+                        "of facet normals); a program must send the same normals")
+    return {
+        "name": m.name,
+        "ambient": _floats(m.ambient),
+        "diffuse": _floats(m.diffuse),
+        "specular": _floats(m.specular),
+        "emission": _floats(m.emission),
+        "shininess": _f(m.shininess),
+        "shade_model": "FLAT" if m.mode == "flat" else "SMOOTH",
+        "specular_model": m.specular_model,
+        "mode": m.mode,
+    }
+
+
+def check_finite(doc, path="document"):
+    """No NaN or infinity may reach a file: raise naming the key."""
+    if isinstance(doc, dict):
+        for key, value in doc.items():
+            check_finite(value, f"{path}.{key}" if path else key)
+    elif isinstance(doc, list):
+        for i, value in enumerate(doc):
+            check_finite(value, f"{path}[{i}]")
+    elif isinstance(doc, float) and not math.isfinite(doc):
+        raise ExportError(path, "value", doc, "is not finite")
+
+
+# --- the fixed-function calls ------------------------------------------------------------
+
+def column_major(rows) -> tuple:
+    return tuple(float(x) for x in np.asarray(rows, dtype=np.float64).T.ravel())
+
+
+def strongest(doc, keep=MAX_GL_LIGHTS):
+    """A copy of ``doc`` with only its ``keep`` strongest lights (by the sum of their RGB
+    colours), renumbered, and a warning saying which were dropped."""
+    import copy
+
+    out = copy.deepcopy(doc)
+    def power(entry):
+        return sum(sum(entry[k][:3]) for k in ("ambient", "diffuse", "specular"))
+    ranked = sorted(out["lights"], key=power, reverse=True)
+    kept = {id(e) for e in ranked[:keep]}
+    dropped = [e["name"] for e in out["lights"] if id(e) not in kept]
+    out["lights"] = [e for e in out["lights"] if id(e) in kept]
+    for i, entry in enumerate(out["lights"]):
+        entry["gl_light"] = i
+    if dropped:
+        out["warnings"] = out["warnings"] + [
+            f"{name}: not among the {keep} strongest lights; left out of the C form"
+            for name in dropped]
+    return out
+
+
+def lighting_calls(doc):
+    """The calls that set up the light model and the lights (before drawing)."""
+    lights = [e for e in doc["lights"] if e.get("gl_light") is not None]
+    if len(lights) != len(doc["lights"]):
+        raise ExportError("export", "lights", len(doc["lights"]),
+                          "is more than OpenGL's 8: keep the 8 strongest, or export JSON")
+    lm = doc["light_model"]
+    calls = [
+        ("glEnable", ("GL_LIGHTING",)),
+        ("glEnable", ("GL_NORMALIZE",)),
+        ("glLightModelfv", ("GL_LIGHT_MODEL_AMBIENT", tuple(lm["ambient"]))),
+        ("glLightModeli", ("GL_LIGHT_MODEL_LOCAL_VIEWER", 1 if lm["local_viewer"] else 0)),
+        ("glLightModeli", ("GL_LIGHT_MODEL_TWO_SIDE", 1 if lm["two_side"] else 0)),
+        ("glLightModeli", ("GL_LIGHT_MODEL_COLOR_CONTROL",
+                           "GL_SEPARATE_SPECULAR_COLOR"
+                           if lm["color_control"] == "SEPARATE_SPECULAR_COLOR"
+                           else "GL_SINGLE_COLOR")),
+        ("glMatrixMode", ("GL_MODELVIEW",)),
+    ]
+    if doc["frame"] == "world":
+        calls.append(("glLoadMatrixf", (column_major(doc["camera"]["view_matrix"]),)))
+    else:
+        calls.append(("glLoadIdentity", ()))
+    for i in range(MAX_GL_LIGHTS):
+        entry = next((e for e in lights if e["gl_light"] == i), None)
+        name = f"GL_LIGHT{i}"
+        if entry is None:
+            calls.append(("glDisable", (name,)))
+            continue
+        calls += [
+            ("glLightfv", (name, "GL_AMBIENT", tuple(entry["ambient"]))),
+            ("glLightfv", (name, "GL_DIFFUSE", tuple(entry["diffuse"]))),
+            ("glLightfv", (name, "GL_SPECULAR", tuple(entry["specular"]))),
+            ("glLightfv", (name, "GL_POSITION", tuple(entry["position"]))),
+            ("glLightfv", (name, "GL_SPOT_DIRECTION", tuple(entry["spot_direction"]))),
+            ("glLightf", (name, "GL_SPOT_EXPONENT", float(entry["spot_exponent"]))),
+            ("glLightf", (name, "GL_SPOT_CUTOFF", float(entry["spot_cutoff"]))),
+            ("glLightf", (name, "GL_CONSTANT_ATTENUATION", float(entry["constant_attenuation"]))),
+            ("glLightf", (name, "GL_LINEAR_ATTENUATION", float(entry["linear_attenuation"]))),
+            ("glLightf", (name, "GL_QUADRATIC_ATTENUATION",
+                          float(entry["quadratic_attenuation"]))),
+            ("glEnable", (name,)),
+        ]
+    return calls
+
+
+def material_calls(entry):
+    """The calls that select one material (``glMaterial*`` and ``glShadeModel``)."""
+    face = "GL_FRONT_AND_BACK"
+    return [
+        ("glMaterialfv", (face, "GL_AMBIENT", tuple(entry["ambient"]))),
+        ("glMaterialfv", (face, "GL_DIFFUSE", tuple(entry["diffuse"]))),
+        ("glMaterialfv", (face, "GL_SPECULAR", tuple(entry["specular"]))),
+        ("glMaterialfv", (face, "GL_EMISSION", tuple(entry["emission"]))),
+        ("glMaterialf", (face, "GL_SHININESS", min(float(entry["shininess"]), GL_MAX_EXPONENT))),
+        ("glShadeModel", ("GL_FLAT" if entry["shade_model"] == "FLAT" else "GL_SMOOTH",)),
+    ]
+
+
+def clamp_calls(clamp=True):
+    """Fixed-function semantics clamp colours, also into a float colour buffer (GL 3.0)."""
+    value = "GL_TRUE" if clamp else "GL_FALSE"
+    return [("glClampColor", ("GL_CLAMP_VERTEX_COLOR", value)),
+            ("glClampColor", ("GL_CLAMP_FRAGMENT_COLOR", value))]

@@ -1,0 +1,255 @@
+"""Reading a version-1 lighting file (ours or hand-written): strict, whole or not at all.
+
+``parse`` checks everything (schema, keys, types, ranges, NaN) and raises ``ImportError_``
+naming the key and the value; ``to_world`` turns the file's lights into Blender world space
+(Z up), whatever frame and axes the file uses. Pure Python and numpy: no bpy.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+
+from .gl_export import SCHEMA, TO_GL, VERSION
+from .state import StateError
+
+MAX_BYTES = 16 * 1024 * 1024  # a lighting state is kilobytes; refuse anything absurd
+TOP_REQUIRED = ("schema", "version", "frame", "axes", "light_model", "lights", "materials")
+TOP_OPTIONAL = ("generator", "camera", "warnings")
+LIGHT_KEYS = ("name", "type", "ambient", "diffuse", "specular", "position")
+LIGHT_OPTIONAL = {"gl_light": None, "spot_direction": None, "spot_exponent": 0.0,
+                  "spot_cutoff": 180.0, "constant_attenuation": 1.0, "linear_attenuation": 0.0,
+                  "quadratic_attenuation": 0.0, "fixed_to": "world"}
+MATERIAL_KEYS = ("name",)
+MATERIAL_OPTIONAL = {"ambient": [0.2, 0.2, 0.2, 1.0], "diffuse": [0.8, 0.8, 0.8, 1.0],
+                     "specular": [0.0, 0.0, 0.0, 1.0], "emission": [0.0, 0.0, 0.0, 1.0],
+                     "shininess": 0.0, "shade_model": "SMOOTH", "specular_model": "BLINN_PHONG",
+                     "mode": None}
+MODEL_OPTIONAL = {"ambient": [0.2, 0.2, 0.2, 1.0], "local_viewer": False, "two_side": False,
+                  "color_control": "SINGLE_COLOR"}
+
+
+class ImportError_(StateError):
+    """A file that cannot be imported; the message names the key and the value."""
+
+
+def _fail(key, value, why):
+    raise ImportError_("file", key, value, why)
+
+
+def _keys(obj, path, required, optional):
+    if not isinstance(obj, dict):
+        _fail(path, obj, "is not an object")
+    for k in required:
+        if k not in obj:
+            _fail(f"{path}.{k}" if path else k, None, "is missing")
+    allowed = set(required) | set(optional)
+    for k in obj:
+        if not isinstance(k, str):
+            _fail(path, k, "has a key that is not a string")
+        if k not in allowed and not k.startswith("_"):
+            _fail(f"{path}.{k}" if path else k, obj[k], "is not a key of this format")
+
+
+def _number(value, key, lo=None, hi=None):
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        _fail(key, value, "is not a number")
+    x = float(value)
+    if not math.isfinite(x):
+        _fail(key, value, "is not finite")
+    if lo is not None and x < lo:
+        _fail(key, value, f"is below {lo:g}")
+    if hi is not None and x > hi:
+        _fail(key, value, f"is above {hi:g}")
+    return x
+
+
+def _vector(value, key, size, lo=None, hi=None):
+    if not isinstance(value, list) or len(value) != size:
+        _fail(key, value, f"is not a list of {size} numbers")
+    return [_number(x, f"{key}[{i}]", lo, hi) for i, x in enumerate(value)]
+
+
+def _choice(value, key, options):
+    if value not in options:
+        _fail(key, value, f"is not one of {', '.join(map(str, options))}")
+    return value
+
+
+def _bool(value, key):
+    if not isinstance(value, bool):
+        _fail(key, value, "is not true or false")
+    return value
+
+
+def _name(value, key):
+    if not isinstance(value, str) or not value.strip() or len(value) > 255:
+        _fail(key, value, "is not a name (a non-empty string of at most 255 characters)")
+    return value
+
+
+def _matrix(value, key):
+    if not isinstance(value, list) or len(value) != 4:
+        _fail(key, value, "is not 4 rows of 4 numbers")
+    return [_vector(row, f"{key}[{i}]", 4) for i, row in enumerate(value)]
+
+
+def parse(text, max_bytes=MAX_BYTES):
+    """The validated document in ``text`` (str or bytes), defaults filled in."""
+    size = len(text.encode("utf-8") if isinstance(text, str) else text)
+    if size > max_bytes:
+        _fail("file", f"{size} bytes", f"is larger than the {max_bytes} bytes a lighting "
+                                       "file may have")
+    try:
+        doc = json.loads(text, parse_constant=lambda c: _fail("file", c, "is not JSON "
+                                                              "(NaN and Infinity are not)"))
+    except ImportError_:
+        raise
+    except (ValueError, UnicodeDecodeError) as exc:
+        _fail("file", type(exc).__name__, f"is not JSON: {exc}")
+    _keys(doc, "", TOP_REQUIRED, TOP_OPTIONAL)
+    if doc["schema"] != SCHEMA:
+        _fail("schema", doc["schema"], f"is not {SCHEMA!r}")
+    if doc["version"] != VERSION or isinstance(doc["version"], bool):
+        _fail("version", doc["version"], f"is not {VERSION} (the only version this reads)")
+    _choice(doc["frame"], "frame", ("eye", "world"))
+    _choice(doc["axes"], "axes", ("blender", "gl"))
+    camera = doc.get("camera")
+    if camera is not None:
+        _keys(camera, "camera", ("view_matrix",), ("name", "projection_matrix", "resolution"))
+        camera["view_matrix"] = _matrix(camera["view_matrix"], "camera.view_matrix")
+        M = np.asarray(camera["view_matrix"])
+        if abs(np.linalg.det(M[:3, :3])) < 1e-12 or np.any(M[3] != [0, 0, 0, 1]):
+            _fail("camera.view_matrix", camera["view_matrix"], "is not an invertible rigid "
+                                                              "transform")
+        if "projection_matrix" in camera:
+            camera["projection_matrix"] = _matrix(camera["projection_matrix"],
+                                                  "camera.projection_matrix")
+        if "resolution" in camera:
+            res = camera["resolution"]
+            if not (isinstance(res, list) and len(res) == 2 and all(
+                    isinstance(x, int) and not isinstance(x, bool) and 0 < x <= 65536
+                    for x in res)):
+                _fail("camera.resolution", res, "is not [width, height] in pixels")
+    elif doc["frame"] == "eye":
+        _fail("camera", None, "is null, but an eye-frame file needs the camera's view_matrix")
+    lm = doc["light_model"]
+    _keys(lm, "light_model", (), MODEL_OPTIONAL)
+    for k, v in MODEL_OPTIONAL.items():
+        lm.setdefault(k, v)
+    lm["ambient"] = _vector(lm["ambient"], "light_model.ambient", 4)
+    _bool(lm["local_viewer"], "light_model.local_viewer")
+    _bool(lm["two_side"], "light_model.two_side")
+    _choice(lm["color_control"], "light_model.color_control",
+            ("SINGLE_COLOR", "SEPARATE_SPECULAR_COLOR"))
+    if not isinstance(doc["lights"], list):
+        _fail("lights", doc["lights"], "is not a list")
+    names, indices = set(), set()
+    for i, e in enumerate(doc["lights"]):
+        _light(e, f"lights[{i}]", names, indices)
+    if not isinstance(doc["materials"], list):
+        _fail("materials", doc["materials"], "is not a list")
+    mnames = set()
+    for i, e in enumerate(doc["materials"]):
+        _material(e, f"materials[{i}]", mnames)
+    warnings = doc.get("warnings", [])
+    if not isinstance(warnings, list) or not all(isinstance(w, str) for w in warnings):
+        _fail("warnings", warnings, "is not a list of strings")
+    return doc
+
+
+def _light(e, p, names, indices):
+    _keys(e, p, LIGHT_KEYS, LIGHT_OPTIONAL)
+    for k, v in LIGHT_OPTIONAL.items():
+        e.setdefault(k, v)
+    _name(e["name"], f"{p}.name")
+    if e["name"] in names:
+        _fail(f"{p}.name", e["name"], "is used by two lights")
+    names.add(e["name"])
+    p = f"{p} ({e['name']})"
+    _choice(e["type"], f"{p}.type", ("DIRECTIONAL", "POINT", "SPOT"))
+    if e["gl_light"] is not None:
+        if isinstance(e["gl_light"], bool) or not isinstance(e["gl_light"], int) or \
+                not 0 <= e["gl_light"] <= 7:
+            _fail(f"{p}.gl_light", e["gl_light"], "is not 0..7 or null")
+        if e["gl_light"] in indices:
+            _fail(f"{p}.gl_light", e["gl_light"], "is used by two lights")
+        indices.add(e["gl_light"])
+    for k in ("ambient", "diffuse", "specular"):
+        e[k] = _vector(e[k], f"{p}.{k}", 4)
+    e["position"] = _vector(e["position"], f"{p}.position", 4)
+    w = e["position"][3]
+    if e["type"] == "DIRECTIONAL":
+        if w != 0.0:
+            _fail(f"{p}.position[3]", w, "must be 0 for a DIRECTIONAL light")
+        if not any(e["position"][:3]):
+            _fail(f"{p}.position", e["position"], "is a zero direction")
+    elif w == 0.0:
+        _fail(f"{p}.position[3]", w, f"must not be 0 for a {e['type']} light")
+    if e["spot_direction"] is None:
+        e["spot_direction"] = [0.0, 0.0, -1.0]
+    e["spot_direction"] = _vector(e["spot_direction"], f"{p}.spot_direction", 3)
+    if not any(e["spot_direction"]):
+        _fail(f"{p}.spot_direction", e["spot_direction"], "is a zero direction")
+    e["spot_exponent"] = _number(e["spot_exponent"], f"{p}.spot_exponent", 0.0, 128.0)
+    e["spot_cutoff"] = _number(e["spot_cutoff"], f"{p}.spot_cutoff")
+    if not (0.0 <= e["spot_cutoff"] <= 90.0 or e["spot_cutoff"] == 180.0):
+        _fail(f"{p}.spot_cutoff", e["spot_cutoff"], "is outside 0..90 and not 180")
+    if e["type"] == "SPOT" and e["spot_cutoff"] == 180.0:
+        _fail(f"{p}.spot_cutoff", 180.0, "is 180 for a SPOT light (that is a POINT light)")
+    if e["type"] != "SPOT" and e["spot_cutoff"] != 180.0:
+        _fail(f"{p}.spot_cutoff", e["spot_cutoff"], f"must be 180 for a {e['type']} light")
+    for k in ("constant_attenuation", "linear_attenuation", "quadratic_attenuation"):
+        e[k] = _number(e[k], f"{p}.{k}", 0.0)
+    _choice(e["fixed_to"], f"{p}.fixed_to", ("world", "camera"))
+
+
+def _material(e, p, names):
+    _keys(e, p, MATERIAL_KEYS, MATERIAL_OPTIONAL)
+    for k, v in MATERIAL_OPTIONAL.items():
+        e.setdefault(k, v)
+    _name(e["name"], f"{p}.name")
+    if e["name"] in names:
+        _fail(f"{p}.name", e["name"], "is used by two materials")
+    names.add(e["name"])
+    p = f"{p} ({e['name']})"
+    for k in ("ambient", "diffuse", "specular", "emission"):
+        e[k] = _vector(e[k], f"{p}.{k}", 4)
+    e["shininess"] = _number(e["shininess"], f"{p}.shininess", 0.0)
+    _choice(e["shade_model"], f"{p}.shade_model", ("FLAT", "SMOOTH"))
+    _choice(e["specular_model"], f"{p}.specular_model", ("PHONG", "BLINN_PHONG"))
+    if e["mode"] is None:
+        e["mode"] = "flat" if e["shade_model"] == "FLAT" else "gouraud"
+        e["_mode_from_shade_model"] = True
+    _choice(e["mode"], f"{p}.mode", ("flat", "gouraud", "pixel"))
+
+
+def to_world(doc):
+    """The file's light geometry in Blender world space (Z up): for each light, a dict with
+    ``location`` (points), ``towards`` (unit, towards a directional light) and
+    ``spot_direction`` (unit)."""
+    C = TO_GL if doc["axes"] == "gl" else np.eye(4)
+    if doc["frame"] == "eye":
+        world_from_frame = np.linalg.inv(np.asarray(doc["camera"]["view_matrix"]) @ C)
+    else:
+        world_from_frame = np.linalg.inv(C)
+    out = []
+    for e in doc["lights"]:
+        p = world_from_frame @ np.asarray(e["position"])
+        s = world_from_frame @ np.asarray(list(e["spot_direction"]) + [0.0])
+        entry = {"name": e["name"], "spot_direction": _unit(s[:3])}
+        if e["type"] == "DIRECTIONAL":
+            entry["towards"] = _unit(p[:3])
+            entry["location"] = None
+        else:
+            entry["location"] = p[:3] / p[3]
+            entry["towards"] = None
+        out.append(entry)
+    return out
+
+
+def _unit(v):
+    n = np.linalg.norm(v)
+    return v / n if n > 0 else v

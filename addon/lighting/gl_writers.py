@@ -1,0 +1,258 @@
+"""The three forms of an exported lighting state: JSON (the reference), C and GLSL.
+
+The C form prints the calls of ``gl_export.lighting_calls`` and ``material_calls`` one for
+one: a GL program that calls ``classic_shading_lighting()`` and then, per object,
+``classic_shading_material(...)`` makes exactly the calls ``scripts/gl_replay.py`` makes.
+The GLSL form declares the same numbers as constants, with a fixed-function emulation.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+
+from . import gl_export
+
+
+def to_json(doc) -> str:
+    """Indented JSON with every list of numbers (a colour, a matrix row) on one line."""
+    return _json(doc, 0) + "\n"
+
+
+def _json(value, depth) -> str:
+    pad, inner = "  " * depth, "  " * (depth + 1)
+    if isinstance(value, dict):
+        if not value:
+            return "{}"
+        items = [f"{inner}{json.dumps(k)}: {_json(v, depth + 1)}" for k, v in value.items()]
+        return "{\n" + ",\n".join(items) + f"\n{pad}}}"
+    if isinstance(value, list):
+        if all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in value):
+            return json.dumps(value, allow_nan=False)
+        if not value:
+            return "[]"
+        items = [f"{inner}{_json(v, depth + 1)}" for v in value]
+        return "[\n" + ",\n".join(items) + f"\n{pad}]"
+    return json.dumps(value, allow_nan=False)
+
+
+def _c_float(x) -> str:
+    return repr(float(x)) + "f"  # finite (checked): repr has a "." or an exponent
+
+
+def _c_args(args) -> str:
+    out = []
+    for a in args:
+        if isinstance(a, str):
+            out.append(a)
+        elif isinstance(a, tuple):
+            out.append("(const GLfloat[]){" + ", ".join(_c_float(x) for x in a) + "}")
+        elif isinstance(a, float):
+            out.append(_c_float(a))
+        else:
+            out.append(str(int(a)))
+    return ", ".join(out)
+
+
+def c_identifier(name: str, taken: set) -> str:
+    base = re.sub(r"[^0-9A-Za-z_]", "_", name) or "material"
+    if base[0].isdigit():
+        base = "_" + base
+    ident, i = base, 1
+    while ident in taken:
+        i += 1
+        ident = f"{base}_{i}"
+    taken.add(ident)
+    return ident
+
+
+def _c_string(s: str) -> str:
+    return '"' + s.replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+
+def to_c(doc, keep_strongest=False) -> str:
+    """A compilable C file of fixed-function calls (GL 1.x, with glClampColor from 3.0)."""
+    if len(doc["lights"]) > gl_export.MAX_GL_LIGHTS:
+        if not keep_strongest:
+            raise gl_export.ExportError(
+                "export", "lights", len(doc["lights"]),
+                "is more than OpenGL's 8 lights: the C form needs at most 8 (keep the 8 "
+                "strongest, or export JSON)")
+        doc = gl_export.strongest(doc)
+    lines = [
+        "/* OpenGL fixed-function lighting state, written by Classic Shading.",
+        f" * {doc['generator']}; frame: {doc['frame']}; axes: {doc['axes']}.",
+        " *",
+        " * Call classic_shading_lighting() once per frame with the projection set; it leaves",
+        " * GL_MODELVIEW holding the view matrix (world frame) or the identity (eye frame).",
+        " * Then, for each object: push the matrix, glMultMatrixf(model), call",
+        " * classic_shading_front_face(model) (a mirroring model matrix turns front faces",
+        " * clockwise), classic_shading_material(\"name\"), draw (normals as given; GL_NORMALIZE",
+        " * is on), pop.",
+    ]
+    lines += [f" * warning: {w}".replace("*/", "* /") for w in doc["warnings"]]
+    lines += [
+        " */",
+        "#define GL_GLEXT_PROTOTYPES 1",
+        "#include <GL/gl.h>",
+        "#include <GL/glext.h>",
+        "#include <string.h>",
+        "",
+    ]
+    if doc["camera"] is not None:
+        cam = doc["camera"]
+        for key in ("view_matrix", "projection_matrix"):
+            values = ", ".join(_c_float(x) for x in gl_export.column_major(cam[key]))
+            lines.append(f"/* {key.replace('_', ' ')}, column-major for glLoadMatrixf */")
+            lines.append(f"const GLfloat classic_shading_{key}[16] = {{{values}}};")
+        lines.append(f"const int classic_shading_resolution[2] = "
+                     f"{{{cam['resolution'][0]}, {cam['resolution'][1]}}};")
+        lines.append("")
+    lines.append("void classic_shading_lighting(void)\n{")
+    for name, args in gl_export.clamp_calls(True):
+        lines.append(f"    {name}({_c_args(args)});")
+    for name, args in gl_export.lighting_calls(doc):
+        lines.append(f"    {name}({_c_args(args)});")
+    lines.append("}\n")
+    lines += [
+        "void classic_shading_front_face(const GLfloat model[16])",
+        "{",
+        "    float det = model[0] * (model[5] * model[10] - model[9] * model[6])",
+        "              - model[4] * (model[1] * model[10] - model[9] * model[2])",
+        "              + model[8] * (model[1] * model[6] - model[5] * model[2]);",
+        "    glFrontFace(det < 0.0f ? GL_CW : GL_CCW);",
+        "}",
+        "",
+    ]
+    taken = set()
+    idents = []
+    for entry in doc["materials"]:
+        ident = c_identifier(entry["name"], taken)
+        idents.append((entry["name"], ident))
+        lines.append(f"/* material {entry['name']} */".replace("*/ */", "* / */"))
+        lines.append(f"void classic_shading_material_{ident}(void)\n{{")
+        for name, args in gl_export.material_calls(entry):
+            lines.append(f"    {name}({_c_args(args)});")
+        lines.append("}\n")
+    lines.append("/* Select a material by its Blender name; returns 0 if there is none. */")
+    lines.append("int classic_shading_material(const char *name)\n{")
+    for name, ident in idents:
+        lines.append(f"    if (strcmp(name, {_c_string(name)}) == 0) "
+                     f"{{ classic_shading_material_{ident}(); return 1; }}")
+    lines.append("    return 0;\n}")
+    return "\n".join(lines) + "\n"
+
+
+def _glsl_vec(v) -> str:
+    return f"vec{len(v)}(" + ", ".join(_glsl_float(x) for x in v) + ")"
+
+
+def _glsl_float(x) -> str:
+    r = repr(float(x))
+    return r if ("." in r or "e" in r) else r + ".0"
+
+
+GLSL_EMULATION = """
+// OpenGL 2.1 section 2.14.1, per fragment or per vertex, in eye space.
+// P: the point, n: its unit normal (eye space); returns the lit RGBA (clamped).
+vec4 classic_shading_lighting(vec3 P, vec3 n, ClassicMaterial m)
+{
+    vec3 v = classic_local_viewer ? normalize(-P) : vec3(0.0, 0.0, 1.0);
+    vec3 primary = m.emission.rgb + m.ambient.rgb * classic_light_model_ambient.rgb;
+    vec3 secondary = vec3(0.0);
+    for (int i = 0; i < CLASSIC_NUM_LIGHTS; ++i) {
+        vec4 pos = classic_light_position_eye(i);
+        vec3 l;
+        float att = 1.0;
+        if (pos.w != 0.0) {
+            vec3 d = pos.xyz / pos.w - P;
+            float dist = length(d);
+            l = d / max(dist, 1e-30);
+            vec3 k = classic_light_attenuation[i];
+            att = 1.0 / max(k.x + k.y * dist + k.z * dist * dist, 1e-30);
+        } else {
+            l = normalize(pos.xyz);
+        }
+        float spot = 1.0;
+        if (classic_light_spot_cutoff[i] != 180.0) {
+            float c = dot(-l, normalize(classic_light_spot_direction_eye(i)));
+            spot = c >= cos(radians(classic_light_spot_cutoff[i]))
+                ? pow(max(c, 0.0), classic_light_spot_exponent[i]) : 0.0;
+        }
+        float nl = max(dot(n, l), 0.0);
+        float f = nl > 0.0 ? 1.0 : 0.0;
+        vec3 h = normalize(l + v);
+        float s = m.shininess == 0.0 ? 1.0 : pow(max(dot(n, h), 0.0), m.shininess);
+        primary += att * spot * (m.ambient.rgb * classic_light_ambient[i].rgb
+                                 + nl * m.diffuse.rgb * classic_light_diffuse[i].rgb);
+        secondary += att * spot * f * s * m.specular.rgb * classic_light_specular[i].rgb;
+    }
+    vec3 c = classic_separate_specular
+        ? clamp(primary, 0.0, 1.0) + clamp(secondary, 0.0, 1.0) : primary + secondary;
+    return vec4(clamp(c, 0.0, 1.0), m.diffuse.a);
+}
+"""
+
+
+def to_glsl(doc) -> str:
+    """GLSL 1.20 constants of the same numbers, and a fixed-function emulation function."""
+    lights = doc["lights"]
+    n = max(len(lights), 1)
+    lm = doc["light_model"]
+    world = doc["frame"] == "world"
+    out = [
+        "// OpenGL fixed-function lighting state as GLSL 1.20 constants, written by "
+        "Classic Shading.",
+        f"// {doc['generator']}; frame: {doc['frame']}; axes: {doc['axes']}.",
+    ]
+    out += [f"// warning: {w}" for w in doc["warnings"]]
+    out.append(f"#define CLASSIC_NUM_LIGHTS {len(lights)}")
+
+    def array(name, typ, values):
+        if not values:
+            values = ["vec4(0.0)" if typ == "vec4" else "vec3(0.0)" if typ == "vec3" else "0.0"]
+        out.append(f"const {typ} {name}[{n}] = {typ}[{n}]({', '.join(values)});")
+
+    array("classic_light_ambient", "vec4", [_glsl_vec(e["ambient"]) for e in lights])
+    array("classic_light_diffuse", "vec4", [_glsl_vec(e["diffuse"]) for e in lights])
+    array("classic_light_specular", "vec4", [_glsl_vec(e["specular"]) for e in lights])
+    array("classic_light_position", "vec4", [_glsl_vec(e["position"]) for e in lights])
+    array("classic_light_spot_direction_", "vec3",
+          [_glsl_vec(e["spot_direction"]) for e in lights])
+    array("classic_light_spot_exponent", "float",
+          [_glsl_float(e["spot_exponent"]) for e in lights])
+    array("classic_light_spot_cutoff", "float", [_glsl_float(e["spot_cutoff"]) for e in lights])
+    array("classic_light_attenuation", "vec3", [_glsl_vec(
+        [e["constant_attenuation"], e["linear_attenuation"], e["quadratic_attenuation"]])
+        for e in lights])
+    out.append(f"const vec4 classic_light_model_ambient = {_glsl_vec(lm['ambient'])};")
+    out.append(f"const bool classic_local_viewer = {str(lm['local_viewer']).lower()};")
+    out.append(f"const bool classic_two_side = {str(lm['two_side']).lower()};")
+    out.append("const bool classic_separate_specular = "
+               f"{str(lm['color_control'] == 'SEPARATE_SPECULAR_COLOR').lower()};")
+    if doc["camera"] is not None:
+        cols = ", ".join(_glsl_float(x) for x in
+                         gl_export.column_major(doc["camera"]["view_matrix"]))
+        out.append(f"const mat4 classic_view_matrix = mat4({cols});")
+    else:
+        out.append("const mat4 classic_view_matrix = mat4(1.0);")
+    transform = "classic_view_matrix * " if world else ""
+    out.append("vec4 classic_light_position_eye(int i) { return "
+               f"{transform}classic_light_position[i]; }}")
+    out.append("vec3 classic_light_spot_direction_eye(int i) { return "
+               f"{'mat3(classic_view_matrix) * ' if world else ''}"
+               "classic_light_spot_direction_[i]; }")
+    out.append("struct ClassicMaterial { vec4 ambient; vec4 diffuse; vec4 specular; "
+               "vec4 emission; float shininess; };")
+    taken = set()
+    for e in doc["materials"]:
+        ident = c_identifier(e["name"], taken)
+        out.append(f"// material {e['name']}")
+        out.append(f"const ClassicMaterial classic_material_{ident} = ClassicMaterial("
+                   f"{_glsl_vec(e['ambient'])}, {_glsl_vec(e['diffuse'])}, "
+                   f"{_glsl_vec(e['specular'])}, {_glsl_vec(e['emission'])}, "
+                   f"{_glsl_float(min(e['shininess'], gl_export.GL_MAX_EXPONENT))});")
+    return "\n".join(out) + "\n" + GLSL_EMULATION
+
+
+WRITERS = {"json": to_json, "c": to_c, "glsl": to_glsl}

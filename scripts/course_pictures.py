@@ -1,0 +1,442 @@
+"""The course's pictures: flat, Gouraud and per-pixel shading side by side, a highlight that
+Gouraud misses, Mach bands with their intensity profile, perspective-correct against affine
+interpolation, and the three recipes for vertex normals.
+
+    python scripts/course_pictures.py [--out DIR]
+    blender -b --python scripts/course_pictures.py -- [--out DIR]
+
+Every picture is rendered by Cycles through the extension (one sample, float EXR read back)
+and written as an 8-bit PNG of the raw lit values, as an OpenGL framebuffer holds them (no
+colour management); the affine picture also uses the float64 reference renderer, since
+Blender cannot interpolate affinely. ``make_all(out_dir)`` returns (file name, caption) pairs.
+"""
+
+import argparse
+import math
+import os
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import classic_loader  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+BACKGROUND = np.array([0.10, 0.10, 0.12])  # behind the objects in the renders
+GAP = 4  # pixels between panels
+GAP_COLOR = np.array([1.0, 1.0, 1.0])
+PLOT_BG = np.array([1.0, 1.0, 1.0])
+AXIS = np.array([0.0, 0.0, 0.0])
+GRID = np.array([0.85, 0.85, 0.85])
+EDGE_MARK = np.array([0.62, 0.75, 0.95])
+PROFILE = np.array([0.85, 0.1, 0.1])
+MARK = np.array([1.0, 0.15, 0.15])
+AFFINE = np.array([0.1, 0.3, 0.9])
+DIFF_SCALE = 10.0  # the affine picture's difference is shown this many times larger
+
+
+# --- images: panels, layout and a tiny line plotter ----------------------------------------
+
+def _render_rgba(scene, size):
+    """Cycles' float render of ``scene`` at ``size`` (W, H) through the extension (the trees
+    and bakes brought up to date first): (H, W, 4) float64, top row first."""
+    import bpy
+
+    from classic_shading.addon import measure
+
+    bpy.ops.classic_shading.update_materials()
+    image = measure.render_exr(scene, engine="cycles", resolution=size).astype(np.float64)
+    if not np.isfinite(image).all():
+        raise SystemExit("course_pictures.py: error: a render holds NaN or infinity")
+    return image
+
+
+def _render(scene, size):
+    """The render's lit values (H, W, 3), over BACKGROUND where nothing was hit."""
+    image = _render_rgba(scene, size)
+    alpha = image[..., 3:4]
+    return image[..., :3] + (1.0 - alpha) * BACKGROUND
+
+
+def _over_background(result):
+    """A reference RenderResult's colours over BACKGROUND where no triangle was hit."""
+    return np.where(result.mask[..., None], result.color, BACKGROUND)
+
+
+def _hstack(panels, gap=GAP, color=GAP_COLOR):
+    h = max(p.shape[0] for p in panels)
+    out = []
+    for i, p in enumerate(panels):
+        if p.shape[0] < h:
+            pad = np.broadcast_to(color, (h - p.shape[0], p.shape[1], 3))
+            p = np.concatenate([p, pad], axis=0)
+        if i:
+            out.append(np.broadcast_to(color, (h, gap, 3)))
+        out.append(p)
+    return np.concatenate(out, axis=1)
+
+
+def _vstack(panels, gap=GAP, color=GAP_COLOR):
+    w = max(p.shape[1] for p in panels)
+    out = []
+    for i, p in enumerate(panels):
+        if p.shape[1] < w:
+            pad = np.broadcast_to(color, (p.shape[0], w - p.shape[1], 3))
+            p = np.concatenate([p, pad], axis=1)
+        if i:
+            out.append(np.broadcast_to(color, (gap, w, 3)))
+        out.append(p)
+    return np.concatenate(out, axis=0)
+
+
+def _frame(panel, width=1, color=AXIS):
+    """``panel`` with a thin border drawn on its outermost pixels."""
+    p = np.array(panel, dtype=np.float64)
+    p[:width], p[-width:], p[:, :width], p[:, -width:] = color, color, color, color
+    return p
+
+
+def _line(img, x0, y0, x1, y1, color, thick=1):
+    """Draw a line from (x0, y0) to (x1, y1) (pixels, x right, y down) into ``img``."""
+    h, w = img.shape[:2]
+    n = int(max(abs(x1 - x0), abs(y1 - y0)) * 2) + 2
+    t = np.linspace(0.0, 1.0, n)
+    xs = np.round(x0 + (x1 - x0) * t).astype(int)
+    ys = np.round(y0 + (y1 - y0) * t).astype(int)
+    r = thick // 2
+    for dy in range(-r, thick - r):
+        for dx in range(-r, thick - r):
+            x, y = xs + dx, ys + dy
+            ok = (x >= 0) & (x < w) & (y >= 0) & (y < h)
+            img[y[ok], x[ok]] = color
+
+
+def _plot(width, height, series, y_max=1.0, marks=()):
+    """A line plot: white ground, axes, grid lines at quarters of ``y_max``, light blue
+    vertical lines at the x positions in ``marks``. ``series``: (xs, ys, colour) with xs in
+    the plot's pixel columns (NaN in ys leaves a gap)."""
+    img = np.broadcast_to(PLOT_BG, (height, width, 3)).copy()
+    top, bottom = 6, height - 6
+    for q in (0.25, 0.5, 0.75, 1.0):
+        y = bottom - q * (bottom - top)
+        _line(img, 0, y, width - 1, y, GRID)
+    for x in marks:
+        _line(img, x, top, x, bottom, EDGE_MARK)
+    _line(img, 0, bottom, width - 1, bottom, AXIS)  # x axis: intensity 0
+    _line(img, 0, top, 0, bottom, AXIS)  # y axis
+    for k in range(1, 4):  # ticks on the y axis at quarters
+        y = bottom - k / 4 * (bottom - top)
+        _line(img, 0, y, 4, y, AXIS)
+    for xs, ys, color in series:
+        xs = np.asarray(xs, dtype=np.float64)
+        py = bottom - np.clip(np.asarray(ys, dtype=np.float64) / y_max, 0.0, 1.05) * \
+            (bottom - top)
+        for i in range(len(xs) - 1):
+            if np.isfinite(py[i]) and np.isfinite(py[i + 1]):
+                _line(img, xs[i], py[i], xs[i + 1], py[i + 1], np.asarray(color), thick=2)
+    return img
+
+
+def _ortho(scene, scale):
+    cam = scene.camera
+    cam.data.type = "ORTHO"
+    cam.data.ortho_scale = scale
+    return cam
+
+
+def _set_mode(materials, mode):
+    for mat in materials:
+        mat.classic_shading.mode = mode
+
+
+# --- the pictures ---------------------------------------------------------------------------
+
+def _light_for_highlight_at(point, normal, camera, distance):
+    """Where a point light must be for the specular peak (Blinn-Phong, local viewer) to fall
+    exactly at ``point`` of a surface with ``normal``: on the mirror image of the ray from the
+    camera, ``distance`` away."""
+    p, n, c = (np.asarray(a, dtype=np.float64) for a in (point, normal, camera))
+    n = n / np.linalg.norm(n)
+    v = (c - p) / np.linalg.norm(c - p)
+    reflected = 2.0 * np.dot(n, v) * n - v
+    return tuple(p + distance * reflected)
+
+
+def flat_gouraud_pixel(out_dir):
+    """1. One coarse sphere, one light, one shiny material: flat | Gouraud | per-pixel. The
+    light is placed for the highlight to peak at one vertex, so Gouraud shows it too (as a
+    polygon spread over the facets around that vertex)."""
+    import scenes
+
+    scenes.clear()
+    size = (240, 240)
+    scene = bpy_scene()
+    camera = (0.0, -6.0, 0.0)
+    scenes.add_camera(location=camera, lens=80.0, resolution=size)
+    mat = scenes.add_material("Shiny", use=True, ambient=(0.2, 0.2, 0.2, 1.0),
+                              diffuse=(0.75, 0.2, 0.12, 1.0), specular=(0.9, 0.9, 0.9, 1.0),
+                              shininess=25.0)
+    sphere = scenes.add_sphere(material=mat, segments=12, rings=8)
+    # the vertex nearest the upper left front, and the light that puts the peak there
+    want = np.array([-0.45, -0.75, 0.45])
+    verts = np.array([v.co for v in sphere.data.vertices])
+    vertex = verts[np.argmax(verts @ (want / np.linalg.norm(want)))]
+    scenes.add_light("Light", "POINT", _light_for_highlight_at(vertex, vertex, camera, 6.0))
+    scene.classic_shading.local_viewer = True
+    panels = []
+    for mode in ("flat", "gouraud", "pixel"):
+        _set_mode([mat], mode)
+        panels.append(_render(scene, size))
+    name = "flat_gouraud_pixel.png"
+    _write(out_dir, name, _hstack(panels))
+    return name, ("Flat | Gouraud | per-pixel (Phong) shading of one 12 x 8 UV sphere, one "
+                  "point light (its highlight peaks at a vertex), the same shiny material: "
+                  "one colour per facet, lit at its centre; colours lit at the vertices and "
+                  "interpolated, so the highlight becomes a polygon spread over the facets "
+                  "around that vertex; the normal interpolated and lit at every pixel, a "
+                  "small round highlight.")
+
+
+def highlight_missed(out_dir):
+    """2. A point light close above a big square, placed for the highlight to peak at the
+    square's centre: Gouraud on one quad lights only the four far corners and misses the
+    pool and the highlight; on 2 x 2 quads the centre vertex catches the highlight and
+    smears it over the four quads (a big diamond); per-pixel lights every pixel."""
+    import bpy
+    import scenes
+
+    scenes.clear()
+    size = (256, 192)
+    scene = bpy_scene()
+    camera = (0.0, -4.6, 3.4)
+    scenes.add_camera(location=camera, rotation=(math.radians(53.5), 0.0, 0.0),
+                      lens=30.0, resolution=size)
+    mat = scenes.add_material("Shiny Blue", use=True, ambient=(0.2, 0.2, 0.2, 1.0),
+                              diffuse=(0.3, 0.5, 1.0, 1.0), specular=(1.0, 1.0, 1.0, 1.0),
+                              shininess=80.0)
+    light = _light_for_highlight_at((0.0, 0.0, 0.0), (0.0, 0.0, 1.0), camera, 1.2)
+    scenes.add_light("Light", "POINT", light, quadratic_attenuation=0.2)
+    scene.classic_shading.local_viewer = True
+    panels = []
+    for cuts, mode in ((1, "gouraud"), (2, "gouraud"), (1, "pixel")):
+        for obj in [o for o in scene.objects if o.type == "MESH"]:
+            bpy.data.objects.remove(obj)
+        scenes.add_grid("Square", size=4.0, cuts=cuts, material=mat)
+        _set_mode([mat], mode)
+        panels.append(_render(scene, size))
+    name = "highlight_missed.png"
+    _write(out_dir, name, _hstack(panels))
+    return name, ("A point light close above a big shiny square, its highlight peaking at the "
+                  "square's centre: Gouraud on one quad (lit only at its four far corners: "
+                  "the bright pool and the highlight are missed) | Gouraud on 2 x 2 quads "
+                  "(the centre vertex catches the highlight, smeared over all four quads) | "
+                  "per-pixel on the one quad (the true pool and the small highlight).")
+
+
+def mach_bands(out_dir):
+    """3. A 12-sided cylinder under a sun, seen side-on (orthographic): flat, Gouraud and
+    per-pixel, each with its intensity along the middle row plotted below it."""
+    import scenes
+
+    scenes.clear()
+    size = (240, 160)
+    scene = bpy_scene()
+    scenes.add_camera(location=(0.0, -6.0, 0.0), resolution=size)
+    scale = 2.3
+    _ortho(scene, scale)
+    mat = scenes.add_material("Matte", use=True, ambient=(0.0, 0.0, 0.0, 1.0),
+                              diffuse=(0.9, 0.9, 0.9, 1.0), specular=(0.0, 0.0, 0.0, 1.0))
+    segments = 12
+    scenes.add_cylinder("Cylinder", radius=1.0, depth=3.0, segments=segments,
+                        rotation=(0.0, 0.0, math.pi / segments), material=mat, caps=None)
+    # a sun from the left front: light direction (-x, -y) towards the cylinder
+    scenes.add_light("Sun", "SUN", (0.0, 0.0, 5.0),
+                     rotation=(math.radians(90), 0.0, math.radians(-35)))
+    scene.classic_shading.ambient = (0.05, 0.05, 0.05, 1.0)
+    w, h = size
+    row = h // 2
+    # the vertical edges' x positions in pixels (orthographic: linear in x)
+    angles = [math.pi / segments + 2 * math.pi * i / segments for i in range(segments)]
+    marks = [(math.cos(a) / scale + 0.5) * w for a in angles if math.sin(a) < 0]
+    columns = []
+    for mode in ("flat", "gouraud", "pixel"):
+        _set_mode([mat], mode)
+        rgba = _render_rgba(scene, size)
+        img = rgba[..., :3] + (1.0 - rgba[..., 3:4]) * BACKGROUND
+        profile = np.where(rgba[row, :, 3] > 0.999, rgba[row, :, :3].mean(axis=1), np.nan)
+        shown = img.copy()
+        shown[row - 1:row + 1, :6] = MARK  # where the profile is read
+        shown[row - 1:row + 1, -6:] = MARK
+        plot = _plot(w, 120, [(np.arange(w), profile, PROFILE)], marks=marks)
+        columns.append(_vstack([shown, _frame(plot)], gap=2))
+    name = "mach_bands.png"
+    _write(out_dir, name, _hstack(columns))
+    return name, ("Mach bands on a 12-sided matte cylinder under a sun, orthographic side "
+                  "view: flat | Gouraud | per-pixel, each with the intensity along the "
+                  "marked middle row plotted below (0 to 1, grid at quarters; blue lines: "
+                  "the vertical edges). Flat is a staircase (jumps at the edges); Gouraud is "
+                  "continuous but piecewise linear, with a kink at every edge, which the eye "
+                  "still sees as bright and dark bands; per-pixel is smooth.")
+
+
+def perspective_vs_affine(out_dir):
+    """4. One big rectangle (two triangles) on the floor at a grazing angle, Gouraud, vertex
+    colours that differ strongly: Cycles' perspective-correct interpolation, the reference
+    renderer's affine one, and their difference x 10."""
+    import scenes
+
+    from classic_shading.addon import measure
+
+    scenes.clear()
+    size = (256, 144)
+    scene = bpy_scene()
+    scenes.add_camera(location=(0.0, -3.8, 1.5), rotation=(math.radians(71), 0.0, 0.0),
+                      lens=26.0, resolution=size)
+    mat = scenes.add_material("Floor", use=True, mode="gouraud", ambient=(0.0, 0.0, 0.0, 1.0),
+                              diffuse=(1.0, 1.0, 1.0, 1.0), specular=(0.0, 0.0, 0.0, 1.0))
+    # 4 wide, 10 deep
+    verts = [(-2.0, -1.0, 0.0), (2.0, -1.0, 0.0), (2.0, 9.0, 0.0), (-2.0, 9.0, 0.0)]
+    scenes.add_mesh("Floor", verts, [(0, 1, 2), (0, 2, 3)], material=mat)
+    # a warm light above the far edge, a cold one above the near edge: the far corners
+    # orange, the near ones blue, so the colour changes with depth only
+    scenes.add_light("Warm", "POINT", (0.0, 9.0, 1.5), diffuse=(1.6, 0.9, 0.15, 1.0),
+                     quadratic_attenuation=0.1)
+    scenes.add_light("Cold", "POINT", (0.0, -1.0, 1.5), diffuse=(0.15, 0.6, 1.6, 1.0),
+                     quadratic_attenuation=0.1)
+    scene.classic_shading.ambient = (0.0, 0.0, 0.0, 1.0)
+    cycles = _render(scene, size)
+    perspective = measure.reference_of(scene, interpolation="perspective")
+    affine = measure.reference_of(scene, interpolation="affine")
+    mask = perspective.mask
+    check = float(np.abs(cycles - perspective.color)[mask].max()) if mask.any() else 0.0
+    diff = np.abs(cycles - affine.color)
+    largest = float(diff[mask].max()) if mask.any() else 0.0
+    diff = np.where(mask[..., None], diff * DIFF_SCALE, BACKGROUND)
+    # the warm (red) channel up the middle column, from the near edge to the far edge
+    w, h = size
+    rows = np.nonzero(mask[:, w // 2])[0][::-1]
+    xs = np.linspace(4, w - 4, len(rows))
+    plot = _plot(w, h, [(xs, cycles[rows, w // 2, 0], PROFILE),
+                        (xs, affine.color[rows, w // 2, 0], AFFINE)])
+    name = "perspective_vs_affine.png"
+    _write(out_dir, name, _hstack([cycles, _over_background(affine), diff, _frame(plot)]))
+    return name, ("Gouraud colours on one big rectangle (two triangles) on the floor, seen at "
+                  "a grazing angle, a warm light above its far edge and a cold one above its "
+                  "near edge: perspective-correct interpolation (Cycles, what Blender does) | "
+                  "affine interpolation in screen space (the float64 reference renderer) | "
+                  f"|difference| x {DIFF_SCALE:g} (largest {largest:.2f}) | the red channel "
+                  "up the middle column, near edge left, far edge right (red: perspective, "
+                  "blue: affine). Affine puts halfway in colour halfway up the screen, "
+                  "dragging the far colour towards the viewer; perspective keeps it halfway "
+                  f"in depth, high up. (Cycles against the perspective reference: max "
+                  f"{check:.1e}.)")
+
+
+def _wireframe(scene, obj, image, color=(1.0, 1.0, 1.0)):
+    """``image`` with the edges of ``obj``'s polygons that face the camera drawn on it."""
+    from bpy_extras.object_utils import world_to_camera_view
+
+    cam = scene.camera
+    h, w = image.shape[:2]
+    out = np.array(image, dtype=np.float64)
+    M = obj.matrix_world
+    eye = cam.matrix_world.translation
+    points = []
+    for v in obj.data.vertices:
+        q = world_to_camera_view(scene, cam, M @ v.co)
+        points.append((q.x * w, (1.0 - q.y) * h))
+    normal_matrix = M.to_3x3().inverted().transposed()
+    for poly in obj.data.polygons:
+        centre = M @ poly.center
+        if (normal_matrix @ poly.normal).dot(centre - eye) >= 0.0:
+            continue  # faces away
+        loop = list(poly.vertices)
+        for a, b in zip(loop, loop[1:] + loop[:1]):
+            _line(out, *points[a], *points[b], np.asarray(color))
+    return out
+
+
+def vertex_normals(out_dir):
+    """5. A low-poly cylinder whose caps are triangle fans from one rim vertex and whose
+    sides are split into two triangles each, shaded per pixel with the vertex normals of
+    Blender, the plain average, area and angle weights; its triangles drawn first."""
+    import scenes
+
+    scenes.clear()
+    size = (200, 240)
+    scene = bpy_scene()
+    scenes.add_camera(location=(0.0, -7.5, 5.0), rotation=(math.radians(58), 0.0, 0.0),
+                      lens=82.0, resolution=size)
+    mat = scenes.add_material("Shiny", use=True, mode="pixel", ambient=(0.2, 0.2, 0.2, 1.0),
+                              diffuse=(0.3, 0.65, 0.3, 1.0), specular=(0.8, 0.8, 0.8, 1.0),
+                              shininess=20.0)
+    cylinder = scenes.add_cylinder("Cylinder", radius=1.0, depth=2.4, segments=8,
+                                   material=mat, caps="RIM_FAN", side_triangles=False,
+                                   rotation=(0.0, 0.0, math.radians(-112.5)))
+    scenes.add_light("Light", "POINT", (-2.5, -3.5, 5.0))
+    scene.classic_shading.local_viewer = True
+    panels = []
+    for method in ("BLENDER", "AVERAGE", "AREA", "ANGLE"):
+        mat.classic_shading.vertex_normals = method
+        panels.append(_render(scene, size))
+    mesh = _wireframe(scene, cylinder, 0.35 * panels[0] + 0.65 * BACKGROUND)
+    name = "vertex_normals.png"
+    _write(out_dir, name, _hstack([mesh] + panels))
+    return name, ("One 8-sided cylinder, its sides split into two triangles each and its caps "
+                  "fanned from one rim vertex (its triangles drawn first), shaded per pixel "
+                  "with the vertex normals computed four ways: Blender's own | plain average "
+                  "of the facet normals | weighted by facet area | weighted by corner angle. "
+                  "Average and area depend on how the caps are cut into triangles (the fan's "
+                  "vertex leans up); angle weighting does not, and is what Blender does.")
+
+
+# --- driver ---------------------------------------------------------------------------------
+
+def bpy_scene():
+    import bpy
+
+    return bpy.context.scene
+
+
+def _write(out_dir, name, image):
+    import png
+
+    png.write_png(os.path.join(out_dir, name), image)
+
+
+PICTURES = (flat_gouraud_pixel, highlight_missed, mach_bands, perspective_vs_affine,
+            vertex_normals)
+
+
+def make_all(out_dir):
+    """Make every picture in ``out_dir``; returns [(file name, caption)] in course order.
+    Clears the current Blender file (each picture builds its own scene)."""
+    classic_loader.ensure_registered()
+    import scenes
+
+    os.makedirs(out_dir, exist_ok=True)
+    made = [picture(out_dir) for picture in PICTURES]
+    scenes.clear()
+    return made
+
+
+def parse(argv):
+    p = argparse.ArgumentParser(prog="course_pictures.py", description=__doc__.split("\n\n")[0])
+    p.add_argument("--out", default=os.path.join(classic_loader.ROOT, "out", "course"),
+                   help="folder for the PNGs (default: out/course)")
+    return p.parse_args(argv)
+
+
+def main(argv=None):
+    args = parse(classic_loader.script_args(argv))
+    classic_loader.ensure_registered()
+    out = os.path.abspath(args.out)
+    start = time.perf_counter()
+    made = make_all(out)
+    for name, caption in made:
+        print(f"{os.path.join(out, name)}\n    {caption}")
+    print(f"course_pictures.py: {len(made)} pictures in {time.perf_counter() - start:.1f} s")
+
+
+if __name__ == "__main__":
+    classic_loader.run_main(main)

@@ -1,0 +1,64 @@
+"""Export a scene's classic lighting as OpenGL fixed-function state.
+
+    python scripts/export_gl.py SCENE.blend --output FILE [--form json|c|glsl]
+        [--frame eye|world] [--axes blender|gl] [--keep-strongest]
+    blender -b SCENE.blend --python scripts/export_gl.py -- --output FILE [options]
+
+The file is written whole or not at all; warnings (what was approximated or left out) go to
+stderr. Exits non-zero with a one-line message naming the object and value on bad input.
+"""
+
+import argparse
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import classic_loader  # noqa: E402
+
+
+def parse(argv):
+    p = argparse.ArgumentParser(prog="export_gl.py", description=__doc__.split("\n\n")[0])
+    p.add_argument("scene", nargs="?", help="the .blend file (omit under blender -b FILE)")
+    p.add_argument("--output", required=True, help="the file to write")
+    p.add_argument("--form", choices=("json", "c", "glsl"),
+                   help="default: from the output's extension (.json, .c, .glsl), else json")
+    p.add_argument("--frame", choices=("eye", "world"), default="world")
+    p.add_argument("--axes", choices=("blender", "gl"), default="blender")
+    p.add_argument("--keep-strongest", action="store_true",
+                   help="C form: keep the 8 strongest lights instead of refusing more")
+    args = p.parse_args(argv)
+    if args.form is None:
+        ext = os.path.splitext(args.output)[1].lower()
+        args.form = {".c": "c", ".glsl": "glsl", ".frag": "glsl", ".vert": "glsl"}.get(ext,
+                                                                                      "json")
+    return args
+
+
+def main(argv=None):
+    args = parse(classic_loader.script_args(argv))
+    import bpy
+
+    if args.scene:
+        if not os.path.isfile(args.scene):
+            raise SystemExit(f"export_gl.py: error: no such file: {args.scene}")
+        bpy.ops.wm.open_mainfile(filepath=os.path.abspath(args.scene), load_ui=False)
+    elif not bpy.data.filepath:
+        raise SystemExit("export_gl.py: error: give SCENE.blend (or run under blender -b FILE)")
+    classic_loader.ensure_registered()
+    from classic_shading.addon import gl_io
+    from classic_shading.addon.lighting.state import StateError
+
+    try:
+        doc = gl_io.export_file(bpy.context.scene, os.path.abspath(args.output),
+                                form=args.form, frame=args.frame, axes=args.axes,
+                                keep_strongest=args.keep_strongest)
+    except (StateError, OSError) as exc:
+        raise SystemExit(f"export_gl.py: error: nothing written: {exc}") from None
+    for w in doc["warnings"]:
+        print(f"export_gl.py: warning: {w}", file=sys.stderr)
+    print(f"export_gl.py: wrote {args.output} ({len(doc['lights'])} lights, "
+          f"{len(doc['materials'])} materials)")
+
+
+if __name__ == "__main__":
+    classic_loader.run_main(main)
