@@ -69,8 +69,12 @@ def parse(argv):
     return args
 
 
+_T0 = time.perf_counter()
+
+
 def log(message):
-    print(f"bench.py: {message}", file=sys.stderr, flush=True)
+    print(f"bench.py: [{time.perf_counter() - _T0:5.0f} s] {message}", file=sys.stderr,
+          flush=True)
 
 
 # --- the machine --------------------------------------------------------------------------
@@ -379,6 +383,7 @@ def main(argv=None):
         scene, obj, mat, lights = build_scene(side)
         build_s = time.perf_counter() - t0
         view_layer = bpy.context.view_layer
+        log("update_materials operator (tree + one bake)")
         t0 = time.perf_counter()
         bpy.ops.classic_shading.update_materials()
         op_s = time.perf_counter() - t0
@@ -518,6 +523,7 @@ def cycles_section(args, scene, obj, mat, view_layer, ours_s, bake_mod, render_s
     V = len(mesh.vertices)
     ours, domain = read_colors(mesh, bake_mod.GOURAUD)  # the last bake of section 1
     mat.classic_shading.mode = "pixel"
+    log("section 2: the per-pixel tree (update_materials operator)")
     bpy.ops.classic_shading.update_materials()  # the per-pixel tree; no bake in pixel mode
     render_setup.configure(scene, "cycles", None, 1, exr=True)
     scene.render.bake.target = "VERTEX_COLORS"
@@ -545,13 +551,16 @@ def cycles_section(args, scene, obj, mat, view_layer, ours_s, bake_mod, render_s
     small.data.materials.append(mat)
     scene.collection.objects.link(small)
     prepare(small)
+    obj.hide_render = True  # else Cycles syncs (and builds the BVH of) the big mesh too
     warm_s, _ = timed(cycles_bake, 1)
+    obj.hide_render = False
     small_mesh = small.data
     bpy.data.objects.remove(small)
     bpy.data.meshes.remove(small_mesh)
     prepare(obj)
     log(f"section 2: Cycles' bake x {args.cycles_repeat}, {V:,} vertices")
     cyc_s, cyc_times = timed(cycles_bake, args.cycles_repeat)
+    log("section 2: comparing")
     theirs, _ = read_colors(mesh, "bench_cycles")
     if domain == "CORNER":
         theirs = theirs[corner_vertices(mesh)]
@@ -593,8 +602,11 @@ def scaling_section(args, scene, obj, mat, lights, view_layer, update, main_cell
             runs = 1
         else:
             runs = min(args.repeat, 3)
-        mesh = obj.data if len(obj.data.vertices) == side * side else \
-            replace_mesh(obj, mat, side)
+        if len(obj.data.vertices) == side * side:
+            mesh = obj.data
+        else:
+            log(f"section 3: building the {side * side:,}-vertex grid")
+            mesh = replace_mesh(obj, mat, side)
         V = len(mesh.vertices)
         for count in LIGHT_COUNTS:
             if V == main_V and count == MAIN_LIGHTS:

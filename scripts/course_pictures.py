@@ -32,7 +32,7 @@ EDGE_MARK = np.array([0.62, 0.75, 0.95])
 PROFILE = np.array([0.85, 0.1, 0.1])
 MARK = np.array([1.0, 0.15, 0.15])
 AFFINE = np.array([0.1, 0.3, 0.9])
-DIFF_SCALE = 10.0  # the affine picture's difference is shown this many times larger
+DIFF_SCALE = 4.0
 
 
 # --- images: panels, layout and a tiny line plotter ----------------------------------------
@@ -189,19 +189,18 @@ def flat_gouraud_pixel(out_dir):
         panels.append(_render(scene, size))
     name = "flat_gouraud_pixel.png"
     _write(out_dir, name, _hstack(panels))
-    return name, ("Flat | Gouraud | per-pixel (Phong) shading of one 12 x 8 UV sphere, one "
-                  "point light (its highlight peaks at a vertex), the same shiny material: "
-                  "one colour per facet, lit at its centre; colours lit at the vertices and "
-                  "interpolated, so the highlight becomes a polygon spread over the facets "
-                  "around that vertex; the normal interpolated and lit at every pixel, a "
-                  "small round highlight.")
+    return name, ("Flat | Gouraud | per-pixel (Phong) shading of a 12 x 8 UV sphere, one point "
+                  "light, one shiny material. Flat: one colour per facet. Gouraud: lit at the "
+                  "vertices, colours interpolated; the highlight (placed on a vertex) spreads "
+                  "into a polygon over the facets around it. Per-pixel: normals "
+                  "interpolated, lit at every pixel; a small round highlight.")
 
 
 def highlight_missed(out_dir):
     """2. A point light close above a big square, placed for the highlight to peak at the
     square's centre: Gouraud on one quad lights only the four far corners and misses the
     pool and the highlight; on 2 x 2 quads the centre vertex catches the highlight and
-    smears it over the four quads (a big diamond); per-pixel lights every pixel."""
+    smears it over the four quads; per-pixel lights every pixel."""
     import bpy
     import scenes
 
@@ -227,10 +226,10 @@ def highlight_missed(out_dir):
     name = "highlight_missed.png"
     _write(out_dir, name, _hstack(panels))
     return name, ("A point light close above a big shiny square, its highlight peaking at the "
-                  "square's centre: Gouraud on one quad (lit only at its four far corners: "
-                  "the bright pool and the highlight are missed) | Gouraud on 2 x 2 quads "
-                  "(the centre vertex catches the highlight, smeared over all four quads) | "
-                  "per-pixel on the one quad (the true pool and the small highlight).")
+                  "square's centre. Gouraud on one quad: lit only at the four far corners, "
+                  "pool and highlight missed. Gouraud on 2 x 2 quads: the centre vertex "
+                  "catches the highlight and smears it over all four quads. Per-pixel on the "
+                  "one quad: the true pool and small highlight.")
 
 
 def mach_bands(out_dir):
@@ -249,7 +248,7 @@ def mach_bands(out_dir):
     segments = 12
     scenes.add_cylinder("Cylinder", radius=1.0, depth=3.0, segments=segments,
                         rotation=(0.0, 0.0, math.pi / segments), material=mat, caps=None)
-    # a sun from the left front: light direction (-x, -y) towards the cylinder
+    # a sun shining from the left front (its direction +0.57 x +0.82 y)
     scenes.add_light("Sun", "SUN", (0.0, 0.0, 5.0),
                      rotation=(math.radians(90), 0.0, math.radians(-35)))
     scene.classic_shading.ambient = (0.05, 0.05, 0.05, 1.0)
@@ -271,18 +270,17 @@ def mach_bands(out_dir):
         columns.append(_vstack([shown, _frame(plot)], gap=2))
     name = "mach_bands.png"
     _write(out_dir, name, _hstack(columns))
-    return name, ("Mach bands on a 12-sided matte cylinder under a sun, orthographic side "
-                  "view: flat | Gouraud | per-pixel, each with the intensity along the "
-                  "marked middle row plotted below (0 to 1, grid at quarters; blue lines: "
-                  "the vertical edges). Flat is a staircase (jumps at the edges); Gouraud is "
-                  "continuous but piecewise linear, with a kink at every edge, which the eye "
-                  "still sees as bright and dark bands; per-pixel is smooth.")
+    return name, ("Mach bands: a 12-sided matte cylinder under a sun, orthographic side view; "
+                  "flat | Gouraud | per-pixel, each with the intensity along the row marked "
+                  "red plotted below (0 to 1, grid at quarters; blue: the vertical edges). "
+                  "Flat: a staircase. Gouraud: continuous but piecewise linear, a kink at "
+                  "every edge, still seen as light and dark bands. Per-pixel: smooth.")
 
 
 def perspective_vs_affine(out_dir):
     """4. One big rectangle (two triangles) on the floor at a grazing angle, Gouraud, vertex
     colours that differ strongly: Cycles' perspective-correct interpolation, the reference
-    renderer's affine one, and their difference x 10."""
+    renderer's affine one, their difference x DIFF_SCALE, and a profile up the middle."""
     import scenes
 
     from classic_shading.addon import measure
@@ -320,16 +318,15 @@ def perspective_vs_affine(out_dir):
                         (xs, affine.color[rows, w // 2, 0], AFFINE)])
     name = "perspective_vs_affine.png"
     _write(out_dir, name, _hstack([cycles, _over_background(affine), diff, _frame(plot)]))
-    return name, ("Gouraud colours on one big rectangle (two triangles) on the floor, seen at "
-                  "a grazing angle, a warm light above its far edge and a cold one above its "
-                  "near edge: perspective-correct interpolation (Cycles, what Blender does) | "
-                  "affine interpolation in screen space (the float64 reference renderer) | "
-                  f"|difference| x {DIFF_SCALE:g} (largest {largest:.2f}) | the red channel "
-                  "up the middle column, near edge left, far edge right (red: perspective, "
-                  "blue: affine). Affine puts halfway in colour halfway up the screen, "
-                  "dragging the far colour towards the viewer; perspective keeps it halfway "
-                  f"in depth, high up. (Cycles against the perspective reference: max "
-                  f"{check:.1e}.)")
+    print(f"course_pictures.py: affine picture: Cycles against the perspective reference: "
+          f"max {check:.1e}; perspective against affine: max {largest:.3f}")
+    return name, ("Perspective-correct | affine Gouraud interpolation on one big rectangle "
+                  "(two triangles) on the floor at a grazing angle, far corners orange, near "
+                  "ones blue: Cycles (what Blender does) | the float64 reference renderer, "
+                  f"affine in screen space | |difference| x {DIFF_SCALE:g} (largest "
+                  f"{largest:.2f}) | the red channel up the middle column, near to far (red: "
+                  "perspective, blue: affine). Affine puts the colour's halfway point half "
+                  "way up the screen, dragging the far colour towards the viewer.")
 
 
 def _wireframe(scene, obj, image, color=(1.0, 1.0, 1.0)):
@@ -357,9 +354,9 @@ def _wireframe(scene, obj, image, color=(1.0, 1.0, 1.0)):
 
 
 def vertex_normals(out_dir):
-    """5. A low-poly cylinder whose caps are triangle fans from one rim vertex and whose
-    sides are split into two triangles each, shaded per pixel with the vertex normals of
-    Blender, the plain average, area and angle weights; its triangles drawn first."""
+    """5. A low-poly cylinder (side quads, caps cut into triangle fans from one rim vertex)
+    shaded per pixel with the vertex normals of Blender, the plain average, area and angle
+    weights; its polygons drawn first."""
     import scenes
 
     scenes.clear()
@@ -382,12 +379,11 @@ def vertex_normals(out_dir):
     mesh = _wireframe(scene, cylinder, 0.35 * panels[0] + 0.65 * BACKGROUND)
     name = "vertex_normals.png"
     _write(out_dir, name, _hstack([mesh] + panels))
-    return name, ("One 8-sided cylinder, its sides split into two triangles each and its caps "
-                  "fanned from one rim vertex (its triangles drawn first), shaded per pixel "
-                  "with the vertex normals computed four ways: Blender's own | plain average "
-                  "of the facet normals | weighted by facet area | weighted by corner angle. "
-                  "Average and area depend on how the caps are cut into triangles (the fan's "
-                  "vertex leans up); angle weighting does not, and is what Blender does.")
+    return name, ("Vertex normals of one 8-sided cylinder whose caps are fanned from one rim "
+                  "vertex (its polygons drawn first), shaded per pixel: Blender's own | plain "
+                  "average of the facet normals | area-weighted | angle-weighted. Average and "
+                  "area weights depend on how the caps are cut into triangles, so the fan's "
+                  "vertex leans up; angle weights do not, and match Blender's.")
 
 
 # --- driver ---------------------------------------------------------------------------------

@@ -6,7 +6,7 @@ float64 reference, and write the pictures and the report into out/.
 
 Writes out/demo.blend, out/demo.exr, out/demo.png (the lit values as an OpenGL
 framebuffer holds them), out/demo_compare.png (render | reference | error x 1000) and
-out/demo_report.md.
+out/demo_report.md, and the course's pictures into out/course/ (scripts/course_pictures.py).
 """
 
 import argparse
@@ -84,6 +84,14 @@ def main(argv=None):
     for label, f in rows:
         report.append(f"| {label} | {f.pixels} | {f.max_abs:.2e} | {f.rmse:.2e} |")
     report += ["", "Picture: `demo.png`; render | reference | error x 1000: `demo_compare.png`.", ""]
+    import course_pictures
+
+    t0 = time.perf_counter()
+    pictures = course_pictures.make_all(os.path.join(out, "course"))
+    report += [f"## The course's pictures ({time.perf_counter() - t0:.1f} s)", ""]
+    for name, caption in pictures:
+        report += [f"- `course/{name}`: {caption}"]
+    report.append("")
     with open(os.path.join(out, "demo_report.md"), "w") as fh:
         fh.write("\n".join(report))
     print("\n".join(report))

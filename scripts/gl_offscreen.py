@@ -306,8 +306,14 @@ def _make_context():
             "gl_offscreen first (or set PYOPENGL_PLATFORM=egl)")
     if wanted == "egl":
         try:
-            ctx, previous = _Egl.get().create_context()
-            _gl()  # PyOpenGL on the egl platform, now that a context exists
+            egl = _Egl.get()
+            ctx, previous = egl.create_context()
+            try:
+                _gl()  # PyOpenGL on the egl platform, now that a context exists
+            except Exception as exc:  # noqa: BLE001
+                egl.destroy_context(ctx, previous)
+                raise OffscreenUnavailable(
+                    f"cannot import OpenGL.GL (PyOpenGL): {type(exc).__name__}: {exc}") from None
             _state["platform"] = "egl"
             return "egl", ctx, previous
         except OffscreenUnavailable as exc:

@@ -141,11 +141,14 @@ def ours(module_name):
 
 
 def state():
-    handlers = [fn.__module__ for name in ("depsgraph_update_post", "load_post")
+    handlers = [fn.__module__ for name in ("depsgraph_update_post", "load_post",
+                                           "frame_change_post", "render_pre")
                 for fn in getattr(bpy.app.handlers, name)]
     return {
         "enabled": key in bpy.context.preferences.addons,
-        "operators": sorted(dir(bpy.ops.classic_shading)),
+        "operators": sorted(dir(bpy.ops.classic_shading)) + sorted(
+            f"{group}.{name}" for group in ("export_scene", "import_scene")
+            for name in dir(getattr(bpy.ops, group)) if name == "classic_gl_lighting"),
         "owners": [t for t in ("Scene", "Light", "Material")
                    if hasattr(getattr(bpy.types, t), "classic_shading")],
         "handlers": sorted(m for m in handlers if ours(m)),
@@ -202,7 +205,9 @@ def test_installs_enables_and_disables(package, tmp_path):
     assert facts["addon_keys"] == [key], output
     enabled = facts["enabled"]
     assert enabled["enabled"], output
-    assert enabled["operators"] == ["add_node_groups", "update_materials"], output
+    assert enabled["operators"] == ["add_node_groups", "bake_gouraud", "update_materials",
+                                    "export_scene.classic_gl_lighting",
+                                    "import_scene.classic_gl_lighting"], output
     assert enabled["owners"] == ["Scene", "Light", "Material"], output
     assert enabled["handlers"], output
     # Loaded from the installed copy under the temporary user folder, not from the checkout.

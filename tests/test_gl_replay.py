@@ -1,0 +1,171 @@
+"""Blender's flat and Gouraud renders against real fixed-function OpenGL (Mesa), and the
+exported C form run as a C program against gl_replay.py.
+
+The export is what a GL programmer gets; replaying it in OpenGL and comparing with Cycles'
+EXR proves that the two agree. Target: 2/255 over pixels not on a triangle edge.
+"""
+
+import math
+import struct
+import subprocess
+
+import numpy as np
+import pytest
+
+import gl_offscreen  # noqa: F401  (first: it picks PyOpenGL's platform)
+import gl_replay
+import scenes
+from classic_shading.addon import gl_io, measure
+from classic_shading.addon.lighting import gl_import
+
+OK, WHY = gl_offscreen.available()
+pytestmark = pytest.mark.skipif(not OK, reason=f"no OpenGL: {WHY}")
+TOL = 2.0 / 255.0
+
+
+def replayed(scene, frame="world", axes="blender"):
+    text, _ = gl_io.export_text(scene, frame=frame, axes=axes)
+    doc = gl_import.parse(text)
+    w, h = doc["camera"]["resolution"]
+    info = {}
+    return gl_replay.replay(doc, gl_replay.scene_draws(scene, doc), w, h, info), doc, info
+
+
+def compare(scene, label, frame="world", axes="blender", min_pixels=500):
+    import bpy
+
+    m = measure.measure(scene)
+    image, _, info = replayed(scene, frame, axes)
+    sel = m.off_edges & (image[..., 3] > 0.5)
+    d = np.abs(image[..., :3] - m.image[..., :3])[sel]
+    print(f"\n{label} (bpy {bpy.app.version_string}, {info['GL_RENDERER']}): max "
+          f"{d.max():.3g} = {d.max() * 255:.3f}/255 over {sel.sum()} px")
+    assert sel.sum() > min_pixels
+    assert np.isfinite(image).all()
+    assert d.max() <= TOL
+    return m, image
+
+
+def lit_scene(mode, **model):
+    scene = scenes.coarse_sphere_scene(mode, flat_rule="PROVOKING")
+    for key, value in model.items():
+        setattr(scene.classic_shading, key, value)
+    return scene
+
+
+CASES = {
+    "three light types, local viewer": {},
+    "infinite viewer": {"local_viewer": False},
+    "two-sided": {"two_side": True},
+    "separate specular": {"color_control": "SEPARATE_SPECULAR_COLOR"},
+}
+
+
+@pytest.mark.parametrize("mode", ["gouraud", "flat"])
+@pytest.mark.parametrize("case", list(CASES))
+def test_blender_equals_opengl(bpy_clean, mode, case):
+    scene = lit_scene(mode, **CASES[case])
+    bpy_clean.ops.classic_shading.update_materials()
+    compare(scene, f"{mode}, {case}")
+
+
+def test_spot_cone_edge_and_attenuation(bpy_clean):
+    scene = lit_scene("gouraud")
+    bpy = bpy_clean
+    for name in ("Sun", "Point"):
+        bpy.data.objects.remove(bpy.data.objects[name])
+    spot = bpy.data.objects["Spot"]
+    spot.location = (0.0, -3.0, 0.0)
+    spot.rotation_euler = (math.radians(90), 0.0, 0.0)  # straight at the sphere
+    spot.data.spot_size = math.radians(24)  # the cone's edge crosses the sphere
+    spot.data.classic_shading.quadratic_attenuation = 0.05
+    spot.data.classic_shading.linear_attenuation = 0.2
+    bpy.ops.classic_shading.update_materials()
+    compare(scene, "spot cone edge with attenuation")
+
+
+def test_eye_frame_and_gl_axes_replay_the_same(bpy_clean):
+    scene = lit_scene("gouraud")
+    bpy_clean.ops.classic_shading.update_materials()
+    world, _, _ = replayed(scene)
+    eye, _, _ = replayed(scene, frame="eye", axes="gl")
+    assert np.abs(world - eye).max() <= 1e-5
+
+
+def _geometry_file(path, doc, draws):
+    with open(path, "wb") as f:
+        f.write(struct.pack("<i", len(draws)))
+        for model, groups in draws:
+            f.write(np.asarray(model, np.float32).T.tobytes())
+            f.write(struct.pack("<i", len(groups)))
+            for entry, positions, normals in groups:
+                name = entry["name"].encode()
+                f.write(struct.pack("<i", len(name)) + name)
+                f.write(struct.pack("<i", len(positions)))
+                f.write(np.asarray(positions, np.float32).tobytes())
+                f.write(np.asarray(normals, np.float32).tobytes())
+
+
+@pytest.mark.parametrize("frame", ["world", "eye"])
+def test_c_form_draws_what_gl_replay_draws(bpy_clean, tmp_path, frame):
+    scene = lit_scene("gouraud", two_side=True)
+    bpy_clean.ops.classic_shading.update_materials()
+    text, _ = gl_io.export_text(scene, form="c", frame=frame)
+    (tmp_path / "state.c").write_text(text)
+    harness = str(__import__("pathlib").Path(__file__).with_name("gl_c_harness.c"))
+    exe = tmp_path / "harness"
+    build = subprocess.run(["cc", "-std=c99", "-O1", harness, str(tmp_path / "state.c"),
+                            "-lEGL", "-lGL", "-o", str(exe)], capture_output=True, text=True)
+    assert build.returncode == 0, build.stderr
+    image, doc, _ = replayed(scene, frame)
+    w, h = doc["camera"]["resolution"]
+    _geometry_file(tmp_path / "geometry.bin", doc, gl_replay.scene_draws(scene, doc))
+    run = subprocess.run([str(exe), str(tmp_path / "geometry.bin"), str(tmp_path / "out.raw"),
+                          str(w), str(h)], capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stderr
+    c_image = np.fromfile(tmp_path / "out.raw", np.float32).reshape(h, w, 4)
+    diff = float(np.abs(c_image - image).max())
+    print(f"\nC form ({frame} frame) as a C program against gl_replay.py: max {diff:.3g}")
+    assert (c_image[..., 3] > 0.5).sum() > 500
+    assert diff <= 1e-6
+
+
+def test_gl_replay_script(bpy_clean, tmp_path):
+    import sys
+
+    scene = lit_scene("flat")
+    bpy_clean.ops.classic_shading.update_materials()
+    blend, state = tmp_path / "s.blend", tmp_path / "s.json"
+    bpy_clean.ops.wm.save_as_mainfile(filepath=str(blend))
+    gl_io.export_file(scene, str(state))
+    root = __import__("pathlib").Path(__file__).parents[1]
+    out = tmp_path / "gl.exr"
+    r = subprocess.run([sys.executable, str(root / "scripts" / "gl_replay.py"), str(blend),
+                        str(state), "--output", str(out)], capture_output=True, text=True,
+                       timeout=300)
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert "llvmpipe" in r.stdout or "Mesa" in r.stdout or "softpipe" in r.stdout, r.stdout
+    gl_img = measure.read_exr(out)
+    m = measure.measure(scene)
+    sel = m.off_edges & (gl_img[..., 3] > 0.5)
+    assert np.abs(gl_img[..., :3] - m.image[..., :3])[sel].max() <= TOL
+
+
+@pytest.mark.parametrize("two_side", [False, True])
+@pytest.mark.parametrize("mode", ["gouraud", "flat"])
+def test_back_faces_in_opengl(bpy_clean, two_side, mode):
+    scenes.clear()
+    scenes.add_camera(location=(0.0, -4.0, 0.0), resolution=(128, 128))
+    mat = scenes.add_material("Matte", use=True, mode=mode, flat_rule="PROVOKING",
+                              diffuse=(0.9, 0.6, 0.3, 1.0), specular=(0.5, 0.5, 0.5, 1.0),
+                              shininess=8.0)
+    grid = scenes.add_grid("Sheet", size=1.6, cuts=3, material=mat)
+    grid.rotation_euler = (math.radians(-90), 0.3, 0.0)  # its back towards the camera
+    scenes.add_light("Lamp", "POINT", (0.5, -2.0, 0.8), linear_attenuation=0.1)
+    scene = bpy_clean.context.scene
+    scene.classic_shading.two_side = two_side
+    scene.classic_shading.local_viewer = True
+    bpy_clean.ops.classic_shading.update_materials()
+    m, _ = compare(scene, f"back faces, {mode}, two_side={two_side}", min_pixels=1000)
+    lit = float(m.image[..., 0][m.covered].mean())
+    assert (lit > 0.3) if two_side else (lit < 0.25)
