@@ -58,6 +58,8 @@ class NodeBackend(FoldingBackend):
         self.version = version
         self.made = []  # nodes in creation order, for the layout
         self.depth = {}
+        self.frames = []  # (frame node, the nodes made inside it)
+        self._frame = None
 
     # --- making nodes -----------------------------------------------------------------------
     def node(self, bl_idname, label="", inputs=(), **props):
@@ -74,6 +76,8 @@ class NodeBackend(FoldingBackend):
                 depth = max(depth, self.depth.get(value.socket.node.name, 0) + 1)
         self.depth[node.name] = depth
         self.made.append(node)
+        if self._frame is not None:
+            self._frame[1].append(node)
         return node
 
     def feed(self, sock, value):
@@ -87,6 +91,7 @@ class NodeBackend(FoldingBackend):
 
     def _vmath(self, op, a, b=None, s=None, out="Vector"):
         node = self.node("ShaderNodeVectorMath", operation=op)
+        node.label = MATH_LABELS.get(op, "")
         pairs = [(socket_by_id(node.inputs, "Vector"), a)]
         if b is not None:
             pairs.append((socket_by_id(node.inputs, "Vector_001"), b))
@@ -97,6 +102,7 @@ class NodeBackend(FoldingBackend):
 
     def _math(self, op, a, b=None, clamp=False):
         node = self.node("ShaderNodeMath", operation=op, use_clamp=clamp)
+        node.label = MATH_LABELS.get(op, "")
         pairs = [(socket_by_id(node.inputs, "Value"), a)]
         if b is not None:
             pairs.append((socket_by_id(node.inputs, "Value_001"), b))
@@ -115,6 +121,20 @@ class NodeBackend(FoldingBackend):
         if kind_of(a) == "V" or kind_of(b) == "V":
             return self._vmath(vop, a, b)
         return self._math(sop, a, b)
+
+    # --- frames: one per light, labelled with its type and the terms it contributes --------
+    def begin_light(self, plan):
+        self.end_light()
+        frame = self.tree.nodes.new("NodeFrame")
+        frame.name = f"{PREFIX}{plan.light.name} frame"
+        frame.label = light_label(plan)
+        frame.label_size = 14
+        self._frame = (frame, [])
+
+    def end_light(self):
+        if self._frame is not None:
+            self.frames.append(self._frame)
+            self._frame = None
 
     # --- the operations ---------------------------------------------------------------------
     def _add(self, a, b):
@@ -200,13 +220,48 @@ class NodeBackend(FoldingBackend):
 
     # --- layout -----------------------------------------------------------------------------
     def layout(self, x0=0.0, y0=0.0, dx=220.0, dy=-170.0):
-        """Left to right by dependency depth, one column per depth."""
-        rows = {}
-        for node in self.made:
-            d = self.depth.get(node.name, 0)
-            row = rows.get(d, 0)
-            rows[d] = row + 1
-            node.location = (x0 + d * dx, y0 + row * dy)
+        """Left to right by dependency depth, one column per depth; each light's nodes in a
+        band of rows of their own, inside their frame."""
+        self.end_light()
+        framed = {n.name: i for i, (_, nodes) in enumerate(self.frames) for n in nodes}
+        bands = [[n for n in self.made if framed.get(n.name) is None]] + \
+            [nodes for _, nodes in self.frames]
+        top = y0
+        for band in bands:
+            rows = {}
+            for node in band:
+                d = self.depth.get(node.name, 0)
+                row = rows.get(d, 0)
+                rows[d] = row + 1
+                node.location = (x0 + d * dx, top + row * dy)
+            top += (max(rows.values(), default=0) + 1) * dy
+        for frame, nodes in self.frames:
+            for node in nodes:
+                location = node.location.copy()
+                node.parent = frame
+                node.location = location
+
+
+MATH_LABELS = {
+    "DOT_PRODUCT": "dot", "NORMALIZE": "normalize", "LENGTH": "length", "SCALE": "scale",
+    "ADD": "+", "SUBTRACT": "-", "MULTIPLY": "x", "DIVIDE": "/", "POWER": "pow",
+    "MAXIMUM": "max", "MINIMUM": "min", "GREATER_THAN": "> (f)", "LESS_THAN": "<",
+    "COSINE": "cos",
+}
+
+
+def light_label(plan) -> str:
+    """What a light contributes, in the equation's words: 'Spot "Key": att spot (ambient +
+    diffuse + Blinn-Phong specular)'."""
+    light = plan.light
+    kind = {"DIRECTIONAL": "Directional", "POINT": "Point", "SPOT": "Spot"}[light.type]
+    if light.source_type == "AREA":
+        kind = "Area (as spot)"
+    terms = [t for t, on in (("ambient", any(plan.ambient)), ("diffuse", plan.diffuse),
+                             ("specular", plan.specular)) if on]
+    factors = [f for f, on in (("att", plan.attenuated), ("spot", plan.cone)) if on]
+    body = " + ".join(terms) or "nothing"
+    return f'{kind} "{light.name}": {" ".join(factors) + " " if factors else ""}({body})'
 
 
 VERSION_KEY = "classic_shading_version"

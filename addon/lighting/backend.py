@@ -135,6 +135,13 @@ class FoldingBackend:
         """A named term: a plain call here; the node backend makes a node group of it."""
         return fn(self, *args)
 
+    def begin_light(self, plan):
+        """The values made from here on belong to ``plan``'s light (the node backend frames
+        them); nothing to do for arrays."""
+
+    def end_light(self):
+        """No light's values follow."""
+
 
 def _zero(x) -> bool:
     if isinstance(x, tuple):

@@ -207,6 +207,7 @@ def shade(B, state: LightingState, material: Material, surface: Surface, full: b
 
     for plan in plan_material(state, material, full):
         light = plan.light
+        B.begin_light(plan)  # the node backend frames each light's nodes
         l, att, spot = _light_geometry(B, plan, surface.P)
         weight = B.mul(att, spot)
 
@@ -226,6 +227,7 @@ def shade(B, state: LightingState, material: Material, surface: Surface, full: b
                 terms = B.add(terms, spec)
         primary = B.add(primary, B.scale(terms, weight))
 
+    B.end_light()
     if not separate:
         return primary, None
     return primary, secondary
