@@ -16,6 +16,12 @@ def _changed(self, context):
     live.request_rebuild()
 
 
+def _look_changed(self, context):
+    from . import look
+
+    look.apply(context.scene if context and context.scene else None, self)
+
+
 def _rgba(name, default, description):
     return FloatVectorProperty(
         name=name, description=description, size=4, subtype="COLOR", default=default,
@@ -104,6 +110,13 @@ class ClassicSceneSettings(bpy.types.PropertyGroup):
     clamp: BoolProperty(
         name="Clamp", default=True, update=_changed,
         description="Clamp colours to [0, 1] as fixed-function OpenGL does (off: HDR)")
+    opengl_look: BoolProperty(
+        name="OpenGL Look", default=False, update=_look_changed,
+        description="Show and save 8-bit images as a fixed-function OpenGL program writes "
+                    "its framebuffer: the lit values as they are (Raw view, no look, no "
+                    "exposure, no dither). EXR files stay scene-linear either way")
+    saved_view: bpy.props.StringProperty(options={"HIDDEN"},
+                                         description="The view settings before the look")
 
 
 CLASSES = (ClassicLightSettings, ClassicMaterialSettings, ClassicSceneSettings)

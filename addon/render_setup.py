@@ -36,11 +36,8 @@ def configure(scene, engine="cycles", resolution=None, samples=1, exr=True):
     render.film_transparent = True
     render.use_compositing = False
     render.use_sequencer = False
-    black_world(scene)
-    scene.view_settings.view_transform = "Standard"
-    scene.view_settings.look = "None"
-    scene.view_settings.exposure = 0.0
-    scene.view_settings.gamma = 1.0
+    black_world(scene)  # the view settings are the file's (or the OpenGL look's): EXRs
+    # hold scene-linear values whatever they are
     if engine == "cycles":
         render.engine = "CYCLES"
         c = scene.cycles

@@ -82,7 +82,8 @@ class CLASSIC_SHADING_PT_scene(bpy.types.Panel):
         cs = context.scene.classic_shading
         layout = self.layout
         layout.use_property_split = True
-        for key in ("ambient", "local_viewer", "two_side", "color_control", "clamp"):
+        for key in ("ambient", "local_viewer", "two_side", "color_control", "clamp",
+                    "opengl_look"):
             layout.prop(cs, key)
         row = layout.row()
         row.operator("classic_shading.update_materials", icon="FILE_REFRESH").scope = "ALL"

@@ -26,6 +26,9 @@ def parse(argv):
     p.add_argument("--resolution", nargs=2, type=int, metavar=("W", "H"))
     p.add_argument("--samples", type=int, default=1, help="samples per pixel (default 1)")
     p.add_argument("--output", required=True, help="OUT.exr (float) or OUT.png (8-bit)")
+    p.add_argument("--look", choices=("opengl", "file"), default="file",
+                   help="opengl: save 8-bit images as an OpenGL framebuffer holds them "
+                        "(the scene's OpenGL Look, for this render); file: as the file says")
     p.add_argument("--lighting", metavar="STATE.json",
                    help="apply an OpenGL lighting file first (replacing the scene's lights)")
     args = p.parse_args(argv)
@@ -72,6 +75,8 @@ def main(argv=None):
         raise SystemExit(f"render.py: error: {exc}") from None
     if not done:
         print("render.py: warning: no classic materials in this scene", file=sys.stderr)
+    if args.look == "opengl":
+        scene.classic_shading.opengl_look = True
     output = os.path.abspath(args.output)
     os.makedirs(os.path.dirname(output), exist_ok=True)
     render_setup.configure(scene, args.engine, args.resolution, args.samples,
