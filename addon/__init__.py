@@ -5,7 +5,7 @@ Imported lazily, so that ``addon.lighting`` (pure numpy) can be used without Ble
 
 import importlib
 
-MODULES = ("properties", "operators", "io_operators", "ui", "live")
+MODULES = ("preferences", "properties", "operators", "io_operators", "ui", "live")
 
 
 def _modules():

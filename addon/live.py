@@ -65,6 +65,10 @@ def request_rebuild():
     global _timer_pending
     if _suspend:
         return
+    from . import preferences
+
+    if not bpy.app.background and not preferences.get().auto_refresh:
+        return
     if bpy.app.background:
         refresh_now()
     elif not _timer_pending:

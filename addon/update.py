@@ -67,16 +67,22 @@ def update_materials(scene, targets=None, view_layer=None, warnings=None):
     wanted = {m.name: m for m in current}
     wanted.update({m.name: m for m in targets})
     mats = [wanted[k] for k in sorted(wanted)]
-    gathered = gather_mod.gather(scene, view_layer, materials=mats)  # validates
+    from . import preferences
+
+    changed = [m for m in targets if not m.classic_shading.use]
+    before = {m.name: m.classic_shading.mode for m in changed}
     with live.suspended():
-        changed = [m for m in targets if not m.classic_shading.use]
-        for mat in changed:
+        for mat in changed:  # made classic now: in the preferred mode, unless one was chosen
             mat.classic_shading.use = True
+            if mat.classic_shading.mode == "pixel":
+                mat.classic_shading.mode = preferences.get().default_mode
         try:
+            gathered = gather_mod.gather(scene, view_layer, materials=mats)  # validates
             bakes = plan_bakes(scene, gathered, view_layer, force=True, warnings=warnings)
         except Exception:
             for mat in changed:  # refused: leave the materials as they were
                 mat.classic_shading.use = False
+                mat.classic_shading.mode = before[mat.name]
             raise
         for mat in targets:
             full = mat.classic_shading.full_tree

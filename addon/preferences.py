@@ -1,0 +1,47 @@
+"""The extension's preferences: the mode new classic materials start in, and whether the
+trees and bakes follow the scene by themselves."""
+
+import bpy
+from bpy.props import BoolProperty, EnumProperty
+
+ROOT = __package__.rsplit(".", 1)[0]  # the extension's module (bl_ext.<repo>.classic_shading)
+
+
+class ClassicShadingPreferences(bpy.types.AddonPreferences):
+    bl_idname = ROOT
+
+    default_mode: EnumProperty(
+        name="Default Shading", default="pixel",
+        description="The mode a material starts in when it is made classic",
+        items=[("pixel", "Per-Pixel (Phong)", ""), ("gouraud", "Gouraud", ""),
+               ("flat", "Flat", "")])
+    auto_refresh: BoolProperty(
+        name="Automatic Re-Bake", default=True,
+        description="Regenerate classic trees and re-bake Gouraud and flat lighting when the "
+                    "scene changes. Off: only the Update and Bake buttons do (background "
+                    "renders and farms still bring everything up to date before each frame)")
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        layout.prop(self, "default_mode")
+        layout.prop(self, "auto_refresh")
+
+
+class _Defaults:
+    default_mode = "pixel"
+    auto_refresh = True
+
+
+def get():
+    """The preferences, or their defaults when the extension runs from a checkout."""
+    addon = bpy.context.preferences.addons.get(ROOT) if bpy.context.preferences else None
+    return addon.preferences if addon is not None and addon.preferences else _Defaults
+
+
+def register():
+    bpy.utils.register_class(ClassicShadingPreferences)
+
+
+def unregister():
+    bpy.utils.unregister_class(ClassicShadingPreferences)
