@@ -107,6 +107,10 @@ def _on_render_pre(scene, *_args):
     interface a render runs in a job thread, where data must not change; there the
     depsgraph handler has already refreshed."""
     if bpy.app.background:
+        # An animation render evaluates its own depsgraph: bring the scene's objects to this
+        # frame first (matrix_world and all), or the bake would light the previous frame.
+        with suspended():
+            scene.frame_set(scene.frame_current, subframe=scene.frame_subframe)
         refresh_now([scene])
 
 

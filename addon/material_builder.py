@@ -130,6 +130,30 @@ def _geometry_surface(B, two_side):
     return Surface(P=P, n=front, v=v, backfacing=None)
 
 
+GOURAUD_LABEL = "Gouraud colours are baked by Classic Shading: see this note"
+GOURAUD_NOTE = (
+    "Gouraud shading: the colours are lit per vertex by the Classic Shading extension and "
+    "baked into the mesh's colour attribute 'classic_shading_gouraud'; this tree only "
+    "interpolates them.\n"
+    "With the extension: they re-bake by themselves when a light, the camera, a classic "
+    "setting or the mesh changes, and before every frame of a render (blender -b -f / -a).\n"
+    "Without it (or with auto-run off and no extension): they stay as last baked. Moving "
+    "lights, the camera and animation are not followed. Per-pixel and flat materials follow "
+    "them either way (drivers).\n")
+NOTE_TEXT = "Classic Shading - Gouraud.txt"
+
+
+def _note_text():
+    import bpy
+
+    text = bpy.data.texts.get(NOTE_TEXT)
+    if text is None:
+        text = bpy.data.texts.new(NOTE_TEXT)
+    if text.as_string() != GOURAUD_NOTE:
+        text.from_string(GOURAUD_NOTE)
+    return text
+
+
 def _attribute(B, name, output="Vector", label=""):
     node = B.node("ShaderNodeAttribute", label=label or name, attribute_type="GEOMETRY",
                   attribute_name=name)
@@ -206,6 +230,11 @@ def build_material_tree(mat, gathered, version, full=False):
     two_side = state.light_model.two_side
     if material.mode == "gouraud":
         color = _gouraud_color(B, state)
+        note = B.node("NodeFrame", label=GOURAUD_LABEL)
+        note.label_size = 12
+        note.text = _note_text()
+        note.shrink = False
+        note.width, note.height = 420.0, 160.0
     else:
         if material.mode == "flat":
             surface = _flat_surface(B, sources, two_side, state.light_model.local_viewer)

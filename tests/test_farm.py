@@ -1,0 +1,127 @@
+"""A saved file on a render farm: a fresh process per frame (as Flamenco runs
+``blender -b file.blend -f N``), auto-exec off and on, the extension absent or present.
+
+Per-pixel and flat trees follow animated lights by themselves (drivers); Gouraud colours
+re-bake per frame when the extension is present, also in an animation render."""
+
+import math
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+import pytest
+
+import scenes
+from classic_shading.addon import measure, render_setup
+from classic_shading.addon.material_builder import GOURAUD_LABEL, GOURAUD_NOTE
+
+ROOT = __import__("pathlib").Path(__file__).parents[1]
+
+FRAME = textwrap.dedent("""
+    import sys
+    with_extension, autoexec = sys.argv[4] == "1", sys.argv[5] == "1"
+    if with_extension:
+        sys.path.insert(0, sys.argv[6])
+        import classic_loader
+        classic_loader.ensure_registered()
+    import bpy
+    bpy.context.preferences.filepaths.use_scripts_auto_execute = autoexec
+    bpy.ops.wm.open_mainfile(filepath=sys.argv[1], load_ui=False)
+    assert with_extension == hasattr(bpy.types.Scene, "classic_shading")
+    scene = bpy.context.scene
+    if sys.argv[2] == "all":  # blender -b file.blend -a
+        scene.render.filepath = sys.argv[3]
+        bpy.ops.render.render(animation=True)
+    else:                      # blender -b file.blend -f N
+        scene.frame_set(int(sys.argv[2]))
+        scene.render.filepath = sys.argv[3]
+        bpy.ops.render.render(write_still=True)
+    import os
+    sys.stdout.flush()
+    os._exit(0)
+""")
+
+
+def run_frame(blend, frame, out, extension=False, autoexec=False):
+    r = subprocess.run([sys.executable, "-c", FRAME, str(blend), str(frame), str(out),
+                        "1" if extension else "0", "1" if autoexec else "0",
+                        str(ROOT / "scripts")], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
+
+
+def animated_scene(bpy, mode):
+    scene = scenes.coarse_sphere_scene(mode, flat_rule="PROVOKING")
+    scene.frame_start, scene.frame_end = 1, 3
+    point = bpy.data.objects["Point"]
+    for frame, loc in ((1, (2.0, -2.5, 1.5)), (3, (-2.0, -2.0, -1.0))):
+        point.location = loc
+        point.keyframe_insert("location", frame=frame)
+    sun = bpy.data.objects["Sun"]
+    for frame, rot in ((1, (0.7, -0.5, 0.0)), (3, (-0.4, 0.9, 0.2))):
+        sun.rotation_euler = rot
+        sun.keyframe_insert("rotation_euler", frame=frame)
+    bpy.ops.classic_shading.update_materials()
+    render_setup.configure(scene, "cycles")
+    return scene
+
+
+def error(bpy, scene, image, frame, mode):
+    scene.frame_set(frame)
+    ref = measure.reference_of(scene)
+    mask = (ref.triangle_interior() if mode != "pixel" else ref.interior()) & \
+        (image[..., 3] > 0.999)
+    assert mask.sum() > 500
+    return float(np.abs(image[..., :3] - ref.color)[mask].max())
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("mode", ["pixel", "flat"])
+def test_without_the_extension_frames_follow_the_lights(bpy_clean, tmp_path, mode):
+    bpy = bpy_clean
+    scene = animated_scene(bpy, mode)
+    blend = tmp_path / "farm.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(blend))
+    tol = 3e-4 if mode == "pixel" else 1e-4
+    seen = []
+    for frame, autoexec in ((1, False), (2, False), (3, False), (2, True)):
+        out = tmp_path / f"f{frame}_{int(autoexec)}.exr"
+        run_frame(blend, frame, out, extension=False, autoexec=autoexec)
+        image = measure.read_exr(out)
+        err = error(bpy, scene, image, frame, mode)
+        seen.append(image)
+        print(f"\n{mode}, extension absent, frame {frame}, auto-exec "
+              f"{'on' if autoexec else 'off'}: max error {err:.3g}")
+        assert err <= tol
+    assert np.abs(seen[0] - seen[2]).max() > 0.05  # the frames really differ
+    assert np.abs(seen[1] - seen[3]).max() <= 1e-6  # -y and -Y render the same
+
+
+@pytest.mark.slow
+def test_gouraud_rebakes_per_frame_with_the_extension(bpy_clean, tmp_path):
+    bpy = bpy_clean
+    scene = animated_scene(bpy, "gouraud")
+    tree = bpy.data.materials["Shiny"].node_tree
+    note = next(n for n in tree.nodes if n.bl_idname == "NodeFrame" and n.label == GOURAUD_LABEL)
+    assert note.text.as_string() == GOURAUD_NOTE and "Without it" in GOURAUD_NOTE
+    scene.frame_set(1)
+    blend = tmp_path / "farm.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(blend))
+    for frame in (1, 3):
+        out = tmp_path / f"g{frame}.exr"
+        run_frame(blend, frame, out, extension=True)
+        err = error(bpy, scene, measure.read_exr(out), frame, "gouraud")
+        print(f"\nGouraud, extension present, fresh process, frame {frame}: max error {err:.3g}")
+        assert err <= 1e-4
+    # blender -b -a: one process renders every frame
+    run_frame(blend, "all", tmp_path / "anim_####", extension=True)
+    for frame in (1, 2, 3):
+        image = measure.read_exr(tmp_path / f"anim_{frame:04d}.exr")
+        err = error(bpy, scene, image, frame, "gouraud")
+        print(f"Gouraud, animation render, frame {frame}: max error {err:.3g}")
+        assert err <= 1e-4
+    # without the extension the colours stay as baked (frame 1): said in the tree's note
+    out = tmp_path / "absent3.exr"
+    run_frame(blend, 3, out, extension=False)
+    stale = measure.read_exr(out)
+    assert error(bpy, scene, stale, 1, "gouraud") <= 1e-4
