@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from .gl_export import SCHEMA, TO_GL, VERSION
-from .state import StateError
+from .state import MAX_COLOR, MAX_COORDINATE, StateError
 
 MAX_BYTES = 16 * 1024 * 1024  # a lighting state is kilobytes; refuse anything absurd
 TOP_REQUIRED = ("schema", "version", "frame", "axes", "light_model", "lights", "materials")
@@ -139,7 +139,7 @@ def parse(text, max_bytes=MAX_BYTES):
     _keys(lm, "light_model", (), MODEL_OPTIONAL)
     for k, v in MODEL_OPTIONAL.items():
         lm.setdefault(k, v)
-    lm["ambient"] = _vector(lm["ambient"], "light_model.ambient", 4)
+    lm["ambient"] = _vector(lm["ambient"], "light_model.ambient", 4, -MAX_COLOR, MAX_COLOR)
     _bool(lm["local_viewer"], "light_model.local_viewer")
     _bool(lm["two_side"], "light_model.two_side")
     _choice(lm["color_control"], "light_model.color_control",
@@ -157,6 +157,10 @@ def parse(text, max_bytes=MAX_BYTES):
     warnings = doc.get("warnings", [])
     if not isinstance(warnings, list) or not all(isinstance(w, str) for w in warnings):
         _fail("warnings", warnings, "is not a list of strings")
+    for i, g in enumerate(to_world(doc)):  # where the lights land in Blender
+        if g["location"] is not None and not np.all(np.abs(g["location"]) <= MAX_COORDINATE):
+            _fail(f"lights[{i}] ({g['name']}).position", doc["lights"][i]["position"],
+                  f"puts the light more than {MAX_COORDINATE:g} from the origin")
     return doc
 
 
@@ -178,8 +182,8 @@ def _light(e, p, names, indices):
             _fail(f"{p}.gl_light", e["gl_light"], "is used by two lights")
         indices.add(e["gl_light"])
     for k in ("ambient", "diffuse", "specular"):
-        e[k] = _vector(e[k], f"{p}.{k}", 4)
-    e["position"] = _vector(e["position"], f"{p}.position", 4)
+        e[k] = _vector(e[k], f"{p}.{k}", 4, -MAX_COLOR, MAX_COLOR)
+    e["position"] = _vector(e["position"], f"{p}.position", 4, -MAX_COORDINATE, MAX_COORDINATE)
     w = e["position"][3]
     if e["type"] == "DIRECTIONAL":
         if w != 0.0:
@@ -190,7 +194,7 @@ def _light(e, p, names, indices):
         _fail(f"{p}.position[3]", w, f"must not be 0 for a {e['type']} light")
     if e["spot_direction"] is None:
         e["spot_direction"] = [0.0, 0.0, -1.0]
-    e["spot_direction"] = _vector(e["spot_direction"], f"{p}.spot_direction", 3)
+    e["spot_direction"] = _vector(e["spot_direction"], f"{p}.spot_direction", 3, -1e18, 1e18)
     if not any(e["spot_direction"]):
         _fail(f"{p}.spot_direction", e["spot_direction"], "is a zero direction")
     e["spot_exponent"] = _number(e["spot_exponent"], f"{p}.spot_exponent", 0.0, 128.0)
@@ -202,7 +206,7 @@ def _light(e, p, names, indices):
     if e["type"] != "SPOT" and e["spot_cutoff"] != 180.0:
         _fail(f"{p}.spot_cutoff", e["spot_cutoff"], f"must be 180 for a {e['type']} light")
     for k in ("constant_attenuation", "linear_attenuation", "quadratic_attenuation"):
-        e[k] = _number(e[k], f"{p}.{k}", 0.0)
+        e[k] = _number(e[k], f"{p}.{k}", 0.0, 3.4e38)  # float32, as Blender stores it
     _choice(e["fixed_to"], f"{p}.fixed_to", ("world", "camera"))
 
 
@@ -216,8 +220,8 @@ def _material(e, p, names):
     names.add(e["name"])
     p = f"{p} ({e['name']})"
     for k in ("ambient", "diffuse", "specular", "emission"):
-        e[k] = _vector(e[k], f"{p}.{k}", 4)
-    e["shininess"] = _number(e["shininess"], f"{p}.shininess", 0.0)
+        e[k] = _vector(e[k], f"{p}.{k}", 4, -MAX_COLOR, MAX_COLOR)
+    e["shininess"] = _number(e["shininess"], f"{p}.shininess", 0.0, 3.4e38)
     _choice(e["shade_model"], f"{p}.shade_model", ("FLAT", "SMOOTH"))
     _choice(e["specular_model"], f"{p}.specular_model", ("PHONG", "BLINN_PHONG"))
     if e["mode"] is None:

@@ -156,6 +156,8 @@ class LightingState:
 
 
 def _finite(owner, key, value):
+    if isinstance(value, (str, bytes, bool)) or value is None:
+        raise StateError(owner, key, value, "is not a number")
     try:
         ok = math.isfinite(float(value))
     except (TypeError, ValueError):

@@ -1,0 +1,236 @@
+"""Property-based tests (hypothesis): random and hostile values and files never crash,
+never reach a file as NaN or infinity, and always give a message that names the culprit.
+
+The counts tried are printed (run with -s)."""
+
+import copy
+import json
+import math
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from classic_shading.addon.lighting import gl_export, gl_import, gl_writers
+from classic_shading.addon.lighting.state import (Camera, Light, LightingState, LightModel,
+                                                  Material, StateError)
+
+COUNTS = {}
+FAST = settings(max_examples=1500, deadline=None,
+                suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+
+hostile_float = st.one_of(
+    st.floats(allow_nan=True, allow_infinity=True, width=64),
+    st.sampled_from([0.0, -0.0, 1e-45, 1e-30, 1e30, 3.4e38, -1.0, 128.0, 180.0, 90.0]))
+hostile_value = st.one_of(hostile_float, st.none(), st.text(max_size=5), st.booleans(),
+                          st.integers(-10, 10),
+                          st.lists(hostile_float, min_size=0, max_size=6).map(tuple))
+good_rgba = st.tuples(*[st.floats(0, 4)] * 3, st.just(1.0))
+
+
+def _count(name):
+    COUNTS[name] = COUNTS.get(name, 0) + 1
+
+
+@FAST
+@given(key=st.sampled_from(["ambient", "diffuse", "specular", "position", "direction",
+                            "spot_direction", "spot_cutoff", "spot_exponent",
+                            "constant_attenuation", "linear_attenuation",
+                            "quadratic_attenuation", "type", "fixed_to", "name"]),
+       value=hostile_value)
+def test_validator_names_the_light_and_key(key, value):
+    _count("validator: hostile light values")
+    light = Light("Lamp", "SPOT", spot_cutoff=30.0)
+    setattr(light, key, value)
+    try:
+        LightingState([light], [Material("M")]).validate()
+    except StateError as exc:
+        message = str(exc)
+        assert message.startswith(("Lamp:", "<unnamed light>:")) or key == "name", message
+        assert key in message, message
+    except Exception as exc:  # anything else is a crash
+        pytest.fail(f"{type(exc).__name__}: {exc} for {key}={value!r}")
+
+
+@FAST
+@given(key=st.sampled_from(["emission", "ambient", "diffuse", "specular", "shininess",
+                            "specular_model", "mode", "flat_rule", "vertex_normals"]),
+       value=hostile_value)
+def test_validator_names_the_material_and_key(key, value):
+    _count("validator: hostile material values")
+    mat = Material("Paint")
+    setattr(mat, key, value)
+    try:
+        LightingState([], [mat]).validate()
+    except StateError as exc:
+        assert str(exc).startswith("Paint:") and key in str(exc), str(exc)
+    except Exception as exc:
+        pytest.fail(f"{type(exc).__name__}: {exc} for {key}={value!r}")
+
+
+def _valid_doc():
+    return {"schema": "classic-shading.gl-lighting", "version": 1, "frame": "world",
+            "axes": "blender", "camera": None,
+            "light_model": {"ambient": [0.2, 0.2, 0.2, 1.0]},
+            "lights": [{"name": "L", "type": "SPOT", "ambient": [0, 0, 0, 1],
+                        "diffuse": [1, 1, 1, 1], "specular": [1, 1, 1, 1],
+                        "position": [0, -3, 1, 1], "spot_direction": [0, 1, 0],
+                        "spot_cutoff": 30, "spot_exponent": 2}],
+            "materials": [{"name": "M", "shininess": 10}]}
+
+
+def _paths(doc, prefix=()):
+    if isinstance(doc, dict):
+        for k, v in doc.items():
+            yield prefix + (k,)
+            yield from _paths(v, prefix + (k,))
+    elif isinstance(doc, list):
+        for i, v in enumerate(doc):
+            yield prefix + (i,)
+            yield from _paths(v, prefix + (i,))
+
+
+ALL_PATHS = list(_paths(_valid_doc()))
+json_value = st.recursive(
+    st.one_of(st.none(), st.booleans(), st.integers(-2**40, 2**40),
+              st.floats(allow_nan=False, allow_infinity=False), st.text(max_size=8)),
+    lambda children: st.one_of(st.lists(children, max_size=4),
+                               st.dictionaries(st.text(max_size=6), children, max_size=4)),
+    max_leaves=12)
+
+
+@FAST
+@given(path=st.sampled_from(ALL_PATHS), action=st.sampled_from(["replace", "delete", "add"]),
+       value=json_value)
+def test_importer_refuses_mutated_files_by_key(path, action, value):
+    _count("importer: mutated files")
+    doc = _valid_doc()
+    parent = doc
+    for p in path[:-1]:
+        parent = parent[p]
+    last = path[-1]
+    if action == "replace":
+        parent[last] = value
+    elif action == "delete":
+        if isinstance(parent, list):
+            parent.pop(last)
+        else:
+            del parent[last]
+    else:
+        target = parent[last]
+        if isinstance(target, dict):
+            target["extra_key"] = value
+        elif isinstance(target, list):
+            target.append(value)
+    text = json.dumps(doc)
+    try:
+        parsed = gl_import.parse(text)
+    except gl_import.ImportError_ as exc:
+        assert exc.key, str(exc)
+        return
+    except Exception as exc:
+        pytest.fail(f"{type(exc).__name__}: {exc}\n{text}")
+    gl_export.check_finite(parsed)  # whatever it accepts is finite
+
+
+@FAST
+@given(st.binary(max_size=200))
+def test_importer_refuses_garbage(data):
+    _count("importer: random bytes")
+    try:
+        gl_import.parse(data)
+    except gl_import.ImportError_:
+        pass
+    except Exception as exc:
+        pytest.fail(f"{type(exc).__name__}: {exc} for {data!r}")
+
+
+def _camera():
+    M = ((1.0, 0.0, 0.0, 0.0), (0.0, 0.0, -1.0, -6.0), (0.0, 1.0, 0.0, 0.0), (0, 0, 0, 1.0))
+    return Camera("Camera", M, (-0.36, 0.36, -0.36, 0.36), (64, 64))
+
+
+finite = st.floats(-1e6, 1e6)
+unit_ish = st.tuples(finite, finite, finite).filter(lambda v: math.hypot(*v) > 1e-3)
+
+
+@st.composite
+def states(draw):
+    lights = []
+    for i in range(draw(st.integers(0, 10))):
+        kind = draw(st.sampled_from(["DIRECTIONAL", "POINT", "SPOT"]))
+        light = Light(f"L{i}", kind, ambient=draw(good_rgba), diffuse=draw(good_rgba),
+                      specular=draw(good_rgba), position=draw(st.tuples(finite, finite, finite)),
+                      direction=draw(unit_ish), spot_direction=draw(unit_ish),
+                      constant_attenuation=draw(st.floats(0, 10)),
+                      linear_attenuation=draw(st.floats(0, 10)),
+                      quadratic_attenuation=draw(st.floats(0, 10)))
+        if kind == "SPOT":
+            light.spot_cutoff = draw(st.one_of(st.floats(0, 90), st.just(90.0)))
+            light.spot_exponent = draw(st.floats(0, 1e4))
+        lights.append(light)
+    materials = [Material(f"M{i}", diffuse=draw(good_rgba), specular=draw(good_rgba),
+                          shininess=draw(st.floats(0, 1e7)),
+                          mode=draw(st.sampled_from(["flat", "gouraud", "pixel"])),
+                          specular_model=draw(st.sampled_from(["PHONG", "BLINN_PHONG"])))
+                 for i in range(draw(st.integers(0, 3)))]
+    model = LightModel(ambient=draw(good_rgba), local_viewer=draw(st.booleans()),
+                       two_side=draw(st.booleans()),
+                       color_control=draw(st.sampled_from(["SINGLE_COLOR",
+                                                           "SEPARATE_SPECULAR_COLOR"])))
+    return LightingState(lights, materials, model, _camera())
+
+
+@settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(state=states(), frame=st.sampled_from(["eye", "world"]),
+       axes=st.sampled_from(["blender", "gl"]))
+def test_export_of_any_valid_state_is_finite_and_reimports(state, frame, axes):
+    _count("export: random valid states")
+    doc = gl_export.document(state, frame, axes)
+    text = gl_writers.to_json(doc)
+    assert "NaN" not in text and "Infinity" not in text
+    again = gl_import.parse(text)  # what we write, we read
+    assert len(again["lights"]) == len(doc["lights"])
+    for form in ("c", "glsl"):
+        try:
+            out = gl_writers.WRITERS[form](copy.deepcopy(doc))
+            assert "nan" not in out.lower().replace("nanoseconds", "")
+        except gl_export.ExportError as exc:
+            assert form == "c" and len(doc["lights"]) > 8, str(exc)
+
+
+def test_counts_tried():
+    print("\nfuzz counts: " + ", ".join(f"{k}: {v}" for k, v in sorted(COUNTS.items())))
+    assert sum(COUNTS.values()) >= 1000 or not COUNTS
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow,
+                                                               HealthCheck.function_scoped_fixture])
+@given(path=st.sampled_from(ALL_PATHS), value=json_value)
+def test_hostile_files_through_the_import_operator_change_nothing(bpy_clean, tmp_path, path,
+                                                                   value):
+    import scenes
+
+    _count("import operator: hostile files")
+    bpy = bpy_clean
+    if "Sphere" not in bpy.data.objects:
+        scenes.three_lights_scene()
+    doc = _valid_doc()
+    parent = doc
+    for p in path[:-1]:
+        parent = parent[p]
+    parent[path[-1]] = value
+    file = tmp_path / "hostile.json"
+    file.write_text(json.dumps(doc))
+    before = {o.name: tuple(o.location) for o in bpy.data.objects}
+    before_lights = {lt.name: tuple(lt.classic_shading.diffuse) for lt in bpy.data.lights}
+    try:
+        bpy.ops.import_scene.classic_gl_lighting(filepath=str(file))
+    except RuntimeError as exc:
+        assert "Nothing changed" in str(exc)
+        assert {o.name: tuple(o.location) for o in bpy.data.objects} == before
+        assert {lt.name: tuple(lt.classic_shading.diffuse) for lt in bpy.data.lights} == \
+            before_lights
+    for lt in bpy.data.lights:
+        assert all(np.isfinite(lt.classic_shading.diffuse))
