@@ -10,6 +10,7 @@ extension's own names are written, and only ones it made itself; the user's are 
 from __future__ import annotations
 
 import hashlib
+import zlib
 
 import numpy as np
 
@@ -112,6 +113,112 @@ def _rgba(rgb):
     return out
 
 
+def _topology_error(obj):
+    mods = [m.name for m in obj.modifiers if m.show_render]
+    return StateError(obj.name, "modifiers", mods,
+                      "change the number of vertices or corners: the bake is stored on the "
+                      "mesh, so apply them (or use per-pixel mode)")
+
+
+def _fingerprint(h, arrays):
+    """Cheap change detection of big arrays (CRC-32 of their bytes)."""
+    for a in arrays:
+        a = np.ascontiguousarray(a)
+        crc = zlib.crc32(a.reshape(-1).view(np.uint8)) if a.size else 0
+        h.update(f"{a.dtype}{a.shape}:{crc}".encode())
+
+
+class VertexBake:
+    """The fast path, for the common case: one Gouraud material on a mesh whose normals are
+    per vertex (smooth, no sharp edges, no custom split normals). Reads only positions and
+    vertex normals, lights them in place in float32, writes one POINT colour attribute."""
+
+    def __init__(self, obj, gathered, material, mesh):
+        self.obj, self.gathered, self.material = obj, gathered, material
+        V = len(mesh.vertices)
+        self.positions = np.empty((V, 3), np.float32)
+        pos = mesh.attributes.get("position")
+        if pos is not None and pos.domain == "POINT" and pos.data_type == "FLOAT_VECTOR":
+            pos.data.foreach_get("vector", self.positions.ravel())
+        else:
+            mesh.vertices.foreach_get("co", self.positions.ravel())
+        self.normals = np.empty((V, 3), np.float32)
+        mesh.vertex_normals.foreach_get("vector", self.normals.ravel())
+        self.matrix = np.array(obj.matrix_world, dtype=np.float64)
+
+    def key(self):
+        from dataclasses import asdict
+
+        h = hashlib.blake2b(digest_size=16)
+        h.update(repr(asdict(self.gathered.state)).encode())
+        h.update(self.matrix.tobytes())
+        cs = self.material.classic_shading
+        h.update(f"{self.material.name}:{cs.mode}:{cs.vertex_normals}:vertex".encode())
+        _fingerprint(h, (self.positions, self.normals))
+        return h.hexdigest()
+
+    def plan(self):
+        state = self.gathered.state
+        M = self.matrix
+        P, n = self.positions, self.normals  # transformed in place: no more copies
+        P @= M[:3, :3].T.astype(np.float32)
+        P += M[:3, 3].astype(np.float32)
+        n @= np.linalg.inv(M[:3, :3]).astype(np.float32)
+        length = np.sqrt(np.einsum("ij,ij->i", n, n))
+        np.divide(n, length[:, None], out=n, where=length[:, None] > 0)
+        lit = light_points(state, state.material(self.material.name), P, n, dtype=np.float32)
+        bake = Bake(self.obj)
+        for name, rgb in ((GOURAUD, lit.front), (GOURAUD_SPECULAR, lit.specular),
+                          (GOURAUD_BACK, lit.back), (GOURAUD_BACK_SPECULAR, lit.back_specular)):
+            if rgb is not None:
+                bake.add(name, "FLOAT_COLOR", "POINT", _rgba(np.nan_to_num(rgb, nan=0.0)))
+        return bake
+
+
+class GeneralBake:
+    """Any mix of modes, materials, split normals and recomputed normals."""
+
+    def __init__(self, obj, gathered, depsgraph):
+        self.obj, self.gathered, self.depsgraph = obj, gathered, depsgraph
+        self.arrays = read_evaluated(obj, depsgraph)
+        base = obj.data
+        if (len(self.arrays.poly.positions), len(self.arrays.poly.corner_vert)) != \
+                (len(base.vertices), len(base.loops)):
+            raise _topology_error(obj)
+
+    def key(self):
+        return bake_key(self.obj, self.gathered, self.arrays)
+
+    def plan(self):
+        return plan(self.obj, self.gathered, self.depsgraph, self.arrays)
+
+
+def prepare(obj, gathered, depsgraph):
+    """What it takes to bake ``obj``: ``.key()`` says whether it is needed, ``.plan()``
+    computes it (nothing is written until ``Bake.write``)."""
+    check_bakeable(obj)
+    mats = _slot_materials(obj)
+    classic = [m for m in mats if m is not None and m.classic_shading.use]
+    evaluated = obj.evaluated_get(depsgraph)
+    mesh = evaluated.data
+    if classic and len({m.name for m in classic}) == 1 and \
+            classic[0].classic_shading.mode == "gouraud" and \
+            classic[0].classic_shading.vertex_normals == "BLENDER" and \
+            getattr(mesh, "normals_domain", None) == "POINT":
+        base = obj.data
+        if (len(mesh.vertices), len(mesh.loops)) != (len(base.vertices), len(base.loops)):
+            raise _topology_error(obj)
+        slots = [i for i, m in enumerate(mats) if m is not None and m.name == classic[0].name]
+        single = len(mats) <= 1 or len(slots) == len(mats)
+        if not single:
+            index = np.empty(len(mesh.polygons), np.int32)
+            mesh.polygons.foreach_get("material_index", index)
+            single = bool(np.isin(np.clip(index, 0, len(mats) - 1), slots).all())
+        if single:
+            return VertexBake(obj, gathered, classic[0], mesh)
+    return GeneralBake(obj, gathered, depsgraph)
+
+
 def wants_bake(obj) -> bool:
     return any(m is not None and needs_bake(m) for m in _slot_materials(obj))
 
@@ -128,10 +235,7 @@ def plan(obj, gathered, depsgraph, arrays=None):
     base = obj.data
     if (len(arrays.poly.positions), len(arrays.poly.corner_vert)) != \
             (len(base.vertices), len(base.loops)):
-        mods = [m.name for m in obj.modifiers if m.show_render]
-        raise StateError(obj.name, "modifiers", mods,
-                         "change the number of vertices or corners: the bake is stored on the "
-                         "mesh, so apply them (or use per-pixel mode)")
+        raise _topology_error(obj)
     bake = Bake(obj)
     state = gathered.state
     M = arrays.matrix_world
@@ -232,7 +336,6 @@ def bake_key(obj, gathered, arrays) -> str:
         if m is not None:
             cs = m.classic_shading
             h.update(f"{m.name}:{cs.use}:{cs.mode}:{cs.flat_rule}:{cs.vertex_normals}".encode())
-    for a in (arrays.poly.positions, arrays.poly.loop_total, arrays.poly.corner_vert,
-              arrays.corner_normals, arrays.poly_material):
-        h.update(np.ascontiguousarray(a).tobytes())
+    _fingerprint(h, (arrays.poly.positions, arrays.poly.loop_total, arrays.poly.corner_vert,
+                     arrays.corner_normals, arrays.poly_material))
     return h.hexdigest()

@@ -10,7 +10,6 @@ from . import bake as bake_mod
 from . import gather as gather_mod
 from . import live
 from .gather import renders  # noqa: F401  (operators select objects with it)
-from .mesh_read import read_evaluated
 from .lighting.signature import structure_key
 from .material_builder import SIGNATURE_KEY, build_material_tree
 
@@ -124,12 +123,11 @@ def plan_bakes(scene, gathered, view_layer, objects=None, force=False, warnings=
                     f"{obj.name}: a {obj.type.lower()} object cannot hold flat or Gouraud "
                     "lighting (it renders black); convert it to a mesh or use per-pixel mode")
             continue
-        bake_mod.check_bakeable(obj)
-        arrays = read_evaluated(obj, depsgraph)
-        key = bake_mod.bake_key(obj, gathered, arrays)
+        prepared = bake_mod.prepare(obj, gathered, depsgraph)
+        key = prepared.key()
         if not force and obj.get(bake_mod.KEY) == key:
             continue
-        b = bake_mod.plan(obj, gathered, depsgraph, arrays)
+        b = prepared.plan()
         if b is not None:
             out.append((b, key))
     return out
