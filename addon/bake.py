@@ -108,8 +108,10 @@ class Bake:
 
 
 def _rgba(rgb):
+    """RGBA float32 with alpha 1; NaN (which the model never makes) becomes 0, never a pixel."""
     out = np.ones((len(rgb), 4), np.float32)
     out[:, :3] = rgb
+    np.nan_to_num(out, copy=False, nan=0.0)
     return out
 
 
@@ -160,10 +162,14 @@ class VertexBake:
     def plan(self):
         state = self.gathered.state
         M = self.matrix
-        P, n = self.positions, self.normals  # transformed in place: no more copies
-        P @= M[:3, :3].T.astype(np.float32)
+        R = M[:3, :3].astype(np.float32)
+        # world space; einsum: numpy's matmul of an (N, 3) array is slow with some BLAS builds
+        P = np.einsum("ij,nj->ni", R, self.positions, optimize=False)
         P += M[:3, 3].astype(np.float32)
-        n @= np.linalg.inv(M[:3, :3]).astype(np.float32)
+        self.positions = None
+        n = np.einsum("ji,nj->ni", np.linalg.inv(M[:3, :3]).astype(np.float32), self.normals,
+                      optimize=False)
+        self.normals = None
         length = np.sqrt(np.einsum("ij,ij->i", n, n))
         np.divide(n, length[:, None], out=n, where=length[:, None] > 0)
         lit = light_points(state, state.material(self.material.name), P, n, dtype=np.float32)
@@ -171,7 +177,7 @@ class VertexBake:
         for name, rgb in ((GOURAUD, lit.front), (GOURAUD_SPECULAR, lit.specular),
                           (GOURAUD_BACK, lit.back), (GOURAUD_BACK_SPECULAR, lit.back_specular)):
             if rgb is not None:
-                bake.add(name, "FLOAT_COLOR", "POINT", _rgba(np.nan_to_num(rgb, nan=0.0)))
+                bake.add(name, "FLOAT_COLOR", "POINT", _rgba(rgb))
         return bake
 
 
@@ -312,7 +318,7 @@ def _plan_gouraud(bake, arrays, state, mats, slots, corner_slot, corner_normals,
                 out[GOURAUD_BACK_SPECULAR][sel] = lit.back_specular
     domain = "POINT" if per_vertex else "CORNER"
     for name in names:
-        bake.add(name, "FLOAT_COLOR", domain, _rgba(np.nan_to_num(out[name], nan=0.0)))
+        bake.add(name, "FLOAT_COLOR", domain, _rgba(out[name]))
 
 
 def _normals_agree(arrays) -> bool:

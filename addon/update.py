@@ -77,7 +77,8 @@ def update_materials(scene, targets=None, view_layer=None, warnings=None):
                 mat.classic_shading.mode = preferences.get().default_mode
         try:
             gathered = gather_mod.gather(scene, view_layer, materials=mats)  # validates
-            bakes = plan_bakes(scene, gathered, view_layer, force=True, warnings=warnings)
+            # an object whose bake is current (same fingerprint) is not baked again
+            bakes = plan_bakes(scene, gathered, view_layer, warnings=warnings)
         except Exception:
             for mat in changed:  # refused: leave the materials as they were
                 mat.classic_shading.use = False

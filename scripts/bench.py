@@ -1,4 +1,4 @@
-"""Benchmark the Gouraud bake against plain numpy and against Cycles' own bake; print a table.
+"""Benchmark the Gouraud bake against plain numpy and against Cycles' own bake; print tables.
 
     python scripts/bench.py [--repeat N] [--quick] [options]
     blender -b --python scripts/bench.py -- [options]
@@ -12,7 +12,9 @@
 3. Bake time and peak memory for 10k, 100k, 1M and 4M vertices x 1, 2, 4 and 8 lights.
 
 Figures only (medians of repeated runs): nothing is asserted. The tables are printed and
-written to out/bench/bench.md; progress goes to stderr.
+written to out/bench/bench.md; progress goes to stderr. On two busy cores (load 5) the
+default run took about four minutes and --quick about 80 s, a third to a half of it Cycles'
+bake; --no-cycles leaves that out.
 """
 
 import argparse
@@ -33,21 +35,25 @@ import classic_loader  # noqa: E402
 SIZES = {"10k": 100, "100k": 316, "1M": 1000, "4M": 2000}  # grid side: side**2 vertices
 LIGHT_COUNTS = (1, 2, 4, 8)
 MAIN_SIZE, MAIN_LIGHTS = "1M", 8
-WARMUP_SIDE = 30  # the little object Cycles' first (kernel-loading) bake is spent on
+WARMUP_SIDE = 30  # the little object Cycles' first bake (its fixed cost) is spent on
+CYCLES_ATTRIBUTE = "bench_cycles"
+OWN_BYTES = 24  # per vertex: V x 3 float32 positions + V x 3 float32 normals
+
+_T0 = time.perf_counter()
 
 
 def parse(argv):
     p = argparse.ArgumentParser(prog="bench.py", description=__doc__.split("\n\n")[0])
     p.add_argument("--repeat", type=int, metavar="N",
-                   help="timed runs per figure, the median is reported (default 5; 2 with "
-                        "--quick)")
+                   help="timed runs per figure of sections 1 and 3, the median is reported "
+                        "(default 5; 2 with --quick)")
     p.add_argument("--quick", action="store_true",
-                   help="skip the 4M row and run fewer repeats (about a minute)")
+                   help="no 4M row and fewer repeats (about a minute)")
     p.add_argument("--scale-repeat", type=int, metavar="N",
-                   help="timed runs per cell of the scaling table (default: the smaller of "
-                        "--repeat and 3; 1 for 4M, 1 for 1M with --quick)")
+                   help="timed runs per cell of the scaling table (default: --repeat; at "
+                        "most 3 for 4M)")
     p.add_argument("--cycles-repeat", type=int, default=1, metavar="N",
-                   help="timed runs of Cycles' bake of the 1M mesh (default 1: it takes "
+                   help="timed runs of Cycles' bake of the 1M mesh (default 1: one takes "
                         "tens of seconds)")
     p.add_argument("--no-cycles", action="store_true", help="leave out section 2 (Cycles)")
     p.add_argument("--sizes", nargs="+", choices=tuple(SIZES), metavar="SIZE",
@@ -69,11 +75,8 @@ def parse(argv):
     return args
 
 
-_T0 = time.perf_counter()
-
-
 def log(message):
-    print(f"bench.py: [{time.perf_counter() - _T0:5.0f} s] {message}", file=sys.stderr,
+    print(f"bench.py: [{time.perf_counter() - _T0:4.0f} s] {message}", file=sys.stderr,
           flush=True)
 
 
@@ -83,130 +86,176 @@ def machine():
     import bpy
     import numpy as np
 
-    model, family, number = platform.processor() or platform.machine(), None, None
+    info = {}
     try:
         with open("/proc/cpuinfo") as fh:
             for line in fh:
                 key, _, value = line.partition(":")
-                key, value = key.strip(), value.strip()
-                if key == "model name":
-                    model = value
-                elif key == "cpu family" and family is None:
-                    family = value
-                elif key == "model" and number is None:
-                    number = value
-                if key == "" and model:
-                    break
+                if not key.strip():
+                    break  # the first processor's block is enough
+                info.setdefault(key.strip(), value.strip())
     except OSError:
         pass
-    ident = f" (family {family} model {number})" if family and number else ""
+    model = info.get("model name") or platform.processor() or platform.machine()
+    if "cpu family" in info and "model" in info:
+        model += f" (family {info['cpu family']} model {info['model']})"
     usable = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
-    return (f"{model}{ident}, {os.cpu_count()} cores ({usable} usable); bpy "
+    return (f"{model}, {os.cpu_count()} cores ({usable} usable); bpy "
             f"{bpy.app.version_string}, Python {platform.python_version()}, numpy "
             f"{np.__version__}")
+
+
+def load_average():
+    try:
+        return f"{os.getloadavg()[0]:.2f}"
+    except OSError:
+        return "n/a"
 
 
 # --- measuring ----------------------------------------------------------------------------
 
 def timed(fn, repeat):
-    """Seconds of ``repeat`` calls of ``fn``: (median, every run)."""
-    times = []
+    """Seconds of ``repeat`` calls of ``fn``: (median wall clock, every run's wall clock,
+    median CPU time of the process: all its threads, and less disturbed than the wall clock
+    by other work on the machine)."""
+    times, cpu = [], []
     for _ in range(repeat):
         gc.collect()
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         fn()
         times.append(time.perf_counter() - t0)
-    return statistics.median(times), times
-
-
-def _status_kb(key):
-    try:
-        with open("/proc/self/status") as fh:
-            for line in fh:
-                if line.startswith(key + ":"):
-                    return int(line.split()[1]) * 1024
-    except (OSError, ValueError):
-        pass
-    return None
-
-
-def _reset_hwm():
-    try:
-        with open("/proc/self/clear_refs", "w") as fh:
-            fh.write("5")  # resets VmHWM (the peak resident set) to the current RSS
-        return True
-    except OSError:
-        return False
+        cpu.append(time.process_time() - c0)
+    return statistics.median(times), times, statistics.median(cpu)
 
 
 def peak_memory(fn):
-    """One untimed call of ``fn``: (tracemalloc peak bytes, resident-set peak growth bytes).
-
-    tracemalloc sees every numpy array (numpy reports its data buffers to it) and Python
-    object allocated during the call, not Blender's own C allocations; the peak resident
-    set (VmHWM, reset through /proc/self/clear_refs) sees everything, Blender included.
-    Either is None where it cannot be measured."""
+    """Peak bytes allocated during one (untimed) call of ``fn``, above what was allocated
+    before it, as tracemalloc sees it: every numpy array (numpy reports its data buffers to
+    tracemalloc) and Python object, not Blender's own C allocations."""
     gc.collect()
-    rss0 = _status_kb("VmRSS")
-    hwm_ok = rss0 is not None and _reset_hwm()
     tracemalloc.start()
     try:
         fn()
-        _, peak = tracemalloc.get_traced_memory()
+        return tracemalloc.get_traced_memory()[1]
     finally:
         tracemalloc.stop()
-    hwm = _status_kb("VmHWM") if hwm_ok else None
-    return peak, (max(hwm - rss0, 0) if hwm is not None else None)
 
 
 class Splits:
-    """Seconds spent in the bake path's steps, by wrapping the functions it calls (a handful
-    of calls per bake, so the wrapping costs nothing measurable)."""
+    """Seconds (and, in a traced run, peak memory) of the bake path's steps, by wrapping the
+    functions it calls: a handful of calls per bake, so the wrapping costs nothing
+    measurable. Whichever of the functions exist are wrapped (the fast path's
+    ``bake.prepare`` / ``VertexBake`` and the general path's ``read_evaluated`` /
+    ``bake_key`` / ``plan`` alike); a step nested in one of its own label counts once."""
 
-    def __init__(self, update, bake_mod, gather_mod):
-        self.targets = [
-            ("gather", gather_mod, "gather"),
-            ("read", update, "read_evaluated"),
-            ("key", bake_mod, "bake_key"),
-            ("plan", bake_mod, "plan"),
-            ("agree", bake_mod, "_normals_agree"),
-            ("light", bake_mod, "light_points"),
-            ("write", bake_mod.Bake, "write"),
-        ]
+    STEPS = (
+        ("gather", "gather", "gather"),
+        ("read", "bake", "prepare"),
+        ("read", "update", "read_evaluated"),
+        ("key", "bake", "VertexBake.key"),
+        ("key", "bake", "GeneralBake.key"),
+        ("key", "bake", "bake_key"),
+        ("plan", "bake", "VertexBake.plan"),
+        ("plan", "bake", "GeneralBake.plan"),
+        ("plan", "bake", "plan"),
+        ("agree", "bake", "_normals_agree"),
+        ("light", "bake", "light_points"),
+        ("write", "bake", "Bake.write"),
+    )
+
+    def __init__(self, modules):
+        self.targets = []  # (label, owner, attribute name, shown name)
+        for label, module, path in self.STEPS:
+            owner, *rest = [modules[module]] + path.split(".")
+            for part in rest[:-1]:
+                owner = getattr(owner, part, None)
+            if owner is not None and rest[-1] in vars(owner):
+                self.targets.append((label, owner, rest[-1], f"{module}.{path}"))
         self.runs = []
+        self.peaks = {}  # label -> peak bytes above the step's start (traced run)
+        self.seen = {}  # label -> names of the functions that ran under it
+        self.light_input = None  # dtype of the points the bake lit
+
+    def shown(self, label):
+        names = self.seen.get(label) or [n for lb, _, _, n in self.targets if lb == label]
+        return ", ".join(f"`{n}`" for n in names) or "(none)"
 
     @contextlib.contextmanager
-    def installed(self):
-        acc = {}
-        originals = []
+    def installed(self, acc, traced):
+        stack = []  # traced: [bytes at the step's start, highest bytes seen inside]
+        depth = {}
 
-        def wrap(label, fn):
+        def enter():
+            if traced:
+                cur, peak = tracemalloc.get_traced_memory()
+                if stack:
+                    stack[-1][1] = max(stack[-1][1], peak)
+                tracemalloc.reset_peak()
+                stack.append([cur, cur])
+
+        def leave(label):
+            if traced:
+                _, peak = tracemalloc.get_traced_memory()
+                start, high = stack.pop()
+                high = max(high, peak)
+                self.peaks[label] = max(self.peaks.get(label, 0), high - start)
+                tracemalloc.reset_peak()
+                if stack:
+                    stack[-1][1] = max(stack[-1][1], high)
+
+        def wrap(label, fn, name=None):
             @functools.wraps(fn)
             def wrapper(*a, **k):
-                t0 = time.perf_counter()
+                if name is not None:
+                    names = self.seen.setdefault(label, [])
+                    if name not in names:
+                        names.append(name)
+                if label == "light" and len(a) > 2:
+                    self.light_input = getattr(a[2], "dtype", None)
+                if depth.get(label):
+                    return fn(*a, **k)
+                depth[label] = 1
+                enter()
+                t0, c0 = time.perf_counter(), time.process_time()
                 try:
                     return fn(*a, **k)
                 finally:
                     acc[label] = acc.get(label, 0.0) + time.perf_counter() - t0
+                    cpu = label + " cpu"
+                    acc[cpu] = acc.get(cpu, 0.0) + time.process_time() - c0
+                    leave(label)
+                    depth[label] = 0
             return wrapper
 
-        for label, owner, name in self.targets:
-            fn = owner.__dict__[name]
-            originals.append((owner, name, fn))
-            setattr(owner, name, wrap(label, fn))
+        originals = []
+        for label, owner, attr, name in self.targets:
+            fn = vars(owner)[attr]
+            originals.append((owner, attr, fn))
+            setattr(owner, attr, wrap(label, fn, name))
         try:
-            yield acc
+            yield wrap
         finally:
-            for owner, name, fn in originals:
-                setattr(owner, name, fn)
+            for owner, attr, fn in originals:
+                setattr(owner, attr, fn)
 
     def run(self, fn):
-        with self.installed() as acc:
+        """One timed run of ``fn``, its steps timed."""
+        acc = {}
+        with self.installed(acc, traced=False) as wrap:
             gc.collect()
-            t0 = time.perf_counter()
-            fn()
-            acc["total"] = time.perf_counter() - t0
-        self.runs.append(dict(acc))
+            wrap("total", fn)()
+        self.runs.append(acc)
+
+    def traced_run(self, fn):
+        """One untimed run under tracemalloc: the peak of the whole and of every step."""
+        gc.collect()
+        tracemalloc.start()
+        try:
+            with self.installed({}, traced=True) as wrap:
+                wrap("total", fn)()
+        finally:
+            tracemalloc.stop()
+        return self.peaks["total"]
 
     def median(self, key):
         return statistics.median(r.get(key, 0.0) for r in self.runs)
@@ -290,8 +339,6 @@ def use_lights(lights, count):
         light.data.classic_shading.use = k < count
 
 
-# --- reading results ----------------------------------------------------------------------
-
 def read_colors(mesh, name):
     """(values (n, 4), domain) of a colour attribute."""
     import numpy as np
@@ -300,14 +347,6 @@ def read_colors(mesh, name):
     out = np.empty(len(attr.data) * 4, dtype=np.float32)
     attr.data.foreach_get("color", out)
     return out.reshape(-1, 4), attr.domain
-
-
-def corner_vertices(mesh):
-    import numpy as np
-
-    out = np.empty(len(mesh.loops), dtype=np.int32)
-    mesh.loops.foreach_get("vertex_index", out)
-    return out
 
 
 @contextlib.contextmanager
@@ -348,163 +387,321 @@ def table(header, rows):
 
 # --- the benchmark ------------------------------------------------------------------------
 
-def main(argv=None):
-    args = parse(classic_loader.script_args(argv))
-    classic_loader.ensure_registered()
-    import bpy
-    import numpy as np
+class Bench:
+    def __init__(self, args):
+        import bpy
 
-    from classic_shading.addon import bake as bake_mod
-    from classic_shading.addon import gather as gather_mod
-    from classic_shading.addon import live, render_setup, update
-    from classic_shading.addon.lighting import mesh_geometry as mg
-    from classic_shading.addon.lighting import vertex_lighting
+        from classic_shading.addon import bake, gather, render_setup, update
+        from classic_shading.addon.lighting import mesh_geometry, vertex_lighting
 
-    started = time.perf_counter()
-    R = args.repeat
-    report = ["# Classic Shading: bake benchmark", ""]
-    report.append(f"Machine: {machine()}.")
-    report.append("")
-    report.append(
-        f"Scene: an n x n grid of smooth quads, curved into a shallow cap (normals vary), "
-        f"{MAIN_LIGHTS} point lights (attenuation 1, 0.2, 0.1; diffuse and specular), one "
-        "material (ambient, diffuse, Blinn-Phong specular, shininess 30), infinite viewer, "
-        "single colour, clamped. Times are medians of the runs named (wall clock, "
-        "`time.perf_counter`); the automatic refresh is suspended (`live.suspended()`) "
-        "throughout, so only what is timed runs.")
-    report.append("")
+        self.args, self.R = args, args.repeat
+        self.bpy, self.bake_mod, self.gather_mod = bpy, bake, gather
+        self.render_setup, self.update = render_setup, update
+        self.mg, self.vl = mesh_geometry, vertex_lighting
+        self.main_cell = None  # (median s, runs, traced peak, median CPU s) of section 1
 
-    # Everything under live.suspended(): in background mode every depsgraph update would
-    # otherwise run the automatic refresh at once (a read + hash of the mesh, or a bake).
-    with live.suspended():
+    def bake(self):
+        self.update.bake_objects(self.scene, self.view_layer, objects=[self.obj])
+
+    def setup(self):
         side = SIZES[MAIN_SIZE]
         log(f"building the {side * side:,}-vertex grid")
         t0 = time.perf_counter()
-        scene, obj, mat, lights = build_scene(side)
-        build_s = time.perf_counter() - t0
-        view_layer = bpy.context.view_layer
+        self.scene, self.obj, self.mat, self.lights = build_scene(side)
+        self.build_s = time.perf_counter() - t0
+        self.view_layer = self.bpy.context.view_layer
         log("update_materials operator (tree + one bake)")
         t0 = time.perf_counter()
-        bpy.ops.classic_shading.update_materials()
-        op_s = time.perf_counter() - t0
-        V, C = len(obj.data.vertices), len(obj.data.loops)
+        self.bpy.ops.classic_shading.update_materials()
+        self.op_s = time.perf_counter() - t0
 
-        def bake():
-            update.bake_objects(scene, view_layer, objects=[obj])
+    # --- 1. our bake, split ---------------------------------------------------------------
+    def section_bake(self):
+        import numpy as np
 
-        # --- 1. our bake, split -----------------------------------------------------------
+        R, V, C = self.R, len(self.obj.data.vertices), len(self.obj.data.loops)
         log(f"section 1: bake_objects x {R}, {V:,} vertices, {MAIN_LIGHTS} lights")
-        splits = Splits(update, bake_mod, gather_mod)
+        splits = Splits({"bake": self.bake_mod, "gather": self.gather_mod,
+                         "update": self.update})
         for _ in range(R):
-            splits.run(bake)
-        log("section 1: peak memory (one traced run)")
-        bake_peak, bake_rss = peak_memory(bake)
-        main_cell = (splits.median("total"), list(r["total"] for r in splits.runs),
-                     bake_peak, bake_rss)
+            splits.run(self.bake)
+        log("section 1: one traced run (tracemalloc) for the peak memory")
+        peak = splits.traced_run(self.bake)
+        self.main_cell = (splits.median("total"), [r["total"] for r in splits.runs], peak,
+                          splits.median("total cpu"))
 
-        # the lighting alone, on the arrays the bake lights
-        arrays = update.read_evaluated(obj, view_layer.depsgraph)
-        gathered = gather_mod.gather(scene, view_layer)
-        state, material = gathered.state, gathered.state.material(mat.name)
-        M = arrays.matrix_world
-        normals = np.zeros((V, 3))
-        normals[arrays.poly.corner_vert] = mg.corner_normals_by(arrays, "BLENDER")
-        world = mg.transform_points(M, arrays.poly.positions)
-        world_n = mg.transform_normals(M, normals)
+        # the lighting alone, on the world-space positions and vertex normals of the mesh
+        mesh, M = self.obj.data, np.array(self.obj.matrix_world, dtype=np.float64)
+        co, vn = np.empty((V, 3), np.float32), np.empty((V, 3), np.float32)
+        mesh.vertices.foreach_get("co", co.ravel())
+        mesh.vertex_normals.foreach_get("vector", vn.ravel())
+        world = self.mg.transform_points(M, co.astype(np.float64))
+        world_n = self.mg.transform_normals(M, vn.astype(np.float64))
         P32, n32 = world.astype(np.float32), world_n.astype(np.float32)
-        del arrays, normals
-        light = vertex_lighting.light_points
+        del co, vn
+        gathered = self.gather_mod.gather(self.scene, self.view_layer)
+        state, material = gathered.state, gathered.state.material(self.mat.name)
+        light, vl = self.vl.light_points, self.vl
         variants = [
-            ("`light_points` as the bake calls it: float64 world arrays in, float32 blocks "
-             f"of {vertex_lighting.BLOCK:,}",
-             lambda: light(state, material, world, world_n, dtype=np.float32)),
-            (f"`light_points`, float32 arrays in, blocks of {vertex_lighting.BLOCK:,}",
+            ("blocked, float32 in", f"`light_points`, float32 arrays in, blocks of {vl.BLOCK:,}",
              lambda: light(state, material, P32, n32, dtype=np.float32)),
-            ("straightforward float32 numpy: `light_points(..., block=N)`, float32 arrays "
-             "in, one block of all N points",
+            ("blocked, float64 in", f"`light_points`, float64 arrays in, blocks of {vl.BLOCK:,}",
+             lambda: light(state, material, world, world_n, dtype=np.float32)),
+            ("one block", "**straightforward float32 numpy**: `light_points(..., block=N)`, "
+             "float32 arrays in, one block of all N points",
              lambda: light(state, material, P32, n32, dtype=np.float32, block=V)),
         ]
-        lit_rows = []
-        for label, fn in variants:
-            log(f"section 1: {label.split(':')[0]} x {R}")
-            med, times = timed(fn, R)
-            peak, _ = peak_memory(fn)
-            lit_rows.append((label, med, times, peak))
+        lit_rows, n_lit = [], R
+        for short, label, fn in variants:
+            log(f"section 1: light_points {short} x {n_lit}, and one traced run")
+            med, times, cpu = timed(fn, n_lit)
+            lit_rows.append((label, med, cpu, times, peak_memory(fn)))
         blocked = light(state, material, P32, n32, dtype=np.float32).front
         whole = light(state, material, P32, n32, dtype=np.float32, block=V).front
         block_diff = float(np.abs(blocked - whole).max())
         del blocked, whole, P32, n32, world, world_n
 
-        log(f"section 1: the automatic refresh with nothing stale x {min(R, 3)}")
-        refresh_s, refresh_times = timed(lambda: update.refresh(scene, view_layer), min(R, 3))
+        n_refresh = R
+        log(f"section 1: the automatic refresh with nothing stale x {n_refresh}")
+        refresh_s, _, _ = timed(lambda: self.update.refresh(self.scene, self.view_layer),
+                                n_refresh)
 
-        own = 24 * V  # V x 3 float32 positions + V x 3 float32 vertex normals
         total = splits.median("total")
-        plan_prep = splits.median_of(lambda r: r["plan"] - r["light"])
-        other = splits.median_of(lambda r: r["total"] - r["gather"] - r["read"] - r["key"]
-                                 - r["plan"] - r["write"])
+        peaks = splits.peaks
 
-        def share(s):
-            return f"{100.0 * s / total:.0f}%"
+        def get(r, key, c):
+            return r.get(key + c, 0.0)
 
-        report += [f"## 1. Gouraud bake: {V:,} vertices ({C:,} corners), {MAIN_LIGHTS} point "
-                   "lights", "",
-                   f"`update.bake_objects(scene, view_layer, objects=[obj])`, median of {R} "
-                   f"runs (each: {fmt_runs(splits.runs and [r['total'] for r in splits.runs])}"
-                   " s). Steps timed by wrapping the functions the bake calls.", ""]
+        def prep(r, c=""):
+            return get(r, "plan", c) - get(r, "light", c)
+
+        def other(r, c=""):
+            return get(r, "total", c) - sum(get(r, k, c) for k in ("gather", "read", "key",
+                                                                    "plan", "write"))
+
+        def row(label, key=None, f=None):
+            s = splits.median_of(f) if f else splits.median(key)
+            cpu = splits.median_of(lambda r: f(r, " cpu")) if f else splits.median(key + " cpu")
+            p = fmt_mb(peaks[key]) if key in peaks else ("n/a" if key else "")
+            return (label, fmt_s(s), fmt_s(cpu), f"{100.0 * s / total:.0f}%", p)
+
+        lit_in = getattr(splits.light_input, "name", "?")
+        out = [f"## 1. Gouraud bake: {V:,} vertices ({C:,} corners), {MAIN_LIGHTS} point "
+               "lights", "",
+               f"`update.bake_objects(scene, view_layer, objects=[obj])`: median of {R} runs "
+               f"({fmt_runs(self.main_cell[1])} s). The steps are timed by wrapping the "
+               "functions the bake calls (those that ran are named); their peak memory comes "
+               "from one more, untimed run under tracemalloc (the highest bytes allocated "
+               "during the step above those at its start; a step's own result counts).", ""]
         rows = [
-            ("**total** (`update.bake_objects`)", fmt_s(total), "100%"),
-            ("gather the scene state (`gather.gather`)", fmt_s(splits.median("gather")),
-             share(splits.median("gather"))),
-            ("read the evaluated mesh (`mesh_read.read_evaluated`)",
-             fmt_s(splits.median("read")), share(splits.median("read"))),
-            ("bake key: hash of state + mesh arrays (`bake.bake_key`)",
-             fmt_s(splits.median("key")), share(splits.median("key"))),
-            ("lighting (`vertex_lighting.light_points`, float32)",
-             fmt_s(splits.median("light")), share(splits.median("light"))),
-            ("`bake.plan` besides lighting: world transform, corner normals to vertices, "
-             "RGBA, `_normals_agree`", fmt_s(plan_prep), share(plan_prep)),
-            ("... of which `bake._normals_agree`", fmt_s(splits.median("agree")),
-             share(splits.median("agree"))),
-            ("write the colour attribute (`Bake.write`: `foreach_set`)",
-             fmt_s(splits.median("write")), share(splits.median("write"))),
-            ("the rest (`view_layer.update`, checks)", fmt_s(other), share(other)),
+            row("**total** (`update.bake_objects`)", "total"),
+            row(f"gather the scene state ({splits.shown('gather')})", "gather"),
+            row(f"read the evaluated mesh ({splits.shown('read')})", "read"),
+            row(f"bake key: hash of state + mesh ({splits.shown('key')})", "key"),
+            row(f"lighting ({splits.shown('light')}, {lit_in} points in, float32 out)",
+                "light"),
+            row(f"the plan besides the lighting: transforms, normals, RGBA "
+                f"({splits.shown('plan')})", "plan", prep),
         ]
-        report += table(("step", "median s", "share"), rows)
-        report += ["", "Peak extra memory of one bake (a separate, untimed run), against the "
-                   f"mesh's own position + normal arrays (V x 3 float32 each = 24 B/vertex = "
-                   f"{fmt_mb(own)} MB):", ""]
-        mem_rows = [("tracemalloc peak (numpy arrays + Python objects made during the bake)",
-                     fmt_mb(bake_peak), f"{bake_peak / V:.0f}", f"{bake_peak / own:.1f}x")]
-        if bake_rss is not None:
-            mem_rows.append(("peak resident set growth (VmHWM after - VmRSS before; Blender's "
-                             "own allocations included)", fmt_mb(bake_rss),
-                             f"{bake_rss / V:.0f}", f"{bake_rss / own:.1f}x"))
-        report += table(("measure", "MB", "B/vertex", "x position+normal"), mem_rows)
-        report += ["", f"The lighting alone on the same {V:,} world-space points and normals "
-                   f"(median of {R}; peak: tracemalloc, separate run):", ""]
-        rows = [(label, fmt_s(med), fmt_runs(times), fmt_mb(peak))
-                for label, med, times, peak in lit_rows]
-        report += table(("variant", "median s", "runs s", "peak extra MB"), rows)
-        report += ["", f"Blocked and one-block colours differ by at most {block_diff:.1e}. "
-                   f"`update_materials` operator (tree + one bake): {op_s:.2f} s, 1 run; "
-                   f"building the grid: {build_s:.2f} s. The automatic refresh with nothing "
-                   f"stale (`update.refresh`: mesh read + hash for the bake key, tree "
-                   f"signature check), which runs on every depsgraph update: "
-                   f"{fmt_s(refresh_s)} s (median of {len(refresh_times)}).", ""]
+        if "agree" in splits.seen:
+            rows.append(row(f"... of which {splits.shown('agree')}", "agree"))
+        rows += [
+            row(f"write the colour attribute ({splits.shown('write')}: `foreach_set`)",
+                "write"),
+            row("the rest (`view_layer.update`, checks)", None, other),
+        ]
+        out += table(("step", "median s", "CPU s", "share", "peak extra MB"), rows)
+        out += ["", "(The plan row's peak is of the whole plan, lighting included.)", ""]
+        own = OWN_BYTES * V
+        out += [f"**Peak extra memory of the bake: {fmt_mb(peak)} MB = {peak / V:.0f} B per "
+                f"vertex = {peak / own:.1f}x the mesh's own position + normal arrays** (V x 3 "
+                f"float32 each, 24 B/vertex = {fmt_mb(own)} MB). Measured with tracemalloc "
+                "(numpy arrays and Python objects allocated during the bake); Blender's own "
+                "allocations (the evaluated mesh, the attribute's storage) are not in it.", ""]
+        out += [f"The lighting alone on the same {V:,} world-space points and vertex normals "
+                f"(median of {n_lit}; peak: tracemalloc, one more run):", ""]
+        out += table(("variant", "median s", "CPU s", "runs s", "peak extra MB"),
+                     [(label, fmt_s(med), fmt_s(cpu), fmt_runs(times), fmt_mb(p))
+                      for label, med, cpu, times, p in lit_rows])
+        out += ["", f"Blocked and one-block colours differ by at most {block_diff:.1e}. "
+                f"Set-up, 1 run each: building the grid {self.build_s:.2f} s; the "
+                f"`update_materials` operator (tree + one bake) {self.op_s:.2f} s. The "
+                "automatic refresh with nothing stale (`update.refresh`: the mesh read and "
+                "fingerprinted for the bake key, the tree signatures checked), which runs on "
+                f"every depsgraph update: {fmt_s(refresh_s)} s (median of {n_refresh}).", ""]
+        return out
 
-        # --- 2. Cycles' bake --------------------------------------------------------------
+    # --- 2. Cycles' bake ------------------------------------------------------------------
+    def section_cycles(self):
+        import numpy as np
+
+        bpy, scene, obj, mat = self.bpy, self.scene, self.obj, self.mat
+        mesh = obj.data
+        V, n = len(mesh.vertices), self.args.cycles_repeat
+        ours, domain = read_colors(mesh, self.bake_mod.GOURAUD)  # section 1's last bake
+        mat.classic_shading.mode = "pixel"
+        log("section 2: the per-pixel tree (update_materials operator)")
+        bpy.ops.classic_shading.update_materials()  # no bake: pixel mode needs none
+        self.render_setup.configure(scene, "cycles", None, 1, exr=True)
+        scene.render.bake.target = "VERTEX_COLORS"
+
+        def prepare(target):
+            m = target.data
+            attr = m.color_attributes.get(CYCLES_ATTRIBUTE) or \
+                m.color_attributes.new(CYCLES_ATTRIBUTE, "FLOAT_COLOR", "POINT")
+            m.color_attributes.active_color = attr
+            if hasattr(m.color_attributes, "active"):
+                m.color_attributes.active = attr
+            for o in self.view_layer.objects:
+                o.select_set(False)
+            target.select_set(True)
+            self.view_layer.objects.active = target
+
+        def cycles_bake():
+            with quiet_stdout():
+                result = bpy.ops.object.bake(type="EMIT", target="VERTEX_COLORS")
+            if result != {"FINISHED"}:
+                raise SystemExit(f"bench.py: error: Cycles' bake returned {result}")
+
+        log("section 2: Cycles' first bake (a small warm-up object, the big one hidden)")
+        small = bpy.data.objects.new("Warm-up", grid_mesh("Warm-up", WARMUP_SIDE))
+        small.data.materials.append(mat)
+        scene.collection.objects.link(small)
+        prepare(small)
+        obj.hide_render = True  # else Cycles syncs (and builds the BVH of) the big mesh too
+        warm_s, _, _ = timed(cycles_bake, 1)
+        obj.hide_render = False
+        small_mesh = small.data
+        bpy.data.objects.remove(small)
+        bpy.data.meshes.remove(small_mesh)
+
+        prepare(obj)
+        log(f"section 2: Cycles' bake x {n}, {V:,} vertices")
+        cyc_s, cyc_times, cyc_cpu = timed(cycles_bake, n)
+        theirs, _ = read_colors(mesh, CYCLES_ATTRIBUTE)
+        if domain == "CORNER":
+            corner_vert = np.empty(len(mesh.loops), dtype=np.int32)
+            mesh.loops.foreach_get("vertex_index", corner_vert)
+            theirs = theirs[corner_vert]
+        diff = np.abs(ours[:, :3] - theirs[:, :3])
+        mesh.attributes.remove(mesh.attributes[CYCLES_ATTRIBUTE])
+        mat.classic_shading.mode = "gouraud"  # what the bake path reads (tree left stale)
+        ours_s, ours_cpu = self.main_cell[0], self.main_cell[3]
+        runs = f"{n} run" if n == 1 else f"median of {n} runs"
+        why = " (not --repeat: one run takes tens of seconds; --cycles-repeat N for more)" \
+            if n == 1 else ""
+        rows = [
+            (f"Cycles' bake, {V:,} vertices, {runs}{why}", f"{fmt_s(cyc_s)} s",
+             f"{fmt_s(cyc_cpu)} s", fmt_runs(cyc_times)),
+            (f"our bake (section 1, median of {self.R})", f"{fmt_s(ours_s)} s",
+             f"{fmt_s(ours_cpu)} s", ""),
+            ("**ratio Cycles / ours**", f"**{cyc_s / ours_s:.1f}x**",
+             f"{cyc_cpu / ours_cpu:.1f}x", ""),
+            (f"Cycles' bake of a {WARMUP_SIDE ** 2}-vertex object with the big one hidden "
+             "(the process's first bake, a warm-up; its fixed cost)", f"{fmt_s(warm_s)} s",
+             "", ""),
+            (f"**max abs difference of the colours at the vertices** ({domain.lower()} "
+             "domain, RGB)", f"**{diff.max():.2e}**", "", ""),
+            ("mean abs difference", f"{diff.mean():.2e}", "", ""),
+            ("our colours: range; share clamped at 1",
+             f"{ours[:, :3].min():.3f} .. {ours[:, :3].max():.3f}; "
+             f"{100.0 * (ours[:, :3] >= 1.0).mean():.1f}%", "", ""),
+        ]
+        return ["## 2. Cycles' own bake of the per-pixel tree, same mesh", "",
+                "`bpy.ops.object.bake(type='EMIT', target='VERTEX_COLORS')` of the classic "
+                "per-pixel (mode \"pixel\") emission tree into a FLOAT_COLOR point attribute: "
+                "Cycles, CPU, 1 sample, the object selected and active, the attribute active. "
+                "Cycles shades every corner at its vertex, where the per-pixel tree gives "
+                "the Gouraud colour of the vertex up to float32 (both clamped). Cycles "
+                "renders on every core; our bake is numpy on one thread.", ""] + \
+            table(("figure", "wall clock", "CPU (all threads)", "runs s"), rows) + [""]
+
+    # --- 3. scaling -----------------------------------------------------------------------
+    def section_scaling(self):
+        args, main_V = self.args, SIZES[MAIN_SIZE] ** 2
+        results, sizes = {}, {}
+        # the main size first: its mesh is there and warm, its 8-light cell is section 1's
+        order = sorted(args.sizes, key=lambda s: s != MAIN_SIZE)
+        for size in order:
+            side = SIZES[size]
+            if args.scale_repeat is not None:
+                runs = args.scale_repeat
+            else:
+                runs = min(args.repeat, 3) if size == "4M" else args.repeat
+            if len(self.obj.data.vertices) != side * side:
+                log(f"section 3: building the {side * side:,}-vertex grid")
+                replace_mesh(self.obj, self.mat, side)
+            V = sizes[size] = len(self.obj.data.vertices)
+            if V == main_V and self.main_cell is not None:
+                med, times, peak, cpu = self.main_cell
+                results[size, MAIN_LIGHTS] = (med, len(times), peak, cpu)
+            else:
+                use_lights(self.lights, MAIN_LIGHTS)
+                log(f"section 3: {V:,} vertices: one traced run (warm-up and peak memory)")
+                peak = peak_memory(self.bake)
+                results[size, MAIN_LIGHTS] = (None, runs, peak, None)
+            for count in LIGHT_COUNTS:
+                if results.get((size, count), (None,))[0] is not None:
+                    continue
+                use_lights(self.lights, count)
+                log(f"section 3: {V:,} vertices x {count} light(s) x {runs}")
+                med, _, cpu = timed(self.bake, runs)
+                peak = results.get((size, count), (None, None, None))[2]
+                results[size, count] = (med, runs, peak, cpu)
+        use_lights(self.lights, len(self.lights))
+
+        reused = f"; the {MAIN_LIGHTS}-light {MAIN_SIZE} cell is section 1's" \
+            if MAIN_SIZE in args.sizes else ""
+        out = ["## 3. Scaling: bake time and peak extra memory", "",
+               "`update.bake_objects` of the grid: median wall clock s / median CPU s "
+               f"(the number of runs in brackets){reused}. Peak extra memory "
+               f"(tracemalloc, one untimed {MAIN_LIGHTS}-light run per size, which also warms "
+               "the mesh up; the lights are lit in blocks, so the peak hardly depends on their "
+               "number).", ""]
+        header = ("vertices",) + tuple(f"{k} light{'s' * (k > 1)}" for k in LIGHT_COUNTS) + \
+            (f"ns/vertex, {MAIN_LIGHTS} lights (wall / CPU)", "peak extra MB", "B/vertex",
+             "x position+normal")
+        rows = []
+        for size in args.sizes:
+            V = sizes[size]
+            cells = [f"{fmt_s(results[size, k][0])} / {fmt_s(results[size, k][3])} "
+                     f"({results[size, k][1]})" for k in LIGHT_COUNTS]
+            peak = results[size, MAIN_LIGHTS][2]
+            mem = (fmt_mb(peak), f"{peak / V:.0f}", f"{peak / (OWN_BYTES * V):.1f}x")
+            wall, cpu = results[size, MAIN_LIGHTS][0], results[size, MAIN_LIGHTS][3]
+            rows.append((f"{V:,}", *cells, f"{1e9 * wall / V:.0f} / {1e9 * cpu / V:.0f}", *mem))
+        return out + table(header, rows) + [""]
+
+
+def main(argv=None):
+    args = parse(classic_loader.script_args(argv))
+    classic_loader.ensure_registered()
+    from classic_shading.addon import live
+
+    started = time.perf_counter()
+    load0 = load_average()
+    bench = Bench(args)
+    report = ["# Classic Shading: bake benchmark", "", f"Machine: {machine()}.", "",
+              "Scene: an n x n grid of smooth quads over 4 x 4 units, curved into a shallow "
+              f"cap so that the normals vary; {MAIN_LIGHTS} point lights (attenuation 1, 0.2, "
+              "0.1; diffuse and specular); one material (ambient, diffuse, Blinn-Phong "
+              "specular, shininess 30); infinite viewer, single colour, clamped. Times: wall "
+              "clock (`time.perf_counter`). The automatic refresh is suspended "
+              "(`live.suspended()`) throughout, so only what is timed runs.", ""]
+    # Everything under live.suspended(): in background mode every depsgraph update would
+    # otherwise run the automatic refresh at once (a read + hash of the mesh, or a bake).
+    with live.suspended():
+        bench.setup()
+        report += bench.section_bake()
         if not args.no_cycles:
-            report += cycles_section(args, scene, obj, mat, view_layer, total, bake_mod,
-                                     render_setup, read_colors, corner_vertices)
-            mat.classic_shading.mode = "gouraud"
+            report += bench.section_cycles()
+        report += bench.section_scaling()
 
-        # --- 3. scaling -------------------------------------------------------------------
-        report += scaling_section(args, scene, obj, mat, lights, view_layer, update, main_cell)
-
-    elapsed = time.perf_counter() - started
-    report += ["", f"Whole benchmark: {elapsed:.0f} s (`bench.py "
-               f"{' '.join(classic_loader.script_args(argv)) or '(defaults)'}`).", ""]
+    shown = " ".join(classic_loader.script_args(argv))
+    report += [f"Whole benchmark: {time.perf_counter() - started:.0f} s "
+               f"(`scripts/bench.py{' ' + shown if shown else ''}`); load average (1 min) "
+               f"{load0} at the start, {load_average()} at the end: other work on the "
+               "machine slows the figures down.", ""]
     text = "\n".join(report)
     out = os.path.abspath(args.out)
     os.makedirs(os.path.dirname(out), exist_ok=True)
@@ -512,144 +709,6 @@ def main(argv=None):
         fh.write(text)
     print(text)
     log(f"wrote {out}")
-
-
-def cycles_section(args, scene, obj, mat, view_layer, ours_s, bake_mod, render_setup,
-                   read_colors, corner_vertices):
-    import bpy
-    import numpy as np
-
-    mesh = obj.data
-    V = len(mesh.vertices)
-    ours, domain = read_colors(mesh, bake_mod.GOURAUD)  # the last bake of section 1
-    mat.classic_shading.mode = "pixel"
-    log("section 2: the per-pixel tree (update_materials operator)")
-    bpy.ops.classic_shading.update_materials()  # the per-pixel tree; no bake in pixel mode
-    render_setup.configure(scene, "cycles", None, 1, exr=True)
-    scene.render.bake.target = "VERTEX_COLORS"
-
-    def prepare(target):
-        m = target.data
-        attr = m.color_attributes.get("bench_cycles") or \
-            m.color_attributes.new("bench_cycles", "FLOAT_COLOR", "POINT")
-        m.color_attributes.active_color = attr
-        if hasattr(m.color_attributes, "active"):
-            m.color_attributes.active = attr
-        for o in view_layer.objects:
-            o.select_set(False)
-        target.select_set(True)
-        view_layer.objects.active = target
-
-    def cycles_bake():
-        with quiet_stdout():
-            result = bpy.ops.object.bake(type="EMIT", target="VERTEX_COLORS")
-        if result != {"FINISHED"}:
-            raise SystemExit(f"bench.py: error: Cycles' bake returned {result}")
-
-    log("section 2: Cycles' first bake (warm-up object)")
-    small = bpy.data.objects.new("Warm-up", grid_mesh("Warm-up", WARMUP_SIDE))
-    small.data.materials.append(mat)
-    scene.collection.objects.link(small)
-    prepare(small)
-    obj.hide_render = True  # else Cycles syncs (and builds the BVH of) the big mesh too
-    warm_s, _ = timed(cycles_bake, 1)
-    obj.hide_render = False
-    small_mesh = small.data
-    bpy.data.objects.remove(small)
-    bpy.data.meshes.remove(small_mesh)
-    prepare(obj)
-    log(f"section 2: Cycles' bake x {args.cycles_repeat}, {V:,} vertices")
-    cyc_s, cyc_times = timed(cycles_bake, args.cycles_repeat)
-    log("section 2: comparing")
-    theirs, _ = read_colors(mesh, "bench_cycles")
-    if domain == "CORNER":
-        theirs = theirs[corner_vertices(mesh)]
-    diff = np.abs(ours[:, :3] - theirs[:, :3])
-    note = "" if args.cycles_repeat > 1 else \
-        " (1 run: --repeat is not applied to it, each run takes tens of seconds; " \
-        "--cycles-repeat N for more)"
-    rows = [
-        (f"Cycles' bake, {V:,} vertices, {args.cycles_repeat} run(s){note}", f"{fmt_s(cyc_s)} s",
-         fmt_runs(cyc_times)),
-        ("our bake (section 1, total)", f"{fmt_s(ours_s)} s", ""),
-        ("ratio Cycles / ours", f"{cyc_s / ours_s:.1f}x", ""),
-        (f"Cycles' first bake in the process ({WARMUP_SIDE ** 2}-vertex warm-up object: "
-         "kernel and shader set-up, not counted above)", f"{fmt_s(warm_s)} s", ""),
-        (f"max abs difference of the colours at the vertices ({domain} domain, RGB)",
-         f"{diff.max():.2e}", ""),
-        ("mean abs difference", f"{diff.mean():.2e}", ""),
-        ("range of our colours (min .. max; clamped to 1 at)",
-         f"{ours[:, :3].min():.3f} .. {ours[:, :3].max():.3f}; "
-         f"{100.0 * (ours[:, :3] >= 1.0).mean():.1f}%", ""),
-    ]
-    return [f"## 2. Cycles' own bake of the per-pixel tree, same mesh", "",
-            "`bpy.ops.object.bake(type='EMIT', target='VERTEX_COLORS')` of the classic "
-            "per-pixel (mode \"pixel\") emission tree into a FLOAT_COLOR point attribute: "
-            "Cycles, CPU, 1 sample, the object selected and active. Cycles evaluates the "
-            "tree at every corner at the vertex, which is the Gouraud colour of that vertex "
-            "up to float32 (both clamped).", ""] + \
-        table(("figure", "value", "runs s"), rows) + [""]
-
-
-def scaling_section(args, scene, obj, mat, lights, view_layer, update, main_cell):
-    main_V = SIZES[MAIN_SIZE] ** 2
-    results = {}
-    for size in args.sizes:
-        side = SIZES[size]
-        if args.scale_repeat is not None:
-            runs = args.scale_repeat
-        elif size == "4M" or (args.quick and size == "1M"):
-            runs = 1
-        else:
-            runs = min(args.repeat, 3)
-        if len(obj.data.vertices) == side * side:
-            mesh = obj.data
-        else:
-            log(f"section 3: building the {side * side:,}-vertex grid")
-            mesh = replace_mesh(obj, mat, side)
-        V = len(mesh.vertices)
-        for count in LIGHT_COUNTS:
-            if V == main_V and count == MAIN_LIGHTS:
-                results[size, count] = main_cell + (len(main_cell[1]), True)
-                continue
-            use_lights(lights, count)
-            log(f"section 3: {V:,} vertices x {count} light(s): 1 traced + {runs} timed")
-
-            def bake():
-                update.bake_objects(scene, view_layer, objects=[obj])
-
-            peak, rss = peak_memory(bake)  # also the warm-up run of the cell
-            med, times = timed(bake, runs)
-            results[size, count] = (med, times, peak, rss, runs, False)
-        results[size, "V"] = V
-    use_lights(lights, len(lights))
-
-    out = ["## 3. Scaling: bake time and peak extra memory", "",
-           "`update.bake_objects` of the grid, s (median of the runs in brackets; the 8-light "
-           f"{MAIN_SIZE} cell is section 1's). Each cell first runs one untimed traced bake, "
-           "which also warms it up.", ""]
-    header = ("vertices",) + tuple(f"{k} light{'s' * (k > 1)}" for k in LIGHT_COUNTS) + \
-        ("8 lights: ns per vertex",)
-    rows = []
-    for size in args.sizes:
-        V = results[size, "V"]
-        cells = [f"{fmt_s(results[size, k][0])} ({results[size, k][4]})" for k in LIGHT_COUNTS]
-        rows.append((f"{V:,}",) + tuple(cells) +
-                    (f"{1e9 * results[size, 8][0] / V:.0f}",))
-    out += table(header, rows)
-    out += ["", "Peak extra memory, MB: tracemalloc peak (numpy + Python) / resident-set "
-            "growth (Blender included); B/vertex of the tracemalloc peak at 8 lights.", ""]
-    header = ("vertices",) + tuple(f"{k} light{'s' * (k > 1)}" for k in LIGHT_COUNTS) + \
-        ("8 lights: B/vertex", "x position+normal")
-    rows = []
-    for size in args.sizes:
-        V = results[size, "V"]
-        cells = [f"{fmt_mb(results[size, k][2])} / {fmt_mb(results[size, k][3])}"
-                 for k in LIGHT_COUNTS]
-        peak8 = results[size, 8][2]
-        rows.append((f"{V:,}",) + tuple(cells) + (f"{peak8 / V:.0f}", f"{peak8 / (24 * V):.1f}x"))
-    out += table(header, rows)
-    return out
 
 
 if __name__ == "__main__":
