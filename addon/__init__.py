@@ -5,7 +5,8 @@ Imported lazily, so that ``addon.lighting`` (pure numpy) can be used without Ble
 
 import importlib
 
-MODULES = ("preferences", "properties", "operators", "io_operators", "ui", "live")
+MODULES = ("preferences", "properties", "operators", "io_operators", "ui", "presets", "convert",
+           "live")
 
 
 def _modules():

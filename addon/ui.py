@@ -39,6 +39,8 @@ class CLASSIC_SHADING_PT_light(bpy.types.Panel):
             col = layout.column()
             col.prop(light, "spot_size", text="Cone (cutoff = half)")
             col.prop(cs, "spot_exponent")
+        from . import presets  # presets and conversion (addon/presets.py)
+        presets.draw_light_presets(self, context)
 
 
 class CLASSIC_SHADING_PT_material(bpy.types.Panel):
@@ -68,6 +70,8 @@ class CLASSIC_SHADING_PT_material(bpy.types.Panel):
                     "specular_model", "full_tree"):
             col.prop(cs, key)
         layout.operator("classic_shading.update_materials", icon="NODETREE").scope = "SELECTED"
+        from . import presets  # presets and conversion (addon/presets.py)
+        presets.draw_material_presets(self, context)
 
 
 class CLASSIC_SHADING_PT_scene(bpy.types.Panel):
@@ -91,6 +95,8 @@ class CLASSIC_SHADING_PT_scene(bpy.types.Panel):
         layout.operator("classic_shading.add_node_groups", icon="NODE")
         if live.last_error:
             layout.label(text=live.last_error, icon="ERROR")
+        from . import presets  # conversion and headlight (addon/presets.py)
+        presets.draw_scene_tools(self, context)
 
 
 def register():

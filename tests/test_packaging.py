@@ -205,9 +205,11 @@ def test_installs_enables_and_disables(package, tmp_path):
     assert facts["addon_keys"] == [key], output
     enabled = facts["enabled"]
     assert enabled["enabled"], output
-    assert enabled["operators"] == ["add_node_groups", "bake_gouraud", "update_materials",
-                                    "export_scene.classic_gl_lighting",
-                                    "import_scene.classic_gl_lighting"], output
+    assert enabled["operators"] == [
+        "add_headlight", "add_node_groups", "apply_light_preset", "apply_material_preset",
+        "bake_gouraud", "convert_lights", "convert_materials", "convert_scene",
+        "light_preset_add", "material_preset_add", "update_materials",
+        "export_scene.classic_gl_lighting", "import_scene.classic_gl_lighting"], output
     assert enabled["owners"] == ["Scene", "Light", "Material"], output
     assert enabled["handlers"], output
     # Loaded from the installed copy under the temporary user folder, not from the checkout.

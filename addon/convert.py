@@ -1,0 +1,491 @@
+"""Classic settings from Blender's own materials, lights and world.
+
+Materials (a Principled BSDF; a Diffuse BSDF; else the viewport display values), with
+``b`` the base colour, ``m`` metallic, ``t`` transmission, ``r`` roughness:
+
+    k_d = b (1 - m)(1 - t)                    Principled's diffuse weight; alpha = Alpha
+    k_a = ambient_factor * k_d                (1: a uniform world converted to
+                                               GL_LIGHT_MODEL_AMBIENT lights it as Cycles does)
+    F0  = ((ior - 1) / (ior + 1))^2 * 2 * specular_ior_level   (0.04 for ior 1.5, level 0.5)
+    k_s = (1 - m) F0 tint + m b               (metals reflect their base colour)
+          [* (n + 8) / 8 with normalize_specular: the normalised Blinn-Phong lobe, so the
+           highlight's peak is about Cycles' under lights converted with CYCLES]
+    n   = 2 / a^2 - 2,  a = r^2               (Blinn-Phong exponent of the Beckmann/GGX width
+                                               a, Walter et al. 2007), clamped to
+                                               [0, max_shininess] (128: OpenGL's limit)
+    e_m = emission colour * emission strength
+
+Lights (``c`` the colour, times the blackbody colour where Use Temperature is on; ``P`` the
+power or Sun strength, times 2^exposure, times the size where Normalize is off (where
+Blender has these settings: not 4.2); ``f`` the factor; I_d and I_s also times the light's
+Diffuse and Specular factors):
+
+    COLOR   I = c f,        attenuation (1, 0, 0)     OpenGL's look: unit intensity, no falloff
+    ENERGY  I = c P f,      attenuation (1, 0, 0)
+    CYCLES  Sun             I = c S f / pi                  a Diffuse BSDF of colour k_d under
+            Point, Spot     I = c P f / (4 pi^2), (0, 0, 1)  the light renders k_d I n.l att in
+            Area            I = c P f / pi^2,     (0, 0, 1)  Cycles (point and spot of radius 0,
+                                                             a small area light: classic area
+                                                             lights are cutoff 90, exponent 1)
+
+A light's ambient, spot exponent and cone are left as they are (Blender's spot blend has no
+OpenGL counterpart). The world: GL_LIGHT_MODEL_AMBIENT = background colour * strength (a
+uniform world through a Diffuse BSDF of colour k_d gives k_d times that, unoccluded).
+"""
+
+from __future__ import annotations
+
+import math
+
+import bpy
+from bpy.props import BoolProperty, EnumProperty, FloatProperty
+
+from . import live
+from ..node_groups.node_backend import PREFIX
+
+# --- the mappings, without bpy -----------------------------------------------------------
+
+
+def _rgb(value):
+    return tuple(float(x) for x in tuple(value)[:3])
+
+
+def shininess_from_roughness(roughness, max_shininess=128.0):
+    """n = 2 / a^2 - 2 with a = roughness^2, clamped to [0, max_shininess]."""
+    r = min(max(float(roughness), 0.0), 1.0)
+    a2 = r ** 4
+    if a2 <= 2.0 / (max_shininess + 2.0):
+        return float(max_shininess)
+    return min(max(2.0 / a2 - 2.0, 0.0), float(max_shininess))
+
+
+def dielectric_f0(ior, level=0.5):
+    """Principled BSDF's reflectance at normal incidence for a dielectric."""
+    ior = float(ior)
+    return ((ior - 1.0) / (ior + 1.0)) ** 2 * 2.0 * float(level)
+
+
+def principled_to_classic(base, metallic=0.0, roughness=0.5, ior=1.5, specular_level=0.5,
+                          specular_tint=(1.0, 1.0, 1.0), transmission=0.0,
+                          emission=(0.0, 0.0, 0.0), emission_strength=0.0, alpha=1.0,
+                          ambient_factor=1.0, max_shininess=128.0, normalize_specular=False):
+    """The classic settings (RGBA tuples, shininess) of a Principled BSDF's values."""
+    b = _rgb(base)
+    m = min(max(float(metallic), 0.0), 1.0)
+    t = min(max(float(transmission), 0.0), 1.0)
+    f0 = dielectric_f0(ior, specular_level)
+    tint = _rgb(specular_tint)
+    n = shininess_from_roughness(roughness, max_shininess)
+    kd = tuple(x * (1.0 - m) * (1.0 - t) for x in b)
+    ks = tuple((1.0 - m) * f0 * tint[i] + m * b[i] for i in range(3))
+    if normalize_specular:
+        ks = tuple(x * (n + 8.0) / 8.0 for x in ks)
+    em = tuple(x * float(emission_strength) for x in _rgb(emission))
+    return {"emission": em + (1.0,), "ambient": tuple(ambient_factor * x for x in kd) + (1.0,),
+            "diffuse": kd + (float(alpha),), "specular": ks + (1.0,), "shininess": n}
+
+
+def diffuse_to_classic(color, ambient_factor=1.0):
+    kd = _rgb(color)
+    return {"emission": (0.0, 0.0, 0.0, 1.0), "ambient": tuple(ambient_factor * x for x in kd)
+            + (1.0,), "diffuse": kd + (1.0,), "specular": (0.0, 0.0, 0.0, 1.0), "shininess": 0.0}
+
+
+CONVENTIONS = ("COLOR", "ENERGY", "CYCLES")
+
+
+def light_to_classic(kind, color, power, convention="CYCLES", factor=1.0,
+                     diffuse_factor=1.0, specular_factor=1.0):
+    """Classic intensities and attenuation of a Blender light (``kind``: SUN, POINT, SPOT,
+    AREA) of colour ``color`` and power (Sun: strength) ``power``."""
+    c = _rgb(color)
+    if convention == "COLOR":
+        scale, att = float(factor), (1.0, 0.0, 0.0)
+    elif convention == "ENERGY":
+        scale, att = float(power) * factor, (1.0, 0.0, 0.0)
+    elif convention == "CYCLES":
+        if kind == "SUN":
+            scale, att = float(power) * factor / math.pi, (1.0, 0.0, 0.0)
+        elif kind in ("POINT", "SPOT"):
+            scale, att = float(power) * factor / (4.0 * math.pi ** 2), (0.0, 0.0, 1.0)
+        elif kind == "AREA":
+            scale, att = float(power) * factor / math.pi ** 2, (0.0, 0.0, 1.0)
+        else:
+            raise ValueError(f"unknown light type {kind!r}")
+    else:
+        raise ValueError(f"unknown convention {convention!r}: one of {', '.join(CONVENTIONS)}")
+    return {"diffuse": tuple(x * scale * diffuse_factor for x in c) + (1.0,),
+            "specular": tuple(x * scale * specular_factor for x in c) + (1.0,),
+            "constant_attenuation": att[0], "linear_attenuation": att[1],
+            "quadratic_attenuation": att[2]}
+
+
+# --- reading Blender ---------------------------------------------------------------------
+
+def _uses_nodes(idblock):
+    if bpy.app.version >= (5, 0, 0):
+        return idblock.node_tree is not None
+    return bool(idblock.use_nodes) and idblock.node_tree is not None
+
+
+def _user_nodes(tree, idname):
+    return [n for n in tree.nodes if n.bl_idname == idname and not n.name.startswith(PREFIX)]
+
+
+def surface_shader(mat):
+    """The user's shader feeding the material's (non-classic) output, else the only
+    Principled or Diffuse BSDF of the tree; None when there is none."""
+    if not _uses_nodes(mat):
+        return None
+    tree = mat.node_tree
+    outputs = sorted(_user_nodes(tree, "ShaderNodeOutputMaterial"),
+                     key=lambda n: (not n.is_active_output, n.target not in ("ALL", "CYCLES"),
+                                    n.name))
+    for out in outputs:
+        surface = out.inputs.get("Surface")
+        if surface is not None and surface.is_linked:
+            node = surface.links[0].from_node
+            if node.bl_idname in ("ShaderNodeBsdfPrincipled", "ShaderNodeBsdfDiffuse"):
+                return node
+    for idname in ("ShaderNodeBsdfPrincipled", "ShaderNodeBsdfDiffuse"):
+        found = _user_nodes(tree, idname)
+        if len(found) == 1:
+            return found[0]
+    return None
+
+
+def _input(node, name, mat, warnings, default=None):
+    socket = node.inputs.get(name)
+    if socket is None:
+        return default
+    if socket.is_linked and warnings is not None:
+        warnings.append(f"{mat.name}: {node.name}'s {name} is linked; its own value is used")
+    value = socket.default_value
+    try:
+        return tuple(value)
+    except TypeError:
+        return float(value)
+
+
+def material_classic_values(mat, ambient_factor=1.0, max_shininess=128.0,
+                            normalize_specular=False, warnings=None):
+    """(classic values, what they came from) for ``mat``."""
+    node = surface_shader(mat)
+    if node is not None and node.bl_idname == "ShaderNodeBsdfDiffuse":
+        return diffuse_to_classic(_input(node, "Color", mat, warnings), ambient_factor), \
+            node.name
+    if node is not None:
+        def get(name, default=None):
+            return _input(node, name, mat, warnings, default)
+
+        values = principled_to_classic(
+            get("Base Color"), get("Metallic", 0.0), get("Roughness", 0.5), get("IOR", 1.5),
+            get("Specular IOR Level", 0.5), get("Specular Tint", (1.0, 1.0, 1.0)),
+            get("Transmission Weight", 0.0), get("Emission Color", (0.0, 0.0, 0.0)),
+            get("Emission Strength", 0.0), get("Alpha", 1.0), ambient_factor=ambient_factor,
+            max_shininess=max_shininess, normalize_specular=normalize_specular)
+        return values, node.name
+    if warnings is not None and _uses_nodes(mat):
+        warnings.append(f"{mat.name}: no Principled or Diffuse BSDF found; its viewport "
+                        "display colour, metallic and roughness are used")
+    values = principled_to_classic(
+        mat.diffuse_color, mat.metallic, mat.roughness, 1.5, mat.specular_intensity,
+        mat.specular_color, alpha=mat.diffuse_color[3], ambient_factor=ambient_factor,
+        max_shininess=max_shininess, normalize_specular=normalize_specular)
+    return values, "viewport display"
+
+
+def _size_factor(data):
+    """Where lights have Normalize (not 4.2): with it off, the power is per unit size, as
+    measured in Cycles (bpy 5.3): times the area (Area), the sphere's area 4 pi r^2 (Point,
+    Spot; 4 for radius 0), the solid angle of the sun's disc (Sun; 1 for angle 0)."""
+    if getattr(data, "normalize", True):
+        return 1.0
+    if data.type == "AREA":
+        x, y = float(data.size), float(data.size_y)
+        return {"SQUARE": x * x, "RECTANGLE": x * y, "DISK": math.pi * x * x / 4.0,
+                "ELLIPSE": math.pi * x * y / 4.0}[data.shape]
+    if data.type == "SUN":
+        angle = float(data.angle)
+        return 2.0 * math.pi * (1.0 - math.cos(angle / 2.0)) if angle > 0.0 else 1.0
+    r = float(data.shadow_soft_size)
+    return 4.0 * math.pi * r * r if r > 0.0 else 4.0
+
+
+def light_color_power(data):
+    """The light's effective colour and power as Cycles uses them."""
+    color = _rgb(data.color)
+    if getattr(data, "use_temperature", False):
+        color = tuple(a * b for a, b in zip(color, _rgb(data.temperature_color)))
+    power = float(data.energy) * 2.0 ** float(getattr(data, "exposure", 0.0))
+    return color, power * _size_factor(data)
+
+
+def light_classic_values(data, convention="CYCLES", factor=1.0, warnings=None):
+    color, power = light_color_power(data)
+    if warnings is not None and convention == "CYCLES":
+        if data.type in ("POINT", "SPOT") and data.shadow_soft_size > 0.0:
+            warnings.append(f"{data.name}: radius {data.shadow_soft_size:g}: matched as a "
+                            "point light (exact for radius 0)")
+    return light_to_classic(data.type, color, power, convention, factor,
+                            float(data.diffuse_factor), float(data.specular_factor))
+
+
+def world_ambient(world, warnings=None):
+    """GL_LIGHT_MODEL_AMBIENT for a uniform world: its background colour times strength."""
+    if world is None:
+        return (0.0, 0.0, 0.0, 1.0)
+    if _uses_nodes(world):
+        outs = [n for n in world.node_tree.nodes if n.bl_idname == "ShaderNodeOutputWorld"]
+        outs.sort(key=lambda n: not n.is_active_output)
+        for out in outs:
+            surface = out.inputs.get("Surface")
+            if surface is None or not surface.is_linked:
+                continue
+            bg = surface.links[0].from_node
+            if bg.bl_idname != "ShaderNodeBackground" or bg.inputs["Color"].is_linked \
+                    or bg.inputs["Strength"].is_linked:
+                if warnings is not None:
+                    warnings.append(f"{world.name}: not a uniform Background; the scene's "
+                                    "ambient is left as it is")
+                return None
+            s = float(bg.inputs["Strength"].default_value)
+            return tuple(x * s for x in _rgb(bg.inputs["Color"].default_value)) + (1.0,)
+        return (0.0, 0.0, 0.0, 1.0)
+    return _rgb(world.color) + (1.0,)
+
+
+# --- writing the classic settings --------------------------------------------------------
+
+def _set(settings, values):
+    for key, value in values.items():
+        setattr(settings, key, value)
+
+
+def convert_materials(mats, ambient_factor=1.0, max_shininess=128.0, normalize_specular=False,
+                      warnings=None):
+    """Set the classic values of ``mats`` from their Blender shading; returns {name: source}."""
+    planned = [(mat, *material_classic_values(mat, ambient_factor, max_shininess,
+                                              normalize_specular, warnings)) for mat in mats]
+    with live.suspended():
+        for mat, values, _ in planned:
+            _set(mat.classic_shading, values)
+    return {mat.name: source for mat, _, source in planned}
+
+
+def convert_lights(lights, convention="CYCLES", factor=1.0, warnings=None):
+    """Set the classic values of the light data ``lights``; returns their names."""
+    planned = [(data, light_classic_values(data, convention, factor, warnings))
+               for data in lights]
+    with live.suspended():
+        for data, values in planned:
+            _set(data.classic_shading, values)
+    return [data.name for data, _ in planned]
+
+
+# --- operators ---------------------------------------------------------------------------
+
+SCOPES = [("SELECTED", "Selected", "The selected objects'"),
+          ("ALL", "All", "Everything the scene renders"),
+          ("ACTIVE", "Active", "The active material or light only")]
+
+
+class _MaterialOptions:
+    ambient_factor: FloatProperty(
+        name="Ambient Factor", default=1.0, min=0.0, soft_max=1.0,
+        description="k_a = factor x k_d (1: the world's ambient lights it as in Cycles; "
+                    "OpenGL's defaults have 0.25)")
+    max_shininess: FloatProperty(
+        name="Max Shininess", default=128.0, min=1.0, soft_max=1024.0,
+        description="Clamp of n = 2/a^2 - 2, a = roughness^2 (OpenGL accepts up to 128)")
+    normalize_specular: BoolProperty(
+        name="Normalised Highlight", default=False,
+        description="k_s x (n + 8)/8: the energy of a normalised Blinn-Phong lobe (highlights "
+                    "about as bright as Cycles' under lights converted to match it)")
+    make_classic: BoolProperty(
+        name="Make Classic", default=True,
+        description="Switch Classic Material on and build the trees")
+
+
+class _LightOptions:
+    convention: EnumProperty(
+        name="Intensity", default="CYCLES",
+        items=[("CYCLES", "Match Cycles", "I = S/pi (Sun), P/(4 pi^2) with quadratic "
+                                          "attenuation (Point, Spot), P/pi^2 (Area): a Diffuse "
+                                          "BSDF renders as in Cycles"),
+               ("COLOR", "Colour Only", "I = the light's colour, no attenuation (OpenGL's look)"),
+               ("ENERGY", "Colour x Power", "I = colour x power (strength), no attenuation")])
+    factor: FloatProperty(name="Factor", default=1.0, min=0.0, soft_max=10.0,
+                          description="Multiplies the intensities")
+
+
+def _context_material(context):
+    mat = getattr(context, "material", None)
+    obj = getattr(context, "object", None)
+    if mat is None and obj is not None:
+        mat = obj.active_material
+    return mat
+
+
+def _target_materials(context, scope):
+    from . import update
+
+    if scope == "ACTIVE":
+        mat = _context_material(context)
+        return [mat] if mat is not None else []
+    return update.scene_materials(context.scene, context.view_layer,
+                                  selected_only=scope == "SELECTED", context=context)
+
+
+def _target_lights(context, scope):
+    from .gather import renders
+
+    if scope == "ACTIVE":
+        light = getattr(context, "light", None)
+        obj = getattr(context, "object", None)
+        if light is None and obj is not None and obj.type == "LIGHT":
+            light = obj.data
+        return [light] if light is not None else []
+    objects = context.selected_objects if scope == "SELECTED" else context.scene.objects
+    found = {}
+    for obj in objects:
+        if obj.type == "LIGHT" and obj.data is not None and renders(obj, context.view_layer):
+            found[obj.data.name] = obj.data
+    return [found[k] for k in sorted(found)]
+
+
+def _finish_materials(op, context, mats, warnings):
+    """Build the classic trees of ``mats`` (make_classic), else let the refresh run."""
+    from . import update
+
+    if op.make_classic and mats:
+        update.update_materials(context.scene, mats, context.view_layer, warnings)
+    else:
+        live.request_rebuild()
+
+
+def _validate_scene(context, mats):
+    from . import gather
+
+    gather.gather(context.scene, context.view_layer, materials=mats)
+
+
+class CLASSIC_SHADING_OT_convert_materials(_MaterialOptions, bpy.types.Operator):
+    """Set the classic values of materials from their Principled BSDF (or Diffuse BSDF, or
+    viewport display values) and make them classic"""
+
+    bl_idname = "classic_shading.convert_materials"
+    bl_label = "Convert Materials to Classic"
+    bl_options = {"REGISTER", "UNDO"}
+
+    scope: EnumProperty(name="Materials", default="SELECTED", items=SCOPES)
+
+    @classmethod
+    def poll(cls, context):
+        return context.scene is not None
+
+    def execute(self, context):
+        from .lighting.state import StateError
+
+        mats = [m for m in _target_materials(context, self.scope) if m.library is None]
+        if not mats:
+            self.report({"WARNING"}, "Classic Shading: no materials to convert")
+            return {"CANCELLED"}
+        warnings = []
+        try:
+            _validate_scene(context, [])
+            done = convert_materials(mats, self.ambient_factor, self.max_shininess,
+                                     self.normalize_specular, warnings)
+            _finish_materials(self, context, mats, warnings)
+        except StateError as exc:
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
+        for w in warnings:
+            self.report({"WARNING"}, w)
+        self.report({"INFO"}, f"Classic Shading: converted {len(done)} material(s)")
+        return {"FINISHED"}
+
+
+class CLASSIC_SHADING_OT_convert_lights(_LightOptions, bpy.types.Operator):
+    """Set the classic intensities and attenuation of lights from their colour and power"""
+
+    bl_idname = "classic_shading.convert_lights"
+    bl_label = "Convert Lights to Classic"
+    bl_options = {"REGISTER", "UNDO"}
+
+    scope: EnumProperty(name="Lights", default="SELECTED", items=SCOPES)
+
+    @classmethod
+    def poll(cls, context):
+        return context.scene is not None
+
+    def execute(self, context):
+        lights = [d for d in _target_lights(context, self.scope) if d.library is None]
+        if not lights:
+            self.report({"WARNING"}, "Classic Shading: no lights to convert")
+            return {"CANCELLED"}
+        warnings = []
+        done = convert_lights(lights, self.convention, self.factor, warnings)
+        live.request_rebuild()
+        for w in warnings:
+            self.report({"WARNING"}, w)
+        self.report({"INFO"}, f"Classic Shading: converted {len(done)} light(s)")
+        return {"FINISHED"}
+
+
+class CLASSIC_SHADING_OT_convert_scene(_LightOptions, _MaterialOptions, bpy.types.Operator):
+    """Convert every light, the world (to the scene's ambient) and every material of the
+    scene to classic settings; matching Cycles also turns clamping off (Cycles does not clamp)"""
+
+    bl_idname = "classic_shading.convert_scene"
+    bl_label = "Convert Scene to Classic"
+    bl_options = {"REGISTER", "UNDO"}
+
+    world: BoolProperty(name="World to Ambient", default=True,
+                        description="GL_LIGHT_MODEL_AMBIENT = the world's colour x strength")
+
+    @classmethod
+    def poll(cls, context):
+        return context.scene is not None
+
+    def execute(self, context):
+        from .lighting.state import StateError
+
+        scene = context.scene
+        warnings = []
+        lights = [d for d in _target_lights(context, "ALL") if d.library is None]
+        mats = [m for m in _target_materials(context, "ALL") if m.library is None]
+        try:
+            _validate_scene(context, [])
+            ambient = world_ambient(scene.world, warnings) if self.world else None
+            convert_lights(lights, self.convention, self.factor, warnings)
+            with live.suspended():
+                if ambient is not None:
+                    scene.classic_shading.ambient = ambient
+                if self.convention == "CYCLES":
+                    scene.classic_shading.clamp = False
+            convert_materials(mats, self.ambient_factor, self.max_shininess,
+                              self.normalize_specular, warnings)
+            _finish_materials(self, context, mats, warnings)
+        except StateError as exc:
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
+        for w in warnings:
+            self.report({"WARNING"}, w)
+        self.report({"INFO"}, f"Classic Shading: converted {len(lights)} light(s), "
+                              f"{len(mats)} material(s)")
+        return {"FINISHED"}
+
+
+CLASSES = (CLASSIC_SHADING_OT_convert_materials, CLASSIC_SHADING_OT_convert_lights,
+           CLASSIC_SHADING_OT_convert_scene)
+
+
+def register():
+    for cls in CLASSES:
+        bpy.utils.register_class(cls)
+
+
+def unregister():
+    for cls in reversed(CLASSES):
+        bpy.utils.unregister_class(cls)

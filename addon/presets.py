@@ -1,0 +1,524 @@
+"""Presets: the classic OpenGL material table, OpenGL's light defaults, and a headlight.
+
+Presets go through Blender's own preset system. The shipped ones are ``.py`` files under
+``presets/classic_shading/{material,light}/`` at the extension root, found through
+``bpy.utils.register_preset_path`` (in Blender since 4.2); the user's own ones (the + button,
+an ``AddPresetBase`` operator) go to the user's ``scripts/presets/classic_shading/...``. The
+menus are ordinary preset menus (``script.execute_preset``); the operators
+``classic_shading.apply_material_preset`` / ``apply_light_preset`` apply one by name to a
+named material or light, headless included, reading the file's values without running it.
+
+The material table is the widely reproduced one of F. Devernay, "OpenGL/VRML Materials"
+(http://devernay.free.fr/cours/opengl/materials.html), whose numbers come from the SGI
+``teapots.c`` demo (Mark J. Kilgard, 1994); its shininess is a fraction to multiply by 128.
+Pewter is not in that table: it comes from the same family of values as published in
+McReynolds and Blythe, SIGGRAPH '98/'99 course notes "Advanced Graphics Programming
+Techniques Using OpenGL", table "Parameters for Common Materials" (shininess 9.84615). The
+published tables give no alpha; the presets use 1.
+"""
+
+from __future__ import annotations
+
+import os
+
+import bpy
+from bl_operators.presets import AddPresetBase
+from bpy.props import BoolProperty, EnumProperty, StringProperty
+
+from . import live
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))  # holds presets/
+MATERIAL_SUBDIR = "classic_shading/material"
+LIGHT_SUBDIR = "classic_shading/light"
+SHIPPED = os.path.join(ROOT, "presets")
+
+DEVERNAY = "Devernay, OpenGL/VRML Materials (SGI teapots.c)"
+MCREYNOLDS = "McReynolds & Blythe, Advanced Graphics Programming Techniques Using OpenGL"
+
+# name: (ambient RGB, diffuse RGB, specular RGB, shininess as published, fraction of 128?, source)
+MATERIALS = {
+    "Emerald": ((0.0215, 0.1745, 0.0215), (0.07568, 0.61424, 0.07568),
+                (0.633, 0.727811, 0.633), 0.6),
+    "Jade": ((0.135, 0.2225, 0.1575), (0.54, 0.89, 0.63), (0.316228, 0.316228, 0.316228), 0.1),
+    "Obsidian": ((0.05375, 0.05, 0.06625), (0.18275, 0.17, 0.22525),
+                 (0.332741, 0.328634, 0.346435), 0.3),
+    "Pearl": ((0.25, 0.20725, 0.20725), (1.0, 0.829, 0.829), (0.296648, 0.296648, 0.296648),
+              0.088),
+    "Ruby": ((0.1745, 0.01175, 0.01175), (0.61424, 0.04136, 0.04136),
+             (0.727811, 0.626959, 0.626959), 0.6),
+    "Turquoise": ((0.1, 0.18725, 0.1745), (0.396, 0.74151, 0.69102),
+                  (0.297254, 0.30829, 0.306678), 0.1),
+    "Brass": ((0.329412, 0.223529, 0.027451), (0.780392, 0.568627, 0.113725),
+              (0.992157, 0.941176, 0.807843), 0.21794872),
+    "Bronze": ((0.2125, 0.1275, 0.054), (0.714, 0.4284, 0.18144),
+               (0.393548, 0.271906, 0.166721), 0.2),
+    "Chrome": ((0.25, 0.25, 0.25), (0.4, 0.4, 0.4), (0.774597, 0.774597, 0.774597), 0.6),
+    "Copper": ((0.19125, 0.0735, 0.0225), (0.7038, 0.27048, 0.0828),
+               (0.256777, 0.137622, 0.086014), 0.1),
+    "Gold": ((0.24725, 0.1995, 0.0745), (0.75164, 0.60648, 0.22648),
+             (0.628281, 0.555802, 0.366065), 0.4),
+    "Silver": ((0.19225, 0.19225, 0.19225), (0.50754, 0.50754, 0.50754),
+               (0.508273, 0.508273, 0.508273), 0.4),
+    "Black Plastic": ((0.0, 0.0, 0.0), (0.01, 0.01, 0.01), (0.50, 0.50, 0.50), 0.25),
+    "Cyan Plastic": ((0.0, 0.1, 0.06), (0.0, 0.50980392, 0.50980392),
+                     (0.50196078, 0.50196078, 0.50196078), 0.25),
+    "Green Plastic": ((0.0, 0.0, 0.0), (0.1, 0.35, 0.1), (0.45, 0.55, 0.45), 0.25),
+    "Red Plastic": ((0.0, 0.0, 0.0), (0.5, 0.0, 0.0), (0.7, 0.6, 0.6), 0.25),
+    "White Plastic": ((0.0, 0.0, 0.0), (0.55, 0.55, 0.55), (0.70, 0.70, 0.70), 0.25),
+    "Yellow Plastic": ((0.0, 0.0, 0.0), (0.5, 0.5, 0.0), (0.60, 0.60, 0.50), 0.25),
+    "Black Rubber": ((0.02, 0.02, 0.02), (0.01, 0.01, 0.01), (0.4, 0.4, 0.4), 0.078125),
+    "Cyan Rubber": ((0.0, 0.05, 0.05), (0.4, 0.5, 0.5), (0.04, 0.7, 0.7), 0.078125),
+    "Green Rubber": ((0.0, 0.05, 0.0), (0.4, 0.5, 0.4), (0.04, 0.7, 0.04), 0.078125),
+    "Red Rubber": ((0.05, 0.0, 0.0), (0.5, 0.4, 0.4), (0.7, 0.04, 0.04), 0.078125),
+    "White Rubber": ((0.05, 0.05, 0.05), (0.5, 0.5, 0.5), (0.7, 0.7, 0.7), 0.078125),
+    "Yellow Rubber": ((0.05, 0.05, 0.0), (0.5, 0.5, 0.4), (0.7, 0.7, 0.04), 0.078125),
+    # Not in Devernay's table; GL_SHININESS 9.84615 = 128 / 13 as published.
+    "Pewter": ((0.105882, 0.058824, 0.113725), (0.427451, 0.470588, 0.541176),
+               (0.333333, 0.333333, 0.521569), 9.84615 / 128.0),
+}
+MATERIAL_SOURCES = {name: (MCREYNOLDS if name == "Pewter" else DEVERNAY) for name in MATERIALS}
+
+# glLight defaults (OpenGL 2.1, table 6.10): GL_LIGHT0 has white diffuse and specular, the
+# others black; all have black ambient, attenuation (1, 0, 0) and spot exponent 0.
+LIGHTS = {
+    "GL_LIGHT0": {"ambient": (0.0, 0.0, 0.0, 1.0), "diffuse": (1.0, 1.0, 1.0, 1.0),
+                  "specular": (1.0, 1.0, 1.0, 1.0)},
+    "GL_LIGHT1-7": {"ambient": (0.0, 0.0, 0.0, 1.0), "diffuse": (0.0, 0.0, 0.0, 1.0),
+                    "specular": (0.0, 0.0, 0.0, 1.0)},
+}
+for _v in LIGHTS.values():
+    _v.update(constant_attenuation=1.0, linear_attenuation=0.0, quadratic_attenuation=0.0,
+              spot_exponent=0.0)
+
+MATERIAL_KEYS = ("emission", "ambient", "diffuse", "specular", "shininess")
+LIGHT_KEYS = ("ambient", "diffuse", "specular", "constant_attenuation", "linear_attenuation",
+              "quadratic_attenuation", "spot_exponent")
+
+
+def material_values(name):
+    """The classic settings of a table material: RGBA colours (alpha 1), shininess 0..128."""
+    ambient, diffuse, specular, fraction = MATERIALS[name]
+    return {"emission": (0.0, 0.0, 0.0, 1.0), "ambient": tuple(ambient) + (1.0,),
+            "diffuse": tuple(diffuse) + (1.0,), "specular": tuple(specular) + (1.0,),
+            "shininess": round(fraction * 128.0, 6)}
+
+
+def file_name(name):
+    """The preset file's name: spaces become underscores (Blender shows them as spaces)."""
+    return name.replace(" ", "_") + ".py"
+
+
+def _text(owner, keys, values, comment):
+    lines = [f"# {line}" for line in comment] + [
+        "import bpy", f"cs = bpy.context.{owner}.classic_shading", ""]
+    for key in keys:
+        value = values[key]
+        lines.append(f"cs.{key} = {tuple(value)!r}" if isinstance(value, tuple)
+                     else f"cs.{key} = {value!r}")
+    return "\n".join(lines) + "\n"
+
+
+def material_preset_text(name):
+    fraction = MATERIALS[name][3]
+    how = (f"{fraction} x 128" if name != "Pewter" else "9.84615 as published")
+    return _text("material", MATERIAL_KEYS, material_values(name), [
+        f"Classic Shading material preset: {name}",
+        f"glMaterial ambient, diffuse, specular; shininess {how}.",
+        f"Source: {MATERIAL_SOURCES[name]}.",
+        "Generated by classic_shading.addon.presets.write_shipped_presets()."])
+
+
+def light_preset_text(name):
+    return _text("light", LIGHT_KEYS, LIGHTS[name], [
+        f"Classic Shading light preset: {name} (OpenGL's glLight defaults).",
+        "Generated by classic_shading.addon.presets.write_shipped_presets()."])
+
+
+def shipped_files():
+    """{path relative to presets/: text} for every shipped preset."""
+    files = {}
+    for name in MATERIALS:
+        files[f"{MATERIAL_SUBDIR}/{file_name(name)}"] = material_preset_text(name)
+    for name in LIGHTS:
+        files[f"{LIGHT_SUBDIR}/{file_name(name)}"] = light_preset_text(name)
+    return files
+
+
+def write_shipped_presets(folder=SHIPPED):
+    """(Re)write the shipped preset files from the tables above (a developer's tool)."""
+    for rel, text in shipped_files().items():
+        path = os.path.join(folder, *rel.split("/"))
+        os.makedirs(os.path.dirname(path), exist_ok=True)
+        with open(path, "w", encoding="utf-8", newline="\n") as f:
+            f.write(text)
+
+
+# --- finding presets ---------------------------------------------------------------------
+
+def _key(name):
+    return bpy.path.display_name(name, has_ext=False, title_case=False).casefold().strip()
+
+
+def preset_files(subdir):
+    """{display name: path} of every preset in ``subdir``; the first path found wins (the
+    user's presets come before the shipped ones in ``bpy.utils.preset_paths``)."""
+    found = {}
+    for directory in bpy.utils.preset_paths(subdir):
+        for f in sorted(os.listdir(directory)):
+            if f.endswith(".py") and not f.startswith("."):
+                found.setdefault(bpy.path.display_name(f, title_case=False),
+                                 os.path.join(directory, f))
+    return found
+
+
+def find_preset(subdir, name):
+    """The path of the preset called ``name``: "Black Plastic", "black_plastic" and
+    "Black_Plastic.py" are the same."""
+    wanted = _key(os.path.splitext(name)[0] if name.endswith(".py") else name)
+    for display, path in preset_files(subdir).items():
+        if _key(display) == wanted:
+            return path
+    return None
+
+
+def is_shipped(path):
+    try:
+        return os.path.commonpath([os.path.realpath(path), os.path.realpath(SHIPPED)]) == \
+            os.path.realpath(SHIPPED)
+    except ValueError:
+        return False
+
+
+class PresetError(ValueError):
+    pass
+
+
+def read_preset(path, owner, keys):
+    """The values a preset file sets, read without running it: only the lines Blender's
+    preset files have (``import bpy``, ``cs = bpy.context.<owner>.classic_shading``,
+    ``cs.<key> = <literal>``) are accepted."""
+    import ast
+
+    name = os.path.basename(path)
+    with open(path, encoding="utf-8") as f:
+        try:
+            tree = ast.parse(f.read(), name)
+        except SyntaxError as exc:
+            raise PresetError(f"{name}: not Python ({exc.msg}, line {exc.lineno})") from None
+    define = f"bpy.context.{owner}.classic_shading"
+    values = {}
+    for stmt in tree.body:
+        if isinstance(stmt, ast.Import) and [a.name for a in stmt.names] == ["bpy"]:
+            continue
+        if isinstance(stmt, ast.Assign) and len(stmt.targets) == 1:
+            target = stmt.targets[0]
+            if isinstance(target, ast.Name) and target.id == "cs" and \
+                    ast.unparse(stmt.value) == define:
+                continue
+            if isinstance(target, ast.Attribute) and isinstance(target.value, ast.Name) and \
+                    target.value.id == "cs" and target.attr in keys:
+                try:
+                    values[target.attr] = ast.literal_eval(stmt.value)
+                    continue
+                except ValueError:
+                    pass
+        raise PresetError(f"{name}, line {stmt.lineno}: not a classic {owner} preset line "
+                          f"({ast.unparse(stmt)[:60]!r})")
+    return values
+
+
+def apply_preset(path, settings, owner, keys):
+    """Set ``settings`` (a classic property group) from a preset file; all or nothing."""
+    values = read_preset(path, owner, keys)
+    before = {key: getattr(settings, key) for key in values}
+    before = {k: (tuple(v) if not isinstance(v, (int, float, str)) else v)
+              for k, v in before.items()}
+    with live.suspended():
+        try:
+            for key, value in values.items():
+                setattr(settings, key, value)
+        except (TypeError, ValueError) as exc:
+            for key, value in before.items():
+                setattr(settings, key, value)
+            raise PresetError(f"{os.path.basename(path)}: {exc}") from None
+    live.request_rebuild()
+    return values
+
+
+# Preset menus: one refresh after the whole file, not one per line.
+_menu_suspend = []
+
+
+def _preset_begin(context, filepath):
+    cm = live.suspended()
+    cm.__enter__()
+    _menu_suspend.append(cm)
+
+
+def _preset_end(context, filepath):
+    while _menu_suspend:
+        _menu_suspend.pop().__exit__(None, None, None)
+    live.request_rebuild()
+
+
+class CLASSIC_SHADING_MT_material_presets(bpy.types.Menu):
+    """The classic OpenGL materials (teapots.c) and your own"""
+
+    bl_label = "Material Presets"
+    preset_subdir = MATERIAL_SUBDIR
+    preset_operator = "script.execute_preset"
+    reset_cb = staticmethod(_preset_begin)
+    post_cb = staticmethod(_preset_end)
+    draw = bpy.types.Menu.draw_preset
+
+
+class CLASSIC_SHADING_MT_light_presets(bpy.types.Menu):
+    """OpenGL's light defaults (GL_LIGHT0, GL_LIGHT1-7) and your own"""
+
+    bl_label = "Light Presets"
+    preset_subdir = LIGHT_SUBDIR
+    preset_operator = "script.execute_preset"
+    reset_cb = staticmethod(_preset_begin)
+    post_cb = staticmethod(_preset_end)
+    draw = bpy.types.Menu.draw_preset
+
+
+class _KeepShipped:
+    """Shipped presets are read-only, also when the extension runs from a checkout."""
+
+    def remove(self, context, filepath):
+        if is_shipped(filepath):
+            raise PermissionError(f"{os.path.basename(filepath)} ships with Classic Shading")
+        os.remove(filepath)
+
+
+class CLASSIC_SHADING_OT_material_preset_add(_KeepShipped, AddPresetBase, bpy.types.Operator):
+    """Add or remove a classic material preset (emission, ambient, diffuse, specular,
+    shininess)"""
+
+    bl_idname = "classic_shading.material_preset_add"
+    bl_label = "Add Classic Material Preset"
+    preset_menu = "CLASSIC_SHADING_MT_material_presets"
+    preset_subdir = MATERIAL_SUBDIR
+    preset_defines = ["cs = bpy.context.material.classic_shading"]
+    preset_values = [f"cs.{key}" for key in MATERIAL_KEYS]
+
+
+class CLASSIC_SHADING_OT_light_preset_add(_KeepShipped, AddPresetBase, bpy.types.Operator):
+    """Add or remove a classic light preset (ambient, diffuse, specular, attenuation, spot
+    exponent)"""
+
+    bl_idname = "classic_shading.light_preset_add"
+    bl_label = "Add Classic Light Preset"
+    preset_menu = "CLASSIC_SHADING_MT_light_presets"
+    preset_subdir = LIGHT_SUBDIR
+    preset_defines = ["cs = bpy.context.light.classic_shading"]
+    preset_values = [f"cs.{key}" for key in LIGHT_KEYS]
+
+
+def _context_material(context):
+    mat = getattr(context, "material", None)
+    if mat is None and getattr(context, "object", None) is not None:
+        mat = context.object.active_material
+    return mat
+
+
+def _context_light(context):
+    light = getattr(context, "light", None)
+    obj = getattr(context, "object", None)
+    if light is None and obj is not None and obj.type == "LIGHT":
+        light = obj.data
+    return light
+
+
+class CLASSIC_SHADING_OT_apply_material_preset(bpy.types.Operator):
+    """Apply a classic material preset by name to a material (the context's by default)"""
+
+    bl_idname = "classic_shading.apply_material_preset"
+    bl_label = "Apply Classic Material Preset"
+    bl_options = {"REGISTER", "UNDO"}
+
+    name: StringProperty(name="Preset", description="The preset's name, e.g. Gold or "
+                                                    "Black Plastic (case and _ do not matter)")
+    material: StringProperty(name="Material", description="The material to change (empty: "
+                             "the context's material, else the active object's)")
+    make_classic: BoolProperty(
+        name="Make Classic", default=False,
+        description="Also switch Classic Material on and build its tree (else only the "
+                    "classic values change)")
+
+    def execute(self, context):
+        from . import update
+        from .lighting.state import StateError
+
+        if self.material:
+            mat = bpy.data.materials.get(self.material)
+            if mat is None:
+                self.report({"ERROR"}, f"No material called {self.material!r}")
+                return {"CANCELLED"}
+        else:
+            mat = _context_material(context)
+            if mat is None:
+                self.report({"ERROR"}, "No material: name one or make one active")
+                return {"CANCELLED"}
+        path = find_preset(MATERIAL_SUBDIR, self.name)
+        if path is None:
+            self.report({"ERROR"}, f"No material preset called {self.name!r}; there are: "
+                                   + ", ".join(sorted(preset_files(MATERIAL_SUBDIR))))
+            return {"CANCELLED"}
+        try:
+            apply_preset(path, mat.classic_shading, "material", MATERIAL_KEYS)
+        except PresetError as exc:
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
+        if self.make_classic:
+            try:
+                update.update_materials(context.scene, [mat], context.view_layer)
+            except StateError as exc:
+                self.report({"ERROR"}, str(exc))
+                return {"CANCELLED"}
+        self.report({"INFO"}, f"Classic Shading: {mat.name} is now "
+                              f"{bpy.path.display_name(path, title_case=False)}")
+        return {"FINISHED"}
+
+
+class CLASSIC_SHADING_OT_apply_light_preset(bpy.types.Operator):
+    """Apply a classic light preset by name to a light (the context's by default)"""
+
+    bl_idname = "classic_shading.apply_light_preset"
+    bl_label = "Apply Classic Light Preset"
+    bl_options = {"REGISTER", "UNDO"}
+
+    name: StringProperty(name="Preset", description="The preset's name, e.g. GL_LIGHT0")
+    light: StringProperty(name="Light", description="The light object or light data to "
+                          "change (empty: the context's light)")
+
+    def execute(self, context):
+        light = None
+        if self.light:
+            obj = bpy.data.objects.get(self.light)
+            light = obj.data if obj is not None and obj.type == "LIGHT" else \
+                bpy.data.lights.get(self.light)
+            if light is None:
+                self.report({"ERROR"}, f"No light called {self.light!r}")
+                return {"CANCELLED"}
+        else:
+            light = _context_light(context)
+            if light is None:
+                self.report({"ERROR"}, "No light: name one or make one active")
+                return {"CANCELLED"}
+        path = find_preset(LIGHT_SUBDIR, self.name)
+        if path is None:
+            self.report({"ERROR"}, f"No light preset called {self.name!r}; there are: "
+                                   + ", ".join(sorted(preset_files(LIGHT_SUBDIR))))
+            return {"CANCELLED"}
+        try:
+            apply_preset(path, light.classic_shading, "light", LIGHT_KEYS)
+        except PresetError as exc:
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
+        self.report({"INFO"}, f"Classic Shading: {light.name} is now "
+                              f"{bpy.path.display_name(path, title_case=False)}")
+        return {"FINISHED"}
+
+
+class CLASSIC_SHADING_OT_add_headlight(bpy.types.Operator):
+    """Add a light parented to the scene camera, at its position and shining along the view
+    (it follows the camera)"""
+
+    bl_idname = "classic_shading.add_headlight"
+    bl_label = "Add Headlight"
+    bl_options = {"REGISTER", "UNDO"}
+
+    type: EnumProperty(
+        name="Type", default="POINT",
+        items=[("POINT", "Point", "A point light at the camera (OpenGL's headlight: a "
+                                  "positional light at the eye)"),
+               ("SUN", "Directional", "A directional light along the view"),
+               ("SPOT", "Spot", "A spot light at the camera, along the view")])
+    name: StringProperty(name="Name", default="Headlight")
+
+    @classmethod
+    def poll(cls, context):
+        if context.scene is None or context.scene.camera is None:
+            cls.poll_message_set("The scene has no camera")
+            return False
+        return True
+
+    def execute(self, context):
+        scene = context.scene
+        cam = scene.camera
+        data = bpy.data.lights.new(self.name, self.type)
+        obj = bpy.data.objects.new(self.name, data)
+        collection = context.collection or scene.collection
+        collection.objects.link(obj)
+        # Blender's lights and cameras both look along their local -Z: the camera's own
+        # transform is the headlight's.
+        obj.parent = cam
+        obj.matrix_parent_inverse.identity()
+        obj.location = (0.0, 0.0, 0.0)
+        obj.rotation_mode = "XYZ"
+        obj.rotation_euler = (0.0, 0.0, 0.0)
+        obj.scale = (1.0, 1.0, 1.0)
+        layer = context.view_layer
+        if layer is not None:
+            try:  # (the view layer's object list may not be synced yet inside an operator)
+                for other in context.selected_objects:
+                    other.select_set(False)
+                obj.select_set(True)
+                layer.objects.active = obj
+            except RuntimeError:
+                pass  # not in this view layer (an excluded collection): nothing to select
+        live.request_rebuild()
+        self.report({"INFO"}, f"Classic Shading: {obj.name} follows {cam.name}")
+        return {"FINISHED"}
+
+
+# --- drawn at the end of the panels of ui.py ---------------------------------------------
+
+def _preset_row(layout, menu, add_operator):
+    row = layout.row(align=True)
+    row.menu(menu.__name__, text=menu.bl_label, icon="PRESET")
+    row.operator(add_operator, text="", icon="ADD")
+    row.operator(add_operator, text="", icon="REMOVE").remove_active = True
+
+
+def draw_material_presets(panel, context):
+    layout = panel.layout
+    _preset_row(layout, CLASSIC_SHADING_MT_material_presets,
+                "classic_shading.material_preset_add")
+    op = layout.operator("classic_shading.convert_materials", text="From Blender Material",
+                         icon="SHADING_RENDERED")
+    op.scope = "ACTIVE"
+
+
+def draw_light_presets(panel, context):
+    layout = panel.layout
+    _preset_row(layout, CLASSIC_SHADING_MT_light_presets, "classic_shading.light_preset_add")
+    op = layout.operator("classic_shading.convert_lights", text="From Blender Light",
+                         icon="LIGHT")
+    op.scope = "ACTIVE"
+
+
+def draw_scene_tools(panel, context):
+    row = panel.layout.row()
+    row.operator("classic_shading.convert_scene", icon="SHADING_RENDERED")
+    row.operator("classic_shading.add_headlight", icon="LIGHT_POINT")
+
+
+CLASSES = (CLASSIC_SHADING_MT_material_presets, CLASSIC_SHADING_MT_light_presets,
+           CLASSIC_SHADING_OT_material_preset_add, CLASSIC_SHADING_OT_light_preset_add,
+           CLASSIC_SHADING_OT_apply_material_preset, CLASSIC_SHADING_OT_apply_light_preset,
+           CLASSIC_SHADING_OT_add_headlight)
+
+
+def register():
+    for cls in CLASSES:
+        bpy.utils.register_class(cls)
+    bpy.utils.register_preset_path(ROOT)
+
+
+def unregister():
+    bpy.utils.unregister_preset_path(ROOT)
+    for cls in reversed(CLASSES):
+        bpy.utils.unregister_class(cls)

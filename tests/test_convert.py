@@ -1,0 +1,334 @@
+"""Classic settings from Principled BSDF materials, Blender lights and the world.
+
+The conversions are checked against values computed by hand (the computation is written
+next to each expected value), and the "Match Cycles" convention against Cycles itself: a
+matte plane rendered with Cycles' own Diffuse BSDF, then converted and rendered with the
+classic tree, must give the same pixels.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+import scenes
+from classic_shading.addon import convert, measure, render_setup
+
+pytestmark = pytest.mark.bpy
+
+
+def approx(values, rel=1e-6, abs=1e-6):  # noqa: A002
+    return pytest.approx(values, rel=rel, abs=abs)
+
+
+def rgba(settings, key):
+    return tuple(getattr(settings, key))
+
+
+def node_material(bpy, name, shader="ShaderNodeBsdfPrincipled", **inputs):
+    mat = bpy.data.materials.new(name)
+    if bpy.app.version < (5, 0, 0):
+        mat.use_nodes = True
+    tree = mat.node_tree
+    tree.nodes.clear()
+    node = tree.nodes.new(shader)
+    out = tree.nodes.new("ShaderNodeOutputMaterial")
+    tree.links.new(node.outputs[0], out.inputs["Surface"])
+    for key, value in inputs.items():
+        node.inputs[key].default_value = value
+    return mat
+
+
+# --- the mappings by hand ----------------------------------------------------------------
+
+def test_shininess_from_roughness_by_hand():
+    # n = 2 / a^2 - 2 with a = r^2, i.e. n = 2 / r^4 - 2
+    assert convert.shininess_from_roughness(0.5) == pytest.approx(30.0)  # 2/0.0625 - 2
+    assert convert.shininess_from_roughness(1.0) == pytest.approx(0.0)  # 2/1 - 2
+    assert convert.shininess_from_roughness(0.8) == pytest.approx(2 / 0.4096 - 2)  # 2.8828
+    assert convert.shininess_from_roughness(0.2) == 128.0  # 2/0.0016 - 2 = 1248, clamped
+    assert convert.shininess_from_roughness(0.2, 2000.0) == pytest.approx(1248.0)
+    assert convert.shininess_from_roughness(0.0) == 128.0  # a mirror: the clamp
+    # 2 / r^4 - 2 = 128 at r = (2/130)^(1/4) = 0.35218: the clamp starts there, continuously
+    r = (2.0 / 130.0) ** 0.25
+    assert convert.shininess_from_roughness(r) == pytest.approx(128.0)
+    assert convert.shininess_from_roughness(r + 1e-3) < 128.0
+
+
+def test_dielectric_f0_by_hand():
+    assert convert.dielectric_f0(1.5) == pytest.approx(0.04)  # (0.5/2.5)^2 * 2 * 0.5
+    assert convert.dielectric_f0(1.5, 1.0) == pytest.approx(0.08)  # level 1 doubles it
+    assert convert.dielectric_f0(1.45, 0.5) == pytest.approx((0.45 / 2.45) ** 2)
+
+
+def test_principled_material_by_hand(bpy_clean):
+    bpy = bpy_clean
+    mat = node_material(bpy, "Painted", **{
+        "Base Color": (0.8, 0.4, 0.2, 1.0), "Metallic": 0.25, "Roughness": 0.5, "IOR": 1.5,
+        "Specular IOR Level": 0.5, "Specular Tint": (1.0, 1.0, 1.0, 1.0),
+        "Emission Color": (1.0, 0.5, 0.0, 1.0), "Emission Strength": 2.0, "Alpha": 1.0})
+    scenes.add_plane(material=mat)
+    bpy.ops.classic_shading.convert_materials(scope="ALL")
+    cs = mat.classic_shading
+    # k_d = b (1 - m) = 0.75 (0.8, 0.4, 0.2) = (0.6, 0.3, 0.15); k_a = k_d
+    assert rgba(cs, "diffuse") == approx((0.6, 0.3, 0.15, 1.0))
+    assert rgba(cs, "ambient") == approx((0.6, 0.3, 0.15, 1.0))
+    # F0 = 0.04; k_s = 0.75 * 0.04 + 0.25 b = 0.03 + (0.2, 0.1, 0.05) = (0.23, 0.13, 0.08)
+    assert rgba(cs, "specular") == approx((0.23, 0.13, 0.08, 1.0))
+    # r = 0.5: a = 0.25, n = 2 / 0.0625 - 2 = 30
+    assert cs.shininess == pytest.approx(30.0)
+    # e_m = (1, 0.5, 0) * 2
+    assert rgba(cs, "emission") == approx((2.0, 1.0, 0.0, 1.0))
+    # made classic, with a tree; the Principled BSDF is still there and converts again
+    assert cs.use and any(n.name.startswith("Classic:") for n in mat.node_tree.nodes)
+    cs.diffuse = (0.0, 0.0, 0.0, 1.0)
+    bpy.ops.classic_shading.convert_materials(scope="ALL")
+    assert rgba(cs, "diffuse") == approx((0.6, 0.3, 0.15, 1.0))
+
+
+def test_principled_options_by_hand(bpy_clean):
+    bpy = bpy_clean
+    mat = node_material(bpy, "Metal", **{
+        "Base Color": (0.9, 0.6, 0.3, 1.0), "Metallic": 1.0, "Roughness": 0.5,
+        "Specular Tint": (1.0, 0.0, 0.0, 1.0)})
+    scenes.add_plane(material=mat)
+    bpy.ops.classic_shading.convert_materials(scope="ALL", ambient_factor=0.25,
+                                              normalize_specular=True, make_classic=False)
+    cs = mat.classic_shading
+    assert not cs.use
+    # a metal: k_d = 0, k_s = b (the tint only colours dielectric reflection)
+    assert rgba(cs, "diffuse") == approx((0.0, 0.0, 0.0, 1.0))
+    assert rgba(cs, "ambient") == approx((0.0, 0.0, 0.0, 1.0))
+    # normalised: k_s = b (n + 8) / 8 = (0.9, 0.6, 0.3) * 38 / 8 = (4.275, 2.85, 1.425)
+    assert rgba(cs, "specular") == approx((4.275, 2.85, 1.425, 1.0))
+    # a dielectric with a red tint and transmission 0.5: k_d = b * 0.5, k_s = 0.04 * tint
+    d = convert.principled_to_classic((0.8, 0.8, 0.8), 0.0, 1.0, 1.5, 0.5, (1.0, 0.0, 0.0),
+                                      transmission=0.5, ambient_factor=0.25)
+    assert d["diffuse"] == approx((0.4, 0.4, 0.4, 1.0))
+    assert d["ambient"] == approx((0.1, 0.1, 0.1, 1.0))
+    assert d["specular"] == approx((0.04, 0.0, 0.0, 1.0))
+    assert d["shininess"] == pytest.approx(0.0)
+
+
+def test_diffuse_linked_and_viewport_materials(bpy_clean):
+    bpy = bpy_clean
+    diffuse = node_material(bpy, "Matte", "ShaderNodeBsdfDiffuse",
+                            Color=(0.3, 0.5, 0.7, 1.0))
+    linked = node_material(bpy, "Textured", **{"Base Color": (0.5, 0.5, 0.5, 1.0),
+                                               "Metallic": 0.0, "Roughness": 1.0})
+    rgb = linked.node_tree.nodes.new("ShaderNodeRGB")
+    principled = next(n for n in linked.node_tree.nodes
+                      if n.bl_idname == "ShaderNodeBsdfPrincipled")
+    linked.node_tree.links.new(rgb.outputs[0], principled.inputs["Base Color"])
+    plain = bpy.data.materials.new("Plain")  # no nodes: its viewport display values
+    plain.diffuse_color = (0.2, 0.4, 0.6, 1.0)
+    plain.metallic, plain.roughness = 0.5, 0.5
+    plain.specular_intensity = 0.5
+    if bpy.app.version >= (5, 0, 0) and plain.node_tree is not None:
+        plain.node_tree.nodes.clear()
+
+    warnings = []
+    d, source = convert.material_classic_values(diffuse, warnings=warnings)
+    assert source.startswith("Diffuse")
+    assert d["diffuse"] == approx((0.3, 0.5, 0.7, 1.0)) and d["ambient"] == d["diffuse"]
+    assert d["specular"] == approx((0.0, 0.0, 0.0, 1.0)) and d["shininess"] == 0.0
+    assert warnings == []
+
+    d, _ = convert.material_classic_values(linked, warnings=warnings)
+    assert d["diffuse"] == approx((0.5, 0.5, 0.5, 1.0))  # the socket's own value
+    assert len(warnings) == 1 and "Base Color is linked" in warnings[0]
+
+    d, source = convert.material_classic_values(plain, warnings=[])
+    assert source == "viewport display"
+    # k_d = 0.5 (0.2, 0.4, 0.6); k_s = 0.5 * 0.04 + 0.5 (0.2, 0.4, 0.6); n = 30
+    assert d["diffuse"] == approx((0.1, 0.2, 0.3, 1.0))
+    assert d["specular"] == approx((0.12, 0.22, 0.32, 1.0))
+    assert d["shininess"] == pytest.approx(30.0)
+
+
+def test_lights_by_hand(bpy_clean):
+    bpy = bpy_clean
+    sun = scenes.add_light("Sun", "SUN", (0, 0, 5))
+    sun.data.energy, sun.data.color = 3.0, (1.0, 0.5, 0.25)
+    sun.data.specular_factor = 0.5
+    point = scenes.add_light("Point", "POINT", (1, 0, 2))
+    point.data.energy = 1000.0
+    spot = scenes.add_light("Spot", "SPOT", (0, 1, 2))
+    spot.data.energy, spot.data.diffuse_factor = 500.0, 0.5
+    area = scenes.add_light("Area", "AREA", (0, 0, 2))
+    area.data.energy = 100.0
+    for obj in bpy.data.objects:
+        obj.select_set(obj.name == "Sun")
+    bpy.ops.classic_shading.convert_lights(scope="SELECTED")
+    # only the selected Sun: I_d = c S / pi = (3/pi)(1, 0.5, 0.25), I_s = half of it
+    s = 3.0 / math.pi
+    assert rgba(sun.data.classic_shading, "diffuse") == approx((s, s / 2, s / 4, 1.0))
+    assert rgba(sun.data.classic_shading, "specular") == approx((s / 2, s / 4, s / 8, 1.0))
+    assert rgba(point.data.classic_shading, "diffuse") == approx((1.0, 1.0, 1.0, 1.0))
+
+    bpy.ops.classic_shading.convert_lights(scope="ALL")
+    pc = point.data.classic_shading
+    p = 1000.0 / (4 * math.pi ** 2)  # 25.330296
+    assert rgba(pc, "diffuse") == approx((p, p, p, 1.0))
+    assert rgba(pc, "specular") == approx((p, p, p, 1.0))
+    assert (pc.constant_attenuation, pc.linear_attenuation, pc.quadratic_attenuation) == \
+        (0.0, 0.0, 1.0)
+    q = 500.0 / (4 * math.pi ** 2)  # 12.665148, diffuse factor 0.5
+    assert rgba(spot.data.classic_shading, "diffuse") == approx((q / 2, q / 2, q / 2, 1.0))
+    assert rgba(spot.data.classic_shading, "specular") == approx((q, q, q, 1.0))
+    a = 100.0 / math.pi ** 2  # 10.132118
+    assert rgba(area.data.classic_shading, "diffuse") == approx((a, a, a, 1.0))
+    assert area.data.classic_shading.quadratic_attenuation == 1.0
+
+    bpy.ops.classic_shading.convert_lights(scope="ALL", convention="COLOR")
+    assert rgba(pc, "diffuse") == approx((1.0, 1.0, 1.0, 1.0))
+    assert rgba(sun.data.classic_shading, "specular") == approx((0.5, 0.25, 0.125, 1.0))
+    assert (pc.constant_attenuation, pc.quadratic_attenuation) == (1.0, 0.0)
+    bpy.ops.classic_shading.convert_lights(scope="ALL", convention="ENERGY", factor=0.01)
+    assert rgba(pc, "diffuse") == approx((10.0, 10.0, 10.0, 1.0))  # 1000 * 0.01
+    assert rgba(sun.data.classic_shading, "diffuse") == approx((0.03, 0.015, 0.0075, 1.0))
+
+
+def test_lights_temperature_exposure_normalize(bpy_clean):
+    bpy = bpy_clean
+    area = scenes.add_light("Area", "AREA", (0, 0, 2))
+    d = area.data
+    if not all(hasattr(d, key) for key in ("use_temperature", "exposure", "normalize")):
+        pytest.skip(f"bpy {bpy.app.version_string} lights have no Temperature, Exposure, "
+                    "Normalize")
+    d.energy, d.exposure, d.shape, d.size, d.size_y = 100.0, 1.0, "RECTANGLE", 0.5, 0.2
+    d.normalize = False
+    d.use_temperature, d.temperature = True, 3000.0
+    values = convert.light_classic_values(d)
+    # P = 100 * 2^1 * (0.5 * 0.2) = 20; I = c * blackbody * 20 / pi^2
+    t = tuple(d.temperature_color)
+    assert values["diffuse"][:3] == approx(tuple(x * 20.0 / math.pi ** 2 for x in t))
+
+
+def test_world_ambient_by_hand(bpy_clean):
+    bpy = bpy_clean
+    scene = bpy.context.scene
+    world = bpy.data.worlds.new("Sky")
+    scene.world = world
+    render_setup.black_world(scene)  # gives it a Background node (4.2: use_nodes)
+    bg = next(n for n in world.node_tree.nodes if n.bl_idname == "ShaderNodeBackground")
+    bg.inputs["Color"].default_value = (0.1, 0.2, 0.3, 1.0)
+    bg.inputs["Strength"].default_value = 2.0
+    assert convert.world_ambient(world) == approx((0.2, 0.4, 0.6, 1.0))
+    bpy.ops.classic_shading.convert_scene(convention="COLOR")
+    assert rgba(scene.classic_shading, "ambient") == approx((0.2, 0.4, 0.6, 1.0))
+    assert scene.classic_shading.clamp  # only matching Cycles turns clamping off
+    bpy.ops.classic_shading.convert_scene()
+    assert not scene.classic_shading.clamp
+
+
+# --- "Match Cycles" against Cycles --------------------------------------------------------
+
+MATCH_REL_TOL = 1e-5  # float32 arithmetic: measured 2e-7 (sun), 4.5e-7 (point, spot)
+# Sources with a size: Cycles samples points on them, whose distance and angle differ by
+# ~ size / distance ~ 7e-4 (a 1 mm square at 1.5) or ~ sin(35 deg) 0.1 deg = 1e-3 (a sun
+# of 0.2 deg) from the centre's: measured 1.9e-5 to 3.5e-5 at 16 samples (a 1 cm square
+# gives 8.5e-4 at 16 samples, 1.6e-4 at 256: that is sampling noise, not a bias).
+FINITE_SOURCE_REL_TOL = 1e-4
+SAMPLES = 16  # delta lights through a Diffuse BSDF are noiseless; 16 all the same
+
+
+def _matte_scene(bpy, kind):
+    """A 2 x 2 plane facing +Z, an orthographic camera above it, a Diffuse BSDF."""
+    scenes.clear()
+    cam = scenes.add_camera(location=(0.0, 0.0, 5.0), rotation=(0.0, 0.0, 0.0),
+                            resolution=(24, 24))
+    cam.data.type, cam.data.ortho_scale = "ORTHO", 2.4
+    mat = node_material(bpy, "Matte", "ShaderNodeBsdfDiffuse", Color=(0.8, 0.5, 0.3, 1.0))
+    scenes.add_plane(size=2.0, material=mat)
+    if kind == "SUN":
+        light = scenes.add_light("Light", "SUN", (0, 0, 3),
+                                 rotation=(math.radians(30), math.radians(-20), 0.0))
+        light.data.angle, light.data.energy = 0.0, 2.0
+    elif kind == "AREA":
+        light = scenes.add_light("Light", "AREA", (0.2, 0.1, 1.5),
+                                 rotation=(math.radians(10), 0.0, 0.0))
+        light.data.size, light.data.energy = 0.001, 30.0
+    else:
+        light = scenes.add_light("Light", kind, (0.3, -0.2, 1.5))
+        light.data.shadow_soft_size, light.data.energy = 0.0, 50.0
+        if kind == "SPOT":
+            light.data.spot_size, light.data.spot_blend = math.radians(150), 0.0
+    light.data.color = (1.0, 0.9, 0.7)
+    return bpy.context.scene, mat
+
+
+@pytest.mark.parametrize("kind", ["SUN", "POINT", "SPOT", "AREA", "POINT-unnormalized",
+                                  "SUN-unnormalized", "AREA-unnormalized"])
+def test_match_cycles_renders_as_cycles_diffuse(bpy_clean, kind):
+    """Cycles' Diffuse BSDF under one light, then the converted classic material (per pixel)
+    under the converted light: the same EXR values. A plane lit by a sun (radiance constant:
+    c S cos(30 deg) cos(20 deg) / pi) and by a point, spot and 1 mm area light 1.5 above it
+    (radiance falling off with distance and angle across the plane)."""
+    bpy = bpy_clean
+    kind, _, unnormalized = kind.partition("-")
+    scene, mat = _matte_scene(bpy, kind)
+    if unnormalized:  # Normalize off: Cycles' power is per unit size (4 for a point light)
+        data = bpy.data.lights["Light"]
+        if not hasattr(data, "normalize"):
+            pytest.skip(f"bpy {bpy.app.version_string} lights have no Normalize")
+        data.normalize = False
+        if kind == "SUN":  # x the disc's solid angle 2 pi (1 - cos 0.1 deg) = 9.57e-6
+            data.angle, data.energy = math.radians(0.2), 2.0e5
+        elif kind == "AREA":  # x the area 2e-6
+            data.shape, data.size, data.size_y = "RECTANGLE", 0.002, 0.001
+            data.energy = 1.5e7
+    cycles = measure.render_exr(scene, engine="cycles", samples=SAMPLES)
+    assert not mat.classic_shading.use
+    bpy.ops.classic_shading.convert_scene(convention="CYCLES")
+    assert mat.classic_shading.use and mat.classic_shading.mode == "pixel"
+    classic = measure.render_exr(scene, engine="cycles", samples=SAMPLES)
+    covered = (cycles[..., 3] > 0.999) & (classic[..., 3] > 0.999)
+    assert covered.sum() >= 18 * 18
+    a = cycles[covered][:, :3].astype(np.float64)
+    b = classic[covered][:, :3].astype(np.float64)
+    assert a.min() > 0.01  # lit everywhere (the spot's cone covers the plane)
+    rel = float(np.max(np.abs(a - b) / a))
+    print(f"\n{kind}{' Normalize off' if unnormalized else ''} (bpy {bpy.app.version_string}): Cycles {a.min():.4f}..{a.max():.4f}, "
+          f"classic - Cycles: max relative {rel:.2e}")
+    if kind == "SUN" and not unnormalized:  # by hand as well: (0.8, 0.5, 0.3)(1, 0.9, 0.7) 2 cos30 cos20 / pi
+        k = 2.0 * math.cos(math.radians(30)) * math.cos(math.radians(20)) / math.pi
+        assert a[0] == approx((0.8 * k, 0.45 * k, 0.21 * k), rel=1e-5)
+    finite = kind == "AREA" or (kind == "SUN" and unnormalized)
+    assert rel <= (FINITE_SOURCE_REL_TOL if finite else MATCH_REL_TOL)
+
+
+def _render_with_world(scene, color, strength, samples=SAMPLES):
+    """render_exr's settings, but a uniform world of ``color`` x ``strength``."""
+    import os
+    import tempfile
+
+    render_setup.configure(scene, "cycles", None, samples)
+    bg = next(n for n in scene.world.node_tree.nodes if n.bl_idname == "ShaderNodeBackground")
+    bg.inputs["Color"].default_value = tuple(color) + (1.0,)
+    bg.inputs["Strength"].default_value = strength
+    fd, path = tempfile.mkstemp(suffix=".exr")
+    os.close(fd)
+    try:
+        render_setup.render_to(scene, path)
+        return measure.read_exr(path)
+    finally:
+        os.remove(path)
+
+
+def test_match_cycles_uniform_world_is_the_ambient(bpy_clean):
+    """A uniform world W lights an unoccluded Diffuse BSDF of colour k_d with k_d W (the
+    cosine-weighted hemisphere integrates to 1): (0.8, 0.5, 0.3)(0.3, 0.6, 0.9) 0.5 =
+    (0.12, 0.15, 0.135). The conversion puts W into GL_LIGHT_MODEL_AMBIENT and k_a = k_d."""
+    bpy = bpy_clean
+    scene, mat = _matte_scene(bpy, "SUN")
+    bpy.data.objects.remove(bpy.data.objects["Light"])
+    cycles = _render_with_world(scene, (0.3, 0.6, 0.9), 0.5)
+    bpy.ops.classic_shading.convert_scene(convention="CYCLES")
+    assert rgba(scene.classic_shading, "ambient") == approx((0.15, 0.3, 0.45, 1.0))
+    classic = _render_with_world(scene, (0.3, 0.6, 0.9), 0.5)
+    covered = (cycles[..., 3] > 0.999) & (classic[..., 3] > 0.999)
+    a = cycles[covered][:, :3].astype(np.float64)
+    b = classic[covered][:, :3].astype(np.float64)
+    assert a == approx(np.broadcast_to((0.12, 0.15, 0.135), a.shape), rel=1e-5)
+    assert float(np.max(np.abs(a - b) / a)) <= MATCH_REL_TOL
