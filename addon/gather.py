@@ -75,7 +75,8 @@ def light_from_object(obj, camera_obj=None) -> Light:
         fixed_to="camera" if camera_obj is not None and _parented_to(obj, camera_obj) else "world",
     )
     if data.type == "SPOT":
-        light.spot_cutoff = math.degrees(float(data.spot_size)) / 2.0
+        # Blender's largest spot size is float32(pi), a hair above pi: cutoff 90, not 90.0000025
+        light.spot_cutoff = min(math.degrees(float(data.spot_size)) / 2.0, 90.0)
         light.spot_exponent = float(cs.spot_exponent)
     elif data.type == "AREA":
         light.spot_cutoff, light.spot_exponent, light.source_type = 90.0, 1.0, "AREA"

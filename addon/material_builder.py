@@ -16,6 +16,19 @@ from .lighting.equation import Surface, finish, shade
 SIGNATURE_KEY = "classic_shading_signature"
 
 
+def exact(fcurve):
+    """The driver's value as it is. Blender 5.x gives a new driver F-Curve two keyframes,
+    (0, 0) and (1, 1), and evaluates the value through that Bezier curve in float32: values
+    below about 1e-4 come out as 0 (a light 1e-6 above a surface lands on it) and others in
+    [0, 1] move by an ulp. Without keyframes (4.x has an identity Generator instead) the
+    value passes unchanged."""
+    points = fcurve.keyframe_points
+    for point in reversed(list(points)):
+        points.remove(point, fast=True)
+    fcurve.update()
+    return fcurve
+
+
 class DrivenSources:
     """Light and camera values of the material tree, driven by the scene's objects."""
 
@@ -31,7 +44,7 @@ class DrivenSources:
     def _transform_vector(self, B, obj, channel, label):
         node = B.node("ShaderNodeCombineXYZ", label=label)
         for axis in "XYZ":
-            fcurve = socket_by_name(node.inputs, axis).driver_add("default_value")
+            fcurve = exact(socket_by_name(node.inputs, axis).driver_add("default_value"))
             driver = fcurve.driver
             driver.type = "SUM"
             var = driver.variables.new()
@@ -75,7 +88,7 @@ class DrivenSources:
             obj = self._obj(light)
             node = B.node("ShaderNodeMath", label=f"{light.name} spot size",
                           operation="MULTIPLY")
-            fcurve = node.inputs[0].driver_add("default_value")
+            fcurve = exact(node.inputs[0].driver_add("default_value"))
             driver = fcurve.driver
             driver.type = "SUM"
             var = driver.variables.new()

@@ -19,6 +19,9 @@ TERMS = {
     "Classic Light Vector": equation.light_vector,
     "Classic Attenuation": equation.attenuation,
     "Classic Spot Factor": equation.spot_factor,
+    "Classic Sharp Blinn-Phong Specular": equation.sharp_blinn_phong_specular,
+    "Classic Sharp Phong Specular": equation.sharp_phong_specular,
+    "Classic Sharp Spot Factor": equation.sharp_spot_factor,
     "Classic Shading": equation.light_contribution,
 }
 

@@ -9,7 +9,7 @@ saved file renders without the extension.
 
 from __future__ import annotations
 
-from ..addon.lighting.backend import FoldingBackend, is_const
+from ..addon.lighting.backend import FoldingBackend, is_const, limited
 from . import signatures
 
 PREFIX = "Classic:"  # every node the extension makes is named so; the user's nodes are kept
@@ -84,10 +84,11 @@ class NodeBackend(FoldingBackend):
         if isinstance(value, NodeValue):
             self.tree.links.new(value.socket, sock)
         elif isinstance(value, tuple):
+            value = limited(value)  # a float32 socket: never an infinity
             size = len(sock.default_value)
             sock.default_value = (tuple(value) + (1.0,))[:size] if size == 4 else value
         else:
-            sock.default_value = float(value)
+            sock.default_value = limited(value)
 
     def _vmath(self, op, a, b=None, s=None, out="Vector"):
         node = self.node("ShaderNodeVectorMath", operation=op)
@@ -100,12 +101,14 @@ class NodeBackend(FoldingBackend):
         self._wire(node, pairs)
         return NodeValue(socket_by_id(node.outputs, out), "V" if out == "Vector" else "S")
 
-    def _math(self, op, a, b=None, clamp=False):
+    def _math(self, op, a, b=None, clamp=False, c=None):
         node = self.node("ShaderNodeMath", operation=op, use_clamp=clamp)
         node.label = MATH_LABELS.get(op, "")
         pairs = [(socket_by_id(node.inputs, "Value"), a)]
         if b is not None:
             pairs.append((socket_by_id(node.inputs, "Value_001"), b))
+        if c is not None:
+            pairs.append((socket_by_id(node.inputs, "Value_002"), c))
         self._wire(node, pairs)
         return NodeValue(socket_by_id(node.outputs, "Value"), "S")
 
@@ -162,11 +165,23 @@ class NodeBackend(FoldingBackend):
     def _maximum(self, a, b):
         return self._binary("MAXIMUM", "MAXIMUM", a, b)
 
+    def _minimum(self, a, b):
+        return self._binary("MINIMUM", "MINIMUM", a, b)
+
     def _power(self, a, b):
         return self._math("POWER", a, b)
 
     def _greater(self, a, b):
         return self._math("GREATER_THAN", a, b)
+
+    def _mul_add(self, a, b, c):
+        return self._math("MULTIPLY_ADD", a, b, c=c)
+
+    def _exp(self, a):
+        return self._math("EXPONENT", a)
+
+    def _cross(self, a, b):
+        return self._vmath("CROSS_PRODUCT", a, b)
 
     def _not_less(self, a, b):
         return self._math("SUBTRACT", 1.0, self._math("LESS_THAN", a, b))
@@ -246,7 +261,7 @@ MATH_LABELS = {
     "DOT_PRODUCT": "dot", "NORMALIZE": "normalize", "LENGTH": "length", "SCALE": "scale",
     "ADD": "+", "SUBTRACT": "-", "MULTIPLY": "x", "DIVIDE": "/", "POWER": "pow",
     "MAXIMUM": "max", "MINIMUM": "min", "GREATER_THAN": "> (f)", "LESS_THAN": "<",
-    "COSINE": "cos",
+    "COSINE": "cos", "MULTIPLY_ADD": "x +", "EXPONENT": "exp", "CROSS_PRODUCT": "cross",
 }
 
 

@@ -53,6 +53,12 @@ OUTPUTS = {
     "Classic Phong Specular": [("specular", COLOR, "k_s I_s max(v.r, 0)^n_shiny, 0 if n.l <= 0")],
     "Classic Blinn-Phong Specular": [("specular", COLOR,
                                       "k_s I_s max(n.h, 0)^n_shiny, 0 if n.l <= 0")],
+    "Classic Sharp Spot Factor": [("spot", FLOAT, "max(-l.s, 0)^exponent inside the cone, "
+                                   "else 0; stable for exponents above 128")],
+    "Classic Sharp Phong Specular": [("specular", COLOR, "k_s I_s max(v.r, 0)^n_shiny, 0 if "
+                                      "n.l <= 0; stable for shininess above 128")],
+    "Classic Sharp Blinn-Phong Specular": [("specular", COLOR, "k_s I_s max(n.h, 0)^n_shiny, "
+                                            "0 if n.l <= 0; stable for shininess above 128")],
     "Classic Front Facing": [("f", FLOAT, "1 where n.l > 0, else 0")],
     "Classic Shading": [("color", COLOR, "One light's contribution, OpenGL's equation")],
 }

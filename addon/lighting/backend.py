@@ -12,7 +12,19 @@ import math
 
 import numpy as np
 
-from .equation import cos_cutoff
+from .equation import CONST_LIMIT, cos_cutoff
+
+
+# Folded constants are kept inside +-CONST_LIMIT (equation.py) where a backend stores them
+# (a float32 socket or array): 1e30 * 1e30 folds to 1e60, an infinity in float32, and
+# inf * 0 = NaN. Every backend clamps, the float64 one too, so the model stays one.
+
+
+def limited(x):
+    """A constant (float or tuple) with every component inside +-CONST_LIMIT."""
+    if isinstance(x, tuple):
+        return tuple(min(max(float(c), -CONST_LIMIT), CONST_LIMIT) for c in x)
+    return min(max(float(x), -CONST_LIMIT), CONST_LIMIT)
 
 
 def is_const(x) -> bool:
@@ -92,12 +104,40 @@ class FoldingBackend:
             return _elementwise(max, a, b)
         return self._maximum(a, b)
 
+    def minimum(self, a, b):
+        if is_const(a) and is_const(b):
+            return _elementwise(min, a, b)
+        return self._minimum(a, b)
+
     def power(self, a, b):
+        if _zero(b):
+            return 1.0  # x ** 0 = 1 (OpenGL's spot exponent 0): no node sees 0 ** 0
         if is_const(a) and is_const(b):
             return _pow(a, b)
         if _one(b):
             return a
         return self._power(a, b)
+
+    def mul_add(self, a, b, c):
+        """a * b + c (scalars)."""
+        if is_const(a) and is_const(b) and is_const(c):
+            return float(a) * float(b) + float(c)
+        if _zero(c):
+            return self.mul(a, b)
+        if is_const(a) and is_const(b):
+            return self.add(float(a) * float(b), c)
+        return self._mul_add(a, b, c)
+
+    def exp(self, a):
+        if is_const(a):
+            return math.exp(min(float(a), 700.0))
+        return self._exp(a)
+
+    def cross(self, a, b):
+        if is_const(a) and is_const(b):
+            return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                    a[0] * b[1] - a[1] * b[0])
+        return self._cross(a, b)
 
     def greater(self, a, b):
         """1 where a > b, else 0 (scalars)."""
@@ -160,13 +200,16 @@ class NumpyBackend(FoldingBackend):
     positions and directions come from the state, as constants.
     """
 
-    def __init__(self, state, dtype=np.float64):
+    def __init__(self, state, dtype=np.float64, origin=None):
         self.state = state
         self.dtype = np.dtype(dtype)
+        # positions (the surface's P and the lights') are relative to ``origin``, subtracted
+        # in float64 before anything is rounded to ``dtype``
+        self.origin = (0.0, 0.0, 0.0) if origin is None else tuple(float(x) for x in origin)
 
     # sources
     def light_position(self, light):
-        return tuple(float(x) for x in light.position)
+        return tuple(float(x) - o for x, o in zip(light.position, self.origin))
 
     def light_direction(self, light):
         return tuple(float(x) for x in light.direction)
@@ -185,9 +228,9 @@ class NumpyBackend(FoldingBackend):
     # operations on arrays
     def _a(self, x):
         if isinstance(x, tuple):
-            return np.asarray(x, dtype=self.dtype)
+            return np.asarray(limited(x), dtype=self.dtype)
         if isinstance(x, (float, int)):
-            return self.dtype.type(x)
+            return self.dtype.type(limited(x))
         return x
 
     def _add(self, a, b):
@@ -216,6 +259,20 @@ class NumpyBackend(FoldingBackend):
         a, b = self._a(a), self._a(b)
         with np.errstate(divide="ignore", over="ignore", under="ignore", invalid="ignore"):
             return np.where(a == 0, np.where(b > 0, 0, 1), np.power(a, b)).astype(self.dtype)
+
+    def _minimum(self, a, b):
+        return np.minimum(self._a(a), self._a(b))
+
+    def _mul_add(self, a, b, c):
+        return self._a(a) * self._a(b) + self._a(c)
+
+    def _exp(self, a):
+        with np.errstate(over="ignore", under="ignore"):
+            return np.exp(self._a(a)).astype(self.dtype)
+
+    def _cross(self, a, b):
+        a, b = np.broadcast_arrays(self._a(a), self._a(b))
+        return np.cross(a, b).astype(self.dtype)
 
     def _greater(self, a, b):
         return (self._a(a) > self._a(b)).astype(self.dtype)

@@ -24,6 +24,24 @@ power of shininess 0, lights that give a material nothing.
 Defined at OpenGL's undefined points, identically in every backend: normalize(0) = 0;
 0 ** shininess is 0 for shininess > 0, and shininess 0 gives 1 without evaluating a power; an
 attenuation denominator of 0 is raised to ``ATTENUATION_FLOOR``.
+
+Written to stay stable in float32 (``scripts/stability.py`` measures it), the same in every
+backend:
+
+- No power ever sees a negative base or 0 ** 0 (x ** 0 is folded to 1; bases are max(., 0)),
+  and no exponent is negative.
+- The light vector is d / max(|d|, LENGTH_FLOOR): no node normalizes a zero or denormal
+  vector (Cycles and EEVEE disagree there), and l goes to 0 continuously at the light.
+- A lobe sharper than OpenGL's range (shininess or spot exponent above ``SHARP_EXPONENT``)
+  is not a power of a rounded cosine: a float32 cos near 1 has a spacing of 6e-8, which an
+  exponent s turns into a relative error of s * 6e-8 (0.6 at s = 1e7). It is
+  exp((s/2) ln(1 - y)) with y = |a x b|^2 = sin^2 of the angle, whose rounding is relative,
+  and ln(1 - y) by its series to y^4 (off by at most 67 / s^4 of the exact power).
+- Positions enter only as differences (L - P); a backend may express P and the light
+  positions relative to any origin of its own (the numpy bake uses the camera), since the
+  equation is invariant under translation.
+- Constants are folded in float64 and kept inside +-``CONST_LIMIT`` (below) where a
+  backend stores them, so that 1e30 * 1e30 never becomes an infinity.
 """
 
 from __future__ import annotations
@@ -33,6 +51,12 @@ from dataclasses import dataclass
 from .state import BLINN_PHONG, DIRECTIONAL, SEPARATE_SPECULAR_COLOR, Light, LightingState, Material
 
 ATTENUATION_FLOOR = 1e-30
+# Colour products and folded constants stay inside +-CONST_LIMIT in every backend, and an
+# unclamped (HDR) result is kept there too: room for a sum of a few terms and for an
+# attenuation of up to 1 / ATTENUATION_FLOOR before float32's 3.4e38.
+CONST_LIMIT = 1e37
+LENGTH_FLOOR = 1e-18  # squares of lengths above it are normal float32 numbers (> 1.2e-38)
+SHARP_EXPONENT = 128.0  # OpenGL's largest shininess and spot exponent
 
 
 def cos_cutoff(degrees: float) -> float:
@@ -54,12 +78,32 @@ def is_zero(c) -> bool:
     return c[0] == 0.0 and c[1] == 0.0 and c[2] == 0.0
 
 
+def factors(k, I) -> tuple:
+    """(k, I) as a term takes them; where their product would leave float32 (a group would
+    form it at run time: 1e30 * 1e30 = inf, and inf * max(n.l, 0) = NaN where n.l <= 0), the
+    product folded in float64 and kept inside +-CONST_LIMIT, with I = 1."""
+    p = cmul(k, I)
+    if all(abs(x) <= CONST_LIMIT for x in tuple(k) + tuple(I) + p):
+        return k, I
+    return tuple(min(max(x, -CONST_LIMIT), CONST_LIMIT) for x in p), (1.0, 1.0, 1.0)
+
+
 # --- the terms: each one is a named node group in the node backend ------------------------
 
 def light_vector(B, P, light_position):
     """Unit vector l from the shaded point towards a positional light, and the distance."""
     d = B.sub(light_position, P)
-    return B.normalize(d), B.length(d)
+    distance = B.length(d)
+    return B.scale(d, B.div(1.0, B.maximum(distance, LENGTH_FLOOR))), distance
+
+
+def sharp_lobe(B, a, b, exponent):
+    """max(a.b, 0) ** exponent for unit a, b and a large exponent, stable in float32:
+    exp((exponent/2) ln(1 - y)), y = |a x b|^2, the gate a.b > 0 applied by the caller."""
+    c = B.cross(a, b)
+    y = B.dot(c, c)
+    series = B.mul(y, B.mul_add(y, B.mul_add(y, B.mul_add(y, 0.25, 1.0 / 3.0), 0.5), 1.0))
+    return B.exp(B.mul(series, B.mul(exponent, -0.5)))
 
 
 def directional_light(B, direction):
@@ -80,6 +124,13 @@ def spot_factor(B, l, spot_direction, cos_cutoff, exponent):
     return B.mul(inside, B.power(B.maximum(c, 0.0), exponent))
 
 
+def sharp_spot_factor(B, l, spot_direction, cos_cutoff, exponent):
+    """The spot factor of an exponent above OpenGL's 128, in the stable form of the lobe."""
+    c = B.neg(B.dot(l, spot_direction))
+    inside = B.not_less(c, cos_cutoff)
+    return B.mul(inside, sharp_lobe(B, B.neg(l), spot_direction, exponent))
+
+
 def point_light(B, P, light_position, k_c, k_l, k_q):
     """A point light: its light vector and attenuation."""
     l, d = B.group("Classic Light Vector", light_vector, P, light_position)
@@ -90,8 +141,19 @@ def spot_light(B, P, light_position, spot_direction, cos_cutoff, exponent, k_c, 
     """A spot light: its light vector, attenuation and spot factor."""
     l, d = B.group("Classic Light Vector", light_vector, P, light_position)
     att = B.group("Classic Attenuation", attenuation, d, k_c, k_l, k_q)
-    spot = B.group("Classic Spot Factor", spot_factor, l, spot_direction, cos_cutoff, exponent)
+    spot = _spot(B, l, spot_direction, cos_cutoff, exponent)
     return l, att, spot
+
+
+def _spot(B, l, spot_direction, cos_cutoff, exponent):
+    if is_const_number(exponent) and exponent > SHARP_EXPONENT:
+        return B.group("Classic Sharp Spot Factor", sharp_spot_factor, l, spot_direction,
+                       cos_cutoff, exponent)
+    return B.group("Classic Spot Factor", spot_factor, l, spot_direction, cos_cutoff, exponent)
+
+
+def is_const_number(x) -> bool:
+    return isinstance(x, (int, float))
 
 
 def ambient_term(B, k_a, I_a):
@@ -110,6 +172,21 @@ def blinn_phong_specular(B, n, l, v, k_s, I_s, n_shiny):
     f = B.greater(B.dot(n, l), 0.0)
     s = B.mul(f, B.power(B.maximum(B.dot(n, h), 0.0), n_shiny))
     return B.scale(B.mul(k_s, I_s), s)
+
+
+def sharp_blinn_phong_specular(B, n, l, v, k_s, I_s, n_shiny):
+    """Blinn-Phong for a shininess above OpenGL's 128, in the stable form of the lobe."""
+    h = B.normalize(B.add(l, v))
+    f = B.mul(B.greater(B.dot(n, l), 0.0), B.greater(B.dot(n, h), 0.0))
+    return B.scale(B.mul(k_s, I_s), B.mul(f, sharp_lobe(B, n, h, n_shiny)))
+
+
+def sharp_phong_specular(B, n, l, v, k_s, I_s, n_shiny):
+    """Phong for a shininess above OpenGL's 128, in the stable form of the lobe."""
+    nl = B.dot(n, l)
+    r = B.sub(B.scale(n, B.mul(2.0, nl)), l)
+    f = B.mul(B.greater(nl, 0.0), B.greater(B.dot(v, r), 0.0))
+    return B.scale(B.mul(k_s, I_s), B.mul(f, sharp_lobe(B, v, r, n_shiny)))
 
 
 def phong_specular(B, n, l, v, k_s, I_s, n_shiny):
@@ -200,8 +277,8 @@ def shade(B, state: LightingState, material: Material, surface: Surface, full: b
         n = B.scale(n, B.sub(1.0, B.mul(2.0, surface.backfacing)))
     v = surface.v if lm.local_viewer else B.eye_axis()
 
-    scene_term = B.group("Classic Ambient", ambient_term, k_a, rgb(lm.ambient)) if full else \
-        cmul(k_a, rgb(lm.ambient))
+    scene_term = B.group("Classic Ambient", ambient_term, *factors(k_a, rgb(lm.ambient))) \
+        if full else cmul(k_a, rgb(lm.ambient))
     primary = B.add(rgb(material.emission), scene_term)
     secondary = (0.0, 0.0, 0.0)
 
@@ -213,14 +290,14 @@ def shade(B, state: LightingState, material: Material, surface: Surface, full: b
 
         terms = (0.0, 0.0, 0.0)
         if full:
-            terms = B.group("Classic Ambient", ambient_term, k_a, rgb(light.ambient))
+            terms = B.group("Classic Ambient", ambient_term, *factors(k_a, rgb(light.ambient)))
         elif not is_zero(plan.ambient):
             terms = plan.ambient
         if plan.diffuse:
-            terms = B.add(terms, B.group("Classic Diffuse", diffuse_term, n, l, k_d,
-                                         rgb(light.diffuse)))
+            terms = B.add(terms, B.group("Classic Diffuse", diffuse_term, n, l,
+                                         *factors(k_d, rgb(light.diffuse))))
         if plan.specular:
-            spec = _specular(B, material, n, l, v, k_s, rgb(light.specular))
+            spec = _specular(B, material, n, l, v, *factors(k_s, rgb(light.specular)))
             if separate:
                 secondary = B.add(secondary, B.scale(spec, weight))
             else:
@@ -248,8 +325,8 @@ def _light_geometry(B, plan: LightPlan, P):
         return l, att, 1.0
     l, _ = B.group("Classic Light Vector", light_vector, P, B.light_position(light))
     if plan.cone:
-        spot = B.group("Classic Spot Factor", spot_factor, l, B.spot_direction(light),
-                       B.spot_cos_cutoff(light), float(light.spot_exponent))
+        spot = _spot(B, l, B.spot_direction(light), B.spot_cos_cutoff(light),
+                     float(light.spot_exponent))
         return l, 1.0, spot
     return l, 1.0, 1.0
 
@@ -258,18 +335,35 @@ def _specular(B, material: Material, n, l, v, k_s, I_s):
     if material.shininess == 0.0:
         # x ** 0 is 1 (OpenGL), evaluated without a power so that no backend sees pow(0, 0).
         return B.scale(cmul(k_s, I_s), B.group("Classic Front Facing", front_facing_gate, n, l))
+    sharp = material.shininess > SHARP_EXPONENT
     if material.specular_model == BLINN_PHONG:
+        if sharp:
+            return B.group("Classic Sharp Blinn-Phong Specular", sharp_blinn_phong_specular,
+                           n, l, v, k_s, I_s, float(material.shininess))
         return B.group("Classic Blinn-Phong Specular", blinn_phong_specular, n, l, v, k_s, I_s,
+                       float(material.shininess))
+    if sharp:
+        return B.group("Classic Sharp Phong Specular", sharp_phong_specular, n, l, v, k_s, I_s,
                        float(material.shininess))
     return B.group("Classic Phong Specular", phong_specular, n, l, v, k_s, I_s,
                    float(material.shininess))
 
 
 def finish(B, primary, secondary, clamp: bool):
-    """The colour written out: OpenGL clamps each colour to [0, 1] before summing them."""
+    """The colour written out: OpenGL clamps each colour to [0, 1] before summing them.
+    Unclamped (HDR), it is kept inside +-CONST_LIMIT: float32 holds no more, and an
+    overflow must not reach the image as an infinity."""
     if clamp:
         primary = B.clamp01(primary)
         if secondary is not None:
             secondary = B.clamp01(secondary)
     color = primary if secondary is None else B.add(primary, secondary)
-    return B.clamp01(color) if clamp and secondary is not None else color
+    if not clamp:
+        return hdr_limit(B, color)
+    return B.clamp01(color) if secondary is not None else color
+
+
+def hdr_limit(B, color):
+    """``color`` kept inside +-CONST_LIMIT."""
+    top = (CONST_LIMIT, CONST_LIMIT, CONST_LIMIT)
+    return B.maximum(B.minimum(color, top), B.neg(top))

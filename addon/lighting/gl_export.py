@@ -144,7 +144,12 @@ def _light_entry(light, place, V, camera, warnings):
         position = place(list(_unit(light.direction)) + [0.0])
     else:
         position = place(list(light.position) + [1.0])
-    if light.type == SPOT:
+    kind = light.type
+    if light.type == SPOT and not light.has_cone:
+        kind = "POINT"  # a cutoff of 180 is no cone: OpenGL's (and the importer's) POINT
+        warnings.append(f"{light.name}: a SPOT with cutoff 180 lights as a POINT light; "
+                        "exported as one")
+    if light.has_cone:
         spot_dir = place(list(_unit(light.spot_direction)) + [0.0])[:3]
         cutoff, exponent = float(light.spot_cutoff), float(light.spot_exponent)
     else:
@@ -167,7 +172,7 @@ def _light_entry(light, place, V, camera, warnings):
     return {
         "gl_light": None,
         "name": light.name,
-        "type": light.type,
+        "type": kind,
         "ambient": _floats(light.ambient),
         "diffuse": _floats(light.diffuse),
         "specular": _floats(light.specular),

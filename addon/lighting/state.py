@@ -9,6 +9,7 @@ is invariant under the rigid view transform, so world space gives what eye space
 from __future__ import annotations
 
 import math
+import struct
 from dataclasses import dataclass, field
 
 DIRECTIONAL, POINT, SPOT = "DIRECTIONAL", "POINT", "SPOT"
@@ -189,12 +190,14 @@ def _coordinates(owner, key, value):
 
 
 MAX_COLOR = 1e30
+# Blender stores colours in float32: its 1e30 is 1.0000000150474662e+30, which is still 1e30
+_MAX_COLOR_FLOAT32 = struct.unpack("f", struct.pack("f", MAX_COLOR))[0]
 
 
 def _color(owner, key, value):
     _vector(owner, key, value, 4)
     for i, x in enumerate(value):
-        if abs(float(x)) > MAX_COLOR:
+        if abs(float(x)) > max(MAX_COLOR, _MAX_COLOR_FLOAT32):
             raise StateError(owner, f"{key}[{i}]", x, f"is beyond +-{MAX_COLOR:g}")
 
 

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .backend import NumpyBackend
-from .equation import Surface, shade
+from .equation import CONST_LIMIT, Surface, shade
 
 BLOCK = 65536
 
@@ -48,12 +48,27 @@ def _light_block(B, state, material, P, n, v, clamp):
         primary = np.clip(primary, 0, 1)
         if secondary is not None:
             secondary = np.clip(secondary, 0, 1)
+    else:  # HDR: kept inside float32, as equation.finish does
+        primary = np.clip(primary, -CONST_LIMIT, CONST_LIMIT)
+        if secondary is not None:
+            secondary = np.clip(secondary, -CONST_LIMIT, CONST_LIMIT)
     return primary, secondary
+
+
+def origin_of(state, P):
+    """Where the bake's coordinates start: the camera (else the points' centre). Positions
+    are subtracted from it in float64 before anything is rounded to float32, so that a scene
+    1e6 units from the world's origin keeps every digit float32 has near the camera."""
+    if state.camera is not None:
+        return np.asarray(state.camera.location, dtype=np.float64)
+    P = np.asarray(P, dtype=np.float64)
+    return P.mean(axis=0) if len(P) else np.zeros(3)
 
 
 def light_points(state, material, P, n, dtype=np.float32, block=BLOCK) -> PointColors:
     """Light points ``P`` (N, 3) with unit normals ``n`` (world space) by ``material``."""
-    B = NumpyBackend(state, dtype)
+    origin = origin_of(state, P)
+    B = NumpyBackend(state, dtype, origin=origin)
     lm = state.light_model
     separate = lm.color_control == "SEPARATE_SPECULAR_COLOR"
     N = len(P)
@@ -63,7 +78,7 @@ def light_points(state, material, P, n, dtype=np.float32, block=BLOCK) -> PointC
     back_spec = np.empty((N, 3), dtype=dtype) if lm.two_side and separate else None
     for start in range(0, N, block):
         sl = slice(start, min(start + block, N))
-        p = np.asarray(P[sl], dtype=dtype)
+        p = (np.asarray(P[sl], dtype=np.float64) - origin).astype(dtype)
         nn = np.asarray(n[sl], dtype=dtype)
         v = view_vectors(state, np.asarray(P[sl], dtype=np.float64)).astype(dtype)
         front[sl], s = _light_block(B, state, material, p, nn, v, lm.clamp)

@@ -1,0 +1,605 @@
+"""Stiff and extreme cases on every backend: the stability table.
+
+    python scripts/stability.py [--eevee] [--case NAME ...] [--backend cycles|eevee|bake|export]
+                                [--resolution W H] [--out out/report/stability.md]
+    blender -b --python scripts/stability.py -- [options]
+
+For every case of ``scripts/stability_cases.py`` and every backend (Cycles per-pixel, EEVEE
+per-pixel with --eevee, the float32 numpy Gouraud bake, the OpenGL export) it reports the
+worst error against the float64 reference, the tolerance at that point (derived from float32
+and the case's conditioning: see stability_cases.py) and whether a NaN or an infinity
+appeared anywhere. Prints the Markdown table and writes it to --out. Exits 1 when a case is
+outside its tolerance or produced a NaN/Inf.
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import json
+import math
+import os
+import sys
+import time
+from dataclasses import dataclass, field, replace
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import classic_loader  # noqa: E402
+
+U = 2.0 ** -24
+SAFETY = 4.0
+FLOOR = 64.0 * U
+EEVEE_HALF = 2.0 ** -10  # EEVEE's half-float film: one step (10-bit mantissa), relative
+EEVEE_HALF_MAX = 65504.0  # and its largest value: EEVEE saturates there
+EEVEE_NORMAL = 2e-3  # 10-bit packed normals (steps of 1/511)
+CYCLES5_SMOOTH_NORMAL = 4e-5  # bpy 5.x stores smooth normals compactly (measured 3.8e-5)
+BACKENDS = ("cycles", "eevee", "bake", "export")
+DEFAULT_OUT = os.path.join(classic_loader.ROOT, "out", "report", "stability.md")
+
+
+@dataclass
+class Result:
+    case: str
+    backend: str
+    error: float = 0.0  # worst error
+    tol: float = 0.0  # the tolerance where err / tol is largest
+    ratio: float = 0.0  # max err / tol: <= 1 passes
+    nan_inf: bool = False
+    points: int = 0
+    failure: str = ""  # an exception or a refusal, instead of figures
+    skipped: str = ""  # why the backend does not apply
+    seconds: float = 0.0
+    extra: dict = field(default_factory=dict)
+
+    @property
+    def ok(self) -> bool:
+        if self.skipped:
+            return True
+        return not self.failure and not self.nan_inf and self.ratio <= 1.0
+
+    def cell(self) -> str:
+        if self.skipped:
+            return "n/a"
+        if self.failure:
+            return f"**fails**: {self.failure[:70]}"
+        mark = "ok" if self.ratio <= 1.0 else f"**over** (x{self.ratio:.3g})"
+        nan = "**NaN/Inf**" if self.nan_inf else "finite"
+        return f"{self.error:.2g} / {self.tol:.2g} {mark}, {nan}"
+
+
+# --- the float64 reference at the pixels, and its perturbations ------------------------------
+
+def pixel_hits(state, meshes):
+    """What the reference renderer knows at every covered pixel (pixel mode)."""
+    import numpy as np
+
+    from classic_shading.addon.lighting import reference
+
+    tri, bary, D, corners = reference.cast(state.camera, meshes)
+    hit = tri >= 0
+    normals = np.concatenate([m.normals for m in meshes])
+    names, mat_of_tri = [], []
+    for m in meshes:
+        offset = len(names)
+        names.extend(m.material_names)
+        mat_of_tri.append(np.where(m.material >= 0, m.material + offset, -1))
+    mat_of_tri = np.concatenate(mat_of_tri)
+    t, b, d = tri[hit], bary[hit], D[hit]
+    P = np.einsum("pk,pki->pi", b, corners[t])
+    n = np.einsum("pk,pki->pi", b, normals[t])
+    n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
+    ng = np.cross(corners[t, 1] - corners[t, 0], corners[t, 2] - corners[t, 0])
+    backfacing = (np.einsum("pi,pi->p", ng, d) > 0).astype(np.float64)
+    position = np.zeros(tri.shape + (3,))
+    position[hit] = P
+    rr = reference.RenderResult(np.zeros(tri.shape + (3,)), hit, tri, bary, position)
+    mats = mat_of_tri[t]
+    mat_names = [names[i] if i >= 0 else None for i in mats]
+    return dict(hit=hit, P=P, n=n, v=-d, backfacing=backfacing, material=mat_names,
+                result=rr)
+
+
+def shade_pixels(state, hits, P, n, v):
+    import numpy as np
+
+    from classic_shading.addon.lighting.backend import NumpyBackend
+    from classic_shading.addon.lighting.equation import Surface, finish, shade
+
+    B = NumpyBackend(state, np.float64)
+    out = np.zeros((len(P), 3))
+    by_name = {m.name: m for m in state.materials}
+    names = np.asarray([m or "" for m in hits["material"]], dtype=object)
+    for name in sorted(set(names) - {""}):
+        if name not in by_name:
+            continue
+        sel = names == name
+        surface = Surface(P=P[sel], n=n[sel], v=v[sel], backfacing=hits["backfacing"][sel])
+        primary, secondary = shade(B, state, by_name[name], surface)
+        c = finish(B, primary, secondary, state.light_model.clamp)
+        out[sel] = np.broadcast_to(np.asarray(c, dtype=np.float64), (int(sel.sum()), 3))
+    return out
+
+
+def _scaled(color, f):
+    return tuple(float(c) * f for c in color[:3]) + tuple(color[3:])
+
+
+def state_perturbations(state, origin):
+    """(label, state') with one input moved by its float32 representation error."""
+    import numpy as np
+
+    out = []
+
+    def add(label, mutate):
+        for sign in (1.0, -1.0):
+            s = copy.deepcopy(state)
+            mutate(s, sign)
+            out.append((label, s))
+
+    for li, light in enumerate(state.lights):
+        if light.type == "DIRECTIONAL":
+            for k in range(3):
+                def m(s, sign, li=li, k=k):
+                    d = list(s.lights[li].direction)
+                    d[k] += sign * U * max(1.0, float(np.linalg.norm(d)))
+                    s.lights[li].direction = tuple(d)
+                add(f"{light.name} direction[{k}]", m)
+        else:
+            L = np.asarray(light.position, dtype=np.float64)
+            dL = U * max(float(np.linalg.norm(L - origin)), 1e-30)
+            for k in range(3):
+                def m(s, sign, li=li, k=k, dL=dL):
+                    p = list(s.lights[li].position)
+                    p[k] += sign * dL
+                    s.lights[li].position = tuple(p)
+                add(f"{light.name} position[{k}]", m)
+            for key in ("constant_attenuation", "linear_attenuation", "quadratic_attenuation"):
+                if getattr(light, key) > 0:
+                    def m(s, sign, li=li, key=key):
+                        setattr(s.lights[li], key, getattr(s.lights[li], key) * (1 + sign * U))
+                    add(f"{light.name} {key}", m)
+        if light.type == "SPOT" and light.spot_cutoff != 180.0:
+            for k in range(3):
+                def m(s, sign, li=li, k=k):
+                    d = list(s.lights[li].spot_direction)
+                    d[k] += sign * U * float(np.linalg.norm(d))
+                    s.lights[li].spot_direction = tuple(d)
+                add(f"{light.name} spot_direction[{k}]", m)
+            # the input is the float32 spot size (OpenGL's cutoff angle): relative u on the
+            # angle moves the cosine by u theta sin(theta); its own float32 rounding (u) is
+            # the cone test's weakness, not the problem's, and is deliberately not allowed
+            theta = math.radians(light.spot_cutoff)
+            dcos = U * theta * math.sin(theta)
+
+            def m(s, sign, li=li, dcos=dcos, theta=theta):
+                c = min(max(math.cos(theta) + sign * dcos, -1.0), 1.0)
+                s.lights[li].spot_cutoff = math.degrees(math.acos(c))
+            add(f"{light.name} cos cutoff", m)
+            if light.spot_exponent > 0:
+                def m(s, sign, li=li):
+                    s.lights[li].spot_exponent *= 1 + sign * U
+                add(f"{light.name} spot exponent", m)
+
+        def m(s, sign, li=li):
+            x = s.lights[li]
+            f = 1 + sign * U
+            x.ambient, x.diffuse, x.specular = (_scaled(x.ambient, f), _scaled(x.diffuse, f),
+                                                _scaled(x.specular, f))
+        add(f"{light.name} colours", m)
+    for mi, mat in enumerate(state.materials):
+        def m(s, sign, mi=mi):
+            x = s.materials[mi]
+            f = 1 + sign * U
+            x.emission, x.ambient = _scaled(x.emission, f), _scaled(x.ambient, f)
+            x.diffuse, x.specular = _scaled(x.diffuse, f), _scaled(x.specular, f)
+        add(f"{mat.name} colours", m)
+        if mat.shininess > 0:
+            def m(s, sign, mi=mi):
+                s.materials[mi].shininess *= 1 + sign * U
+            add(f"{mat.name} shininess", m)
+
+    def m(s, sign):
+        s.light_model.ambient = _scaled(s.light_model.ambient, 1 + sign * U)
+    add("scene ambient", m)
+    if state.camera is not None and not state.light_model.local_viewer:
+        for k in range(3):
+            def m(s, sign, k=k):
+                M = [list(r) for r in s.camera.matrix_world]
+                M[k][2] += sign * U
+                s.camera = replace(s.camera, matrix_world=tuple(tuple(r) for r in M))
+            add(f"camera axis[{k}]", m)
+    return out
+
+
+def tolerance(f, state, P, n, v, dP, dn, dv, origin):
+    """Per point and channel: SAFETY * (sum over inputs of the largest change of the float64
+    result when that input moves by its float32 error) + FLOOR max(1, |result|).
+
+    ``f(state, P, n, v)`` is the float64 evaluation; dP (N, 1) absolute, dn and dv scalars."""
+    import numpy as np
+
+    ref = f(state, P, n, v)
+    total = np.zeros_like(ref)
+    pending = {}
+    for label, s in state_perturbations(state, origin):
+        change = np.abs(f(s, P, n, v) - ref)
+        pending[label] = np.maximum(pending.get(label, 0.0), change)
+    for name, arr, delta in (("P", P, dP), ("n", n, dn), ("v", v, dv)):
+        if arr is None or np.all(np.asarray(delta) == 0):
+            continue
+        for k in range(3):
+            worst = 0.0
+            for sign in (1.0, -1.0):
+                moved = arr.copy()
+                moved[:, k] += sign * (delta[:, 0] if np.ndim(delta) else delta)
+                if name != "P":  # a direction: turned by delta, still of unit length
+                    length = np.linalg.norm(moved, axis=1, keepdims=True)
+                    moved = np.where(length > 0, moved / np.where(length > 0, length, 1), 0)
+                args = {"P": P, "n": n, "v": v}
+                args[name] = moved
+                worst = np.maximum(worst, np.abs(f(state, args["P"], args["n"], args["v"]) - ref))
+            pending[f"{name}[{k}]"] = worst
+    for change in pending.values():
+        total += np.nan_to_num(change, nan=np.inf)
+    with np.errstate(over="ignore", invalid="ignore"):
+        return ref, SAFETY * total + FLOOR * np.maximum(1.0, np.abs(ref))
+
+
+def _figures(res: Result, got, ref, tol, mask=None):
+    import numpy as np
+
+    got = np.asarray(got, dtype=np.float64)
+    if mask is not None:
+        got, ref, tol = got[mask], ref[mask], tol[mask]
+    res.points = int(got.shape[0])
+    if got.size == 0:
+        return res
+    with np.errstate(invalid="ignore", over="ignore"):
+        err = np.abs(got - ref)
+        err[~np.isfinite(err)] = np.inf
+        ratio = np.where(tol > 0, err / tol, np.where(err > 0, np.inf, 0.0))
+    at = np.unravel_index(int(np.argmax(err)), err.shape)
+    res.error = float(err[at])
+    res.tol = float(tol[at])
+    res.ratio = float(ratio.max())
+    return res
+
+
+# --- the backends ---------------------------------------------------------------------------
+
+def _gathered(scene, case):
+    from classic_shading.addon import gather
+
+    g = gather.gather(scene)
+    if case.edit_state is not None:
+        g.state = case.edit_state(g.state)
+        g.state.validate()
+    return g
+
+
+def _meshes(scene):
+    import bpy
+
+    from classic_shading.addon import gather_mesh
+
+    return gather_mesh.scene_meshes(scene, bpy.context.evaluated_depsgraph_get())
+
+
+def run_render(case, scene, engine):
+    """Per-pixel material rendered by ``engine`` against the reference at its sample point."""
+    import bpy
+    import numpy as np
+
+    from classic_shading.addon import measure, update
+
+    res = Result(case.name, engine)
+    if not case.renders:
+        res.skipped = case.why_no_render
+        return res
+    start = time.perf_counter()
+    try:
+        update.update_materials(scene)
+        image = measure.render_exr(scene, engine=engine)
+    except Exception as exc:  # a refusal (StateError) is a result too
+        res.failure = f"{type(exc).__name__}: {exc}"
+        return res
+    res.nan_inf = bool(not np.isfinite(image).all())
+    g = _gathered(scene, case)
+    state = g.state
+    offset = measure.cycles_sample_offset() if engine == "cycles" else (0.0, 0.0)
+    if offset != (0.0, 0.0):
+        cam = state.camera
+        left, right, bottom, top = cam.frame
+        w, h = cam.resolution
+        sx, sy = offset[0] * (right - left) / w, -offset[1] * (top - bottom) / h
+        state.camera = replace(cam, frame=(left + sx, right + sx, bottom + sy, top + sy))
+    hits = pixel_hits(state, _meshes(scene))
+    C = np.asarray(state.camera.location, dtype=np.float64)
+    P, n, v = hits["P"], hits["n"], hits["v"]
+    dP = U * (np.linalg.norm(P, axis=1, keepdims=True)
+              + np.linalg.norm(P - C, axis=1, keepdims=True))
+    dn = U
+    if engine == "eevee":
+        dn = EEVEE_NORMAL
+        dP = 4.0 * dP
+    elif case.smooth and bpy.app.version >= (5, 0, 0):
+        dn = CYCLES5_SMOOTH_NORMAL
+
+    def f(s, P_, n_, v_):
+        return shade_pixels(s, hits, P_, n_, v_)
+
+    ref, tol = tolerance(f, state, P, n, v, dP, dn, U, C)
+    if engine == "eevee":
+        tol = tol + EEVEE_HALF * np.abs(ref) + np.maximum(np.abs(ref) - EEVEE_HALF_MAX, 0.0)
+    rr = hits["result"]
+    keep = rr.interior() if case.mask == "interior" else rr.triangle_interior()
+    covered = image[..., 3] > 0.999
+    sel = (keep & covered)[hits["hit"]]
+    got = image[..., :3][hits["hit"]]
+    _figures(res, got, ref, tol, sel)
+    res.seconds = time.perf_counter() - start
+    res.extra["coverage"] = int(covered.sum())
+    return res
+
+
+def bake_inputs(state, meshes, case):
+    """(material, P, n) the bake lights: every triangle corner of the scene, every point the
+    camera sees (with its interpolated normal: the stiff spots are there), and the case's own
+    extra points (exactly at a light and the like)."""
+    import numpy as np
+
+    groups = {}
+    for m in meshes:
+        for index, name in enumerate(m.material_names):
+            sel = m.material == index
+            if sel.any():
+                groups.setdefault(name, []).append((m.corners[sel].reshape(-1, 3),
+                                                    m.normals[sel].reshape(-1, 3)))
+    if state.camera is not None and meshes:
+        hits = pixel_hits(state, meshes)
+        names = np.asarray([x or "" for x in hits["material"]], dtype=object)
+        for name in sorted(set(names) - {""}):
+            sel = names == name
+            groups.setdefault(name, []).append((hits["P"][sel], hits["n"][sel]))
+    if case.extra_points is not None:
+        for name, P, n in case.extra_points(state):
+            groups.setdefault(name, []).append((np.asarray(P, float), np.asarray(n, float)))
+    out = []
+    for mat in state.materials:
+        if mat.name in groups:
+            P = np.concatenate([p for p, _ in groups[mat.name]])
+            n = np.concatenate([q for _, q in groups[mat.name]])
+            out.append((mat, P, n))
+    return out
+
+
+def run_bake(case, scene):
+    """The float32 numpy bake against the float64 one, on the same points."""
+    import numpy as np
+
+    from classic_shading.addon.lighting.backend import NumpyBackend
+    from classic_shading.addon.lighting.vertex_lighting import (_light_block, combine,
+                                                                light_points, view_vectors)
+
+    res = Result(case.name, "bake")
+    start = time.perf_counter()
+    try:
+        state = _gathered(scene, case).state
+    except Exception as exc:
+        res.failure = f"{type(exc).__name__}: {exc}"
+        return res
+    C = np.asarray(state.camera.location, dtype=np.float64)
+    worst = Result(case.name, "bake")
+    for mat, P, n in bake_inputs(state, _meshes(scene), case):
+        with np.errstate(all="ignore"):
+            lit32 = light_points(state, mat, P, n, dtype=np.float32)
+        got = combine(lit32, None, state.light_model.clamp)
+        nan_inf = bool(not np.isfinite(got).all()) or any(
+            a is not None and not np.isfinite(a).all()
+            for a in (lit32.front, lit32.back, lit32.specular, lit32.back_specular))
+        v = view_vectors(state, P)
+
+        def f(s, P_, n_, v_, mat=mat):
+            B = NumpyBackend(s, np.float64)
+            m = s.material(mat.name)
+            primary, secondary = _light_block(B, s, m, P_, n_, v_, s.light_model.clamp)
+            out = primary if secondary is None else primary + secondary
+            return np.clip(out, 0, 1) if s.light_model.clamp and secondary is not None else out
+
+        dP = U * np.linalg.norm(P - C, axis=1, keepdims=True)
+        ref, tol = tolerance(f, state, P, n, v, dP, U, U, C)
+        r = _figures(Result(case.name, "bake"), got, ref, tol)
+        r.nan_inf = nan_inf
+        points = worst.points + r.points
+        if r.ratio >= worst.ratio or r.nan_inf:
+            r.nan_inf = r.nan_inf or worst.nan_inf
+            worst = r
+        worst.nan_inf = worst.nan_inf or nan_inf
+        worst.points = points
+    worst.seconds = time.perf_counter() - start
+    return worst
+
+
+def _numbers(doc_value, state_value):
+    a = [float(x) for x in doc_value]
+    b = [float(x) for x in state_value]
+    return list(zip(a, b))
+
+
+def run_export(case, scene):
+    """The JSON export: finite, re-imports, every number the float32 rounding of the state's."""
+    import numpy as np
+
+    from classic_shading.addon import gl_io
+    from classic_shading.addon.lighting import gl_export, gl_import, gl_writers
+
+    res = Result(case.name, "export")
+    start = time.perf_counter()
+    try:
+        if case.edit_state is None:
+            text, doc = gl_io.export_text(scene, "json")
+            state = _gathered(scene, case).state
+        else:
+            g = _gathered(scene, case)
+            state = g.state
+            doc = gl_export.document(state, "world", "blender", gl_io.generator(), g.excluded,
+                                     g.warnings)
+            text = gl_writers.to_json(doc)
+
+        def refuse(token):
+            raise ValueError(f"JSON holds {token}")
+
+        json.loads(text, parse_constant=refuse)
+        gl_import.parse(text)
+        c_text = gl_writers.to_c(doc, keep_strongest=True)
+        glsl = gl_writers.WRITERS["glsl"](doc)
+    except Exception as exc:
+        res.failure = f"{type(exc).__name__}: {exc}"
+        return res
+    low = (c_text + glsl).lower()
+    res.nan_inf = any(tok in low for tok in ("nan", "inf ", "inff", "infinity", "1.#inf"))
+    pairs = []
+    by_name = {light.name: light for light in state.lights}
+    for e in doc["lights"]:
+        light = by_name[e["name"]]
+        for key in ("ambient", "diffuse", "specular"):
+            pairs += _numbers(e[key], getattr(light, key))
+        if light.type != "DIRECTIONAL":
+            pairs += _numbers(e["position"][:3], light.position)
+            pairs += _numbers([e["constant_attenuation"], e["linear_attenuation"],
+                               e["quadratic_attenuation"]],
+                              [light.constant_attenuation, light.linear_attenuation,
+                               light.quadratic_attenuation])
+        if light.has_cone:
+            pairs += _numbers([e["spot_cutoff"]], [light.spot_cutoff])
+            if light.spot_exponent <= gl_export.GL_MAX_EXPONENT:
+                pairs += _numbers([e["spot_exponent"]], [light.spot_exponent])
+    by_mat = {m.name: m for m in state.materials}
+    for e in doc["materials"]:
+        m = by_mat[e["name"]]
+        for key in ("ambient", "diffuse", "specular", "emission"):
+            pairs += _numbers(e[key], getattr(m, key))
+        pairs += _numbers([e["shininess"]], [m.shininess])
+    got = np.array([a for a, _ in pairs])
+    want = np.array([b for _, b in pairs])
+    res.nan_inf = res.nan_inf or not np.isfinite(got).all()
+    tol = U * np.abs(want) + 1e-45
+    _figures(res, got[:, None], want[:, None], tol[:, None])
+    res.seconds = time.perf_counter() - start
+    return res
+
+
+def evaluate(case, backends=("cycles", "bake", "export"), resolution=(32, 32)):
+    """Results of ``case`` on ``backends`` (a fresh scene for each render)."""
+    results = []
+    import bpy
+
+    for backend in backends:
+        scene = case.build(tuple(resolution))
+        bpy.context.view_layer.update()  # the new objects take part in the render
+        if backend in ("cycles", "eevee"):
+            results.append(run_render(case, scene, backend))
+        elif backend == "bake":
+            results.append(run_bake(case, scene))
+        elif backend == "export":
+            results.append(run_export(case, scene))
+        else:
+            raise ValueError(f"unknown backend {backend!r}")
+    return results
+
+
+# --- the table ------------------------------------------------------------------------------
+
+HEADERS = {"cycles": "Cycles per-pixel", "eevee": "EEVEE per-pixel", "bake": "numpy bake (float32)",
+           "export": "export (JSON)"}
+
+
+def markdown(rows, backends, title="Stability table"):
+    import bpy
+
+    lines = [f"## {title} (bpy {bpy.app.version_string})", "",
+             "Each cell: worst error against the float64 reference / the tolerance at that "
+             "pixel (point, number); `ok` when every pixel is within its own tolerance "
+             "(else the largest error/tolerance); whether any NaN or infinity appeared "
+             "(anywhere in the image, the colours, the file). Tolerances: "
+             "scripts/stability_cases.py.", "",
+             "| case | stresses | " + " | ".join(HEADERS[b] for b in backends) + " |",
+             "|---|---|" + "---|" * len(backends)]
+    for case, results in rows:
+        cells = {r.backend: r.cell() for r in results}
+        lines.append(f"| {case.name} | {case.stresses} | "
+                     + " | ".join(cells.get(b, "n/a") for b in backends) + " |")
+    bad = [(c.name, r.backend) for c, rs in rows for r in rs if not r.ok]
+    nan = [(c.name, r.backend) for c, rs in rows for r in rs if r.nan_inf]
+    lines += ["", f"{sum(len(rs) for _, rs in rows)} evaluations; outside tolerance or "
+              f"failed: {len(bad)}; with NaN/Inf: {len(nan)}."]
+    if bad:
+        lines.append("Outside: " + "; ".join(f"{c} ({b})" for c, b in bad) + ".")
+    return "\n".join(lines) + "\n"
+
+
+def parse(argv):
+    p = argparse.ArgumentParser(prog="stability.py", description=__doc__.split("\n\n")[0])
+    p.add_argument("--eevee", action="store_true",
+                   help="also render the few EEVEE cases (slow shader compiles)")
+    p.add_argument("--eevee-all", action="store_true", help="EEVEE for every case (2 to 4 minutes more)")
+    p.add_argument("--case", action="append", default=[], metavar="NAME",
+                   help="only this case (repeatable); --list shows the names")
+    p.add_argument("--backend", action="append", choices=BACKENDS, default=[],
+                   help="only this backend (repeatable)")
+    p.add_argument("--resolution", nargs=2, type=int, default=(32, 32), metavar=("W", "H"))
+    p.add_argument("--out", default=DEFAULT_OUT, help="Markdown file to write "
+                   "(default out/report/stability.md)")
+    p.add_argument("--title", default="Stability table", help="the table's heading")
+    p.add_argument("--list", action="store_true", help="list the cases and exit")
+    args = p.parse_args(argv)
+    if min(args.resolution) < 4:
+        p.error("--resolution must be at least 4 x 4")
+    return args
+
+
+def main(argv=None):
+    args = parse(classic_loader.script_args(argv))
+    classic_loader.ensure_registered()
+    import stability_cases
+
+    cases = stability_cases.all_cases()
+    if args.list:
+        for case in cases:
+            print(f"{case.name}: {case.stresses}")
+        return
+    if args.case:
+        names = {c.name for c in cases}
+        unknown = [n for n in args.case if n not in names]
+        if unknown:
+            raise SystemExit(f"stability.py: error: unknown case {unknown[0]!r} (see --list)")
+        cases = [c for c in cases if c.name in args.case]
+    backends = args.backend or ["cycles", "bake", "export"]
+    if (args.eevee or args.eevee_all) and args.backend and "eevee" not in backends:
+        raise SystemExit("stability.py: error: --eevee with --backend: add --backend eevee")
+    if (args.eevee or args.eevee_all) and "eevee" not in backends:
+        backends.insert(1, "eevee")
+    backends = [b for b in BACKENDS if b in backends]
+    rows = []
+    start = time.perf_counter()
+    for case in cases:
+        wanted = [b for b in backends if b != "eevee" or args.eevee_all or case.eevee]
+        results = evaluate(case, wanted, args.resolution)
+        rows.append((case, results))
+        print(f"{case.name}: " + "; ".join(f"{r.backend} {r.cell()}" for r in results),
+              flush=True)
+    table = markdown(rows, backends, args.title)
+    table += f"\nRun time {time.perf_counter() - start:.0f} s at {args.resolution[0]}x" \
+             f"{args.resolution[1]} px.\n"
+    print(table)
+    out = os.path.abspath(args.out)
+    os.makedirs(os.path.dirname(out), exist_ok=True)
+    with open(out, "w", encoding="utf-8") as f:
+        f.write(table)
+    print(f"stability.py: wrote {out}")
+    if any(not r.ok or r.nan_inf for _, rs in rows for r in rs):
+        raise SystemExit(1)
+
+
+if __name__ == "__main__":
+    classic_loader.run_main(main)
