@@ -162,20 +162,16 @@ class VertexBake:
     def plan(self):
         state = self.gathered.state
         M = self.matrix
-        R = M[:3, :3].astype(np.float32)
-        # world space; einsum: numpy's matmul of an (N, 3) array is slow with some BLAS builds
-        P = np.einsum("ij,nj->ni", R, self.positions, optimize=False)
-        P += M[:3, 3].astype(np.float32)
-        self.positions = None
-        n = np.einsum("ji,nj->ni", np.linalg.inv(M[:3, :3]).astype(np.float32), self.normals,
-                      optimize=False)
-        self.normals = None
-        length = np.sqrt(np.einsum("ij,ij->i", n, n))
-        np.divide(n, length[:, None], out=n, where=length[:, None] > 0)
-        lit = light_points(state, state.material(self.material.name), P, n, dtype=np.float32)
+        V = len(self.positions)
+        rgba = np.ones((V, 4), np.float32)  # the colours land straight in the attribute's array
+        lit = light_points(state, state.material(self.material.name), self.positions,
+                           self.normals, dtype=np.float32, matrix=M, front=rgba[:, :3])
+        self.positions = self.normals = None
         bake = Bake(self.obj)
-        for name, rgb in ((GOURAUD, lit.front), (GOURAUD_SPECULAR, lit.specular),
-                          (GOURAUD_BACK, lit.back), (GOURAUD_BACK_SPECULAR, lit.back_specular)):
+        np.nan_to_num(rgba, copy=False, nan=0.0)
+        bake.add(GOURAUD, "FLOAT_COLOR", "POINT", rgba)
+        for name, rgb in ((GOURAUD_SPECULAR, lit.specular), (GOURAUD_BACK, lit.back),
+                          (GOURAUD_BACK_SPECULAR, lit.back_specular)):
             if rgb is not None:
                 bake.add(name, "FLOAT_COLOR", "POINT", _rgba(rgb))
         return bake

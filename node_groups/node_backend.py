@@ -9,6 +9,8 @@ saved file renders without the extension.
 
 from __future__ import annotations
 
+import functools
+
 from ..addon.lighting.backend import FoldingBackend, is_const, limited
 from . import signatures
 
@@ -300,10 +302,24 @@ def find_group(name):
     return None
 
 
+@functools.lru_cache(maxsize=None)
+def group_version(name, fn, version=""):
+    """The extension's version and a hash of the term's code and sockets: a group saved by
+    another version of the equation is rebuilt, even under the same version number."""
+    import hashlib
+    import inspect
+
+    sig = signatures.signature(name, fn)
+    text = inspect.getsource(fn) + repr([(s.name, s.socket_type) for s in sig.inputs]) + \
+        repr([(s.name, s.socket_type) for s in sig.outputs])
+    return f"{version}+{hashlib.sha1(text.encode()).hexdigest()[:12]}"
+
+
 def ensure_group(name, fn, version=""):
     """The node group for term ``fn``, built from the equation if missing or outdated."""
     import bpy
 
+    base, version = version, group_version(name, fn, version)
     tree = find_group(name)
     if tree is not None and tree.get(VERSION_KEY) == version:
         return tree
@@ -325,7 +341,7 @@ def ensure_group(name, fn, version=""):
         item = tree.interface.new_socket(sock.name, in_out="OUTPUT", socket_type=sock.socket_type)
         item.description = sock.description
 
-    inner = NodeBackend(tree, version=version)
+    inner = NodeBackend(tree, version=base)  # nested groups get the same base version
     gin = tree.nodes.new("NodeGroupInput")
     gout = tree.nodes.new("NodeGroupOutput")
     inner.depth[gin.name] = 0

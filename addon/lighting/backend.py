@@ -194,15 +194,18 @@ def _one(x) -> bool:
 
 
 class NumpyBackend(FoldingBackend):
-    """Arrays of shaded points: scalars have shape (N,), vectors (N, 3).
+    """Arrays of shaded points: scalars have shape (N,), vectors (N, 3) or, with
+    ``soa=True`` (the bake's fast layout), (3, N): one contiguous row per component, so that
+    a dot product is three multiply-adds of rows rather than a strided reduction.
 
     ``dtype`` is float64 for the reference and float32 for the Gouraud bake. Light
     positions and directions come from the state, as constants.
     """
 
-    def __init__(self, state, dtype=np.float64, origin=None):
+    def __init__(self, state, dtype=np.float64, origin=None, soa=False):
         self.state = state
         self.dtype = np.dtype(dtype)
+        self.soa = soa
         # positions (the surface's P and the lights') are relative to ``origin``, subtracted
         # in float64 before anything is rounded to ``dtype``
         self.origin = (0.0, 0.0, 0.0) if origin is None else tuple(float(x) for x in origin)
@@ -228,7 +231,8 @@ class NumpyBackend(FoldingBackend):
     # operations on arrays
     def _a(self, x):
         if isinstance(x, tuple):
-            return np.asarray(limited(x), dtype=self.dtype)
+            a = np.asarray(limited(x), dtype=self.dtype)
+            return a[:, None] if self.soa else a
         if isinstance(x, (float, int)):
             return self.dtype.type(limited(x))
         return x
@@ -244,6 +248,8 @@ class NumpyBackend(FoldingBackend):
 
     def _scale(self, v, s):
         s = self._a(s)
+        if self.soa:
+            return self._a(v) * s
         return self._a(v) * (s[..., None] if np.ndim(s) else s)
 
     def _div(self, a, b):
@@ -256,8 +262,10 @@ class NumpyBackend(FoldingBackend):
         return np.maximum(self._a(a), self._a(b))
 
     def _power(self, a, b):
-        a, b = self._a(a), self._a(b)
         with np.errstate(divide="ignore", over="ignore", under="ignore", invalid="ignore"):
+            if isinstance(b, (float, int)) and b > 0:  # the usual case: 0 ** b is 0 already
+                return np.power(self._a(a), self.dtype.type(b))
+            a, b = self._a(a), self._a(b)
             return np.where(a == 0, np.where(b > 0, 0, 1), np.power(a, b)).astype(self.dtype)
 
     def _minimum(self, a, b):
@@ -271,7 +279,12 @@ class NumpyBackend(FoldingBackend):
             return np.exp(self._a(a)).astype(self.dtype)
 
     def _cross(self, a, b):
-        a, b = np.broadcast_arrays(self._a(a), self._a(b))
+        a, b = self._a(a), self._a(b)
+        if self.soa:
+            return np.stack(np.broadcast_arrays(a[1] * b[2] - a[2] * b[1],
+                                                a[2] * b[0] - a[0] * b[2],
+                                                a[0] * b[1] - a[1] * b[0]))
+        a, b = np.broadcast_arrays(a, b)
         return np.cross(a, b).astype(self.dtype)
 
     def _greater(self, a, b):
@@ -281,7 +294,13 @@ class NumpyBackend(FoldingBackend):
         return (self._a(a) >= self._a(b)).astype(self.dtype)
 
     def _dot(self, a, b):
-        return np.einsum("...i,...i->...", *np.broadcast_arrays(self._a(a), self._a(b)))
+        a, b = self._a(a), self._a(b)
+        if self.soa:
+            r = a[0] * b[0]
+            r += a[1] * b[1]
+            r += a[2] * b[2]
+            return r
+        return np.einsum("...i,...i->...", *np.broadcast_arrays(a, b))
 
     def _length(self, a):
         return np.sqrt(self._dot(a, a))
@@ -290,6 +309,8 @@ class NumpyBackend(FoldingBackend):
         a = self._a(a)
         n = self._length(a)
         with np.errstate(divide="ignore", invalid="ignore"):
+            if self.soa:
+                return np.where(n > 0, a / n, 0).astype(self.dtype, copy=False)
             return np.where(n[..., None] > 0, a / n[..., None], 0).astype(self.dtype)
 
     def _clamp01(self, a):

@@ -14,7 +14,7 @@ import numpy as np
 from .backend import NumpyBackend
 from .equation import CONST_LIMIT, Surface, shade
 
-BLOCK = 65536
+BLOCK = 16384
 
 
 @dataclass
@@ -41,6 +41,11 @@ def view_vectors(state, P):
 def _light_block(B, state, material, P, n, v, clamp):
     primary, secondary = shade(B, state, material, Surface(P=P, n=n, v=v))
     shape = P.shape
+    if B.soa:  # back to (N, 3) rows
+        primary = np.broadcast_to(np.asarray(primary, dtype=B.dtype), shape).T
+        secondary = None if secondary is None else \
+            np.broadcast_to(np.asarray(secondary, dtype=B.dtype), shape).T
+        shape = shape[::-1]
     primary = np.broadcast_to(np.asarray(primary, dtype=B.dtype), shape)
     if secondary is not None:
         secondary = np.broadcast_to(np.asarray(secondary, dtype=B.dtype), shape)
@@ -65,22 +70,50 @@ def origin_of(state, P):
     return P.mean(axis=0) if len(P) else np.zeros(3)
 
 
-def light_points(state, material, P, n, dtype=np.float32, block=BLOCK) -> PointColors:
-    """Light points ``P`` (N, 3) with unit normals ``n`` (world space) by ``material``."""
-    origin = origin_of(state, P)
-    B = NumpyBackend(state, dtype, origin=origin)
+def light_points(state, material, P, n, dtype=np.float32, block=BLOCK,
+                 threads=None, matrix=None, front=None) -> PointColors:
+    """Light points ``P`` (N, 3) with unit normals ``n`` (world space) by ``material``.
+
+    The points go in blocks of ``block`` (their temporaries stay in cache), laid out by
+    component, over ``threads`` threads (numpy lets go of the GIL in its loops; default: the
+    machine's cores, one for small inputs). With ``matrix``, ``P`` and ``n`` are in object
+    space and each block is brought to world space on its own (no world-space copy of the
+    mesh); ``front`` may be given to receive the colours (an (N, 3) view of the bake's RGBA
+    array, say)."""
+    import concurrent.futures
+    import os
+
+    N = len(P)
+    if matrix is not None:
+        M = np.asarray(matrix, dtype=np.float64)
+        R, t, normal_matrix = M[:3, :3], M[:3, 3], np.linalg.inv(M[:3, :3])
+        sample = np.asarray(P[:1], dtype=np.float64) @ R.T + t
+        origin = origin_of(state, sample)
+    else:
+        origin = origin_of(state, P)
     lm = state.light_model
     separate = lm.color_control == "SEPARATE_SPECULAR_COLOR"
-    N = len(P)
-    front = np.empty((N, 3), dtype=dtype)
+    front = np.empty((N, 3), dtype=dtype) if front is None else front
     spec = np.empty((N, 3), dtype=dtype) if separate else None
     back = np.empty((N, 3), dtype=dtype) if lm.two_side else None
     back_spec = np.empty((N, 3), dtype=dtype) if lm.two_side and separate else None
-    for start in range(0, N, block):
+
+    def run(start):
+        B = NumpyBackend(state, dtype, origin=origin, soa=True)
         sl = slice(start, min(start + block, N))
-        p = (np.asarray(P[sl], dtype=np.float64) - origin).astype(dtype)
-        nn = np.asarray(n[sl], dtype=dtype)
-        v = view_vectors(state, np.asarray(P[sl], dtype=np.float64)).astype(dtype)
+        p64 = np.asarray(P[sl], dtype=np.float64)
+        nb = np.asarray(n[sl])
+        if matrix is not None:  # component rows straight away (einsum: no slow BLAS path)
+            p = (np.einsum("ij,nj->in", R, p64) + (t - origin)[:, None]).astype(dtype)
+            nn = np.einsum("ji,nj->in", normal_matrix, nb).astype(dtype)
+            length = np.sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2])
+            np.divide(nn, length, out=nn, where=length > 0)
+            p64 = np.einsum("ij,nj->ni", R, p64) + t if lm.local_viewer else p64
+        else:
+            p = np.ascontiguousarray((p64 - origin).T, dtype=dtype)
+            nn = np.ascontiguousarray(nb.T, dtype=dtype)
+        v = np.ascontiguousarray(view_vectors(state, p64).T, dtype=dtype) \
+            if lm.local_viewer else None  # the infinite viewer's v is a constant
         front[sl], s = _light_block(B, state, material, p, nn, v, lm.clamp)
         if separate:
             spec[sl] = s
@@ -88,6 +121,16 @@ def light_points(state, material, P, n, dtype=np.float32, block=BLOCK) -> PointC
             back[sl], s = _light_block(B, state, material, p, -nn, v, lm.clamp)
             if separate:
                 back_spec[sl] = s
+
+    starts = range(0, N, block)
+    workers = threads or min(os.cpu_count() or 1, 4)
+    if workers <= 1 or len(starts) <= 1:
+        for start in starts:
+            run(start)
+    else:
+        with concurrent.futures.ThreadPoolExecutor(workers) as pool:
+            for _ in pool.map(run, starts):
+                pass
     return PointColors(front, back, spec, back_spec)
 
 
