@@ -58,6 +58,7 @@ def render_exr(scene, path=None, engine="cycles", resolution=None, samples=1):
 
 def reference_of(scene, offset=(0.0, 0.0), full=False, interpolation="perspective", mode=None):
     """The float64 reference of ``scene`` as it is now; ``offset`` moves the sample point."""
+    bpy.context.view_layer.update()  # objects linked since the last evaluation take part
     g = gather.gather(scene)
     cam = g.state.camera
     if offset != (0.0, 0.0):
