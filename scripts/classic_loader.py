@@ -34,6 +34,20 @@ def ensure_registered():
     return module
 
 
+def open_scene(path, prog):
+    """Open ``path`` (``python X.py SCENE.blend``), or keep the file Blender was started with
+    (``blender -b SCENE.blend --python X.py``); then register the extension."""
+    import bpy
+
+    if path:
+        if not os.path.isfile(path):
+            raise SystemExit(f"{prog}: error: no such file: {path}")
+        bpy.ops.wm.open_mainfile(filepath=os.path.abspath(path), load_ui=False)
+    elif not bpy.data.filepath:
+        raise SystemExit(f"{prog}: error: give SCENE.blend (or run under blender -b FILE)")
+    return ensure_registered()
+
+
 def exit_now(code=0):
     """Leave the process without Python's teardown, keeping the exit code.
 

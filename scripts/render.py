@@ -46,13 +46,7 @@ def main(argv=None):
     args = parse(classic_loader.script_args(argv))
     import bpy
 
-    if args.scene:
-        if not os.path.isfile(args.scene):
-            raise SystemExit(f"render.py: error: no such file: {args.scene}")
-        bpy.ops.wm.open_mainfile(filepath=os.path.abspath(args.scene), load_ui=False)
-    elif not bpy.data.filepath:
-        raise SystemExit("render.py: error: give SCENE.blend (or run under blender -b FILE)")
-    classic_loader.ensure_registered()
+    classic_loader.open_scene(args.scene, "render.py")
     from classic_shading.addon import render_setup, update
     from classic_shading.addon.lighting.state import StateError
 

@@ -9,6 +9,16 @@ def clear():
     bpy.ops.wm.read_factory_settings(use_empty=True)
 
 
+def _place(name, mesh, location=(0.0, 0.0, 0.0), rotation=(0.0, 0.0, 0.0), material=None):
+    """A new object of ``mesh`` in the scene, placed, with ``material`` in its first slot."""
+    obj = bpy.data.objects.new(name, mesh)
+    bpy.context.scene.collection.objects.link(obj)
+    obj.location, obj.rotation_euler = location, rotation
+    if material is not None:
+        mesh.materials.append(material)
+    return obj
+
+
 def add_camera(location=(0.0, -6.0, 0.0), rotation=(math.pi / 2, 0.0, 0.0), lens=50.0,
                resolution=(64, 64)):
     scene = bpy.context.scene
@@ -54,12 +64,7 @@ def add_sphere(name="Sphere", location=(0.0, 0.0, 0.0), radius=1.0, segments=48,
     bm.free()
     for poly in mesh.polygons:
         poly.use_smooth = smooth
-    obj = bpy.data.objects.new(name, mesh)
-    bpy.context.scene.collection.objects.link(obj)
-    obj.location = location
-    if material is not None:
-        mesh.materials.append(material)
-    return obj
+    return _place(name, mesh, location, material=material)
 
 
 def add_plane(name="Plane", location=(0.0, 0.0, 0.0), size=2.0, rotation=(0.0, 0.0, 0.0),
@@ -68,12 +73,7 @@ def add_plane(name="Plane", location=(0.0, 0.0, 0.0), size=2.0, rotation=(0.0, 0
     mesh = bpy.data.meshes.new(name)
     mesh.from_pydata([(-half, -half, 0), (half, -half, 0), (half, half, 0), (-half, half, 0)],
                      [], [(0, 1, 2, 3)])
-    obj = bpy.data.objects.new(name, mesh)
-    bpy.context.scene.collection.objects.link(obj)
-    obj.location, obj.rotation_euler = location, rotation
-    if material is not None:
-        mesh.materials.append(material)
-    return obj
+    return _place(name, mesh, location, rotation, material)
 
 
 def three_lights_scene(resolution=(64, 64)):
@@ -122,12 +122,7 @@ def add_torus(name="Torus", location=(0.0, 0.0, 0.0), major=1.0, minor=0.35, mat
     bm.free()
     for poly in mesh.polygons:
         poly.use_smooth = True
-    obj = bpy.data.objects.new(name, mesh)
-    bpy.context.scene.collection.objects.link(obj)
-    obj.location, obj.rotation_euler = location, rotation
-    if material is not None:
-        mesh.materials.append(material)
-    return obj
+    return _place(name, mesh, location, rotation, material)
 
 
 def demo_scene(resolution=(480, 270)):
@@ -185,12 +180,7 @@ def add_mesh(name, verts, faces, location=(0.0, 0.0, 0.0), rotation=(0.0, 0.0, 0
     mesh.update()
     for poly in mesh.polygons:
         poly.use_smooth = smooth
-    obj = bpy.data.objects.new(name, mesh)
-    bpy.context.scene.collection.objects.link(obj)
-    obj.location, obj.rotation_euler = location, rotation
-    if material is not None:
-        mesh.materials.append(material)
-    return obj
+    return _place(name, mesh, location, rotation, material)
 
 
 def add_grid(name="Grid", location=(0.0, 0.0, 0.0), size=2.0, cuts=4, rotation=(0.0, 0.0, 0.0),

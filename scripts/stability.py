@@ -78,12 +78,7 @@ def pixel_hits(state, meshes):
     tri, bary, D, corners = reference.cast(state.camera, meshes)
     hit = tri >= 0
     normals = np.concatenate([m.normals for m in meshes])
-    names, mat_of_tri = [], []
-    for m in meshes:
-        offset = len(names)
-        names.extend(m.material_names)
-        mat_of_tri.append(np.where(m.material >= 0, m.material + offset, -1))
-    mat_of_tri = np.concatenate(mat_of_tri)
+    names, mat_of_tri = reference.material_indices(meshes)
     t, b, d = tri[hit], bary[hit], D[hit]
     P = np.einsum("pk,pki->pi", b, corners[t])
     n = np.einsum("pk,pki->pi", b, normals[t])

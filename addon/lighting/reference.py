@@ -76,6 +76,16 @@ class RenderResult:
         return keep
 
 
+def material_indices(meshes):
+    """All meshes' material names, and each triangle's index into them (-1: none)."""
+    names, mat_of_tri = [], []
+    for m in meshes:
+        offset = len(names)
+        names.extend(m.material_names)
+        mat_of_tri.append(np.where(m.material >= 0, m.material + offset, -1))
+    return names, np.concatenate(mat_of_tri) if mat_of_tri else np.zeros(0, np.int64)
+
+
 def camera_rays(camera: Camera):
     """Origins and unit directions (H*W, 3) of the pixel-centre rays, row by row from the top."""
     w, h = int(camera.resolution[0]), int(camera.resolution[1])
@@ -205,12 +215,7 @@ def render(state: LightingState, meshes: list, full: bool = False,
     with_faces = all(m.face_points is not None for m in meshes)
     face_points = np.concatenate([m.face_points for m in meshes]) if with_faces else None
     face_normals = np.concatenate([m.face_normals for m in meshes]) if with_faces else None
-    names, mat_of_tri = [], []
-    for m in meshes:
-        offset = len(names)
-        names.extend(m.material_names)
-        mat_of_tri.append(np.where(m.material >= 0, m.material + offset, -1))
-    mat_of_tri = np.concatenate(mat_of_tri)
+    names, mat_of_tri = material_indices(meshes)
 
     hit = tri >= 0
     t_hit, b_hit, d_hit = tri[hit], bary[hit], D[hit]
