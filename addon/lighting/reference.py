@@ -139,6 +139,11 @@ def cast(camera: Camera, meshes: list):
     best_tri = np.full((h, w), -1, dtype=np.int64)
     best_uv = np.zeros((h, w, 2))
     corners = np.concatenate([m.corners for m in meshes]) if meshes else np.zeros((0, 3, 3))
+    with np.errstate(all="ignore"):  # degenerate or huge triangles give NaN: never a hit
+        return _cast_triangles(camera, corners, O, D, best_t, best_tri, best_uv)
+
+
+def _cast_triangles(camera, corners, O, D, best_t, best_tri, best_uv):
     for index, tri in enumerate(corners):
         x0, x1, y0, y1 = _raster_bbox(camera, tri)
         if x0 >= x1 or y0 >= y1:
