@@ -481,11 +481,4 @@ CLASSES = (CLASSIC_SHADING_OT_convert_materials, CLASSIC_SHADING_OT_convert_ligh
            CLASSIC_SHADING_OT_convert_scene)
 
 
-def register():
-    for cls in CLASSES:
-        bpy.utils.register_class(cls)
-
-
-def unregister():
-    for cls in reversed(CLASSES):
-        bpy.utils.unregister_class(cls)
+register, unregister = bpy.utils.register_classes_factory(CLASSES)

@@ -156,11 +156,4 @@ CLASSES = (CLASSIC_SHADING_OT_update_materials, CLASSIC_SHADING_OT_bake_gouraud,
            CLASSIC_SHADING_OT_add_node_groups)
 
 
-def register():
-    for cls in CLASSES:
-        bpy.utils.register_class(cls)
-
-
-def unregister():
-    for cls in reversed(CLASSES):
-        bpy.utils.unregister_class(cls)
+register, unregister = bpy.utils.register_classes_factory(CLASSES)
