@@ -349,22 +349,6 @@ def read_colors(mesh, name):
     return out.reshape(-1, 4), attr.domain
 
 
-@contextlib.contextmanager
-def quiet_stdout():
-    """Cycles' progress lines (C stdio) go to /dev/null meanwhile."""
-    sys.stdout.flush()
-    saved = os.dup(1)
-    devnull = os.open(os.devnull, os.O_WRONLY)
-    try:
-        os.dup2(devnull, 1)
-        yield
-    finally:
-        sys.stdout.flush()
-        os.dup2(saved, 1)
-        os.close(saved)
-        os.close(devnull)
-
-
 # --- formatting ---------------------------------------------------------------------------
 
 def fmt_s(s):
@@ -558,7 +542,7 @@ class Bench:
             self.view_layer.objects.active = target
 
         def cycles_bake():
-            with quiet_stdout():
+            with classic_loader.quiet_stdout():
                 result = bpy.ops.object.bake(type="EMIT", target="VERTEX_COLORS")
             if result != {"FINISHED"}:
                 raise SystemExit(f"bench.py: error: Cycles' bake returned {result}")

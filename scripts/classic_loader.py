@@ -4,6 +4,7 @@ The repository root is the extension root (``blender_manifest.toml`` + ``__init_
 its name may hold a dash; scripts and tests import it under the fixed name instead.
 """
 
+import contextlib
 import importlib.util
 import os
 import sys
@@ -46,6 +47,22 @@ def open_scene(path, prog):
     elif not bpy.data.filepath:
         raise SystemExit(f"{prog}: error: give SCENE.blend (or run under blender -b FILE)")
     return ensure_registered()
+
+
+@contextlib.contextmanager
+def quiet_stdout():
+    """Blender's render progress lines (C stdio, file descriptor 1) go to /dev/null meanwhile."""
+    sys.stdout.flush()
+    saved = os.dup(1)
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(devnull, 1)
+        yield
+    finally:
+        sys.stdout.flush()
+        os.dup2(saved, 1)
+        os.close(saved)
+        os.close(devnull)
 
 
 def exit_now(code=0):

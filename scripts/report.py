@@ -25,7 +25,6 @@ stderr. Figures only: nothing is asserted.
 from __future__ import annotations
 
 import argparse
-import contextlib
 import csv
 import math
 import os
@@ -303,22 +302,6 @@ def machine():
             f"numpy {np.__version__}")
 
 
-@contextlib.contextmanager
-def quiet_stdout():
-    """Blender's render progress lines go to file descriptor 1: hide them during a render."""
-    sys.stdout.flush()
-    saved = os.dup(1)
-    devnull = os.open(os.devnull, os.O_WRONLY)
-    try:
-        os.dup2(devnull, 1)
-        yield
-    finally:
-        sys.stdout.flush()
-        os.dup2(saved, 1)
-        os.close(saved)
-        os.close(devnull)
-
-
 def run_once(scene, engine, spp, path):
     """One timed run: the extension's build + bake, then the render and its EXR read back."""
     import bpy
@@ -326,7 +309,7 @@ def run_once(scene, engine, spp, path):
     from classic_shading.addon import measure, render_setup
 
     t0 = time.perf_counter()
-    with quiet_stdout():
+    with classic_loader.quiet_stdout():
         result = bpy.ops.classic_shading.update_materials()
     t1 = time.perf_counter()
     if result != {"FINISHED"}:
@@ -334,7 +317,7 @@ def run_once(scene, engine, spp, path):
     render_setup.configure(scene, engine, None, spp, exr=True)
     if engine == "cycles" and spp > 1:
         scene.cycles.filter_width = 1.0  # Box filter over the pixel: its area average
-    with quiet_stdout():
+    with classic_loader.quiet_stdout():
         render_setup.render_to(scene, path)
     image = measure.read_exr(path)
     t2 = time.perf_counter()
