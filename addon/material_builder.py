@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from ..node_groups.node_backend import PREFIX, NodeBackend, NodeValue, socket_by_name
 from . import bake
-from .lighting.equation import Surface, finish, shade
+from .lighting.equation import Surface, lit_color
 
 SIGNATURE_KEY = "classic_shading_signature"
 
@@ -41,10 +41,13 @@ class DrivenSources:
             self.cache[key] = make()
         return self.cache[key]
 
-    def _transform_vector(self, B, obj, channel, label):
-        node = B.node("ShaderNodeCombineXYZ", label=label)
-        for axis in "XYZ":
-            fcurve = exact(socket_by_name(node.inputs, axis).driver_add("default_value"))
+    @staticmethod
+    def _drive(obj, channel, components):
+        """Drive ``components`` ((socket, index or None) for X, Y, Z) with ``obj``'s world
+        transform ``channel`` (LOC or ROT)."""
+        for axis, (sock, index) in zip("XYZ", components):
+            fcurve = exact(sock.driver_add("default_value") if index is None else
+                           sock.driver_add("default_value", index))
             driver = fcurve.driver
             driver.type = "SUM"
             var = driver.variables.new()
@@ -56,15 +59,21 @@ class DrivenSources:
             target.transform_space = "WORLD_SPACE"
             if channel == "ROT":
                 target.rotation_mode = "XYZ"
+
+    def _transform_vector(self, B, obj, channel, label):
+        node = B.node("ShaderNodeCombineXYZ", label=label)
+        self._drive(obj, channel, [(socket_by_name(node.inputs, a), None) for a in "XYZ"])
         return NodeValue(socket_by_name(node.outputs, "Vector"), "V")
 
     def _rotated_axis(self, B, obj, axis, label):
-        euler = self._transform_vector(B, obj, "ROT", f"{label} rotation")
+        """``axis`` turned by ``obj``'s world rotation: one Vector Rotate node whose Rotation
+        is driven (no node to combine the angles). A unit vector by construction."""
         node = B.node("ShaderNodeVectorRotate", label=label, rotation_type="EULER_XYZ")
         B.feed(socket_by_name(node.inputs, "Vector"), axis)
-        B.feed(socket_by_name(node.inputs, "Rotation"), euler)
-        B.depth[node.name] = B.depth.get(euler.socket.node.name, 0) + 1
-        return NodeValue(socket_by_name(node.outputs, "Vector"), "V")
+        rotation = socket_by_name(node.inputs, "Rotation")
+        self._drive(obj, "ROT", [(rotation, i) for i in range(3)])
+        B.depth[node.name] = 0
+        return NodeValue(socket_by_name(node.outputs, "Vector"), "V", unit=True)
 
     def _obj(self, light):
         return self.gathered.light_objects[light.name]
@@ -139,7 +148,7 @@ def _geometry_surface(B, two_side):
         # two-sided lighting. The equation must not flip it again.
         return Surface(P=P, n=N, v=v, backfacing=None)
     backfacing = NodeValue(socket_by_name(geo.outputs, "Backfacing"), "S")
-    front = B.scale(N, B.sub(1.0, B.mul(2.0, backfacing)))
+    front = B.scale(N, B.mul_add(backfacing, -2.0, 1.0))  # N (1 - 2 backfacing)
     return Surface(P=P, n=front, v=v, backfacing=None)
 
 
@@ -205,8 +214,10 @@ def _flat_surface(B, sources, two_side, local_viewer):
                   "face point to world")
     n = B.normalize(_to_world(B, _attribute(B, bake.FACE_NORMAL, label="face normal"),
                               "NORMAL", "face normal to world"))
-    v = B.normalize(B.sub(sources.camera_position(B), P)) \
-        if local_viewer and sources.gathered.camera_object is not None else (0.0, 0.0, 1.0)
+    def v():  # made only if a term uses it
+        if local_viewer and sources.gathered.camera_object is not None:
+            return B.normalize(B.sub(sources.camera_position(B), P))
+        return (0.0, 0.0, 1.0)
     return Surface(P=P, n=n, v=v, backfacing=_backfacing(B) if two_side else None)
 
 
@@ -255,8 +266,7 @@ def build_material_tree(mat, gathered, version, full=False):
             surface = _attribute_normal_surface(B, two_side)
         else:
             surface = _geometry_surface(B, two_side)
-        primary, secondary = shade(B, state, material, surface, full=full)
-        color = finish(B, primary, secondary, state.light_model.clamp)
+        color = lit_color(B, state, material, surface, full=full)
 
     emission = B.node("ShaderNodeEmission", label="Classic Emission")
     B._wire(emission, [(socket_by_name(emission.inputs, "Color"), color)])

@@ -19,7 +19,9 @@ how a term becomes a named node group in the node backend and a plain call elsew
 
 What the scene does not need is left out here, once, for every backend: terms whose constant
 coefficient is zero, attenuation (1, 0, 0), the spot factor of a light without a cone, the
-power of shininess 0, lights that give a material nothing.
+power of shininess 0, lights that give a material nothing, the view vector where no term uses
+it, the normalization of a direction that is a unit vector by construction, and the clamp
+(or the HDR limit) where the colour provably stays inside it (``color_bounds``).
 
 Defined at OpenGL's undefined points, identically in every backend: normalize(0) = 0;
 0 ** shininess is 0 for shininess > 0, and shininess 0 gives 1 without evaluating a power; an
@@ -113,7 +115,7 @@ def directional_light(B, direction):
 
 def attenuation(B, distance, k_c, k_l, k_q):
     """1 / (k_c + k_l d + k_q d^2), the denominator kept away from 0."""
-    den = B.add(k_c, B.mul(distance, B.add(k_l, B.mul(distance, k_q))))
+    den = B.mul_add(distance, B.mul_add(distance, k_q, k_l), k_c)  # k_c + d (k_l + d k_q)
     return B.div(1.0, B.maximum(den, ATTENUATION_FLOOR))
 
 
@@ -253,7 +255,8 @@ class Surface:
     """What a backend knows about the shaded points.
 
     ``n`` is the unit normal of the front face, ``backfacing`` 1 where the viewer sees the
-    back (None when it never does), ``P`` the position, ``v`` the unit vector towards the eye.
+    back (None when it never does), ``P`` the position, ``v`` the unit vector towards the eye
+    (the local viewer's), or a function that makes it: it is called only if a term uses v.
     """
 
     P: object
@@ -274,8 +277,8 @@ def shade(B, state: LightingState, material: Material, surface: Surface, full: b
 
     n = surface.n
     if lm.two_side and surface.backfacing is not None:
-        n = B.scale(n, B.sub(1.0, B.mul(2.0, surface.backfacing)))
-    v = surface.v if lm.local_viewer else B.eye_axis()
+        n = B.scale(n, B.mul_add(surface.backfacing, -2.0, 1.0))  # n (1 - 2 backfacing)
+    view = _view(B, surface, lm.local_viewer)
 
     scene_term = B.group("Classic Ambient", ambient_term, *factors(k_a, rgb(lm.ambient))) \
         if full else cmul(k_a, rgb(lm.ambient))
@@ -285,7 +288,7 @@ def shade(B, state: LightingState, material: Material, surface: Surface, full: b
     for plan in plan_material(state, material, full):
         light = plan.light
         B.begin_light(plan)  # the node backend frames each light's nodes
-        l, att, spot = _light_geometry(B, plan, surface.P)
+        l, att, spot = _light_geometry(B, plan, surface.P, full)
         weight = B.mul(att, spot)
 
         terms = (0.0, 0.0, 0.0)
@@ -297,7 +300,7 @@ def shade(B, state: LightingState, material: Material, surface: Surface, full: b
             terms = B.add(terms, B.group("Classic Diffuse", diffuse_term, n, l,
                                          *factors(k_d, rgb(light.diffuse))))
         if plan.specular:
-            spec = _specular(B, material, n, l, v, *factors(k_s, rgb(light.specular)))
+            spec = _specular(B, material, n, l, view, *factors(k_s, rgb(light.specular)))
             if separate:
                 secondary = B.add(secondary, B.scale(spec, weight))
             else:
@@ -310,10 +313,34 @@ def shade(B, state: LightingState, material: Material, surface: Surface, full: b
     return primary, secondary
 
 
-def _light_geometry(B, plan: LightPlan, P):
+def _view(B, surface: Surface, local_viewer: bool):
+    """v, made the first time a term asks for it (a diffuse-only material never does): the
+    local viewer's from the surface, else the camera's axis (the infinite viewer)."""
+    made = []
+
+    def view():
+        if not made:
+            if local_viewer:
+                made.append(surface.v() if callable(surface.v) else surface.v)
+            else:
+                made.append(B.eye_axis())
+        return made[0]
+    return view
+
+
+def known_unit(x) -> bool:
+    """Whether a backend's value is a unit vector by construction (a rotated unit axis:
+    ``x.unit``), so that normalizing it again is left out."""
+    return bool(getattr(x, "unit", False))
+
+
+def _light_geometry(B, plan: LightPlan, P, full: bool = False):
     light = plan.light
     if light.type == DIRECTIONAL:
-        l = B.group("Classic Directional Light", directional_light, B.light_direction(light))
+        direction = B.light_direction(light)
+        if not full and known_unit(direction):
+            return direction, 1.0, 1.0  # already unit: normalize would change nothing
+        l = B.group("Classic Directional Light", directional_light, direction)
         return l, 1.0, 1.0
     k = (light.constant_attenuation, light.linear_attenuation, light.quadratic_attenuation)
     if plan.cone and plan.attenuated:
@@ -331,10 +358,12 @@ def _light_geometry(B, plan: LightPlan, P):
     return l, 1.0, 1.0
 
 
-def _specular(B, material: Material, n, l, v, k_s, I_s):
+def _specular(B, material: Material, n, l, view, k_s, I_s):
+    """The specular term; ``view()`` gives v (the gate of shininess 0 needs none)."""
     if material.shininess == 0.0:
         # x ** 0 is 1 (OpenGL), evaluated without a power so that no backend sees pow(0, 0).
         return B.scale(cmul(k_s, I_s), B.group("Classic Front Facing", front_facing_gate, n, l))
+    v = view()
     sharp = material.shininess > SHARP_EXPONENT
     if material.specular_model == BLINN_PHONG:
         if sharp:
@@ -349,18 +378,101 @@ def _specular(B, material: Material, n, l, v, k_s, I_s):
                    float(material.shininess))
 
 
-def finish(B, primary, secondary, clamp: bool):
+# Room left below a proven bound of 1 (or of CONST_LIMIT) for float32 rounding: a dot product
+# of unit vectors can exceed 1 by a few ulps, a power of up to 128 multiplies that relative
+# error by 128 (~5e-5), and a sum of a few dozen terms adds an ulp each. Within 2^-12 of the
+# bound, the clamp stays.
+BOUND_ROOM = 2.0 ** -12
+
+
+@dataclass(frozen=True)
+class ColorBounds:
+    """What the equation proves about a material's colour, whatever the geometry and the live
+    values (positions, directions, the spot cone, the camera) are.
+
+    ``primary`` and ``secondary`` are upper bounds per channel of the two sums (secondary:
+    the separate specular colour, zeros otherwise); ``nonnegative`` holds when every term is
+    >= 0; ``magnitude`` bounds |each channel| of primary + secondary.
+
+    Each light gives at most att_max spot_max (k_a I_a + k_d I_d + k_s I_s): max(n.l, 0),
+    the specular power and the spot factor are <= 1, the spot factor and the gates are
+    >= 0, and att = 1 / (k_c + k_l d + k_q d^2) <= 1 / k_c (OpenGL's k >= 0, validated;
+    k_c = 0 gives 1 / ATTENUATION_FLOOR, no useful bound). The colours and coefficients are
+    constants of the trees (changing one regenerates them), so the bound holds until then.
+    """
+
+    primary: tuple
+    secondary: tuple
+    nonnegative: bool
+    magnitude: float
+
+
+def color_bounds(state: LightingState, material: Material) -> ColorBounds:
+    """The bounds of ``material``'s colour under ``state`` (the pruned plans')."""
+    lm = state.light_model
+    separate = lm.color_control == SEPARATE_SPECULAR_COLOR
+    k_a, k_d, k_s = rgb(material.ambient), rgb(material.diffuse), rgb(material.specular)
+    base = [rgb(material.emission), cmul(k_a, rgb(lm.ambient))]
+    primary, secondary = [], []
+    for plan in plan_material(state, material):
+        light = plan.light
+        att = 1.0
+        if light.positional and plan.attenuated:
+            att = 1.0 / max(float(light.constant_attenuation), ATTENUATION_FLOOR)
+        parts = [plan.ambient]
+        if plan.diffuse:
+            parts.append(cmul(k_d, rgb(light.diffuse)))
+        if plan.specular:
+            (secondary if separate else parts).append(
+                tuple(att * c for c in cmul(k_s, rgb(light.specular))))
+        primary += [tuple(att * c for c in p) for p in parts]
+    terms = base + primary + secondary
+    return ColorBounds(
+        primary=tuple(sum(t[i] for t in base + primary) for i in range(3)),
+        secondary=tuple(sum(t[i] for t in secondary) for i in range(3)),
+        nonnegative=all(c >= 0.0 for t in terms for c in t),
+        magnitude=max(sum(abs(t[i]) for t in terms) for i in range(3)),
+    )
+
+
+def _below(bound, top) -> bool:
+    return all(b <= top * (1.0 - BOUND_ROOM) for b in bound)
+
+
+def finish(B, primary, secondary, clamp: bool, bounds: ColorBounds | None = None):
     """The colour written out: OpenGL clamps each colour to [0, 1] before summing them.
     Unclamped (HDR), it is kept inside +-CONST_LIMIT: float32 holds no more, and an
-    overflow must not reach the image as an infinity."""
+    overflow must not reach the image as an infinity.
+
+    With ``bounds`` (``color_bounds``), a clamp or limit the bounds prove idle is left out:
+    a matte material under lights that cannot sum above 1 needs no clamp."""
+    proven = bounds is not None and bounds.nonnegative
     if clamp:
-        primary = B.clamp01(primary)
-        if secondary is not None:
+        keep_primary = not (proven and _below(bounds.primary, 1.0))
+        if keep_primary:
+            primary = B.clamp01(primary)
+        if secondary is None:
+            return primary
+        keep_secondary = not (proven and _below(bounds.secondary, 1.0))
+        if keep_secondary:
             secondary = B.clamp01(secondary)
+        color = B.add(primary, secondary)
+        top = tuple(min(p, 1.0) + min(s, 1.0) for p, s in
+                    zip(bounds.primary, bounds.secondary)) if proven else None
+        return color if proven and _below(top, 1.0) else B.clamp01(color)
     color = primary if secondary is None else B.add(primary, secondary)
-    if not clamp:
-        return hdr_limit(B, color)
-    return B.clamp01(color) if secondary is not None else color
+    if bounds is not None and bounds.magnitude <= CONST_LIMIT * (1.0 - BOUND_ROOM):
+        return color
+    return hdr_limit(B, color)
+
+
+def lit_color(B, state: LightingState, material: Material, surface: Surface,
+              full: bool = False):
+    """``shade`` then ``finish``: the colour a backend writes out, with the clamps the scene
+    needs (``full`` keeps them all, for teaching)."""
+    primary, secondary = shade(B, state, material, surface, full=full)
+    return finish(B, primary, secondary, state.light_model.clamp,
+                  None if full else color_bounds(state, material))
 
 
 def hdr_limit(B, color):
