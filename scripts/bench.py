@@ -5,7 +5,8 @@
 
 1. The extension's bake (``update.bake_objects``) of a 1,000,000-vertex smooth grid lit by
    8 attenuated point lights with specular, split into its steps, with the straightforward
-   float32 numpy evaluation of the same lighting (one block) beside it, and its peak memory.
+   float32 numpy evaluation of the same lighting (all points at once) beside it, and its
+   peak memory.
 2. Cycles' own bake of the equivalent per-pixel emission tree to a colour attribute
    (``bpy.ops.object.bake(type='EMIT', target='VERTEX_COLORS')``) on the same mesh, the time
    ratio, and how far the two bakes' vertex colours are apart.
@@ -426,14 +427,20 @@ class Bench:
         gathered = self.gather_mod.gather(self.scene, self.view_layer)
         state, material = gathered.state, gathered.state.material(self.mat.name)
         light, vl = self.vl.light_points, self.vl
+        from classic_shading.addon.lighting.backend import NumpyBackend
+
+        def straightforward():
+            B = NumpyBackend(state, np.float32)
+            return vl.evaluate(B, state, material, P32, n32, None, state.light_model.clamp)[0]
+
         variants = [
             ("blocked, float32 in", f"`light_points`, float32 arrays in, blocks of {vl.BLOCK:,}",
              lambda: light(state, material, P32, n32, dtype=np.float32)),
             ("blocked, float64 in", f"`light_points`, float64 arrays in, blocks of {vl.BLOCK:,}",
              lambda: light(state, material, world, world_n, dtype=np.float32)),
-            ("one block", "**straightforward float32 numpy**: `light_points(..., block=N)`, "
-             "float32 arrays in, one block of all N points",
-             lambda: light(state, material, P32, n32, dtype=np.float32, block=V)),
+            ("straightforward", "**straightforward float32 numpy**: `equation.shade` on the "
+             "plain `NumpyBackend`, float32 (N, 3) arrays, all N points at once",
+             lambda: straightforward()),
         ]
         lit_rows, n_lit = [], R
         for short, label, fn in variants:
@@ -441,7 +448,7 @@ class Bench:
             med, times, cpu = timed(fn, n_lit)
             lit_rows.append((label, med, cpu, times, peak_memory(fn)))
         blocked = light(state, material, P32, n32, dtype=np.float32).front
-        whole = light(state, material, P32, n32, dtype=np.float32, block=V).front
+        whole = straightforward()
         block_diff = float(np.abs(blocked - whole).max())
         del blocked, whole, P32, n32, world, world_n
 
@@ -507,7 +514,8 @@ class Bench:
         out += table(("variant", "median s", "CPU s", "runs s", "peak extra MB"),
                      [(label, fmt_s(med), fmt_s(cpu), fmt_runs(times), fmt_mb(p))
                       for label, med, cpu, times, p in lit_rows])
-        out += ["", f"Blocked and one-block colours differ by at most {block_diff:.1e}. "
+        out += ["", f"Blocked (recorded, replayed) and straightforward colours differ by at most "
+                f"{block_diff:.1e}. "
                 f"Set-up, 1 run each: building the grid {self.build_s:.2f} s; the "
                 f"`update_materials` operator (tree + one bake) {self.op_s:.2f} s. The "
                 "automatic refresh with nothing stale (`update.refresh`: the mesh read and "
@@ -597,7 +605,8 @@ class Bench:
                 "Cycles, CPU, 1 sample, the object selected and active, the attribute active. "
                 "Cycles shades every corner at its vertex, where the per-pixel tree gives "
                 "the Gouraud colour of the vertex up to float32 (both clamped). Cycles "
-                "renders on every core; our bake is numpy on one thread.", ""] + \
+                "renders on every core; our bake runs numpy on up to 4 threads in blocks of "
+                f"{self.vl.BLOCK:,} points.", ""] + \
             table(("figure", "wall clock", "CPU (all threads)", "runs s"), rows) + [""]
 
     # --- 3. scaling -----------------------------------------------------------------------

@@ -373,7 +373,7 @@ def run_bake(case, scene):
     import numpy as np
 
     from classic_shading.addon.lighting.backend import NumpyBackend
-    from classic_shading.addon.lighting.vertex_lighting import (_light_block, combine,
+    from classic_shading.addon.lighting.vertex_lighting import (combine, evaluate,
                                                                 light_points, view_vectors)
 
     res = Result(case.name, "bake")
@@ -397,7 +397,7 @@ def run_bake(case, scene):
         def f(s, P_, n_, v_, mat=mat):
             B = NumpyBackend(s, np.float64)
             m = s.material(mat.name)
-            primary, secondary = _light_block(B, s, m, P_, n_, v_, s.light_model.clamp)
+            primary, secondary = evaluate(B, s, m, P_, n_, v_, s.light_model.clamp)
             out = primary if secondary is None else primary + secondary
             return np.clip(out, 0, 1) if s.light_model.clamp and secondary is not None else out
 

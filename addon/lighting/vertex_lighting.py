@@ -1,8 +1,8 @@
 """Lighting many points at once in numpy: the Gouraud bake and the reference's vertex colours.
 
-The equation is the one in ``equation.py``, evaluated by the numpy backend in blocks so that
-the temporaries stay in cache. float32 for the bake (what a renderer interpolates), float64
-for the reference.
+The equation is the one in ``equation.py``, recorded once as a program of the numpy backend's
+operations (``block_backend.py``) and replayed on blocks of points over a few threads.
+float32 for the bake (what a renderer interpolates), float64 for the reference.
 """
 
 from __future__ import annotations
@@ -11,10 +11,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .backend import NumpyBackend
+from .block_backend import Recorder
 from .equation import CONST_LIMIT, Surface, shade
 
-BLOCK = 16384
+BLOCK = 32768
 
 
 @dataclass
@@ -38,26 +38,34 @@ def view_vectors(state, P):
         return np.where(n > 0, v / np.where(n > 0, n, 1.0), 0.0)
 
 
-def _light_block(B, state, material, P, n, v, clamp):
+def evaluate(B, state, material, P, n, v, clamp):
+    """The equation evaluated straight through on (N, 3) arrays by backend ``B`` (no blocks,
+    no recording): the float64 reference of the stability suite and the benchmark's
+    straightforward numpy version. (primary, secondary or None), clamped or kept inside
+    float32 as ``light_points`` stores them."""
     primary, secondary = shade(B, state, material, Surface(P=P, n=n, v=v))
-    shape = P.shape
-    if B.soa:  # back to (N, 3) rows
-        primary = np.broadcast_to(np.asarray(primary, dtype=B.dtype), shape).T
-        secondary = None if secondary is None else \
-            np.broadcast_to(np.asarray(secondary, dtype=B.dtype), shape).T
-        shape = shape[::-1]
-    primary = np.broadcast_to(np.asarray(primary, dtype=B.dtype), shape)
-    if secondary is not None:
-        secondary = np.broadcast_to(np.asarray(secondary, dtype=B.dtype), shape)
+    out = []
+    for c in (primary, secondary):
+        if c is not None:
+            c = np.broadcast_to(np.asarray(c, dtype=B.dtype), np.shape(P))
+            c = np.clip(c, 0, 1) if clamp else np.clip(c, -CONST_LIMIT, CONST_LIMIT)
+        out.append(c)
+    return out[0], out[1]
+
+
+def _rows(value, N, dtype):
+    """A program's output as (3, N) rows: an array, or the constant colour it folded to."""
+    value = np.asarray(value, dtype=dtype)
+    return np.broadcast_to(value[:, None] if value.ndim == 1 else value, (3, N))
+
+
+def _store(out, rows, clamp):
+    """Rows (3, N) into ``out`` (N, 3): clamped to [0, 1], or kept inside float32 (HDR, as
+    equation.finish does)."""
     if clamp:
-        primary = np.clip(primary, 0, 1)
-        if secondary is not None:
-            secondary = np.clip(secondary, 0, 1)
-    else:  # HDR: kept inside float32, as equation.finish does
-        primary = np.clip(primary, -CONST_LIMIT, CONST_LIMIT)
-        if secondary is not None:
-            secondary = np.clip(secondary, -CONST_LIMIT, CONST_LIMIT)
-    return primary, secondary
+        np.clip(rows.T, 0, 1, out=out)
+    else:
+        np.clip(rows.T, -CONST_LIMIT, CONST_LIMIT, out=out)
 
 
 def origin_of(state, P):
@@ -74,12 +82,14 @@ def light_points(state, material, P, n, dtype=np.float32, block=BLOCK,
                  threads=None, matrix=None, front=None) -> PointColors:
     """Light points ``P`` (N, 3) with unit normals ``n`` (world space) by ``material``.
 
-    The points go in blocks of ``block`` (their temporaries stay in cache), laid out by
-    component, over ``threads`` threads (numpy lets go of the GIL in its loops; default: the
-    machine's cores, one for small inputs). With ``matrix``, ``P`` and ``n`` are in object
-    space and each block is brought to world space on its own (no world-space copy of the
-    mesh); ``front`` may be given to receive the colours (an (N, 3) view of the bake's RGBA
-    array, say)."""
+    The points go in blocks of ``block``, laid out by component, over ``threads`` threads
+    (numpy lets go of the GIL in its loops; default: the machine's cores, at most 4; one for
+    a single block). Blocks of 32k points: smaller ones make the threads queue for the GIL
+    between operations (2 threads on 16k blocks were slower than one), bigger ones cost
+    memory (about 90 B per point of a block, per thread). With ``matrix``, ``P`` and ``n``
+    are in object space and each block is brought to world space on its own (no world-space
+    copy of the mesh); ``front`` may be given to receive the colours (an (N, 3) view of the
+    bake's RGBA array, say)."""
     import concurrent.futures
     import os
 
@@ -98,29 +108,39 @@ def light_points(state, material, P, n, dtype=np.float32, block=BLOCK,
     back = np.empty((N, 3), dtype=dtype) if lm.two_side else None
     back_spec = np.empty((N, 3), dtype=dtype) if lm.two_side and separate else None
 
+    # the equation, recorded once; every block replays it (block_backend.py)
+    rec = Recorder(state, dtype, origin=origin)
+    inputs = [rec.input(), rec.input()] + ([rec.input()] if lm.local_viewer else [])
+    surface = Surface(P=inputs[0], n=inputs[1], v=inputs[2] if lm.local_viewer else None)
+    program = rec.program(*shade(rec, state, material, surface))
+
     def run(start):
-        B = NumpyBackend(state, dtype, origin=origin, soa=True)
         sl = slice(start, min(start + block, N))
-        p64 = np.asarray(P[sl], dtype=np.float64)
-        nb = np.asarray(n[sl])
+        # positions relative to ``origin`` in float64 (one (3, n) temporary), then rounded
         if matrix is not None:  # component rows straight away (einsum: no slow BLAS path)
-            p = (np.einsum("ij,nj->in", R, p64) + (t - origin)[:, None]).astype(dtype)
-            nn = np.einsum("ji,nj->in", normal_matrix, nb).astype(dtype)
+            rel = np.einsum("ij,nj->in", R, P[sl])
+            rel += (t - origin)[:, None]
+            nn = np.einsum("ji,nj->in", normal_matrix, n[sl]).astype(dtype)
             length = np.sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2])
             np.divide(nn, length, out=nn, where=length > 0)
-            p64 = np.einsum("ij,nj->ni", R, p64) + t if lm.local_viewer else p64
         else:
-            p = np.ascontiguousarray((p64 - origin).T, dtype=dtype)
-            nn = np.ascontiguousarray(nb.T, dtype=dtype)
-        v = np.ascontiguousarray(view_vectors(state, p64).T, dtype=dtype) \
-            if lm.local_viewer else None  # the infinite viewer's v is a constant
-        front[sl], s = _light_block(B, state, material, p, nn, v, lm.clamp)
-        if separate:
-            spec[sl] = s
+            rel = np.subtract(P[sl].T, origin[:, None], dtype=np.float64)
+            nn = np.ascontiguousarray(n[sl].T, dtype=dtype)
+        p = rel.astype(dtype)
+        if lm.local_viewer:
+            rel += origin[:, None]  # world positions, for the view vectors
+            p64 = rel.T
+        v = [np.ascontiguousarray(view_vectors(state, p64).T, dtype=dtype)] \
+            if lm.local_viewer else []  # the infinite viewer's v is a constant
+        sides = [(nn, front, spec)]
         if lm.two_side:
-            back[sl], s = _light_block(B, state, material, p, -nn, v, lm.clamp)
+            sides.append((-nn, back, back_spec))
+        for normal, out, out_spec in sides:
+            primary, secondary = program.run(p, normal, *v)
+            count = sl.stop - sl.start
+            _store(out[sl], _rows(primary, count, dtype), lm.clamp)
             if separate:
-                back_spec[sl] = s
+                _store(out_spec[sl], _rows(secondary, count, dtype), lm.clamp)
 
     starts = range(0, N, block)
     workers = threads or min(os.cpu_count() or 1, 4)
