@@ -422,10 +422,11 @@ def color_bounds(state: LightingState, material: Material) -> ColorBounds:
         parts = [plan.ambient]
         if plan.diffuse:
             parts.append(cmul(k_d, rgb(light.diffuse)))
-        if plan.specular:
-            (secondary if separate else parts).append(
-                tuple(att * c for c in cmul(k_s, rgb(light.specular))))
+        specular = [cmul(k_s, rgb(light.specular))] if plan.specular else []
+        if not separate:
+            parts, specular = parts + specular, []
         primary += [tuple(att * c for c in p) for p in parts]
+        secondary += [tuple(att * c for c in p) for p in specular]
     terms = base + primary + secondary
     return ColorBounds(
         primary=tuple(sum(t[i] for t in base + primary) for i in range(3)),
