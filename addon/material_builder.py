@@ -44,36 +44,39 @@ class DrivenSources:
     @staticmethod
     def _drive(obj, channel, components):
         """Drive ``components`` ((socket, index or None) for X, Y, Z) with ``obj``'s world
-        transform ``channel`` (LOC or ROT)."""
+        location (``channel`` LOC: Transform variables) or its world matrix's column
+        ``channel`` (an int: Single Property variables on matrix_world[column][row])."""
         for axis, (sock, index) in zip("XYZ", components):
             fcurve = exact(sock.driver_add("default_value") if index is None else
                            sock.driver_add("default_value", index))
             driver = fcurve.driver
             driver.type = "SUM"
             var = driver.variables.new()
-            var.name = f"{channel.lower()}_{axis.lower()}"
-            var.type = "TRANSFORMS"
             target = var.targets[0]
-            target.id = obj
-            target.transform_type = f"{channel}_{axis}"
-            target.transform_space = "WORLD_SPACE"
-            if channel == "ROT":
-                target.rotation_mode = "XYZ"
+            if channel == "LOC":
+                var.name = f"loc_{axis.lower()}"
+                var.type = "TRANSFORMS"
+                target.id = obj
+                target.transform_type = f"LOC_{axis}"
+                target.transform_space = "WORLD_SPACE"
+            else:
+                var.name = f"axis_{axis.lower()}"
+                var.type = "SINGLE_PROP"
+                target.id_type = "OBJECT"
+                target.id = obj
+                target.data_path = f"matrix_world[{channel}][{'xyz'.index(axis.lower())}]"
 
     def _transform_vector(self, B, obj, channel, label):
         node = B.node("ShaderNodeCombineXYZ", label=label)
         self._drive(obj, channel, [(socket_by_name(node.inputs, a), None) for a in "XYZ"])
         return NodeValue(socket_by_name(node.outputs, "Vector"), "V")
 
-    def _rotated_axis(self, B, obj, axis, label):
-        """``axis`` turned by ``obj``'s world rotation: one Vector Rotate node whose Rotation
-        is driven (no node to combine the angles). A unit vector by construction."""
-        node = B.node("ShaderNodeVectorRotate", label=label, rotation_type="EULER_XYZ")
-        B.feed(socket_by_name(node.inputs, "Vector"), axis)
-        rotation = socket_by_name(node.inputs, "Rotation")
-        self._drive(obj, "ROT", [(rotation, i) for i in range(3)])
-        B.depth[node.name] = 0
-        return NodeValue(socket_by_name(node.outputs, "Vector"), "V", unit=True)
+    def _z_axis(self, B, obj, label):
+        """``obj``'s local +Z in world space, as OpenGL and the state take it (the world
+        matrix's third column, scale included): a Combine XYZ of three driven values, which
+        Cycles folds into a constant like the Vector Math after it (it never folds a Vector
+        Rotate: that would run at every sample)."""
+        return self._transform_vector(B, obj, 2, label)
 
     def _obj(self, light):
         return self.gathered.light_objects[light.name]
@@ -83,12 +86,13 @@ class DrivenSources:
             B, self._obj(light), "LOC", f"{light.name} position"))
 
     def light_direction(self, B, light):
-        return self._once(("dir", light.name), lambda: self._rotated_axis(
-            B, self._obj(light), (0.0, 0.0, 1.0), f"{light.name} direction to light"))
+        return self._once(("dir", light.name), lambda: self._z_axis(
+            B, self._obj(light), f"{light.name} direction to light"))
 
     def spot_direction(self, B, light):
-        return self._once(("spot", light.name), lambda: self._rotated_axis(
-            B, self._obj(light), (0.0, 0.0, -1.0), f"{light.name} spot direction"))
+        # the unit direction the spot shines in: -Z, normalized (constants for Cycles)
+        return self._once(("spot", light.name), lambda: B.neg(B.normalize(self._z_axis(
+            B, self._obj(light), f"{light.name} spot axis (+Z)"))))
 
     def spot_cos_cutoff(self, B, light):
         if light.source_type == "AREA":
@@ -121,8 +125,8 @@ class DrivenSources:
         cam = self.gathered.camera_object
         if cam is None:
             return (0.0, 0.0, 1.0)
-        return self._once(("eye",), lambda: self._rotated_axis(
-            B, cam, (0.0, 0.0, 1.0), "camera axis (infinite viewer)"))
+        return self._once(("eye",), lambda: B.normalize(self._z_axis(
+            B, cam, "camera axis (infinite viewer)")))
 
 
 def remove_generated(tree):

@@ -18,11 +18,10 @@ PREFIX = "Classic:"  # every node the extension makes is named so; the user's no
 
 
 class NodeValue:
-    __slots__ = ("socket", "kind", "unit")
+    __slots__ = ("socket", "kind")
 
-    def __init__(self, socket, kind, unit=False):
+    def __init__(self, socket, kind):
         self.socket, self.kind = socket, kind  # kind: "V" vector/colour, "S" scalar
-        self.unit = unit  # a unit vector by construction (equation.known_unit)
 
     def __repr__(self):
         return f"NodeValue({self.socket.node.name}.{self.socket.identifier}, {self.kind})"
@@ -196,8 +195,6 @@ class NodeBackend(FoldingBackend):
         return self._vmath("LENGTH", a, out="Value")
 
     def _normalize(self, a):
-        if getattr(a, "unit", False):
-            return a  # a unit vector already (a rotated unit axis)
         return self._vmath("NORMALIZE", a)
 
     def _clamp01(self, a):

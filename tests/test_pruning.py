@@ -199,11 +199,15 @@ def test_one_sun_diffuse_tree_holds_only_what_it_needs_and_renders_as_the_full_o
                    if n.bl_idname not in ("NodeFrame",))
     assert kinds == sorted([
         ("ShaderNodeNewGeometry", ""), ("ShaderNodeMath", "MULTIPLY_ADD"),
-        ("ShaderNodeVectorMath", "SCALE"), ("ShaderNodeVectorRotate", ""),
-        ("ShaderNodeGroup", ""), ("ShaderNodeEmission", ""),
-        ("ShaderNodeOutputMaterial", "")]), kinds  # no camera axis, no normalize, no clamp
-    rotate = next(n for n in nodes if n.bl_idname == "ShaderNodeVectorRotate")
-    assert not rotate.inputs["Rotation"].is_linked  # driven in place
+        ("ShaderNodeVectorMath", "SCALE"), ("ShaderNodeCombineXYZ", ""),
+        ("ShaderNodeGroup", ""), ("ShaderNodeGroup", ""), ("ShaderNodeEmission", ""),
+        ("ShaderNodeOutputMaterial", "")]), kinds  # no camera axis, no clamp
+    assert sorted(n.node_tree.name for n in nodes if n.bl_idname == "ShaderNodeGroup") == \
+        ["Classic Diffuse", "Classic Directional Light"]
+    # the sun's direction: its world matrix's Z column, which Cycles folds to a constant
+    paths = sorted(v.targets[0].data_path for fc in mat.node_tree.animation_data.drivers
+                   for v in fc.driver.variables)
+    assert paths == ["matrix_world[2][0]", "matrix_world[2][1]", "matrix_world[2][2]"]
     pruned = measure.render_exr(scene)
     mat.classic_shading.full_tree = True
     bpy_clean.ops.classic_shading.update_materials()
@@ -221,3 +225,19 @@ def test_a_bright_scene_keeps_its_clamp(bpy_clean):
     assert ("ShaderNodeVectorMath", "MINIMUM") in kinds
     img = measure.render_exr(scene)
     assert img[..., :3].max() == pytest.approx(1.0)
+
+
+def test_scaled_and_turned_lights_are_followed_without_rebuilding(bpy_clean):
+    """The light and camera axes are their world matrices' Z columns (driven), normalized in
+    the tree: a scaled light or camera shades as the state says."""
+    from test_cycles_pixel import check
+
+    scene = scenes.three_lights_scene()
+    scene.classic_shading.local_viewer = False  # the camera's axis is used too
+    bpy_clean.ops.classic_shading.update_materials()
+    objs = bpy_clean.data.objects
+    objs["Spot"].scale = (2.0, 0.5, 3.0)
+    objs["Sun"].scale = (1.0, 1.0, 0.25)
+    objs["Sun"].rotation_euler = (math.radians(-20), math.radians(35), 0.4)
+    objs["Camera"].scale = (1.5, 1.5, 1.5)
+    check(scene, "scaled and turned lights, scaled camera")

@@ -20,8 +20,8 @@ how a term becomes a named node group in the node backend and a plain call elsew
 What the scene does not need is left out here, once, for every backend: terms whose constant
 coefficient is zero, attenuation (1, 0, 0), the spot factor of a light without a cone, the
 power of shininess 0, lights that give a material nothing, the view vector where no term uses
-it, the normalization of a direction that is a unit vector by construction, and the clamp
-(or the HDR limit) where the colour provably stays inside it (``color_bounds``).
+it, and the clamp (or the HDR limit) where the colour provably stays inside it
+(``color_bounds``).
 
 Defined at OpenGL's undefined points, identically in every backend: normalize(0) = 0;
 0 ** shininess is 0 for shininess > 0, and shininess 0 gives 1 without evaluating a power; an
@@ -121,16 +121,17 @@ def attenuation(B, distance, k_c, k_l, k_q):
 
 def spot_factor(B, l, spot_direction, cos_cutoff, exponent):
     """max(-l.s, 0) ** exponent inside the cone (-l.s >= cos cutoff), 0 outside."""
-    c = B.neg(B.dot(l, spot_direction))
+    c = B.dot(l, B.neg(spot_direction))  # -s: a constant of the scene, no negation per point
     inside = B.not_less(c, cos_cutoff)
     return B.mul(inside, B.power(B.maximum(c, 0.0), exponent))
 
 
 def sharp_spot_factor(B, l, spot_direction, cos_cutoff, exponent):
     """The spot factor of an exponent above OpenGL's 128, in the stable form of the lobe."""
-    c = B.neg(B.dot(l, spot_direction))
+    to_light = B.neg(spot_direction)  # a constant of the scene: no negation per point
+    c = B.dot(l, to_light)
     inside = B.not_less(c, cos_cutoff)
-    return B.mul(inside, sharp_lobe(B, B.neg(l), spot_direction, exponent))
+    return B.mul(inside, sharp_lobe(B, l, to_light, exponent))  # |l x -s| = |-l x s|
 
 
 def point_light(B, P, light_position, k_c, k_l, k_q):
@@ -288,7 +289,7 @@ def shade(B, state: LightingState, material: Material, surface: Surface, full: b
     for plan in plan_material(state, material, full):
         light = plan.light
         B.begin_light(plan)  # the node backend frames each light's nodes
-        l, att, spot = _light_geometry(B, plan, surface.P, full)
+        l, att, spot = _light_geometry(B, plan, surface.P)
         weight = B.mul(att, spot)
 
         terms = (0.0, 0.0, 0.0)
@@ -328,19 +329,10 @@ def _view(B, surface: Surface, local_viewer: bool):
     return view
 
 
-def known_unit(x) -> bool:
-    """Whether a backend's value is a unit vector by construction (a rotated unit axis:
-    ``x.unit``), so that normalizing it again is left out."""
-    return bool(getattr(x, "unit", False))
-
-
-def _light_geometry(B, plan: LightPlan, P, full: bool = False):
+def _light_geometry(B, plan: LightPlan, P):
     light = plan.light
     if light.type == DIRECTIONAL:
-        direction = B.light_direction(light)
-        if not full and known_unit(direction):
-            return direction, 1.0, 1.0  # already unit: normalize would change nothing
-        l = B.group("Classic Directional Light", directional_light, direction)
+        l = B.group("Classic Directional Light", directional_light, B.light_direction(light))
         return l, 1.0, 1.0
     k = (light.constant_attenuation, light.linear_attenuation, light.quadratic_attenuation)
     if plan.cone and plan.attenuated:
