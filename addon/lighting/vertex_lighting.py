@@ -120,13 +120,13 @@ def light_points(state, material, P, n, dtype=np.float32, block=BLOCK,
         if matrix is not None:  # component rows straight away (einsum: no slow BLAS path)
             rel = np.einsum("ij,nj->in", R, P[sl])
             rel += (t - origin)[:, None]
-            nn = np.einsum("ji,nj->in", normal_matrix, n[sl]).astype(dtype)
+            nn = np.einsum("ji,nj->in", normal_matrix, n[sl]).astype(dtype, order="C")
             length = np.sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2])
             np.divide(nn, length, out=nn, where=length > 0)
         else:
             rel = np.subtract(P[sl].T, origin[:, None], dtype=np.float64)
             nn = np.ascontiguousarray(n[sl].T, dtype=dtype)
-        p = rel.astype(dtype)
+        p = rel.astype(dtype, order="C")  # rows contiguous: every operation runs on rows
         if lm.local_viewer:
             rel += origin[:, None]  # world positions, for the view vectors
             p64 = rel.T
