@@ -9,27 +9,18 @@ import numpy as np
 import pytest
 
 import gl_spec
-from test_equation import _random_case, eye_camera
+from test_equation import random_state
 from classic_shading.addon.lighting import vertex_lighting
-from classic_shading.addon.lighting.state import LightingState, LightModel, Material
 
 TOL64 = 1e-9  # float64 against float64 (test_equation's bound)
 
 
 def _state(rng, model_name, local_viewer, two_side, separate):
-    lights = [_random_case(rng) for _ in range(rng.randint(1, 5))]
-    for light in lights:
-        if light.type == "DIRECTIONAL":
-            light.linear_attenuation = light.quadratic_attenuation = 0.0
-    mat = Material("M", emission=(rng.uniform(0, 0.2),) * 3 + (1.0,),
-                   ambient=(0.2, 0.3, 0.1, 1.0), diffuse=(0.6, 0.5, 0.9, 1.0),
-                   specular=rng.choice([(0.7, 0.8, 0.9, 1.0), (0.0, 0.0, 0.0, 1.0)]),
-                   shininess=rng.choice([0.0, 1.0, rng.uniform(0.5, 128)]),
-                   specular_model=model_name)
-    model = LightModel(ambient=(0.1, 0.2, 0.3, 1.0), local_viewer=local_viewer,
-                       two_side=two_side, clamp=False,
-                       color_control="SEPARATE_SPECULAR_COLOR" if separate else "SINGLE_COLOR")
-    return LightingState(lights, [mat], model, eye_camera()).validate(), mat
+    return random_state(rng, model_name, max_lights=5,
+                        specular=((0.7, 0.8, 0.9, 1.0), (0.0, 0.0, 0.0, 1.0)),
+                        local_viewer=local_viewer, two_side=two_side, clamp=False,
+                        color_control="SEPARATE_SPECULAR_COLOR" if separate else
+                        "SINGLE_COLOR")
 
 
 def _spec(state, mat, P, n, phong):

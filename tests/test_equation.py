@@ -125,24 +125,31 @@ def _random_case(rng):
     return light
 
 
+def random_state(rng, model_name, max_lights=4, specular=((0.7, 0.8, 0.9, 1.0),), **model):
+    """1..max_lights random lights, a material of the given specular model, a light model
+    with the keywords ``model``."""
+    lights = [_random_case(rng) for _ in range(rng.randint(1, max_lights))]
+    for light in lights:
+        if light.type == "DIRECTIONAL":
+            light.linear_attenuation = light.quadratic_attenuation = 0.0
+    mat = Material("M", emission=(rng.uniform(0, 0.2),) * 3 + (1.0,),
+                   ambient=(0.2, 0.3, 0.1, 1.0), diffuse=(0.6, 0.5, 0.9, 1.0),
+                   specular=rng.choice(specular),
+                   shininess=rng.choice([0.0, 1.0, rng.uniform(0.5, 128)]),
+                   specular_model=model_name)
+    lm = LightModel(ambient=(0.1, 0.2, 0.3, 1.0), **model)
+    return LightingState(lights, [mat], lm, eye_camera()).validate(), mat
+
+
 @pytest.mark.parametrize("model_name", ["BLINN_PHONG", "PHONG"])
 @pytest.mark.parametrize("local_viewer", [False, True])
 def test_against_the_gl_specification(model_name, local_viewer):
     rng = random.Random(7)
     worst = 0.0
     for case in range(60):
-        lights = [_random_case(rng) for _ in range(rng.randint(1, 4))]
-        for light in lights:
-            if light.type == "DIRECTIONAL":
-                light.linear_attenuation = light.quadratic_attenuation = 0.0
-        mat = Material("M", emission=(rng.uniform(0, 0.2),) * 3 + (1.0,),
-                       ambient=(0.2, 0.3, 0.1, 1.0), diffuse=(0.6, 0.5, 0.9, 1.0),
-                       specular=(0.7, 0.8, 0.9, 1.0),
-                       shininess=rng.choice([0.0, 1.0, rng.uniform(0.5, 128)]),
-                       specular_model=model_name)
-        model = LightModel(ambient=(0.1, 0.2, 0.3, 1.0), local_viewer=local_viewer,
-                           color_control="SEPARATE_SPECULAR_COLOR")
-        state = LightingState(lights, [mat], model, eye_camera()).validate()
+        state, mat = random_state(rng, model_name, local_viewer=local_viewer,
+                                  color_control="SEPARATE_SPECULAR_COLOR")
+        lights, model = state.lights, state.light_model
         P = np.array([[rng.uniform(-1, 1) for _ in range(3)] for _ in range(16)])
         n = np.array([[rng.uniform(-1, 1) for _ in range(3)] for _ in range(16)])
         n /= np.linalg.norm(n, axis=1, keepdims=True)
