@@ -127,11 +127,11 @@ def light_points(state, material, P, n, dtype=np.float32, block=BLOCK,
             rel = np.subtract(P[sl].T, origin[:, None], dtype=np.float64)
             nn = np.ascontiguousarray(n[sl].T, dtype=dtype)
         p = rel.astype(dtype, order="C")  # rows contiguous: every operation runs on rows
+        v = []  # the infinite viewer's v is a constant
         if lm.local_viewer:
             rel += origin[:, None]  # world positions, for the view vectors
-            p64 = rel.T
-        v = [np.ascontiguousarray(view_vectors(state, p64).T, dtype=dtype)] \
-            if lm.local_viewer else []  # the infinite viewer's v is a constant
+            v = [np.ascontiguousarray(view_vectors(state, rel.T).T, dtype=dtype)]
+        del rel  # float64: 24 B per point, not kept while the block is lit
         sides = [(nn, front, spec)]
         if lm.two_side:
             sides.append((-nn, back, back_spec))
