@@ -4,11 +4,13 @@ the export of a big scene. Prints figures; asserts nothing.
     python scripts/bench_trees.py [--quick] [--out out/bench/trees.md]
 
 1. Pruned against full ("show every term") trees, on a one-sun diffuse-only scene and on an
-   eight-light scene: node count (the material's nodes plus those inside the groups it
-   uses), EEVEE's first-compile time (a fresh process per tree: its first render minus its
-   second) and Cycles' render time.
-2. A per-pixel classic material against a Principled BSDF under the same lights (what a user
-   would otherwise pick; Cycles defaults for it), Cycles CPU, same resolution and samples.
+   eight-light scene: node counts (what renderers compile, its per-pixel part, and every
+   node incl. group wrappers), EEVEE's compile of the material alone (fresh processes: a
+   trivial material's render first, then the classic material's first render minus its
+   warm one) and Cycles' render time.
+2. Per-pixel classic materials against Principled BSDFs under the same lights (what a user
+   would otherwise pick; Cycles defaults for them), Cycles CPU, same resolution and
+   samples, on a lone sphere and on a sphere and a torus on a floor.
 3. Exporting a scene of 1,000 lights and 1,000 materials.
 """
 
@@ -30,6 +32,8 @@ def parse(argv):
     p = argparse.ArgumentParser(prog="bench_trees.py", description=__doc__.split("\n\n")[0])
     p.add_argument("--quick", action="store_true", help="fewer repeats, no EEVEE")
     p.add_argument("--repeat", type=int, default=3)
+    p.add_argument("--eevee-repeat", type=int, default=5,
+                   help="fresh EEVEE processes per tree (medians)")
     p.add_argument("--out", default=os.path.join(classic_loader.ROOT, "out", "bench",
                                                  "trees.md"))
     return p.parse_args(argv)
@@ -56,8 +60,10 @@ def median_time(fn, repeat):
     return statistics.median(times)
 
 
-def node_count(tree, seen=None):
-    """Nodes of a tree and, once each, of the groups it uses (frames not counted)."""
+def all_node_count(tree, seen=None):
+    """Every node of a tree and, once each, of the groups it uses: group nodes, their Group
+    Input / Output nodes, reroutes and the user's kept (disconnected) nodes included; frames
+    not counted. The figure this benchmark reported first."""
     seen = set() if seen is None else seen
     count = 0
     for node in tree.nodes:
@@ -67,8 +73,96 @@ def node_count(tree, seen=None):
         if node.bl_idname == "ShaderNodeGroup" and node.node_tree is not None and \
                 node.node_tree.name not in seen:
             seen.add(node.node_tree.name)
-            count += node_count(node.node_tree, seen)
+            count += all_node_count(node.node_tree, seen)
     return count
+
+
+WRAPPERS = ("NodeGroupInput", "NodeGroupOutput", "ShaderNodeGroup", "NodeReroute", "NodeFrame")
+
+
+def _by_identifier(sockets, identifier):
+    return next(s for s in sockets if s.identifier == identifier)
+
+
+def _group_output(tree):
+    outs = [n for n in tree.nodes if n.bl_idname == "NodeGroupOutput"]
+    return next((n for n in outs if n.is_active_output), outs[0] if outs else None)
+
+
+PER_PIXEL_SOURCES = ("ShaderNodeNewGeometry", "ShaderNodeAttribute", "ShaderNodeTexCoord",
+                     "ShaderNodeVertexColor", "ShaderNodeLightPath", "ShaderNodeObjectInfo")
+# what Cycles constant-folds when every input is constant (nodes with a constant_fold); any
+# other node (Vector Rotate, Vector Transform, the shaders) runs at every sample
+FOLDED = ("ShaderNodeMath", "ShaderNodeVectorMath", "ShaderNodeCombineXYZ",
+          "ShaderNodeSeparateXYZ", "ShaderNodeValue", "ShaderNodeRGB", "ShaderNodeMix",
+          "ShaderNodeMixRGB", "ShaderNodeClamp", "ShaderNodeMapRange")
+
+
+def compiled_nodes(tree):
+    """The nodes a renderer compiles: those reached through (unmuted) links from the
+    material's active output, into the groups (a group used twice is inlined twice, so its
+    nodes count twice). Group nodes, Group Input / Output nodes, reroutes and frames are
+    wrappers that renderers dissolve: not counted. Returns (instance path, node, per_pixel)
+    triples; per_pixel: the node runs at every sample in Cycles (it reads the shading point,
+    an input depends on such a node, or Cycles cannot fold it); the others Cycles folds into
+    constants."""
+    found = {}
+
+    def feed(sock, path):  # what flows into input ``sock``: does it vary per pixel?
+        varying = False
+        for link in sock.links:
+            if not link.is_muted and link.is_valid:
+                varying |= source(link.from_socket, path)
+        return varying
+
+    def source(sock, path):  # output ``sock`` is used
+        node = sock.node
+        if node.bl_idname == "NodeReroute":
+            return feed(node.inputs[0], path)
+        if node.bl_idname == "NodeGroupInput":
+            group_node = path[-1]
+            return feed(_by_identifier(group_node.inputs, sock.identifier), path[:-1])
+        if node.bl_idname == "ShaderNodeGroup":
+            out = _group_output(node.node_tree) if node.node_tree else None
+            if out is None:
+                return False
+            return feed(_by_identifier(out.inputs, sock.identifier), path + (node,))
+        key = (tuple((g.id_data.name, g.name) for g in path), node.id_data.name, node.name)
+        if key not in found:
+            found[key] = None  # (links make no cycles)
+            varying = node.bl_idname in PER_PIXEL_SOURCES or node.bl_idname not in FOLDED
+            for inp in node.inputs:
+                if inp.enabled:
+                    varying |= feed(inp, path)
+            found[key] = (path, node, varying)
+        return found[key][2]
+
+    out = tree.get_output_node("CYCLES")
+    if out is not None:
+        source_varying = any([feed(inp, ()) for inp in out.inputs])
+        found[((), tree.name, out.name)] = ((), out, source_varying)
+    return list(found.values())
+
+
+def node_count(tree):
+    """What renderers compile (``compiled_nodes``)."""
+    return len(compiled_nodes(tree))
+
+
+def per_pixel_count(tree):
+    """The compiled nodes on the per-pixel data path (what Cycles' SVM runs per sample)."""
+    return sum(1 for _, _, varying in compiled_nodes(tree) if varying)
+
+
+def node_dump(tree):
+    """One line per compiled node: type (operation) and label, groups as a path."""
+    lines = []
+    for path, node, varying in compiled_nodes(tree):
+        op = getattr(node, "operation", "")
+        where = "/".join(g.node_tree.name for g in path)
+        lines.append(f"{'*' if varying else ' '} {where + ': ' if where else ''}{node.bl_idname}"
+                     f"{' ' + op if op else ''} {node.label!r}")
+    return lines
 
 
 def one_sun_scene():
@@ -111,34 +205,180 @@ def eight_light_scene():
     return bpy.context.scene, mat
 
 
+def floor_scene():
+    """What a user would render: the eight lights' shiny sphere beside a gold torus on a
+    matte floor (each with a classic material); the Principled BSDFs' bounces count here."""
+    import math
+
+    import scenes
+
+    scene, mat = eight_light_scene()
+    gold = scenes.add_material("Gold", use=True, diffuse=(0.75, 0.61, 0.23, 1.0),
+                               specular=(0.63, 0.56, 0.37, 1.0), shininess=51.2)
+    matte = scenes.add_material("Floor", use=True, diffuse=(0.55, 0.6, 0.65, 1.0),
+                                specular=(0.0, 0.0, 0.0, 1.0))
+    import bpy
+
+    bpy.data.objects["Sphere"].location = (-0.9, 0.3, 0.0)
+    scenes.add_torus("Torus", location=(1.3, 0.6, -0.55), material=gold,
+                     rotation=(math.radians(60), 0.0, math.radians(20)))
+    scenes.add_plane("Floor", location=(0.0, 0.0, -1.0), size=30.0, material=matte)
+    return scene, mat
+
+
+PRINCIPLED = {"Shiny": ((0.7, 0.3, 0.2, 1.0), 0.3, 0.0), "Gold": ((0.75, 0.61, 0.23, 1.0),
+              0.3, 1.0), "Floor": ((0.55, 0.6, 0.65, 1.0), 0.6, 0.0)}
+
+
+def to_principled(scene):
+    """Every classic material replaced by a Principled BSDF of its colour, the lights given
+    physical powers."""
+    import bpy
+
+    for obj in scene.objects:
+        if obj.type != "MESH":
+            continue
+        for slot in obj.material_slots:
+            name = slot.material.name
+            principled = bpy.data.materials.new(f"Principled {name}")
+            if bpy.app.version < (5, 0, 0):
+                principled.use_nodes = True
+            bsdf = principled.node_tree.nodes.get("Principled BSDF")
+            color, roughness, metallic = PRINCIPLED[name]
+            bsdf.inputs["Base Color"].default_value = color
+            bsdf.inputs["Roughness"].default_value = roughness
+            bsdf.inputs["Metallic"].default_value = metallic
+            slot.material = principled
+    for light in bpy.data.lights:
+        light.energy = 100.0 if light.type != "SUN" else 2.0
+    default_light_paths(scene)
+
+
+def to_constant_emission(scene):
+    """Every material slot given one constant Emission material; returns what was there."""
+    import bpy
+
+    constant = bpy.data.materials.new("Constant Emission")
+    if bpy.app.version < (5, 0, 0):
+        constant.use_nodes = True
+    nodes = constant.node_tree.nodes
+    nodes.clear()
+    emission = nodes.new("ShaderNodeEmission")
+    output = nodes.new("ShaderNodeOutputMaterial")
+    constant.node_tree.links.new(emission.outputs[0], output.inputs[0])
+    saved = []
+    for obj in scene.objects:
+        for slot in obj.material_slots if obj.type == "MESH" else ():
+            saved.append((slot, slot.material))
+            slot.material = constant
+    return saved
+
+
+def restore_materials(saved):
+    for slot, material in saved:
+        slot.material = material
+
+
+def default_light_paths(scene):
+    """What a user gets: Cycles' default light paths for a Principled BSDF."""
+    c = scene.cycles
+    c.max_bounces, c.diffuse_bounces, c.glossy_bounces = 12, 4, 4
+    c.transmission_bounces, c.volume_bounces, c.transparent_max_bounces = 12, 0, 8
+
+
+EEVEE_RESOLUTION = (32, 32)  # the smallest that works: the compile does not depend on it
+
+
 EEVEE_PROBE = textwrap.dedent("""
     import os, sys, time
     import bpy
-    bpy.ops.wm.open_mainfile(filepath=sys.argv[1], load_ui=False)
+    blend, out, obj_name, mat_name, copies = sys.argv[1:6]
+    copies = int(copies)
+    bpy.ops.wm.open_mainfile(filepath=blend, load_ui=False)
     scene = bpy.context.scene
     scene.render.engine = "BLENDER_EEVEE_NEXT" if bpy.app.version < (5, 0, 0) else "BLENDER_EEVEE"
     scene.eevee.taa_render_samples = 1
-    scene.render.filepath = sys.argv[2]
-    times = []
-    for _ in range(2):
+    # the engine's fixed costs per render made small and steady (they are no part of a
+    # material's compile): coarse shadow maps, one shadow ray and step, no ray tracing
+    scene.eevee.shadow_resolution_scale = 0.25
+    scene.eevee.shadow_ray_count = scene.eevee.shadow_step_count = 1
+    scene.eevee.use_raytracing = False
+    scene.render.filepath = out
+    source = bpy.data.objects[obj_name]
+    trivial = bpy.data.materials.new("Trivial")  # an Emission shader: next to nothing
+    trivial.use_nodes = True
+    nodes = trivial.node_tree.nodes
+    nodes.clear()
+    emission = nodes.new("ShaderNodeEmission")
+    output = nodes.new("ShaderNodeOutputMaterial")
+    trivial.node_tree.links.new(emission.outputs[0], output.inputs[0])
+    classic = trivial if mat_name == "-" else bpy.data.materials[mat_name]  # "-": the floor
+
+    # ``copies`` small spheres in view, each to get its own copy of the classic material.
+    # EEVEE shares one compiled shader between materials whose code is the same, so copy k
+    # feeds its Emission strength through k + 1 Math nodes (1 + 0 + ...): a different code,
+    # a few nodes more, the same for every tree measured.
+    objs = []
+    for k in range(copies):
+        obj = source.copy()
+        obj.data = source.data.copy()
+        obj.location = (-1.5 + 3.0 * (k % 4) / 3, 0.0, 0.8 - 1.6 * (k // 4))
+        obj.scale = (0.3, 0.3, 0.3)
+        scene.collection.objects.link(obj)
+        obj.data.materials[0] = trivial
+        objs.append(obj)
+    scene.collection.objects.unlink(source)
+
+    def variant(k):
+        mat = classic.copy()
+        tree = mat.node_tree
+        out_node = tree.get_output_node("EEVEE")
+        emit = out_node.inputs["Surface"].links[0].from_node
+        value = None
+        for i in range(k + 1):
+            m = tree.nodes.new("ShaderNodeMath")
+            m.operation = "ADD"
+            m.inputs[1].default_value = 0.0
+            if value is None:
+                m.inputs[0].default_value = 1.0
+            else:
+                tree.links.new(value, m.inputs[0])
+            value = m.outputs[0]
+        tree.links.new(value, emit.inputs["Strength"])
+        return mat
+
+    def render():
         t = time.perf_counter()
         bpy.ops.render.render(write_still=True)
-        times.append(time.perf_counter() - t)
-    print(f"EEVEE_TIMES {times[0]} {times[1]}")
+        return time.perf_counter() - t
+
+    warm_engine = render()  # the engine, world, shadows, the trivial material, the objects
+    for k, obj in enumerate(objs):
+        obj.data.materials[0] = variant(k)
+    times = [warm_engine, render(), render()]  # compiles the copies, then warm
+    print("EEVEE_TIMES " + " ".join(str(t) for t in times))
     sys.stdout.flush()
     os._exit(0)
 """)
 
+EEVEE_COPIES = 8
 
-def eevee_compile(blend, tmp):
-    """(first render, second render, first - second) seconds in a fresh process."""
-    r = subprocess.run([sys.executable, "-c", EEVEE_PROBE, blend, os.path.join(tmp, "e.png")],
-                       capture_output=True, text=True, timeout=1800)
+
+def eevee_compile(blend, tmp, obj_name, mat_name, copies=EEVEE_COPIES):
+    """EEVEE's compile of the classic material alone, in a fresh process: a render with a
+    trivial material first (the engine's, world's and shadows' fixed costs), then the first
+    render with ``copies`` copies of the classic material (each a different code, see the
+    probe) and a warm one. Returns (trivial render, first classic render, warm classic
+    render, (first - warm) / copies) seconds, or None."""
+    r = subprocess.run([sys.executable, "-c", EEVEE_PROBE, blend, os.path.join(tmp, "e.png"),
+                        obj_name, mat_name, str(copies)], capture_output=True, text=True,
+                       timeout=1800)
     line = next((ln for ln in r.stdout.splitlines() if ln.startswith("EEVEE_TIMES")), None)
     if line is None:
+        print(r.stdout[-2000:], r.stderr[-2000:], file=sys.stderr)
         return None
-    first, second = (float(x) for x in line.split()[1:])
-    return first, second, first - second
+    trivial, first, warm = (float(x) for x in line.split()[1:])
+    return trivial, first, warm, (first - warm) / copies
 
 
 def main(argv=None):
@@ -153,7 +393,8 @@ def main(argv=None):
     tmp = tempfile.mkdtemp(prefix="classic_bench_")
 
     # 1. pruned against full
-    rows = []
+    rows = {}
+    blends = {}
     for label, build in (("one sun, diffuse only", one_sun_scene),
                          ("eight lights, specular", eight_light_scene)):
         for full in (False, True):
@@ -161,67 +402,119 @@ def main(argv=None):
                 scene, mat = build()
                 mat.classic_shading.full_tree = full
                 bpy.ops.classic_shading.update_materials()
-            count = node_count(mat.node_tree)
+            counts = (node_count(mat.node_tree), per_pixel_count(mat.node_tree),
+                      all_node_count(mat.node_tree))
             render_setup.configure(scene, "cycles", (128, 128), 1)
             path = os.path.join(tmp, "c.exr")
             measure.render_exr(scene, path)  # warm up (scene sync)
             cycles = median_time(lambda: render_setup.render_to(scene, path), repeat)
-            eevee = None
+            kind = "full" if full else "pruned"
             if not args.quick:
-                blend = os.path.join(tmp, f"tree_{full}.blend")
+                scene.render.resolution_x, scene.render.resolution_y = EEVEE_RESOLUTION
+                blend = os.path.join(tmp, f"tree_{len(blends)}.blend")
                 bpy.ops.wm.save_as_mainfile(filepath=blend)
-                eevee = eevee_compile(blend, tmp)
-            rows.append((label, "full" if full else "pruned", count, cycles, eevee))
-    lines += ["## Pruned against full trees (128x128, 1 sample)", "",
-              "| scene | tree | nodes (with groups) | Cycles render s | EEVEE first render s | "
-              "EEVEE warm render s | EEVEE compile s (first - warm) |",
-              "|---|---|---|---|---|---|---|"]
-    for label, kind, count, cycles, eevee in rows:
-        e = ("not run (--quick)",) * 3 if eevee is None else \
-            tuple(f"{x:.2f}" for x in eevee)
-        lines.append(f"| {label} | {kind} | {count} | {cycles:.3f} | {e[0]} | {e[1]} | {e[2]} |")
+                blends[(label, kind)] = (blend, mat.name)
+            rows[(label, kind)] = [counts, cycles, []]
+    # EEVEE: a fresh process per measurement, the trees taken in turn so that the machine's
+    # other work falls on all of them alike; medians. The floor: copies of a constant
+    # Emission material instead (what any material costs to compile)
+    FLOOR = ("a constant Emission material (the floor)", "-")
+    if blends:
+        blends[FLOOR] = (blends[("one sun, diffuse only", "pruned")][0], "-")
+        rows[FLOOR] = [None, None, []]
+    for _ in range(0 if args.quick else args.eevee_repeat):
+        for key, (blend, mat_name) in blends.items():
+            e = eevee_compile(blend, tmp, "Sphere", mat_name)
+            if e is not None:
+                rows[key][2].append(e)
+
+    def eevee(key):
+        runs = rows[key][2]
+        if not runs:
+            return None
+        return tuple(statistics.median(r[i] for r in runs) for i in range(4)) + \
+            (min(r[3] for r in runs), max(r[3] for r in runs), len(runs))
+
+    lines += ["## Pruned against full trees", "",
+              "Nodes: **compiled** = reached through links from the material's active output, "
+              "into its groups (each use of a group inlined, as renderers do), group nodes, "
+              "Group Input/Output nodes, reroutes and frames not counted; **per-pixel** = those "
+              "of them Cycles runs at every sample (they read the shading point, depend on a "
+              "node that does, or are of a kind Cycles never folds, like Vector Rotate; it folds "
+              "the rest into constants); "
+              "**all** = every node incl. group wrappers and the user's kept nodes, each group's "
+              "nodes once (this benchmark's first count).", "",
+              f"Cycles: 128x128, 1 sample, median of {repeat}. EEVEE (software GL here): "
+              f"{EEVEE_RESOLUTION[0]}x{EEVEE_RESOLUTION[1]}, 1 sample, a fresh process per "
+              "measurement: a render with a trivial Emission material on "
+              f"{EEVEE_COPIES} small spheres first (the engine, world, shadows and objects), "
+              f"then the first render with {EEVEE_COPIES} copies of the classic material on "
+              "them (EEVEE shares one shader between materials of the same code, so copy k "
+              "feeds its Emission strength through k + 1 Math nodes), then a warm one; "
+              f"**compile = (first - warm) / {EEVEE_COPIES}**, per material; medians of "
+              f"{args.eevee_repeat} processes per tree (min..max of the compile beside it).", "",
+              "| scene | tree | compiled nodes | per-pixel nodes | all nodes incl. group "
+              "wrappers and kept user nodes | Cycles render s | EEVEE trivial render s | "
+              "EEVEE first classic render s | EEVEE warm render s | EEVEE compile s |",
+              "|---|---|---|---|---|---|---|---|---|---|"]
+    for (label, kind), (counts, cycles, _) in rows.items():
+        e = eevee((label, kind))
+        e = ("not run (--quick)",) * 4 if e is None else \
+            tuple(f"{x:.2f}" for x in e[:3]) + (f"**{e[3]:.2f}** ({e[4]:.2f}..{e[5]:.2f})",)
+        c = ("2 (Emission, Output)",) + ("",) * 3 if counts is None else \
+            (counts[0], counts[1], counts[2], f"{cycles:.3f}")
+        lines.append(f"| {label} | {kind} | {' | '.join(str(x) for x in c)} | "
+                     f"{' | '.join(e)} |")
     for label in ("one sun, diffuse only", "eight lights, specular"):
-        pruned = next(r for r in rows if r[0] == label and r[1] == "pruned")
-        full = next(r for r in rows if r[0] == label and r[1] == "full")
-        ratio = f"{full[4][2] / max(pruned[4][2], 1e-9):.1f}x faster compile" \
-            if pruned[4] and full[4] else "EEVEE not run"
-        lines.append(f"\n{label}: pruned tree {pruned[2]} nodes = {pruned[2] / full[2]:.2f} of "
-                     f"the full tree's {full[2]}; {ratio}.")
+        pruned, full = rows[(label, "pruned")][0], rows[(label, "full")][0]
+        ep, ef = eevee((label, "pruned")), eevee((label, "full"))
+        ratio = f"EEVEE compile {ep[3]:.2f} s against {ef[3]:.2f} s: " \
+            f"{ef[3] / max(ep[3], 1e-9):.2f}x faster" if ep and ef else "EEVEE not run"
+        floor = eevee(FLOOR) if ep and ef else None
+        if floor:
+            ratio += f" (above the constant Emission material's {floor[3]:.2f} s: " \
+                f"{ef[3] - floor[3]:.2f} s against {ep[3] - floor[3]:.2f} s)"
+        lines.append(f"\n{label}: pruned / full compiled nodes {pruned[0]} / {full[0]} = "
+                     f"**{pruned[0] / full[0]:.2f}**; per-pixel {pruned[1]} / {full[1]} = "
+                     f"{pruned[1] / full[1]:.2f}; all nodes {pruned[2]} / {full[2]} = "
+                     f"{pruned[2] / full[2]:.2f}; {ratio}.")
     lines.append("")
 
     # 2. classic against Principled
     res, samples = (256, 256), 16
-    with live.suspended():
-        scene, mat = eight_light_scene()
-        bpy.ops.classic_shading.update_materials()
-    render_setup.configure(scene, "cycles", res, samples)
-    path = os.path.join(tmp, "p.exr")
-    measure.render_exr(scene, path, resolution=res, samples=samples)
-    classic = median_time(lambda: render_setup.render_to(scene, path), repeat)
-    principled = bpy.data.materials.new("Principled")
-    if bpy.app.version < (5, 0, 0):
-        principled.use_nodes = True
-    bsdf = principled.node_tree.nodes.get("Principled BSDF")
-    bsdf.inputs["Base Color"].default_value = (0.7, 0.3, 0.2, 1.0)
-    bsdf.inputs["Roughness"].default_value = 0.3
-    bpy.data.objects["Sphere"].data.materials[0] = principled
-    c = scene.cycles  # what a user gets: Cycles' default light paths for a Principled BSDF
-    c.max_bounces, c.diffuse_bounces, c.glossy_bounces = 12, 4, 4
-    c.transmission_bounces, c.volume_bounces, c.transparent_max_bounces = 12, 0, 8
-    for light in bpy.data.lights:
-        light.energy = 100.0 if light.type != "SUN" else 2.0
-    measure.render_exr(scene, path, resolution=res, samples=samples)  # warm up
-    render_setup.configure(scene, "cycles", res, samples)
-    c.max_bounces, c.diffuse_bounces, c.glossy_bounces = 12, 4, 4
-    physical = median_time(lambda: render_setup.render_to(scene, path), repeat)
     lines += ["## Per-pixel classic material against a Principled BSDF", "",
-              f"Eight lights, a 48x24 sphere, {res[0]}x{res[1]}, {samples} samples, Cycles CPU; "
-              "the Principled BSDF with Cycles' default bounces, the classic material with "
-              "none (it is emission).", "",
-              "| material | render s (median) |", "|---|---|",
-              f"| classic, per-pixel | {classic:.3f} |", f"| Principled BSDF | {physical:.3f} |",
-              "", f"Ratio: the classic material renders **{physical / classic:.1f}x** faster.",
-              ""]
+              f"{res[0]}x{res[1]}, {samples} samples, Cycles CPU, median of {repeat}; the "
+              "Principled BSDFs with Cycles' default light paths (12 bounces, 4 diffuse, "
+              "4 glossy), the classic materials with none (they are emission). Eight lights "
+              "(3 points, 3 spots, 2 suns); Principled lights of 100 W (suns 2).", "",
+              "The last two columns are the floor: every material a constant Emission shader "
+              "(Cycles' fixed costs: scene sync, BVH, camera rays, film, the EXR), and the "
+              "most any classic tree could gain against Principled.", "",
+              "| scene | classic per-pixel s | Principled BSDF s | classic faster by | "
+              "constant Emission s | Principled / constant Emission |",
+              "|---|---|---|---|---|---|"]
+    for label, build in (("a lone 48x24 sphere", eight_light_scene),
+                         ("the sphere, a torus and a floor", floor_scene)):
+        with live.suspended():
+            scene, _ = build()
+            bpy.ops.classic_shading.update_materials()
+        render_setup.configure(scene, "cycles", res, samples)
+        path = os.path.join(tmp, "p.exr")
+        measure.render_exr(scene, path, resolution=res, samples=samples)  # warm up
+        classic = median_time(lambda: render_setup.render_to(scene, path), repeat)
+        saved = to_constant_emission(scene)
+        measure.render_exr(scene, path, resolution=res, samples=samples)  # warm up
+        constant = median_time(lambda: render_setup.render_to(scene, path), repeat)
+        restore_materials(saved)
+        to_principled(scene)
+        measure.render_exr(scene, path, resolution=res, samples=samples)  # warm up
+        render_setup.configure(scene, "cycles", res, samples)
+        default_light_paths(scene)
+        physical = median_time(lambda: render_setup.render_to(scene, path), repeat)
+        lines.append(f"| {label} | {classic:.3f} | {physical:.3f} | "
+                     f"**{physical / classic:.1f}x** | {constant:.3f} | "
+                     f"{physical / constant:.1f}x |")
+    lines.append("")
 
     # 3. export of a big scene
     import scenes
