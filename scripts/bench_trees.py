@@ -370,9 +370,12 @@ def eevee_compile(blend, tmp, obj_name, mat_name, copies=EEVEE_COPIES):
     render with ``copies`` copies of the classic material (each a different code, see the
     probe) and a warm one. Returns (trivial render, first classic render, warm classic
     render, (first - warm) / copies) seconds, or None."""
+    # Mesa keeps compiled shaders on disk by their source: the second process would find
+    # them there and compile nothing
+    env = dict(os.environ, MESA_SHADER_CACHE_DISABLE="true", MESA_GLSL_CACHE_DISABLE="true")
     r = subprocess.run([sys.executable, "-c", EEVEE_PROBE, blend, os.path.join(tmp, "e.png"),
                         obj_name, mat_name, str(copies)], capture_output=True, text=True,
-                       timeout=1800)
+                       timeout=1800, env=env)
     line = next((ln for ln in r.stdout.splitlines() if ln.startswith("EEVEE_TIMES")), None)
     if line is None:
         print(r.stdout[-2000:], r.stderr[-2000:], file=sys.stderr)
