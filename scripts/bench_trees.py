@@ -5,9 +5,10 @@ the export of a big scene. Prints figures; asserts nothing.
 
 1. Pruned against full ("show every term") trees, on a one-sun diffuse-only scene and on an
    eight-light scene: node counts (what renderers compile, its per-pixel part, and every
-   node incl. group wrappers), EEVEE's compile of the material alone (fresh processes: a
-   trivial material's render first, then the classic material's first render minus its
-   warm one) and Cycles' render time.
+   node incl. group wrappers), EEVEE's compile of the material alone (fresh processes, Mesa's
+   shader cache off: a trivial material's render first, then the first render of 8 copies
+   of the classic material, each of a distinct code, minus a warm one, over 8; a constant
+   Emission material as the floor) and Cycles' render time.
 2. Per-pixel classic materials against Principled BSDFs under the same lights (what a user
    would otherwise pick; Cycles defaults for them), Cycles CPU, same resolution and
    samples, on a lone sphere and on a sphere and a torus on a floor.
