@@ -167,8 +167,7 @@ class VertexBake:
         lit = light_points(state, state.material(self.material.name), self.positions,
                            self.normals, dtype=np.float32, matrix=M, front=rgba[:, :3])
         self.positions = self.normals = None
-        bake = Bake(self.obj)
-        np.nan_to_num(rgba, copy=False, nan=0.0)
+        bake = Bake(self.obj)  # light_points stores no NaN or infinity
         bake.add(GOURAUD, "FLOAT_COLOR", "POINT", rgba)
         for name, rgb in ((GOURAUD_SPECULAR, lit.specular), (GOURAUD_BACK, lit.back),
                           (GOURAUD_BACK_SPECULAR, lit.back_specular)):

@@ -61,11 +61,13 @@ def _rows(value, N, dtype):
 
 def _store(out, rows, clamp):
     """Rows (3, N) into ``out`` (N, 3): clamped to [0, 1], or kept inside float32 (HDR, as
-    equation.finish does)."""
-    if clamp:
-        np.clip(rows.T, 0, 1, out=out)
+    equation.finish does); a NaN (which no case of the stability suite makes) stored as 0,
+    so that none can reach a colour attribute."""
+    if clamp:  # fmax/fmin: a NaN operand gives the other one, 0
+        np.fmin(np.fmax(rows.T, 0, out=out), 1, out=out)
     else:
         np.clip(rows.T, -CONST_LIMIT, CONST_LIMIT, out=out)
+        np.nan_to_num(out, copy=False, nan=0.0)
 
 
 def origin_of(state, P):
@@ -117,10 +119,12 @@ def light_points(state, material, P, n, dtype=np.float32, block=BLOCK,
     def run(start):
         sl = slice(start, min(start + block, N))
         # positions relative to ``origin`` in float64 (one (3, n) temporary), then rounded
-        if matrix is not None:  # component rows straight away (einsum: no slow BLAS path)
-            rel = np.einsum("ij,nj->in", R, P[sl])
+        if matrix is not None:  # to world space on component rows (einsum: no BLAS threads;
+            # on rows, not on the (n, 3) slice: 4x faster)
+            rel = np.einsum("ij,jn->in", R, np.ascontiguousarray(P[sl].T, dtype=np.float64))
             rel += (t - origin)[:, None]
-            nn = np.einsum("ji,nj->in", normal_matrix, n[sl]).astype(dtype, order="C")
+            nn = np.einsum("ji,jn->in", normal_matrix,
+                           np.ascontiguousarray(n[sl].T, dtype=np.float64)).astype(dtype)
             length = np.sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2])
             np.divide(nn, length, out=nn, where=length > 0)
         else:
