@@ -255,18 +255,24 @@ def to_principled(scene):
     default_light_paths(scene)
 
 
-def to_constant_emission(scene):
-    """Every material slot given one constant Emission material; returns what was there."""
+def emission_material(name):
+    """A material that is one constant Emission shader: next to nothing to compile or run."""
     import bpy
 
-    constant = bpy.data.materials.new("Constant Emission")
+    mat = bpy.data.materials.new(name)
     if bpy.app.version < (5, 0, 0):
-        constant.use_nodes = True
-    nodes = constant.node_tree.nodes
+        mat.use_nodes = True
+    nodes = mat.node_tree.nodes
     nodes.clear()
     emission = nodes.new("ShaderNodeEmission")
     output = nodes.new("ShaderNodeOutputMaterial")
-    constant.node_tree.links.new(emission.outputs[0], output.inputs[0])
+    mat.node_tree.links.new(emission.outputs[0], output.inputs[0])
+    return mat
+
+
+def to_constant_emission(scene):
+    """Every material slot given one constant Emission material; returns what was there."""
+    constant = emission_material("Constant Emission")
     saved = []
     for obj in scene.objects:
         for slot in obj.material_slots if obj.type == "MESH" else ():
@@ -293,8 +299,10 @@ EEVEE_RESOLUTION = (32, 32)  # the smallest that works: the compile does not dep
 EEVEE_PROBE = textwrap.dedent("""
     import os, sys, time
     import bpy
-    blend, out, obj_name, mat_name, copies = sys.argv[1:6]
+    blend, out, obj_name, mat_name, copies, scripts = sys.argv[1:7]
     copies = int(copies)
+    sys.path.insert(0, scripts)
+    from bench_trees import emission_material
     bpy.ops.wm.open_mainfile(filepath=blend, load_ui=False)
     scene = bpy.context.scene
     scene.render.engine = "BLENDER_EEVEE_NEXT" if bpy.app.version < (5, 0, 0) else "BLENDER_EEVEE"
@@ -306,13 +314,7 @@ EEVEE_PROBE = textwrap.dedent("""
     scene.eevee.use_raytracing = False
     scene.render.filepath = out
     source = bpy.data.objects[obj_name]
-    trivial = bpy.data.materials.new("Trivial")  # an Emission shader: next to nothing
-    trivial.use_nodes = True
-    nodes = trivial.node_tree.nodes
-    nodes.clear()
-    emission = nodes.new("ShaderNodeEmission")
-    output = nodes.new("ShaderNodeOutputMaterial")
-    trivial.node_tree.links.new(emission.outputs[0], output.inputs[0])
+    trivial = emission_material("Trivial")
     classic = trivial if mat_name == "-" else bpy.data.materials[mat_name]  # "-": the floor
 
     # ``copies`` small spheres in view, each to get its own copy of the classic material.
@@ -375,7 +377,9 @@ def eevee_compile(blend, tmp, obj_name, mat_name, copies=EEVEE_COPIES):
     # them there and compile nothing
     env = dict(os.environ, MESA_SHADER_CACHE_DISABLE="true", MESA_GLSL_CACHE_DISABLE="true")
     r = subprocess.run([sys.executable, "-c", EEVEE_PROBE, blend, os.path.join(tmp, "e.png"),
-                        obj_name, mat_name, str(copies)], capture_output=True, text=True,
+                        obj_name, mat_name, str(copies),
+                        os.path.dirname(os.path.abspath(__file__))],
+                       capture_output=True, text=True,
                        timeout=1800, env=env)
     line = next((ln for ln in r.stdout.splitlines() if ln.startswith("EEVEE_TIMES")), None)
     if line is None:
