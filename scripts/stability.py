@@ -80,11 +80,7 @@ def pixel_hits(state, meshes):
     normals = np.concatenate([m.normals for m in meshes])
     names, mat_of_tri = reference.material_indices(meshes)
     t, b, d = tri[hit], bary[hit], D[hit]
-    P = np.einsum("pk,pki->pi", b, corners[t])
-    n = np.einsum("pk,pki->pi", b, normals[t])
-    n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
-    ng = np.cross(corners[t, 1] - corners[t, 0], corners[t, 2] - corners[t, 0])
-    backfacing = (np.einsum("pi,pi->p", ng, d) > 0).astype(np.float64)
+    P, n, backfacing = reference.surface_points(t, b, d, corners, normals)
     position = np.zeros(tri.shape + (3,))
     position[hit] = P
     rr = reference.RenderResult(np.zeros(tri.shape + (3,)), hit, tri, bary, position)

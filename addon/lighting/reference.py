@@ -199,6 +199,17 @@ def affine_bary(camera: Camera, tri_corners: np.ndarray, pixels: np.ndarray) -> 
     return np.nan_to_num(b, nan=1.0 / 3.0)
 
 
+def surface_points(t, b, d, corners, normals):
+    """What the rays hit: position, interpolated unit normal and 1 where the ray ``d`` sees
+    the triangle's back (else 0), for triangles ``t`` at barycentric ``b``."""
+    P = np.einsum("pk,pki->pi", b, corners[t])
+    n = np.einsum("pk,pki->pi", b, normals[t])
+    n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
+    ng = np.cross(corners[t, 1] - corners[t, 0], corners[t, 2] - corners[t, 0])
+    backfacing = (np.einsum("pi,pi->p", ng, d) > 0).astype(np.float64)
+    return P, n, backfacing
+
+
 def render(state: LightingState, meshes: list, full: bool = False,
            interpolation: str = "perspective", mode: str | None = None) -> RenderResult:
     """The reference image of ``meshes`` under ``state``, float64.
@@ -224,11 +235,7 @@ def render(state: LightingState, meshes: list, full: bool = False,
 
     hit = tri >= 0
     t_hit, b_hit, d_hit = tri[hit], bary[hit], D[hit]
-    P = np.einsum("pk,pki->pi", b_hit, corners[t_hit])
-    n = np.einsum("pk,pki->pi", b_hit, normals[t_hit])
-    n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
-    ng = np.cross(corners[t_hit, 1] - corners[t_hit, 0], corners[t_hit, 2] - corners[t_hit, 0])
-    backfacing = (np.einsum("pi,pi->p", ng, d_hit) > 0).astype(np.float64)
+    P, n, backfacing = surface_points(t_hit, b_hit, d_hit, corners, normals)
     v = -d_hit
     position[hit] = P
     if interpolation == "affine":
