@@ -4,21 +4,22 @@ No window, no display server: a desktop OpenGL *compatibility* context is made c
 without any surface, and everything is drawn into a framebuffer object (float RGBA +
 24-bit depth), which ``read()`` returns as a numpy array.
 
-Context creation, in this order:
+The context is EGL's, made through ctypes, without any surface. Displays are tried in this
+order: ``eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA)``; then an EGL device
+(``EGL_EXT_platform_device``, Mesa's software device first); then the default display (needs
+``EGL_KHR_surfaceless_context``). OSMesa is not used: Mesa 25.1 removed it.
 
-1. EGL, surfaceless: ``eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA)``;
-   then an EGL device (``EGL_EXT_platform_device``, Mesa's software device first);
-   then the default display (needs ``EGL_KHR_surfaceless_context``).
-2. OSMesa (Debian: ``libosmesa6``), only if every EGL path failed, libOSMesa is installed
-   and PyOpenGL has not been imported yet in this process.
+Why ctypes and not PyOpenGL's ``OpenGL.EGL``: the context must not depend on which platform
+PyOpenGL picked, which is what changed between PyOpenGL 3.1 (a platform per
+``PYOPENGL_PLATFORM``, read when ``OpenGL`` is first imported) and 4.0 (one Linux platform
+that asks EGL and GLX at run time). PyOpenGL is used for the GL calls only, and after the
+context is current this module checks that PyOpenGL sees it (by behaviour, not by the
+platform's class name). Importing this module sets ``PYOPENGL_PLATFORM=egl`` when OpenGL is
+not imported yet and nothing else was asked for, which 3.1 needs; import it before anything
+else imports OpenGL. PyOpenGL 3.1 and 4.0 are supported (``SUPPORTED_PYOPENGL``); another
+version, or a PyOpenGL that cannot see the context, is a clear ``OffscreenUnavailable``.
 
-IMPORT ORDER: PyOpenGL picks its platform once, when ``OpenGL`` is first imported, from
-the environment variable ``PYOPENGL_PLATFORM``. Importing this module sets it to ``egl``
-(unless it already says ``egl`` or ``osmesa``) and imports no OpenGL module itself; OpenGL
-is imported when the first context is made (EGL is set up through ctypes, so that the
-OSMesa fallback can still switch the platform). Import this module before anything else
-imports OpenGL. If OpenGL was imported first with another platform (GLX ...),
-``available()`` says so.
+Command line: ``python scripts/gl_offscreen.py`` says whether headless OpenGL works here.
 
 Usage::
 
@@ -40,7 +41,7 @@ import sys
 
 import numpy as np
 
-if "OpenGL" not in sys.modules and os.environ.get("PYOPENGL_PLATFORM") not in ("egl", "osmesa"):
+if "OpenGL" not in sys.modules and "PYOPENGL_PLATFORM" not in os.environ:
     os.environ["PYOPENGL_PLATFORM"] = "egl"
 
 __all__ = ["Offscreen", "GLError", "OffscreenUnavailable", "available"]
@@ -55,7 +56,7 @@ class OffscreenUnavailable(RuntimeError):
 
 
 # --------------------------------------------------------------------------------------
-# EGL through ctypes (kept apart from PyOpenGL so that the platform can still be chosen)
+# EGL through ctypes (independent of the platform PyOpenGL picked)
 
 EGL_SUCCESS = 0x3000
 EGL_NONE = 0x3038
@@ -263,26 +264,31 @@ class _Egl:
 
 
 # --------------------------------------------------------------------------------------
-# Platform choice and PyOpenGL
+# PyOpenGL on top of the EGL context
 
-_state = {"platform": None, "egl_error": None}
-
-
-def _pyopengl_platform():
-    """'egl', 'osmesa', another name, or None when PyOpenGL's platform is not loaded yet."""
-    plat_mod = sys.modules.get("OpenGL.platform")
-    plat = getattr(plat_mod, "PLATFORM", None) if plat_mod else None
-    if plat is None:
-        return None
-    name = type(plat).__name__.lower()
-    for known in ("egl", "osmesa"):
-        if known in name:
-            return known
-    return name
+#: The PyOpenGL releases this module is tested with (the locks pin one of each).
+SUPPORTED_PYOPENGL = ((3, 1), (4, 0))
 
 
-def _osmesa_installed():
-    return bool(ctypes.util.find_library("OSMesa"))
+def _pyopengl_version():
+    """PyOpenGL's (major, minor) and its version string; raises OffscreenUnavailable."""
+    try:
+        import OpenGL
+    except Exception as exc:  # noqa: BLE001 - any failure means: not available
+        raise OffscreenUnavailable(
+            f"cannot import PyOpenGL ({type(exc).__name__}: {exc}); "
+            "pip install 'PyOpenGL>=3.1,<4.1'") from None
+    text = getattr(OpenGL, "__version__", "?")
+    parts = text.split(".")
+    try:
+        major_minor = (int(parts[0]), int(parts[1]))
+    except (IndexError, ValueError):
+        major_minor = None
+    if major_minor not in SUPPORTED_PYOPENGL:
+        raise OffscreenUnavailable(
+            f"PyOpenGL {text} is not supported: this replay is tested with 3.1 and 4.0 "
+            "(pip install 'PyOpenGL>=3.1,<4.1')")
+    return text
 
 
 def _gl():
@@ -291,48 +297,39 @@ def _gl():
     return OpenGL.GL
 
 
+def _check_pyopengl_sees(ctx):
+    """PyOpenGL must see our EGL context as current. PyOpenGL 3.1 does only on its 'egl'
+    platform (chosen by PYOPENGL_PLATFORM when OpenGL is first imported); 4.0 has one Linux
+    platform that asks EGL and GLX at run time. Asked by behaviour, not by class name."""
+    import OpenGL.platform as platform
+
+    current = platform.PLATFORM.GetCurrentContext()
+    if not current:
+        import OpenGL
+
+        raise OffscreenUnavailable(
+            f"PyOpenGL {OpenGL.__version__} does not see the EGL context (its platform is "
+            f"{type(platform.PLATFORM).__name__}, PYOPENGL_PLATFORM="
+            f"{os.environ.get('PYOPENGL_PLATFORM')!r}): it was imported before gl_offscreen "
+            "with another platform; import gl_offscreen first, or set PYOPENGL_PLATFORM=egl")
+
+
 def _make_context():
-    """(platform, handle, previous) for a new current context; raises OffscreenUnavailable."""
-    loaded = _pyopengl_platform()
-    if loaded is None:
-        wanted = os.environ.get("PYOPENGL_PLATFORM", "egl")
-        if wanted not in ("egl", "osmesa"):
-            wanted = os.environ["PYOPENGL_PLATFORM"] = "egl"
-    else:
-        wanted = loaded
-    if wanted not in ("egl", "osmesa"):
-        raise OffscreenUnavailable(
-            f"PyOpenGL was imported before gl_offscreen with platform {wanted!r}; import "
-            "gl_offscreen first (or set PYOPENGL_PLATFORM=egl)")
-    if wanted == "egl":
-        try:
-            egl = _Egl.get()
-            ctx, previous = egl.create_context()
-            try:
-                _gl()  # PyOpenGL on the egl platform, now that a context exists
-            except Exception as exc:  # noqa: BLE001
-                egl.destroy_context(ctx, previous)
-                raise OffscreenUnavailable(
-                    f"cannot import OpenGL.GL (PyOpenGL): {type(exc).__name__}: {exc}") from None
-            _state["platform"] = "egl"
-            return "egl", ctx, previous
-        except OffscreenUnavailable as exc:
-            _state["egl_error"] = str(exc)
-            if loaded is not None:
-                raise
-            if not _osmesa_installed():
-                raise OffscreenUnavailable(
-                    f"{exc}. OSMesa fallback: libOSMesa not installed (Debian: libosmesa6)"
-                ) from None
-            os.environ["PYOPENGL_PLATFORM"] = "osmesa"
+    """(EGL context, previous current state) for a new current context, PyOpenGL ready."""
+    _pyopengl_version()
+    egl = _Egl.get()
+    ctx, previous = egl.create_context()
     try:
-        from OpenGL import osmesa
-    except Exception as exc:  # noqa: BLE001 - any failure means: not available
+        _gl()
+        _check_pyopengl_sees(ctx)
+    except OffscreenUnavailable:
+        egl.destroy_context(ctx, previous)
+        raise
+    except Exception as exc:  # noqa: BLE001
+        egl.destroy_context(ctx, previous)
         raise OffscreenUnavailable(
-            f"{_state['egl_error'] or 'EGL not tried'}; OSMesa: cannot load OpenGL.osmesa "
-            f"({type(exc).__name__}: {exc})") from None
-    _state["platform"] = "osmesa"
-    return "osmesa", osmesa, None
+            f"cannot import OpenGL.GL (PyOpenGL): {type(exc).__name__}: {exc}") from None
+    return ctx, previous
 
 
 def _gl_error_name(GL, code):
@@ -375,7 +372,6 @@ class Offscreen:
         self.platform = None
         self._ctx = None
         self._previous = None
-        self._osmesa_buffer = None
         self._fbo = None
         self._rbos = None
         self._in_begin = False
@@ -384,12 +380,8 @@ class Offscreen:
     # ---- context
 
     def __enter__(self):
-        platform, handle, previous = _make_context()
-        self.platform, self._previous = platform, previous
-        if platform == "egl":
-            self._ctx = handle
-        else:
-            self._open_osmesa(handle)
+        self._ctx, self._previous = _make_context()
+        self.platform = "egl"
         try:
             self.GL = _gl()
             self._setup()
@@ -401,28 +393,6 @@ class Offscreen:
     def __exit__(self, *exc):
         self._close()
         return False
-
-    def _open_osmesa(self, osmesa):
-        GL = _gl()
-        ctx = None
-        if hasattr(osmesa, "OSMesaCreateContextAttribs"):
-            try:
-                attribs = np.array([osmesa.OSMESA_FORMAT, osmesa.OSMESA_RGBA,
-                                    osmesa.OSMESA_DEPTH_BITS, 24,
-                                    osmesa.OSMESA_PROFILE, osmesa.OSMESA_COMPAT_PROFILE,
-                                    0], dtype=np.int32)
-                ctx = osmesa.OSMesaCreateContextAttribs(attribs, None)
-            except Exception:  # noqa: BLE001 - older OSMesa: fall back below
-                ctx = None
-        if not ctx:
-            ctx = osmesa.OSMesaCreateContextExt(osmesa.OSMESA_RGBA, 24, 0, 0, None)
-        if not ctx:
-            raise OffscreenUnavailable(f"{_state['egl_error']}; OSMesa: context creation failed")
-        buf = np.zeros((self.height, self.width, 4), dtype=np.uint8)
-        if not osmesa.OSMesaMakeCurrent(ctx, buf, GL.GL_UNSIGNED_BYTE, self.width, self.height):
-            osmesa.OSMesaDestroyContext(ctx)
-            raise OffscreenUnavailable(f"{_state['egl_error']}; OSMesa: OSMesaMakeCurrent failed")
-        self._ctx, self._osmesa_buffer, self._osmesa = ctx, buf, osmesa
 
     def _close(self):
         if self._ctx is None:
@@ -439,11 +409,7 @@ class Offscreen:
             pass
         finally:
             self._fbo = self._rbos = None
-            if self.platform == "egl":
-                _Egl.get().destroy_context(self._ctx, self._previous)
-            else:
-                self._osmesa.OSMesaDestroyContext(self._ctx)
-                self._osmesa_buffer = None
+            _Egl.get().destroy_context(self._ctx, self._previous)
             self._ctx = None
 
     def _setup(self):
@@ -639,7 +605,7 @@ class Offscreen:
         return np.ascontiguousarray(image[::-1])
 
     def info(self):
-        """GL_VENDOR, GL_RENDERER, GL_VERSION, the platform (egl/osmesa) and more."""
+        """GL_VENDOR, GL_RENDERER, GL_VERSION, the EGL display and PyOpenGL's version."""
         GL = self.GL
 
         def text(enum):
@@ -654,6 +620,9 @@ class Offscreen:
             "hdr": self.hdr,
             "clamp_color": self.clamp_color,
         }
+        import OpenGL
+
+        result["PyOpenGL"] = OpenGL.__version__
         if self.platform == "egl":
             egl = _Egl.get()
             result["egl_display"] = egl.display_kind
@@ -675,11 +644,24 @@ def available():
             with Offscreen(4, 4) as gl:
                 i = gl.info()
             _available["result"] = (True, f"{i['platform']}: {i['GL_RENDERER']} / "
-                                          f"{i['GL_VERSION']}")
+                                          f"{i['GL_VERSION']} (PyOpenGL {i['PyOpenGL']})")
         except Exception as exc:  # noqa: BLE001 - the point is to never raise
             _available["result"] = (False, f"{type(exc).__name__}: {exc}")
     return _available["result"]
 
 
+def main(argv=None):
+    import argparse
+
+    parser = argparse.ArgumentParser(
+        prog="gl_offscreen.py",
+        description="Say whether headless fixed-function OpenGL (EGL surfaceless, Mesa) works "
+                    "here, and which renderer and PyOpenGL it uses. Exit 1 when it does not.")
+    parser.parse_args(argv)
+    ok, why = available()
+    print(("OpenGL: " if ok else "no OpenGL: ") + why)
+    return 0 if ok else 1
+
+
 if __name__ == "__main__":
-    print(available())
+    sys.exit(main())

@@ -1,7 +1,7 @@
 """Replay an exported lighting state in real fixed-function OpenGL: "what will my GL program
 show?" The scene's meshes are drawn with exactly the calls the C form writes (the same call
 list, ``lighting.gl_export.lighting_calls`` / ``material_calls``), through Mesa's software
-rasterizer (EGL surfaceless, or OSMesa), and the framebuffer is saved.
+rasterizer (EGL surfaceless), and the framebuffer is saved.
 
     python scripts/gl_replay.py SCENE.blend STATE.json --output OUT.exr|OUT.png
         [--resolution W H]

@@ -62,7 +62,8 @@ def coverage(tri, w=W, h=H, margin=0.0):
 def test_info_and_platform():
     with gl_offscreen.Offscreen(4, 4) as gl:
         info = gl.info()
-    assert info["platform"] in ("egl", "osmesa")
+    assert info["platform"] == "egl"
+    assert info["PyOpenGL"].split(".")[:2] in (["3", "1"], ["4", "0"])
     for key in ("GL_VENDOR", "GL_RENDERER", "GL_VERSION"):
         assert isinstance(info[key], str) and info[key]
     assert "OpenGL ES" not in info["GL_VERSION"]
