@@ -27,7 +27,8 @@ SHIPPED_FILES = {"__init__.py", "blender_manifest.toml"}
 SHIPPED_PREFIXES = ("addon/", "node_groups/", "presets/", "LICENSE")
 REQUIRED = ("blender_manifest.toml", "__init__.py", "addon/__init__.py",
             "addon/lighting/equation.py", "node_groups/node_backend.py")
-FORBIDDEN_TOP = {"tests", "scripts", "out", "dist", "docs", "dev", "README.md", "Makefile",
+FORBIDDEN_TOP = {"tests", "scripts", "out", "dist", "docs", "dev", "README.md", "Makefile", "locks",
+                 "requirements.in",
                  "requirements.txt"}
 
 

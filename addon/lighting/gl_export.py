@@ -1,6 +1,6 @@
 """The OpenGL lighting state of a ``LightingState``, in the exchange format (version 1).
 
-``document`` builds the JSON document (``shared/spec/gl-lighting-json.md``); ``gl_calls``
+``document`` builds the JSON document (``docs/gl-lighting-json.md``); ``gl_calls``
 turns a document into the fixed-function calls a program makes (``glLightfv``, ...), which
 the C writer prints and the OpenGL replay executes, so both issue exactly the same calls.
 Pure Python and numpy: no bpy.
