@@ -1,8 +1,11 @@
 """The main job: build the demo scene, render it with Cycles, measure it against the
 float64 reference, and write the pictures and the report into out/.
 
-    python scripts/demo.py [--resolution W H] [--out DIR]
+    python scripts/demo.py [--resolution W H] [--out DIR] [--verbose]
     blender -b --python scripts/demo.py -- [options]
+
+It prints a summary (what was made, where, the accuracy figures); ``--verbose`` also shows
+Blender's own render progress lines.
 
 Writes out/demo.blend, out/demo.exr, out/demo.png (the lit values as an OpenGL
 framebuffer holds them), out/demo_compare.png (render | reference | error x 1000) and
@@ -10,6 +13,7 @@ out/demo_report.md, and the course's pictures into out/course/ (scripts/course_p
 """
 
 import argparse
+import contextlib
 import os
 import platform
 import sys
@@ -23,11 +27,27 @@ def parse(argv):
     p = argparse.ArgumentParser(prog="demo.py", description=__doc__.split("\n\n")[0])
     p.add_argument("--resolution", nargs=2, type=int, default=(480, 270), metavar=("W", "H"))
     p.add_argument("--out", default=os.path.join(classic_loader.ROOT, "out"))
+    p.add_argument("--verbose", action="store_true",
+                   help="show Blender's render progress lines too")
     return p.parse_args(argv)
 
 
 def main(argv=None):
     args = parse(classic_loader.script_args(argv))
+    started = time.perf_counter()
+    quiet = contextlib.nullcontext() if args.verbose else classic_loader.quiet_stdout()
+    with quiet:
+        out, report, pictures = make(args)
+    summary = [line for line in report if not line.startswith("- `course/")]
+    print("\n".join(summary).rstrip())
+    print(f"\nMade in {time.perf_counter() - started:.0f} s, in {out}:")
+    for name in ("demo.blend", "demo.exr", "demo.png", "demo_compare.png", "demo_report.md"):
+        print(f"  {name}")
+    print(f"  course/: {', '.join(name for name, _ in pictures)}")
+
+
+def make(args):
+    """Build, render, measure and write everything; (out folder, report lines, pictures)."""
     classic_loader.ensure_registered()
     import bpy
     import numpy as np
@@ -94,10 +114,10 @@ def main(argv=None):
     report.append("")
     with open(os.path.join(out, "demo_report.md"), "w") as fh:
         fh.write("\n".join(report))
-    print("\n".join(report))
     del ref_s
     if not np.isfinite(m.image).all():
         raise SystemExit("demo.py: error: the render holds NaN or infinity")
+    return out, report, pictures
 
 
 if __name__ == "__main__":
