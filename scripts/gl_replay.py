@@ -165,7 +165,7 @@ def main(argv=None):
     image = replay(doc, scene_draws(bpy.context.scene, doc), int(width), int(height), info)
     write_image(os.path.abspath(args.output), image)
     print(f"gl_replay.py: wrote {args.output} ({info.get('GL_RENDERER')}, "
-          f"{info.get('GL_VERSION')}, {info.get('platform')})")
+          f"{info.get('GL_VERSION')}, {info.get('platform')}, PyOpenGL {info.get('PyOpenGL')})")
 
 
 if __name__ == "__main__":
