@@ -32,7 +32,7 @@ KEY = "classic_shading_bake_key"
 
 def needs_bake(material) -> bool:
     cs = material.classic_shading
-    return cs.use and (cs.mode in ("gouraud", "flat") or cs.vertex_normals != "BLENDER")
+    return cs.use and (cs.mode in ("GOURAUD", "FLAT") or cs.vertex_normals != "BLENDER")
 
 
 def _slot_materials(obj):
@@ -203,7 +203,7 @@ def prepare(obj, gathered, depsgraph):
     evaluated = obj.evaluated_get(depsgraph)
     mesh = evaluated.data
     if classic and len({m.name for m in classic}) == 1 and \
-            classic[0].classic_shading.mode == "gouraud" and \
+            classic[0].classic_shading.mode == "GOURAUD" and \
             classic[0].classic_shading.vertex_normals == "BLENDER" and \
             getattr(mesh, "normals_domain", None) == "POINT":
         base = obj.data
@@ -251,11 +251,11 @@ def plan(obj, gathered, depsgraph, arrays=None):
         return normals_by[method]
 
     gouraud_slots = [i for i, m in enumerate(mats) if m is not None and m.name in classic
-                     and m.classic_shading.mode == "gouraud"]
+                     and m.classic_shading.mode == "GOURAUD"]
     if gouraud_slots:
         _plan_gouraud(bake, arrays, state, mats, gouraud_slots, corner_slot, corner_normals, M)
     flat_slots = [i for i, m in enumerate(mats) if m is not None and m.name in classic
-                  and m.classic_shading.mode == "flat"]
+                  and m.classic_shading.mode == "FLAT"]
     if flat_slots:
         F = len(arrays.poly.loop_start)
         points, normals = np.zeros((F, 3)), np.zeros((F, 3))
@@ -267,7 +267,7 @@ def plan(obj, gathered, depsgraph, arrays=None):
         bake.add(FACE_POINT, "FLOAT_VECTOR", "FACE", points)
         bake.add(FACE_NORMAL, "FLOAT_VECTOR", "FACE", normals)
     pixel_slots = [i for i, m in enumerate(mats) if m is not None and m.name in classic
-                   and m.classic_shading.mode == "pixel"
+                   and m.classic_shading.mode == "PIXEL"
                    and m.classic_shading.vertex_normals != "BLENDER"]
     if pixel_slots:
         C = len(arrays.poly.corner_vert)

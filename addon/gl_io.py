@@ -164,7 +164,8 @@ def apply_document(scene, doc, replace_lights=False):
         cs.use = True
         for k in ("ambient", "diffuse", "specular", "emission"):
             setattr(cs, k, e[k])
-        cs.shininess, cs.specular_model, cs.mode = e["shininess"], e["specular_model"], e["mode"]
+        cs.shininess, cs.specular_model, cs.mode = \
+            e["shininess"], e["specular_model"], e["mode"].upper()  # "flat" -> FLAT
         if e.get("_mode_from_shade_model") and e["mode"] == "flat":
             cs.flat_rule = "PROVOKING"  # a GL program's FLAT: the provoking vertex
     lm, cs = doc["light_model"], scene.classic_shading

@@ -19,22 +19,24 @@ class EXPORT_SCENE_OT_classic_gl_lighting(bpy.types.Operator, ExportHelper):
 
     filename_ext = ".json"
     filter_glob: StringProperty(default="*.json;*.c;*.glsl", options={"HIDDEN"})
-    form: EnumProperty(name="Form", default="json", items=[
-        ("json", "JSON", "The reference form (classic-shading.gl-lighting, version 1)"),
-        ("c", "C", "A compilable C function of glLight/glMaterial/glLightModel calls"),
-        ("glsl", "GLSL", "GLSL constants of the same numbers and an emulation function")])
-    frame: EnumProperty(name="Frame", default="world", items=[
-        ("world", "World", "Positions in world space; load the view matrix before them"),
-        ("eye", "Eye", "Positions in eye (camera) space; load the identity before them")])
-    axes: EnumProperty(name="Axes", default="blender", items=[
-        ("blender", "Blender (Z up)", "Keep Blender's axes"),
-        ("gl", "OpenGL (Y up)", "Convert to Y up: (x, y, z) -> (x, z, -y)")])
+    # Blender's identifiers are upper case; the export takes the file format's lower-case
+    # names (form "json", frame "world", axes "gl"), as scripts/export_gl.py's options do.
+    form: EnumProperty(name="Form", default="JSON", items=[
+        ("JSON", "JSON", "The reference form (classic-shading.gl-lighting, version 1)", 0),
+        ("C", "C", "A compilable C function of glLight/glMaterial/glLightModel calls", 1),
+        ("GLSL", "GLSL", "GLSL constants of the same numbers and an emulation function", 2)])
+    frame: EnumProperty(name="Frame", default="WORLD", items=[
+        ("WORLD", "World", "Positions in world space; load the view matrix before them", 0),
+        ("EYE", "Eye", "Positions in eye (camera) space; load the identity before them", 1)])
+    axes: EnumProperty(name="Axes", default="BLENDER", items=[
+        ("BLENDER", "Blender (Z up)", "Keep Blender's axes", 0),
+        ("GL", "OpenGL (Y up)", "Convert to Y up: (x, y, z) -> (x, z, -y)", 1)])
     keep_strongest: BoolProperty(
         name="Keep 8 Strongest", default=False,
         description="C form: with more than 8 lights, keep the 8 strongest (else refuse)")
 
     def check(self, context):
-        ext = gl_io.EXTENSIONS[self.form]
+        ext = gl_io.EXTENSIONS[self.form.lower()]
         self.filename_ext = ext
         root, old = os.path.splitext(self.filepath)
         if old.lower() in gl_io.EXTENSIONS.values() and old.lower() != ext:
@@ -44,8 +46,8 @@ class EXPORT_SCENE_OT_classic_gl_lighting(bpy.types.Operator, ExportHelper):
 
     def execute(self, context):
         try:
-            doc = gl_io.export_file(context.scene, self.filepath, form=self.form,
-                                    frame=self.frame, axes=self.axes,
+            doc = gl_io.export_file(context.scene, self.filepath, form=self.form.lower(),
+                                    frame=self.frame.lower(), axes=self.axes.lower(),
                                     keep_strongest=self.keep_strongest,
                                     view_layer=context.view_layer)
         except (StateError, OSError) as exc:

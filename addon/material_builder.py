@@ -256,7 +256,7 @@ def build_material_tree(mat, gathered, version, full=False):
     sources = DrivenSources(gathered)
     B = NodeBackend(tree, sources=sources, full=full, version=version)
     two_side = state.light_model.two_side
-    if material.mode == "gouraud":
+    if material.mode == "GOURAUD":
         color = _gouraud_color(B, state)
         note = B.node("NodeFrame", label=GOURAUD_LABEL)
         note.label_size = 12
@@ -264,7 +264,7 @@ def build_material_tree(mat, gathered, version, full=False):
         note.shrink = False
         note.width, note.height = 420.0, 160.0
     else:
-        if material.mode == "flat":
+        if material.mode == "FLAT":
             surface = _flat_surface(B, sources, two_side, state.light_model.local_viewer)
         elif material.vertex_normals != "BLENDER":
             surface = _attribute_normal_surface(B, two_side)

@@ -11,10 +11,10 @@ class ClassicShadingPreferences(bpy.types.AddonPreferences):
     bl_idname = ROOT
 
     default_mode: EnumProperty(
-        name="Default Shading", default="pixel",
+        name="Default Shading", default="PIXEL",
         description="The mode a material starts in when it is made classic",
-        items=[("pixel", "Per-Pixel (Phong)", ""), ("gouraud", "Gouraud", ""),
-               ("flat", "Flat", "")])
+        items=[("PIXEL", "Per-Pixel (Phong)", "", 0), ("GOURAUD", "Gouraud", "", 1),
+               ("FLAT", "Flat", "", 2)])  # numbered as the material's mode (userpref.blend)
     auto_refresh: BoolProperty(
         name="Automatic Re-Bake", default=True,
         description="Regenerate classic trees and re-bake Gouraud and flat lighting when the "
@@ -29,7 +29,7 @@ class ClassicShadingPreferences(bpy.types.AddonPreferences):
 
 
 class _Defaults:
-    default_mode = "pixel"
+    default_mode = "PIXEL"
     auto_refresh = True
 
 

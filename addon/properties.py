@@ -3,6 +3,11 @@
 Defaults are OpenGL's own (GL_LIGHT0 for lights, glMaterial's for materials, glLightModel's
 for the scene); where and how a light shines comes from the Blender light itself (its type,
 transform and spot size), so the viewport shows what the equation uses.
+
+Every enum item has an explicit number: a file stores an enum as that number, so a file
+saved by an older version keeps its meaning as long as the numbers stay (0.1.0 named the
+modes 'pixel', 'gouraud', 'flat', numbers 0, 1, 2, now PIXEL, GOURAUD, FLAT). Never renumber
+or reuse a number; add new items at new numbers.
 """
 
 import bpy
@@ -65,29 +70,32 @@ class ClassicMaterialSettings(bpy.types.PropertyGroup):
         description="GL_SHININESS n_shiny: the specular exponent (OpenGL accepts 0..128)")
     specular_model: EnumProperty(
         name="Specular", default="BLINN_PHONG", update=_changed,
-        items=[("BLINN_PHONG", "Blinn-Phong (OpenGL)", "(n.h)^n_shiny, as fixed-function OpenGL"),
-               ("PHONG", "Phong (course)", "(v.r)^n_shiny, the course's Phong lighting")])
+        items=[("BLINN_PHONG", "Blinn-Phong (OpenGL)", "(n.h)^n_shiny, as fixed-function OpenGL",
+                0),
+               ("PHONG", "Phong (course)", "(v.r)^n_shiny, the course's Phong lighting", 1)])
     full_tree: BoolProperty(
         name="Show Every Term", default=False, update=_changed,
         description="Keep every term in the generated tree, even those that add nothing "
                     "(for teaching); the result is the same, the tree larger and slower")
     mode: EnumProperty(
-        name="Shading", default="pixel", update=_changed,
-        items=[("pixel", "Per-Pixel (Phong)", "Interpolated normals, lit at every sample"),
-               ("gouraud", "Gouraud", "Lit per vertex, colours interpolated"),
-               ("flat", "Flat", "Lit once per polygon")])
+        name="Shading", default="PIXEL", update=_changed,
+        items=[("PIXEL", "Per-Pixel (Phong)", "Interpolated normals, lit at every sample", 0),
+               ("GOURAUD", "Gouraud", "Lit per vertex, colours interpolated", 1),
+               ("FLAT", "Flat", "Lit once per polygon", 2)])
     flat_rule: EnumProperty(
         name="Flat Rule", default="CENTER", update=_changed,
-        items=[("CENTER", "Polygon Centre", "Lit at the polygon's centre with its facet normal"),
+        items=[("CENTER", "Polygon Centre", "Lit at the polygon's centre with its facet normal",
+                0),
                ("PROVOKING", "OpenGL Provoking Vertex",
                 "The lit colour of the polygon's last vertex, with that vertex's normal, "
-                "as glShadeModel(GL_FLAT) does for triangles and quads")])
+                "as glShadeModel(GL_FLAT) does for triangles and quads", 1)])
     vertex_normals: EnumProperty(
         name="Vertex Normals", default="BLENDER", update=_changed,
-        items=[("BLENDER", "Blender's", "The mesh's own normals, custom split normals included"),
-               ("AVERAGE", "Average", "Plain average of the facet normals around a vertex"),
-               ("AREA", "Area-Weighted", "Facet normals weighted by the facets' areas"),
-               ("ANGLE", "Angle-Weighted", "Facet normals weighted by the corner angles")])
+        items=[("BLENDER", "Blender's", "The mesh's own normals, custom split normals included",
+                0),
+               ("AVERAGE", "Average", "Plain average of the facet normals around a vertex", 1),
+               ("AREA", "Area-Weighted", "Facet normals weighted by the facets' areas", 2),
+               ("ANGLE", "Angle-Weighted", "Facet normals weighted by the corner angles", 3)])
 
 
 class ClassicSceneSettings(bpy.types.PropertyGroup):
@@ -104,9 +112,9 @@ class ClassicSceneSettings(bpy.types.PropertyGroup):
         description="GL_LIGHT_MODEL_TWO_SIDE: back faces are lit with the reversed normal")
     color_control: EnumProperty(
         name="Colour Control", default="SINGLE_COLOR", update=_changed,
-        items=[("SINGLE_COLOR", "Single Colour", "GL_SINGLE_COLOR"),
+        items=[("SINGLE_COLOR", "Single Colour", "GL_SINGLE_COLOR", 0),
                ("SEPARATE_SPECULAR_COLOR", "Separate Specular",
-                "GL_SEPARATE_SPECULAR_COLOR: the specular sum is clamped on its own")])
+                "GL_SEPARATE_SPECULAR_COLOR: the specular sum is clamped on its own", 1)])
     clamp: BoolProperty(
         name="Clamp", default=True, update=_changed,
         description="Clamp colours to [0, 1] as fixed-function OpenGL does (off: HDR)")

@@ -62,7 +62,7 @@ class CLASSIC_SHADING_PT_material(bpy.types.Panel):
         layout.use_property_split = True
         layout.active = cs.use
         layout.prop(cs, "mode")
-        if cs.mode == "flat":
+        if cs.mode == "FLAT":
             layout.prop(cs, "flat_rule")
         layout.prop(cs, "vertex_normals")
         col = layout.column()
@@ -162,7 +162,7 @@ class CLASSIC_SHADING_PT_sidebar(bpy.types.Panel):
             sub = row.row(align=True)
             sub.active = mcs.use
             sub.prop(mcs, "mode", text="")
-            if mcs.use and mcs.mode in ("gouraud", "flat"):
+            if mcs.use and mcs.mode in ("GOURAUD", "FLAT"):
                 stale = [o.name for o in users[name] if o.type == "MESH" and
                          bake.KEY not in o]
                 other = [o.name for o in users[name] if o.type != "MESH"]

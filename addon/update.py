@@ -73,7 +73,7 @@ def update_materials(scene, targets=None, view_layer=None, warnings=None):
     with live.suspended():
         for mat in changed:  # made classic now: in the preferred mode, unless one was chosen
             mat.classic_shading.use = True
-            if mat.classic_shading.mode == "pixel":
+            if mat.classic_shading.mode == "PIXEL":
                 mat.classic_shading.mode = preferences.get().default_mode
         try:
             gathered = gather_mod.gather(scene, view_layer, materials=mats)  # validates

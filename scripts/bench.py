@@ -303,7 +303,7 @@ def build_scene(side):
     scenes.clear()
     scene = bpy.context.scene
     scenes.add_camera(location=(0.0, -3.0, 5.0), rotation=(math.radians(30), 0.0, 0.0))
-    mat = scenes.add_material("Bench", use=True, mode="gouraud",
+    mat = scenes.add_material("Bench", use=True, mode="GOURAUD",
                               ambient=(0.2, 0.2, 0.2, 1.0), diffuse=(0.7, 0.5, 0.3, 1.0),
                               specular=(0.6, 0.6, 0.6, 1.0), shininess=30.0)
     lights = []
@@ -531,7 +531,7 @@ class Bench:
         mesh = obj.data
         V, n = len(mesh.vertices), self.args.cycles_repeat
         ours, domain = read_colors(mesh, self.bake_mod.GOURAUD)  # section 1's last bake
-        mat.classic_shading.mode = "pixel"
+        mat.classic_shading.mode = "PIXEL"
         log("section 2: the per-pixel tree (update_materials operator)")
         bpy.ops.classic_shading.update_materials()  # no bake: pixel mode needs none
         self.render_setup.configure(scene, "cycles", None, 1, exr=True)
@@ -577,7 +577,7 @@ class Bench:
             theirs = theirs[corner_vert]
         diff = np.abs(ours[:, :3] - theirs[:, :3])
         mesh.attributes.remove(mesh.attributes[CYCLES_ATTRIBUTE])
-        mat.classic_shading.mode = "gouraud"  # what the bake path reads (tree left stale)
+        mat.classic_shading.mode = "GOURAUD"  # what the bake path reads (tree left stale)
         ours_s, ours_cpu = self.main_cell[0], self.main_cell[3]
         runs = f"{n} run" if n == 1 else f"median of {n} runs"
         why = " (not --repeat: one run takes tens of seconds; --cycles-repeat N for more)" \
@@ -601,7 +601,7 @@ class Bench:
         ]
         return ["## 2. Cycles' own bake of the per-pixel tree, same mesh", "",
                 "`bpy.ops.object.bake(type='EMIT', target='VERTEX_COLORS')` of the classic "
-                "per-pixel (mode \"pixel\") emission tree into a FLOAT_COLOR point attribute: "
+                "per-pixel (mode PIXEL) emission tree into a FLOAT_COLOR point attribute: "
                 "Cycles, CPU, 1 sample, the object selected and active, the attribute active. "
                 "Cycles shades every corner at its vertex, where the per-pixel tree gives "
                 "the Gouraud colour of the vertex up to float32 (both clamped). Cycles "

@@ -184,7 +184,7 @@ def flat_gouraud_pixel(out_dir):
     scenes.add_light("Light", "POINT", _light_for_highlight_at(vertex, vertex, camera, 6.0))
     scene.classic_shading.local_viewer = True
     panels = []
-    for mode in ("flat", "gouraud", "pixel"):
+    for mode in ("FLAT", "GOURAUD", "PIXEL"):
         _set_mode([mat], mode)
         panels.append(_render(scene, size))
     name = "flat_gouraud_pixel.png"
@@ -217,7 +217,7 @@ def highlight_missed(out_dir):
     scenes.add_light("Light", "POINT", light, quadratic_attenuation=0.2)
     scene.classic_shading.local_viewer = True
     panels = []
-    for cuts, mode in ((1, "gouraud"), (2, "gouraud"), (1, "pixel")):
+    for cuts, mode in ((1, "GOURAUD"), (2, "GOURAUD"), (1, "PIXEL")):
         for obj in [o for o in scene.objects if o.type == "MESH"]:
             bpy.data.objects.remove(obj)
         scenes.add_grid("Square", size=4.0, cuts=cuts, material=mat)
@@ -258,7 +258,7 @@ def mach_bands(out_dir):
     angles = [math.pi / segments + 2 * math.pi * i / segments for i in range(segments)]
     marks = [(math.cos(a) / scale + 0.5) * w for a in angles if math.sin(a) < 0]
     columns = []
-    for mode in ("flat", "gouraud", "pixel"):
+    for mode in ("FLAT", "GOURAUD", "PIXEL"):
         _set_mode([mat], mode)
         rgba = _render_rgba(scene, size)
         img = rgba[..., :3] + (1.0 - rgba[..., 3:4]) * BACKGROUND
@@ -290,7 +290,7 @@ def perspective_vs_affine(out_dir):
     scene = bpy_scene()
     scenes.add_camera(location=(0.0, -3.8, 1.5), rotation=(math.radians(71), 0.0, 0.0),
                       lens=26.0, resolution=size)
-    mat = scenes.add_material("Floor", use=True, mode="gouraud", ambient=(0.0, 0.0, 0.0, 1.0),
+    mat = scenes.add_material("Floor", use=True, mode="GOURAUD", ambient=(0.0, 0.0, 0.0, 1.0),
                               diffuse=(1.0, 1.0, 1.0, 1.0), specular=(0.0, 0.0, 0.0, 1.0))
     # 4 wide, 10 deep
     verts = [(-2.0, -1.0, 0.0), (2.0, -1.0, 0.0), (2.0, 9.0, 0.0), (-2.0, 9.0, 0.0)]
@@ -364,7 +364,7 @@ def vertex_normals(out_dir):
     scene = bpy_scene()
     scenes.add_camera(location=(0.0, -7.5, 5.0), rotation=(math.radians(58), 0.0, 0.0),
                       lens=82.0, resolution=size)
-    mat = scenes.add_material("Shiny", use=True, mode="pixel", ambient=(0.2, 0.2, 0.2, 1.0),
+    mat = scenes.add_material("Shiny", use=True, mode="PIXEL", ambient=(0.2, 0.2, 0.2, 1.0),
                               diffuse=(0.3, 0.65, 0.3, 1.0), specular=(0.8, 0.8, 0.8, 1.0),
                               shininess=20.0)
     cylinder = scenes.add_cylinder("Cylinder", radius=1.0, depth=2.4, segments=8,

@@ -63,7 +63,7 @@ def main(argv=None):
         if args.mode:
             for mat in bpy.data.materials:
                 if mat.classic_shading.use and mat.library is None:
-                    mat.classic_shading.mode = args.mode
+                    mat.classic_shading.mode = args.mode.upper()  # pixel -> PIXEL
         done = update.update_materials(scene)
     except StateError as exc:
         raise SystemExit(f"render.py: error: {exc}") from None

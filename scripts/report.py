@@ -355,7 +355,7 @@ class Row:
 def measure_point(scene, spec, engine, mode, level, triangles, spp, repeat, refs, path):
     import bpy
 
-    bpy.data.materials["Surface"].classic_shading.mode = mode
+    bpy.data.materials["Surface"].classic_shading.mode = mode.upper()  # rows say "pixel"
     ideal, peak, radius = refs[1 if spp == 1 else "area"]
     image, b, r = run_once(scene, engine, spp, path)  # warm-up: shader compiles, caches
     first = b + r

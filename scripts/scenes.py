@@ -157,7 +157,7 @@ def demo_scene(resolution=(480, 270)):
     return scene
 
 
-def coarse_sphere_scene(mode="gouraud", resolution=(128, 128), segments=16, rings=8,
+def coarse_sphere_scene(mode="GOURAUD", resolution=(128, 128), segments=16, rings=8,
                         **material):
     """A coarse smooth sphere under one light of each type, in ``mode``."""
     scene = three_lights_scene(resolution)

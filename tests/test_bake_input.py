@@ -18,7 +18,7 @@ def attribute_values(mesh, name):
 def gouraud_scene(bpy):
     scenes.three_lights_scene()
     mat = bpy.data.materials["Shiny"]
-    mat.classic_shading.mode = "gouraud"
+    mat.classic_shading.mode = "GOURAUD"
     return mat
 
 
@@ -31,7 +31,7 @@ def new_mesh_object(bpy, name, verts, faces, mat):
     return obj
 
 
-@pytest.mark.parametrize("mode", ["gouraud", "flat"])
+@pytest.mark.parametrize("mode", ["GOURAUD", "FLAT"])
 def test_zero_area_faces_loose_vertices_and_no_faces(bpy_clean, mode):
     bpy = bpy_clean
     mat = gouraud_scene(bpy)

@@ -281,7 +281,7 @@ def test_match_cycles_renders_as_cycles_diffuse(bpy_clean, kind):
     cycles = measure.render_exr(scene, engine="cycles", samples=SAMPLES)
     assert not mat.classic_shading.use
     bpy.ops.classic_shading.convert_scene(convention="CYCLES")
-    assert mat.classic_shading.use and mat.classic_shading.mode == "pixel"
+    assert mat.classic_shading.use and mat.classic_shading.mode == "PIXEL"
     classic = measure.render_exr(scene, engine="cycles", samples=SAMPLES)
     covered = (cycles[..., 3] > 0.999) & (classic[..., 3] > 0.999)
     assert covered.sum() >= 18 * 18

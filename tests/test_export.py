@@ -169,6 +169,21 @@ def test_failed_export_writes_nothing(three, bpy_clean, tmp_path):
     assert os.listdir(tmp_path) == ["state.json"]
 
 
+@pytest.mark.parametrize("form, frame, axes", [("JSON", "WORLD", "BLENDER"), ("C", "EYE", "GL"),
+                                              ("GLSL", "WORLD", "GL")])
+def test_export_operator_writes_what_its_options_name(three, bpy_clean, tmp_path, form, frame,
+                                                      axes):
+    """Blender's identifiers are upper case, the file format's (and export_gl.py's) lower."""
+    path = tmp_path / f"state{gl_io.EXTENSIONS[form.lower()]}"
+    assert bpy_clean.ops.export_scene.classic_gl_lighting(
+        filepath=str(path), form=form, frame=frame, axes=axes) == {"FINISHED"}
+    text, doc = gl_io.export_text(three, form.lower(), frame.lower(), axes.lower())
+    assert (doc["frame"], doc["axes"]) == (frame.lower(), axes.lower())
+    written = path.read_text()
+    strip = [ln for ln in text.splitlines() if "generator" not in ln]
+    assert [ln for ln in written.splitlines() if "generator" not in ln] == strip
+
+
 def _numbers(doc, path=""):
     if isinstance(doc, dict):
         for k, v in doc.items():
@@ -232,7 +247,7 @@ def test_round_trip_of_a_hand_written_file(bpy_clean, tmp_path):
     scene = bpy_clean.context.scene
     assert sorted(o.name for o in scene.objects if o.type == "LIGHT") == ["Key", "Sky"]
     mat = bpy_clean.data.materials["Shiny"].classic_shading
-    assert (mat.mode, mat.flat_rule) == ("flat", "PROVOKING")  # a GL program's GL_FLAT
+    assert (mat.mode, mat.flat_rule) == ("FLAT", "PROVOKING")  # a GL program's GL_FLAT
     out = export(scene, axes="gl")
     lights = {e["name"]: e for e in out["lights"]}
     for e in doc["lights"]:

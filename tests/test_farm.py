@@ -69,20 +69,20 @@ def animated_scene(bpy, mode):
 def error(bpy, scene, image, frame, mode):
     scene.frame_set(frame)
     ref = measure.reference_of(scene)
-    mask = (ref.triangle_interior() if mode != "pixel" else ref.interior()) & \
+    mask = (ref.triangle_interior() if mode != "PIXEL" else ref.interior()) & \
         (image[..., 3] > 0.999)
     assert mask.sum() > 500
     return float(np.abs(image[..., :3] - ref.color)[mask].max())
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("mode", ["pixel", "flat"])
+@pytest.mark.parametrize("mode", ["PIXEL", "FLAT"])
 def test_without_the_extension_frames_follow_the_lights(bpy_clean, tmp_path, mode):
     bpy = bpy_clean
     scene = animated_scene(bpy, mode)
     blend = tmp_path / "farm.blend"
     bpy.ops.wm.save_as_mainfile(filepath=str(blend))
-    tol = 3e-4 if mode == "pixel" else 1e-4
+    tol = 3e-4 if mode == "PIXEL" else 1e-4
     seen = []
     for frame, autoexec in ((1, False), (2, False), (3, False), (2, True)):
         out = tmp_path / f"f{frame}_{int(autoexec)}.exr"
@@ -100,7 +100,7 @@ def test_without_the_extension_frames_follow_the_lights(bpy_clean, tmp_path, mod
 @pytest.mark.slow
 def test_gouraud_rebakes_per_frame_with_the_extension(bpy_clean, tmp_path):
     bpy = bpy_clean
-    scene = animated_scene(bpy, "gouraud")
+    scene = animated_scene(bpy, "GOURAUD")
     tree = bpy.data.materials["Shiny"].node_tree
     note = next(n for n in tree.nodes if n.bl_idname == "NodeFrame" and n.label == GOURAUD_LABEL)
     assert note.text.as_string() == GOURAUD_NOTE and "Without it" in GOURAUD_NOTE
@@ -110,18 +110,18 @@ def test_gouraud_rebakes_per_frame_with_the_extension(bpy_clean, tmp_path):
     for frame in (1, 3):
         out = tmp_path / f"g{frame}.exr"
         run_frame(blend, frame, out, extension=True)
-        err = error(bpy, scene, measure.read_exr(out), frame, "gouraud")
+        err = error(bpy, scene, measure.read_exr(out), frame, "GOURAUD")
         print(f"\nGouraud, extension present, fresh process, frame {frame}: max error {err:.3g}")
         assert err <= 1e-4
     # blender -b -a: one process renders every frame
     run_frame(blend, "all", tmp_path / "anim_####", extension=True)
     for frame in (1, 2, 3):
         image = measure.read_exr(tmp_path / f"anim_{frame:04d}.exr")
-        err = error(bpy, scene, image, frame, "gouraud")
+        err = error(bpy, scene, image, frame, "GOURAUD")
         print(f"Gouraud, animation render, frame {frame}: max error {err:.3g}")
         assert err <= 1e-4
     # without the extension the colours stay as baked (frame 1): said in the tree's note
     out = tmp_path / "absent3.exr"
     run_frame(blend, 3, out, extension=False)
     stale = measure.read_exr(out)
-    assert error(bpy, scene, stale, 1, "gouraud") <= 1e-4
+    assert error(bpy, scene, stale, 1, "GOURAUD") <= 1e-4

@@ -36,7 +36,7 @@ def check(scene, label, tol=TOL):
 
 @pytest.mark.parametrize("clamp", [True, False])
 def test_gouraud_clamped_and_hdr(bpy_clean, clamp):
-    scene = scenes.coarse_sphere_scene("gouraud")
+    scene = scenes.coarse_sphere_scene("GOURAUD")
     scene.classic_shading.clamp = clamp
     bpy_clean.data.lights["Point"].classic_shading.diffuse = (2.5, 2.0, 1.5, 1.0)
     bpy_clean.ops.classic_shading.update_materials()
@@ -47,7 +47,7 @@ def test_gouraud_clamped_and_hdr(bpy_clean, clamp):
 
 @pytest.mark.parametrize("rule", ["CENTER", "PROVOKING"])
 def test_flat_both_rules_one_colour_per_polygon(bpy_clean, rule):
-    scene = scenes.coarse_sphere_scene("flat", flat_rule=rule)
+    scene = scenes.coarse_sphere_scene("FLAT", flat_rule=rule)
     bpy_clean.ops.classic_shading.update_materials()
     m = check(scene, f"flat, {rule}")
     # every polygon's pixels carry one colour: the spread inside each polygon, measured
@@ -68,7 +68,7 @@ def test_flat_both_rules_one_colour_per_polygon(bpy_clean, rule):
 
 
 def test_flat_rules_differ(bpy_clean):
-    scene = scenes.coarse_sphere_scene("flat")
+    scene = scenes.coarse_sphere_scene("FLAT")
     centre = measure.reference_of(scene).color
     scene.objects["Sphere"].material_slots[0].material.classic_shading.flat_rule = "PROVOKING"
     provoking = measure.reference_of(scene).color
@@ -76,7 +76,7 @@ def test_flat_rules_differ(bpy_clean):
 
 
 def test_gouraud_follows_lights_camera_and_mesh_by_itself(bpy_clean):
-    scene = scenes.coarse_sphere_scene("gouraud")
+    scene = scenes.coarse_sphere_scene("GOURAUD")
     bpy_clean.ops.classic_shading.update_materials()
     check(scene, "Gouraud before")
     objs = bpy_clean.data.objects
@@ -95,7 +95,7 @@ def test_gouraud_follows_lights_camera_and_mesh_by_itself(bpy_clean):
 
 @pytest.mark.parametrize("two_side, separate", [(True, False), (False, True), (True, True)])
 def test_gouraud_two_sided_and_separate_specular(bpy_clean, two_side, separate):
-    scene = scenes.coarse_sphere_scene("gouraud")
+    scene = scenes.coarse_sphere_scene("GOURAUD")
     scene.classic_shading.two_side = two_side
     scene.classic_shading.color_control = \
         "SEPARATE_SPECULAR_COLOR" if separate else "SINGLE_COLOR"
@@ -105,7 +105,7 @@ def test_gouraud_two_sided_and_separate_specular(bpy_clean, two_side, separate):
 
 
 def test_user_colour_attributes_are_kept(bpy_clean):
-    scene = scenes.coarse_sphere_scene("gouraud")
+    scene = scenes.coarse_sphere_scene("GOURAUD")
     mesh = bpy_clean.data.objects["Sphere"].data
     mine = mesh.color_attributes.new("Paint", "FLOAT_COLOR", "POINT")
     mine.data.foreach_set("color", np.full(len(mesh.vertices) * 4, 0.25, np.float32))
@@ -120,7 +120,7 @@ def test_user_colour_attributes_are_kept(bpy_clean):
 
 
 def test_a_user_attribute_with_our_name_is_not_overwritten(bpy_clean):
-    scenes.coarse_sphere_scene("gouraud")
+    scenes.coarse_sphere_scene("GOURAUD")
     mesh = bpy_clean.data.objects["Sphere"].data
     mesh.attributes.new(bake.GOURAUD, "FLOAT", "POINT")
     with pytest.raises(RuntimeError, match="Sphere: attribute = 'classic_shading_gouraud'"):
@@ -129,7 +129,7 @@ def test_a_user_attribute_with_our_name_is_not_overwritten(bpy_clean):
 
 
 @pytest.mark.parametrize("method", ["AVERAGE", "AREA", "ANGLE"])
-@pytest.mark.parametrize("mode", ["pixel", "gouraud"])
+@pytest.mark.parametrize("mode", ["PIXEL", "GOURAUD"])
 def test_recomputed_vertex_normals_match_the_reference(bpy_clean, method, mode):
     scene = scenes.coarse_sphere_scene(mode, vertex_normals=method)
     # squash the sphere unevenly so that the three recipes give different normals
@@ -142,24 +142,24 @@ def test_recomputed_vertex_normals_match_the_reference(bpy_clean, method, mode):
     mesh.update()
     bpy_clean.ops.classic_shading.update_materials()
     m = measure.measure(scene, "cycles")
-    mask = m.off_edges if mode == "gouraud" else m.interior
+    mask = m.off_edges if mode == "GOURAUD" else m.interior
     f = figures(m.image, m.reference.color, mask)
     print(f"\n{mode} with {method} vertex normals: {f}")
-    assert f.max_abs <= (TOL if mode == "gouraud" else 3e-4)
+    assert f.max_abs <= (TOL if mode == "GOURAUD" else 3e-4)
 
 
 def test_render_py_mode_override(bpy_clean, tmp_path):
     import subprocess
     import sys
 
-    scene = scenes.coarse_sphere_scene("pixel")
+    scene = scenes.coarse_sphere_scene("PIXEL")
     bpy_clean.ops.classic_shading.update_materials()
     blend = tmp_path / "s.blend"
     bpy_clean.ops.wm.save_as_mainfile(filepath=str(blend))
     script = str(__import__("pathlib").Path(__file__).parents[1] / "scripts" / "render.py")
-    for mode in ("flat", "gouraud"):
+    for mode in ("FLAT", "GOURAUD"):
         out = tmp_path / f"{mode}.exr"
-        r = subprocess.run([sys.executable, script, str(blend), "--mode", mode, "--output",
+        r = subprocess.run([sys.executable, script, str(blend), "--mode", mode.lower(), "--output",
                             str(out)], capture_output=True, text=True, timeout=300)
         assert r.returncode == 0, r.stderr[-2000:]
         img = measure.read_exr(out)

@@ -172,7 +172,7 @@ def states(draw):
         lights.append(light)
     materials = [Material(f"M{i}", diffuse=draw(good_rgba), specular=draw(good_rgba),
                           shininess=draw(st.floats(0, 1e7)),
-                          mode=draw(st.sampled_from(["flat", "gouraud", "pixel"])),
+                          mode=draw(st.sampled_from(["FLAT", "GOURAUD", "PIXEL"])),
                           specular_model=draw(st.sampled_from(["PHONG", "BLINN_PHONG"])))
                  for i in range(draw(st.integers(0, 3)))]
     model = LightModel(ambient=draw(good_rgba), local_viewer=draw(st.booleans()),

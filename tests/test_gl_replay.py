@@ -61,7 +61,7 @@ CASES = {
 }
 
 
-@pytest.mark.parametrize("mode", ["gouraud", "flat"])
+@pytest.mark.parametrize("mode", ["GOURAUD", "FLAT"])
 @pytest.mark.parametrize("case", list(CASES))
 def test_blender_equals_opengl(bpy_clean, mode, case):
     scene = lit_scene(mode, **CASES[case])
@@ -70,7 +70,7 @@ def test_blender_equals_opengl(bpy_clean, mode, case):
 
 
 def test_spot_cone_edge_and_attenuation(bpy_clean):
-    scene = lit_scene("gouraud")
+    scene = lit_scene("GOURAUD")
     bpy = bpy_clean
     for name in ("Sun", "Point"):
         bpy.data.objects.remove(bpy.data.objects[name])
@@ -85,7 +85,7 @@ def test_spot_cone_edge_and_attenuation(bpy_clean):
 
 
 def test_eye_frame_and_gl_axes_replay_the_same(bpy_clean):
-    scene = lit_scene("gouraud")
+    scene = lit_scene("GOURAUD")
     bpy_clean.ops.classic_shading.update_materials()
     world, _, _ = replayed(scene)
     eye, _, _ = replayed(scene, frame="eye", axes="gl")
@@ -108,7 +108,7 @@ def _geometry_file(path, doc, draws):
 
 @pytest.mark.parametrize("frame", ["world", "eye"])
 def test_c_form_draws_what_gl_replay_draws(bpy_clean, tmp_path, frame):
-    scene = lit_scene("gouraud", two_side=True)
+    scene = lit_scene("GOURAUD", two_side=True)
     bpy_clean.ops.classic_shading.update_materials()
     text, _ = gl_io.export_text(scene, form="c", frame=frame)
     (tmp_path / "state.c").write_text(text)
@@ -133,7 +133,7 @@ def test_c_form_draws_what_gl_replay_draws(bpy_clean, tmp_path, frame):
 def test_gl_replay_script(bpy_clean, tmp_path):
     import sys
 
-    scene = lit_scene("flat")
+    scene = lit_scene("FLAT")
     bpy_clean.ops.classic_shading.update_materials()
     blend, state = tmp_path / "s.blend", tmp_path / "s.json"
     bpy_clean.ops.wm.save_as_mainfile(filepath=str(blend))
@@ -152,7 +152,7 @@ def test_gl_replay_script(bpy_clean, tmp_path):
 
 
 @pytest.mark.parametrize("two_side", [False, True])
-@pytest.mark.parametrize("mode", ["gouraud", "flat"])
+@pytest.mark.parametrize("mode", ["GOURAUD", "FLAT"])
 def test_back_faces_in_opengl(bpy_clean, two_side, mode):
     scenes.clear()
     scenes.add_camera(location=(0.0, -4.0, 0.0), resolution=(128, 128))

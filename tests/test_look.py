@@ -23,7 +23,7 @@ def read_png_bytes(bpy, path):
 
 
 @pytest.mark.skipif(not OK, reason=f"no OpenGL: {WHY}")
-@pytest.mark.parametrize("mode", ["gouraud", "flat"])
+@pytest.mark.parametrize("mode", ["GOURAUD", "FLAT"])
 def test_opengl_look_png_matches_opengl_within_one_level(bpy_clean, tmp_path, mode):
     scene = scenes.coarse_sphere_scene(mode, flat_rule="PROVOKING")
     scene.view_settings.view_transform = "Standard"  # what the look must undo

@@ -18,7 +18,7 @@ def _ideal_and_mesh(spec, segments, rings, width=64):
     report.set_surface(spec, segments, rings)
     state = gather.gather(scene).state
     ideal = report.ideal_image(state, "Surface", spec.centre, spec.radii)
-    mesh = measure.reference_of(scene, mode="pixel")
+    mesh = measure.reference_of(scene, mode="PIXEL")
     return ideal, mesh
 
 

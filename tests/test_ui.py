@@ -57,7 +57,7 @@ def test_light_panel(bpy_clean, kind):
 
 def test_material_scene_and_sidebar_panels(bpy_clean):
     bpy = bpy_clean
-    scenes.coarse_sphere_scene("gouraud")
+    scenes.coarse_sphere_scene("GOURAUD")
     text = bpy.data.objects.new("Title", bpy.data.curves.new("Title", "FONT"))
     text.data.materials.append(bpy.data.materials["Shiny"])
     bpy.context.scene.collection.objects.link(text)
@@ -83,4 +83,4 @@ def test_material_scene_and_sidebar_panels(bpy_clean):
 
 def test_preferences_defaults_from_a_checkout(bpy_clean):
     prefs = preferences.get()
-    assert prefs.default_mode == "pixel" and prefs.auto_refresh is True
+    assert prefs.default_mode == "PIXEL" and prefs.auto_refresh is True

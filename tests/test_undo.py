@@ -35,7 +35,7 @@ def scene_with_history(bpy_clean):
     """The scene, with the automatic refresh held back (in background mode it would do the
     operators' work the moment a setting changes, and undo would have nothing to undo)."""
     with live.suspended():
-        scenes.coarse_sphere_scene("gouraud")
+        scenes.coarse_sphere_scene("GOURAUD")
         bpy_clean.ops.ed.undo_push(message="scene built")
         yield bpy_clean
 
@@ -82,6 +82,6 @@ def test_export_changes_nothing(scene_with_history, tmp_path):
     bpy = scene_with_history
     bpy.ops.classic_shading.update_materials()
     before = snapshot(bpy)
-    bpy.ops.export_scene.classic_gl_lighting(filepath=str(tmp_path / "x.c"), form="c")
+    bpy.ops.export_scene.classic_gl_lighting(filepath=str(tmp_path / "x.c"), form="C")
     assert snapshot(bpy) == before
     assert bake.GOURAUD in bpy.data.objects["Sphere"].data.attributes

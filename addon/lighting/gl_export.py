@@ -197,10 +197,10 @@ def _material_entry(m, warnings):
     if m.specular_model == "PHONG":
         warnings.append(f"{m.name}: Phong specular (v.r); fixed-function OpenGL computes "
                         "Blinn-Phong (n.h)")
-    if m.mode == "pixel":
+    if m.mode == "PIXEL":
         warnings.append(f"{m.name}: per-pixel (Phong) shading has no fixed-function form; "
                         "exported as SMOOTH (Gouraud)")
-    if m.mode == "flat" and m.flat_rule == "CENTER":
+    if m.mode == "FLAT" and m.flat_rule == "CENTER":
         warnings.append(f"{m.name}: flat polygons are lit at their centre in Blender; OpenGL's "
                         "FLAT takes the lit colour of each triangle's last vertex")
     if m.vertex_normals != "BLENDER":
@@ -213,9 +213,9 @@ def _material_entry(m, warnings):
         "specular": _floats(m.specular),
         "emission": _floats(m.emission),
         "shininess": _f(m.shininess),
-        "shade_model": "FLAT" if m.mode == "flat" else "SMOOTH",
+        "shade_model": "FLAT" if m.mode == "FLAT" else "SMOOTH",
         "specular_model": m.specular_model,
-        "mode": m.mode,
+        "mode": m.mode.lower(),  # the format's names: "flat", "gouraud", "pixel"
     }
 
 

@@ -4,11 +4,11 @@ It is the ruler for every accuracy figure: a pixel (i, j), counted from the top-
 ray through raster point (i + 0.5, j + 0.5), and the nearest triangle hit is shaded by its
 material's mode, in float64:
 
-- pixel: the barycentric interpolation of the corner normals, lit at the hit (Phong shading);
-- gouraud: the corners lit (clamped like OpenGL, unless the light model is HDR), the colours
+- PIXEL: the barycentric interpolation of the corner normals, lit at the hit (Phong shading);
+- GOURAUD: the corners lit (clamped like OpenGL, unless the light model is HDR), the colours
   interpolated, perspective-correct (barycentric on the 3D triangle, what Blender does) or,
   as a teaching option, affine in screen space (the "swimming colours" artifact);
-- flat: each polygon lit once, at its face point with its face normal (its centre and facet
+- FLAT: each polygon lit once, at its face point with its face normal (its centre and facet
   normal, or OpenGL's provoking vertex).
 """
 
@@ -257,12 +257,12 @@ def render(state: LightingState, meshes: list, full: bool = False,
         material = by_name[names[index]]
         how = mode or material.mode
         sel = mats == index
-        if how == "pixel":
+        if how == "PIXEL":
             surface = Surface(P=P[sel], n=n[sel], v=v[sel], backfacing=backfacing[sel])
             primary, secondary = shade(B, state, material, surface, full=full)
             c = finish(B, primary, secondary, clamp)
             out[sel] = np.broadcast_to(np.asarray(c, dtype=np.float64), (sel.sum(), 3))
-        elif how == "gouraud":
+        elif how == "GOURAUD":
             tris = np.unique(t_hit[sel])
             lit = light_points(state, material, corners[tris].reshape(-1, 3),
                                normals[tris].reshape(-1, 3), dtype=np.float64)
@@ -276,7 +276,7 @@ def render(state: LightingState, meshes: list, full: bool = False,
             lit_px = type(lit)(interp(lit.front), interp(lit.back), interp(lit.specular),
                                interp(lit.back_specular))
             out[sel] = combine(lit_px, backfacing[sel], clamp)
-        elif how == "flat":
+        elif how == "FLAT":
             if face_points is None:
                 raise ValueError("flat shading needs the meshes' face points")
             tris = np.unique(t_hit[sel])

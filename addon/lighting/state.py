@@ -16,7 +16,8 @@ DIRECTIONAL, POINT, SPOT = "DIRECTIONAL", "POINT", "SPOT"
 LIGHT_TYPES = (DIRECTIONAL, POINT, SPOT)
 PHONG, BLINN_PHONG = "PHONG", "BLINN_PHONG"
 SPECULAR_MODELS = (PHONG, BLINN_PHONG)
-SHADING_MODES = ("flat", "gouraud", "pixel")
+FLAT, GOURAUD, PIXEL = "FLAT", "GOURAUD", "PIXEL"  # the file format writes them lower case
+SHADING_MODES = (FLAT, GOURAUD, PIXEL)
 FLAT_RULES = ("CENTER", "PROVOKING")  # the polygon's centre and facet normal, or OpenGL's
 NORMAL_METHODS = ("BLENDER", "AVERAGE", "AREA", "ANGLE")
 SINGLE_COLOR, SEPARATE_SPECULAR_COLOR = "SINGLE_COLOR", "SEPARATE_SPECULAR_COLOR"
@@ -84,7 +85,7 @@ class Material:
     specular: tuple = (0.0, 0.0, 0.0, 1.0)
     shininess: float = 0.0
     specular_model: str = BLINN_PHONG
-    mode: str = "pixel"
+    mode: str = PIXEL
     flat_rule: str = "CENTER"
     vertex_normals: str = "BLENDER"
 
