@@ -6,7 +6,7 @@ Imported lazily, so that ``addon.lighting`` (pure numpy) can be used without Ble
 import importlib
 
 MODULES = ("preferences", "properties", "operators", "io_operators", "ui", "presets", "convert",
-           "live")
+           "node_menu", "live")
 
 
 def _modules():

@@ -33,7 +33,8 @@ SCRIPT = textwrap.dedent('''
             "operators": sorted(dir(bpy.ops.classic_shading)),
             "timer": bool(live and bpy.app.timers.is_registered(live._on_timer)),
             "menus": sum(getattr(f, "__module__", "").startswith(KEY)
-                         for f in bpy.types.TOPBAR_MT_file_export._dyn_ui_initialize()),
+                         for menu in ("TOPBAR_MT_file_export", "NODE_MT_shader_node_add_all")
+                         for f in getattr(bpy.types, menu)._dyn_ui_initialize()),
         }
 
     facts = {"install": sorted(bpy.ops.extensions.package_install_files(
@@ -71,7 +72,7 @@ def test_fifty_enable_disable_cycles_and_a_reload(package, tmp_path):  # noqa: F
                             if ln.startswith("FACTS="))[6:])
     first, last = facts["first"], facts["last"]
     assert first["enabled"] and first["handlers"] == 4 and len(first["props"]) == 3
-    assert first["menus"] == 1 and first["panels"]
+    assert first["menus"] == 2 and first["panels"]  # File > Export, shader editor > Add
     off = {"enabled": False, "handlers": 0, "props": [], "panels": [], "operators": [],
            "timer": False, "menus": 0}
     assert last == off, last

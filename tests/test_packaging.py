@@ -152,6 +152,9 @@ def state():
         "owners": [t for t in ("Scene", "Light", "Material")
                    if hasattr(getattr(bpy.types, t), "classic_shading")],
         "handlers": sorted(m for m in handlers if ours(m)),
+        "menus": sorted(n for n in dir(bpy.types) if n.startswith("NODE_MT_classic_shading")),
+        "add_menu_entries": sorted(f.__module__ for f in getattr(
+            bpy.types.NODE_MT_shader_node_add_all.draw, "_draw_funcs", []) if ours(f.__module__)),
     }
 
 
@@ -172,11 +175,19 @@ facts["foreign_modules"] = sorted(
 
 # The installed code works: node groups (node_groups/) and materials (addon/).
 if facts["enabled"]["enabled"]:
+    # The preferences are found (``from .. import __package__``): a material made classic
+    # starts in the mode they name, not in the checkout's default (PIXEL).
+    prefs_module = sys.modules[key + ".addon.preferences"]
+    facts["preferences_root"] = prefs_module.ROOT
+    facts["preferences_found"] = prefs_module.get() is not prefs_module._Defaults
+    bpy.context.preferences.addons[key].preferences.default_mode = "GOURAUD"
     facts["add_node_groups"] = sorted(bpy.ops.classic_shading.add_node_groups())
     facts["node_groups"] = len(bpy.data.node_groups)
     facts["update_materials"] = sorted(bpy.ops.classic_shading.update_materials(scope="ALL"))
     facts["classic_materials"] = sorted(m.name for m in bpy.data.materials
                                         if m.classic_shading.use)
+    facts["classic_modes"] = sorted({m.classic_shading.mode for m in bpy.data.materials
+                                     if m.classic_shading.use})
     addon_utils.disable(key, default_set=True)
 facts["disabled"] = state()
 print("FACTS=" + json.dumps(facts))
@@ -197,7 +208,8 @@ def test_installs_enables_and_disables(package, tmp_path):
     assert len(lines) == 1, output
     facts = json.loads(lines[0][len("FACTS="):])
     key = "bl_ext.user_default." + EXT_ID
-    idle = {"enabled": False, "operators": [], "owners": [], "handlers": []}
+    idle = {"enabled": False, "operators": [], "owners": [], "handlers": [], "menus": [],
+            "add_menu_entries": []}
 
     assert os.path.realpath(facts["user_resources"]) == os.path.realpath(resources), output
     assert facts["before"] == idle, output
@@ -206,12 +218,15 @@ def test_installs_enables_and_disables(package, tmp_path):
     enabled = facts["enabled"]
     assert enabled["enabled"], output
     assert enabled["operators"] == [
-        "add_headlight", "add_node_groups", "apply_light_preset", "apply_material_preset",
+        "add_headlight", "add_node_group", "add_node_groups", "apply_light_preset",
+        "apply_material_preset",
         "bake_gouraud", "convert_lights", "convert_materials", "convert_scene",
         "light_preset_add", "material_preset_add", "update_materials",
         "export_scene.classic_gl_lighting", "import_scene.classic_gl_lighting"], output
     assert enabled["owners"] == ["Scene", "Light", "Material"], output
     assert enabled["handlers"], output
+    assert enabled["menus"] == ["NODE_MT_classic_shading_add"], output
+    assert enabled["add_menu_entries"] == [key + ".addon.node_menu"], output
     # Loaded from the installed copy under the temporary user folder, not from the checkout.
     installed = os.path.join(os.path.realpath(resources), "extensions", "user_default", EXT_ID)
     assert os.path.realpath(facts["module_file"]) == os.path.join(installed, "__init__.py"), output
@@ -221,5 +236,7 @@ def test_installs_enables_and_disables(package, tmp_path):
     assert facts["node_groups"] > 0, output
     assert facts["update_materials"] == ["FINISHED"], output
     assert facts["classic_materials"], output
+    assert facts["preferences_root"] == key and facts["preferences_found"], output
+    assert facts["classic_modes"] == ["GOURAUD"], output  # the preferences' default_mode
 
     assert facts["disabled"] == idle, output
