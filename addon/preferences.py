@@ -4,7 +4,7 @@ trees and bakes follow the scene by themselves."""
 import bpy
 from bpy.props import BoolProperty, EnumProperty
 
-ROOT = __package__.rsplit(".", 1)[0]  # the extension's module (bl_ext.<repo>.classic_shading)
+from .. import __package__ as ROOT  # the extension's package: bl_ext.<repo>.classic_shading
 
 
 class ClassicShadingPreferences(bpy.types.AddonPreferences):

@@ -82,5 +82,6 @@ def test_material_scene_and_sidebar_panels(bpy_clean):
 
 
 def test_preferences_defaults_from_a_checkout(bpy_clean):
+    assert preferences.ROOT == "classic_shading"  # the root package (tests load it so)
     prefs = preferences.get()
     assert prefs.default_mode == "PIXEL" and prefs.auto_refresh is True
