@@ -5,6 +5,12 @@ A change of a classic setting (an RNA update) or of anything else the trees are 
 fingerprint of the state it was built for. In the interface the refresh waits for a short
 timer, so a slider drag regenerates once; in background mode (scripts, farms) it runs at
 once. Light and camera transforms are not among these: drivers carry them.
+
+Whether a refresh is pending is asked of Blender (``bpy.app.timers.is_registered``), never
+kept in a flag: opening a file drops non-persistent timers, and a flag left set then would
+stop every later change from scheduling one. The timer is persistent besides, so a refresh
+asked for just before a file is opened still runs (on the file now open, which load_post
+refreshes anyway).
 """
 
 from __future__ import annotations
@@ -17,7 +23,6 @@ from bpy.app.handlers import persistent
 
 DEBOUNCE_S = 0.1
 _suspend = 0
-_timer_pending = False
 last_error = ""
 
 
@@ -55,14 +60,17 @@ def refresh_now(scenes=None):
 
 
 def _on_timer():
-    global _timer_pending
-    _timer_pending = False
     refresh_now()
-    return None
+    return None  # once; the next change schedules it again
+
+
+def _schedule():
+    """The debounced refresh of the interface: one timer, however many changes."""
+    if not bpy.app.timers.is_registered(_on_timer):
+        bpy.app.timers.register(_on_timer, first_interval=DEBOUNCE_S, persistent=True)
 
 
 def request_rebuild():
-    global _timer_pending
     if _suspend:
         return
     from . import preferences
@@ -71,9 +79,8 @@ def request_rebuild():
         return
     if bpy.app.background:
         refresh_now()
-    elif not _timer_pending:
-        _timer_pending = True
-        bpy.app.timers.register(_on_timer, first_interval=DEBOUNCE_S)
+    else:
+        _schedule()
 
 
 @persistent
@@ -124,11 +131,9 @@ def register():
 
 
 def unregister():
-    global _timer_pending
     for name, fn in HANDLERS:
         handlers = getattr(bpy.app.handlers, name)
         while fn in handlers:
             handlers.remove(fn)
-    if _timer_pending and bpy.app.timers.is_registered(_on_timer):
+    if bpy.app.timers.is_registered(_on_timer):
         bpy.app.timers.unregister(_on_timer)
-    _timer_pending = False

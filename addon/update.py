@@ -142,11 +142,13 @@ def write_bakes(bakes):
 
 def refresh(scene, view_layer=None):
     """Regenerate stale trees and re-bake stale objects (the automatic refresh)."""
+    view_layer = view_layer or (scene.view_layers[0] if scene != _context_scene()
+                                else _context_view_layer())
+    with live.suspended():  # evaluated now: a file opened first thing has no depsgraph yet
+        view_layer.update()
     stale = stale_materials(scene, view_layer)
     if stale:
         update_materials(scene, stale, view_layer)
-    view_layer = view_layer or (scene.view_layers[0] if scene != _context_scene()
-                                else _context_view_layer())
     gathered = gather_mod.gather(scene, view_layer)
     with live.suspended():
         write_bakes(plan_bakes(scene, gathered, view_layer))
