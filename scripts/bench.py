@@ -31,7 +31,7 @@ import time
 import tracemalloc
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import classic_loader  # noqa: E402
+import _classic_loader as classic_loader  # noqa: E402
 
 SIZES = {"10k": 100, "100k": 316, "1M": 1000, "4M": 2000}  # grid side: side**2 vertices
 LIGHT_COUNTS = (1, 2, 4, 8)
@@ -298,7 +298,7 @@ def build_scene(side):
     grid; returns (scene, object, material, lights)."""
     import bpy
 
-    import scenes
+    import _scenes as scenes
 
     scenes.clear()
     scene = bpy.context.scene

@@ -26,7 +26,7 @@ import textwrap
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import classic_loader  # noqa: E402
+import _classic_loader as classic_loader  # noqa: E402
 
 
 def parse(argv):
@@ -169,7 +169,7 @@ def node_dump(tree):
 def one_sun_scene():
     import math
 
-    import scenes
+    import _scenes as scenes
 
     scenes.clear()
     scenes.add_camera(resolution=(128, 128))
@@ -187,7 +187,7 @@ def one_sun_scene():
 def eight_light_scene():
     import math
 
-    import scenes
+    import _scenes as scenes
 
     scenes.clear()
     scenes.add_camera(resolution=(128, 128))
@@ -211,7 +211,7 @@ def floor_scene():
     matte floor (each with a classic material); the Principled BSDFs' bounces count here."""
     import math
 
-    import scenes
+    import _scenes as scenes
 
     scene, mat = eight_light_scene()
     gold = scenes.add_material("Gold", use=True, diffuse=(0.75, 0.61, 0.23, 1.0),
@@ -525,7 +525,7 @@ def main(argv=None):
     lines.append("")
 
     # 3. export of a big scene
-    import scenes
+    import _scenes as scenes
 
     with live.suspended():
         scenes.clear()

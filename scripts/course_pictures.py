@@ -18,7 +18,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import classic_loader  # noqa: E402
+import _classic_loader as classic_loader  # noqa: E402
 
 import numpy as np  # noqa: E402
 
@@ -166,7 +166,7 @@ def flat_gouraud_pixel(out_dir):
     """1. One coarse sphere, one light, one shiny material: flat | Gouraud | per-pixel. The
     light is placed for the highlight to peak at one vertex, so Gouraud shows it too (as a
     polygon spread over the facets around that vertex)."""
-    import scenes
+    import _scenes as scenes
 
     scenes.clear()
     size = (240, 240)
@@ -202,7 +202,7 @@ def highlight_missed(out_dir):
     pool and the highlight; on 2 x 2 quads the centre vertex catches the highlight and
     smears it over the four quads; per-pixel lights every pixel."""
     import bpy
-    import scenes
+    import _scenes as scenes
 
     scenes.clear()
     size = (256, 192)
@@ -235,7 +235,7 @@ def highlight_missed(out_dir):
 def mach_bands(out_dir):
     """3. A 12-sided cylinder under a sun, seen side-on (orthographic): flat, Gouraud and
     per-pixel, each with its intensity along the middle row plotted below it."""
-    import scenes
+    import _scenes as scenes
 
     scenes.clear()
     size = (240, 160)
@@ -281,7 +281,7 @@ def perspective_vs_affine(out_dir):
     """4. One big rectangle (two triangles) on the floor at a grazing angle, Gouraud, vertex
     colours that differ strongly: Cycles' perspective-correct interpolation, the reference
     renderer's affine one, their difference x DIFF_SCALE, and a profile up the middle."""
-    import scenes
+    import _scenes as scenes
 
     from classic_shading.addon import measure
 
@@ -357,7 +357,7 @@ def vertex_normals(out_dir):
     """5. A low-poly cylinder (side quads, caps cut into triangle fans from one rim vertex)
     shaded per pixel with the vertex normals of Blender, the plain average, area and angle
     weights; its polygons drawn first."""
-    import scenes
+    import _scenes as scenes
 
     scenes.clear()
     size = (200, 240)
@@ -395,7 +395,7 @@ def bpy_scene():
 
 
 def _write(out_dir, name, image):
-    import png
+    import _png as png
 
     png.write_png(os.path.join(out_dir, name), image)
 
@@ -408,7 +408,7 @@ def make_all(out_dir):
     """Make every picture in ``out_dir``; returns [(file name, caption)] in course order.
     Clears the current Blender file (each picture builds its own scene)."""
     classic_loader.ensure_registered()
-    import scenes
+    import _scenes as scenes
 
     os.makedirs(out_dir, exist_ok=True)
     made = [picture(out_dir) for picture in PICTURES]

@@ -16,7 +16,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import classic_loader  # noqa: E402
+import _classic_loader as classic_loader  # noqa: E402
 
 
 def parse(argv):
@@ -32,8 +32,8 @@ def main(argv=None):
     import bpy
     import numpy as np
 
-    import png
-    import scenes
+    import _png as png
+    import _scenes as scenes
     from classic_shading.addon import measure
     from classic_shading.addon.lighting.metrics import figures
 

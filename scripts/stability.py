@@ -4,10 +4,10 @@
                                 [--resolution W H] [--out out/report/stability.md]
     blender -b --python scripts/stability.py -- [options]
 
-For every case of ``scripts/stability_cases.py`` and every backend (Cycles per-pixel, EEVEE
+For every case of ``scripts/_stability_cases.py`` and every backend (Cycles per-pixel, EEVEE
 per-pixel with --eevee, the float32 numpy Gouraud bake, the OpenGL export) it reports the
 worst error against the float64 reference, the tolerance at that point (derived from float32
-and the case's conditioning: see stability_cases.py) and whether a NaN or an infinity
+and the case's conditioning: see _stability_cases.py) and whether a NaN or an infinity
 appeared anywhere. Prints the Markdown table and writes it to --out. Exits 1 when a case is
 outside its tolerance or produced a NaN/Inf.
 """
@@ -24,7 +24,7 @@ import time
 from dataclasses import dataclass, field, replace
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import classic_loader  # noqa: E402
+import _classic_loader as classic_loader  # noqa: E402
 
 U = 2.0 ** -24
 SAFETY = 4.0
@@ -513,7 +513,7 @@ def markdown(rows, backends, title="Stability table"):
              "pixel (point, number); `ok` when every pixel is within its own tolerance "
              "(else the largest error/tolerance); whether any NaN or infinity appeared "
              "(anywhere in the image, the colours, the file). Tolerances: "
-             "scripts/stability_cases.py.", "",
+             "scripts/_stability_cases.py.", "",
              "| case | stresses | " + " | ".join(HEADERS[b] for b in backends) + " |",
              "|---|---|" + "---|" * len(backends)]
     for case, results in rows:
@@ -552,7 +552,7 @@ def parse(argv):
 def main(argv=None):
     args = parse(classic_loader.script_args(argv))
     classic_loader.ensure_registered()
-    import stability_cases
+    import _stability_cases as stability_cases
 
     cases = stability_cases.all_cases()
     if args.list:

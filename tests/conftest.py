@@ -10,7 +10,7 @@ ROOT = os.path.dirname(TESTS)
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
 sys.path.insert(0, TESTS)
 
-import classic_loader  # noqa: E402
+import _classic_loader as classic_loader  # noqa: E402
 
 classic_loader.load()
 
@@ -27,7 +27,7 @@ def registered():
 @pytest.fixture
 def bpy_clean(registered, tmp_path):
     """An empty scene, the extension registered."""
-    import scenes
+    import _scenes as scenes
 
     scenes.clear()
     yield registered

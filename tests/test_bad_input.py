@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-import scenes
+import _scenes as scenes
 from classic_shading.addon.lighting.state import Light, LightingState, Material, StateError
 
 

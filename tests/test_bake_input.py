@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-import scenes
+import _scenes as scenes
 from classic_shading.addon import bake, measure
 
 

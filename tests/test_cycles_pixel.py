@@ -11,7 +11,7 @@ import math
 import numpy as np
 import pytest
 
-import scenes
+import _scenes as scenes
 from classic_shading.addon import measure
 from classic_shading.addon.lighting.metrics import figures
 

@@ -8,7 +8,7 @@ import subprocess
 import numpy as np
 import pytest
 
-import scenes
+import _scenes as scenes
 from classic_shading.addon import gl_io
 from classic_shading.addon.lighting import gl_export, gl_import, gl_writers
 

@@ -12,7 +12,7 @@ import textwrap
 import numpy as np
 import pytest
 
-import scenes
+import _scenes as scenes
 from classic_shading.addon import measure, render_setup
 from classic_shading.addon.material_builder import GOURAUD_LABEL, GOURAUD_NOTE
 
@@ -23,7 +23,7 @@ FRAME = textwrap.dedent("""
     with_extension, autoexec = sys.argv[4] == "1", sys.argv[5] == "1"
     if with_extension:
         sys.path.insert(0, sys.argv[6])
-        import classic_loader
+        import _classic_loader as classic_loader
         classic_loader.ensure_registered()
     import bpy
     bpy.context.preferences.filepaths.use_scripts_auto_execute = autoexec

@@ -210,7 +210,7 @@ def test_counts_tried():
 @given(path=st.sampled_from(ALL_PATHS), value=json_value)
 def test_hostile_files_through_the_import_operator_change_nothing(bpy_clean, tmp_path, path,
                                                                    value):
-    import scenes
+    import _scenes as scenes
 
     _count("import operator: hostile files")
     bpy = bpy_clean

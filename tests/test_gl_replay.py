@@ -14,7 +14,7 @@ import pytest
 
 import gl_offscreen  # noqa: F401  (first: it picks PyOpenGL's platform)
 import gl_replay
-import scenes
+import _scenes as scenes
 from classic_shading.addon import gl_io, measure
 from classic_shading.addon.lighting import gl_import
 

@@ -15,7 +15,7 @@ import types
 import numpy as np
 import pytest
 
-import scenes
+import _scenes as scenes
 from classic_shading.addon import bake, live, update
 
 pytestmark = pytest.mark.bpy
@@ -99,7 +99,7 @@ FRESH = textwrap.dedent("""
     import sys
     sys.path.insert(0, sys.argv[2])
     import bpy
-    import classic_loader
+    import _classic_loader as classic_loader
     classic_loader.ensure_registered()
     bpy.ops.wm.open_mainfile(filepath=sys.argv[1], load_ui=False)  # load_post refreshes
     from classic_shading.addon import bake, update

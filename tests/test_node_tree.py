@@ -4,7 +4,7 @@ same as the pruned one."""
 
 import numpy as np
 
-import scenes
+import _scenes as scenes
 from classic_shading.addon import measure
 from classic_shading.node_groups import TERMS
 from classic_shading.node_groups.node_backend import PREFIX

@@ -16,7 +16,7 @@ import zipfile
 import numpy as np
 import pytest
 
-import scenes
+import _scenes as scenes
 from classic_shading.addon import measure, presets
 
 pytestmark = pytest.mark.bpy

@@ -9,7 +9,7 @@ import random
 import numpy as np
 import pytest
 
-import scenes
+import _scenes as scenes
 from classic_shading.addon import measure
 from classic_shading.addon.lighting import equation
 from classic_shading.addon.lighting.backend import NumpyBackend

@@ -6,7 +6,7 @@ import textwrap
 
 import numpy as np
 
-import scenes
+import _scenes as scenes
 from classic_shading.addon import measure, render_setup
 
 FRESH = textwrap.dedent("""

@@ -7,7 +7,7 @@ import sys
 import numpy as np
 import pytest
 
-import scenes
+import _scenes as scenes
 from classic_shading.addon import measure
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -74,17 +74,39 @@ def test_render_py_names_a_bad_light(bpy_clean, tmp_path):
     assert not out.exists()
 
 
-def test_scripts_have_help():
-    for script in ("render.py", "demo.py"):
-        r = run(script, "--help", timeout=60)
-        assert r.returncode == 0 and "usage:" in r.stdout, script
+PUBLIC = sorted(f for f in os.listdir(os.path.join(ROOT, "scripts"))
+                if f.endswith(".py") and not f.startswith("_"))
+
+
+def _has_cli(script):
+    with open(os.path.join(ROOT, "scripts", script), encoding="utf-8") as f:
+        return "argparse" in f.read()
+
+
+@pytest.mark.parametrize("script", [
+    pytest.param(s, marks=pytest.mark.xfail(
+        not _has_cli(s), strict=True, reason="gl_offscreen.py gets its CLI on the lead's branch"))
+    if s == "gl_offscreen.py" else s for s in PUBLIC])
+def test_every_public_script_answers_help(script):
+    """Every public scripts/*.py is a command-line tool (helpers are _private.py)."""
+    r = run(script, "--help", timeout=60)
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert r.stdout.startswith(f"usage: {script}"), r.stdout[:300]
+
+
+def test_helpers_are_private():
+    """The modules scripts and tests import that are not tools: named _x.py (``png`` would
+    also shadow PyPI's pypng)."""
+    names = set(os.listdir(os.path.join(ROOT, "scripts")))
+    assert {"_png.py", "_classic_loader.py", "_scenes.py", "_stability_cases.py"} <= names
+    assert not {"png.py", "classic_loader.py", "scenes.py", "stability_cases.py"} & names
 
 
 def test_pure_package_never_imports_bpy():
     code = (
         "import sys; sys.modules['bpy'] = None; sys.modules['mathutils'] = None\n"
         f"sys.path.insert(0, {os.path.join(ROOT, 'scripts')!r})\n"
-        "import classic_loader; classic_loader.load()\n"
+        "import _classic_loader; _classic_loader.load()\n"
         "import classic_shading.addon.lighting.reference, classic_shading.addon.lighting.metrics\n"
         "import classic_shading.addon.lighting.signature\n"
         "print('ok')\n")
