@@ -25,6 +25,8 @@ def add_group_node(tree, name, location=(0.0, 0.0)):
         node.select = False
     node = tree.nodes.new("ShaderNodeGroup")
     node.node_tree = group
+    if hasattr(group, "default_group_node_width"):  # 5.x: the width Add > Group gives it
+        node.width = group.default_group_node_width
     node.location = location
     node.select = True
     tree.nodes.active = node
