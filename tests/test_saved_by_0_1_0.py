@@ -82,8 +82,8 @@ def render(bpy, scene, path):
 
 
 def test_the_old_file_renders_as_the_same_scene_made_now(bpy_clean, tmp_path):
-    """The loaded file, brought up to date, renders exactly as the scene built afresh with
-    today's identifiers; and both are what the float64 reference says each mode gives, while
+    """The loaded file, brought up to date, renders as the scene built afresh with today's
+    identifiers; and both are what the float64 reference says each mode gives, while
     any other mode would be visibly different (so a mode read wrongly cannot pass)."""
     bpy = bpy_clean
     from classic_shading.addon import measure
@@ -100,18 +100,18 @@ def test_the_old_file_renders_as_the_same_scene_made_now(bpy_clean, tmp_path):
     diff = np.abs(old - fresh).max()
     mask = ref.triangle_interior() & covered
     err = np.abs(old[..., :3] - ref.color)[mask].max()
+    for name in made.MATERIALS:
+        assert (mask & pixels[name]).sum() >= 10, name
     apart = min(np.abs(swapped[other] - ref.color)[mask & pixels[name]].max()
                 for name, (mode, *_rest) in made.MATERIALS.items()
                 for other in MODES if other != mode)
     print(f"\n0.1.0 file vs fresh scene: max {diff:.3g}; vs float64 reference "
           f"{err:.3g} over {mask.sum()} px off triangle edges; another mode: >= {apart:.3g}")
-    # The same trees and bakes, one sample, a fixed seed: renders of one scene agree to 0;
-    # these two differed by up to 2.4e-6 in some processes (a per-pixel highlight, float32
-    # Cycles; a constant an ulp apart), 1e5 times below what a wrong mode does (0.305).
+    # The same trees and bakes, one sample, a fixed seed: six renders of one scene agree to
+    # 0; these two differed by 5e-8 to 2.4e-6 from process to process (in the shininess-40
+    # per-pixel highlight; cause not traced), 3e4 times below what a wrong mode does (0.305).
     assert diff <= 1e-5
     assert err <= 3e-4  # Cycles' sample offset times the gradient (README, Accuracy)
-    for name in made.MATERIALS:
-        assert (mask & pixels[name]).sum() >= 10, name
     assert apart > 1e-2  # every material would look clearly different in any other mode
 
 
