@@ -73,7 +73,7 @@ def update_materials(scene, targets=None, view_layer=None, warnings=None):
     with live.suspended():
         for mat in changed:  # made classic now: in the preferred mode, unless one was chosen
             mat.classic_shading.use = True
-            if mat.classic_shading.mode == "pixel":
+            if mat.classic_shading.mode == "PIXEL":
                 mat.classic_shading.mode = preferences.get().default_mode
         try:
             gathered = gather_mod.gather(scene, view_layer, materials=mats)  # validates
@@ -142,11 +142,13 @@ def write_bakes(bakes):
 
 def refresh(scene, view_layer=None):
     """Regenerate stale trees and re-bake stale objects (the automatic refresh)."""
+    view_layer = view_layer or (scene.view_layers[0] if scene != _context_scene()
+                                else _context_view_layer())
+    with live.suspended():  # evaluated now: a file opened first thing has no depsgraph yet
+        view_layer.update()
     stale = stale_materials(scene, view_layer)
     if stale:
         update_materials(scene, stale, view_layer)
-    view_layer = view_layer or (scene.view_layers[0] if scene != _context_scene()
-                                else _context_view_layer())
     gathered = gather_mod.gather(scene, view_layer)
     with live.suspended():
         write_bakes(plan_bakes(scene, gathered, view_layer))

@@ -18,7 +18,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import classic_loader  # noqa: E402
+import _classic_loader as classic_loader  # noqa: E402
 
 import numpy as np  # noqa: E402
 
@@ -166,7 +166,7 @@ def flat_gouraud_pixel(out_dir):
     """1. One coarse sphere, one light, one shiny material: flat | Gouraud | per-pixel. The
     light is placed for the highlight to peak at one vertex, so Gouraud shows it too (as a
     polygon spread over the facets around that vertex)."""
-    import scenes
+    import _scenes as scenes
 
     scenes.clear()
     size = (240, 240)
@@ -184,7 +184,7 @@ def flat_gouraud_pixel(out_dir):
     scenes.add_light("Light", "POINT", _light_for_highlight_at(vertex, vertex, camera, 6.0))
     scene.classic_shading.local_viewer = True
     panels = []
-    for mode in ("flat", "gouraud", "pixel"):
+    for mode in ("FLAT", "GOURAUD", "PIXEL"):
         _set_mode([mat], mode)
         panels.append(_render(scene, size))
     name = "flat_gouraud_pixel.png"
@@ -202,7 +202,7 @@ def highlight_missed(out_dir):
     pool and the highlight; on 2 x 2 quads the centre vertex catches the highlight and
     smears it over the four quads; per-pixel lights every pixel."""
     import bpy
-    import scenes
+    import _scenes as scenes
 
     scenes.clear()
     size = (256, 192)
@@ -217,7 +217,7 @@ def highlight_missed(out_dir):
     scenes.add_light("Light", "POINT", light, quadratic_attenuation=0.2)
     scene.classic_shading.local_viewer = True
     panels = []
-    for cuts, mode in ((1, "gouraud"), (2, "gouraud"), (1, "pixel")):
+    for cuts, mode in ((1, "GOURAUD"), (2, "GOURAUD"), (1, "PIXEL")):
         for obj in [o for o in scene.objects if o.type == "MESH"]:
             bpy.data.objects.remove(obj)
         scenes.add_grid("Square", size=4.0, cuts=cuts, material=mat)
@@ -235,7 +235,7 @@ def highlight_missed(out_dir):
 def mach_bands(out_dir):
     """3. A 12-sided cylinder under a sun, seen side-on (orthographic): flat, Gouraud and
     per-pixel, each with its intensity along the middle row plotted below it."""
-    import scenes
+    import _scenes as scenes
 
     scenes.clear()
     size = (240, 160)
@@ -258,7 +258,7 @@ def mach_bands(out_dir):
     angles = [math.pi / segments + 2 * math.pi * i / segments for i in range(segments)]
     marks = [(math.cos(a) / scale + 0.5) * w for a in angles if math.sin(a) < 0]
     columns = []
-    for mode in ("flat", "gouraud", "pixel"):
+    for mode in ("FLAT", "GOURAUD", "PIXEL"):
         _set_mode([mat], mode)
         rgba = _render_rgba(scene, size)
         img = rgba[..., :3] + (1.0 - rgba[..., 3:4]) * BACKGROUND
@@ -281,7 +281,7 @@ def perspective_vs_affine(out_dir):
     """4. One big rectangle (two triangles) on the floor at a grazing angle, Gouraud, vertex
     colours that differ strongly: Cycles' perspective-correct interpolation, the reference
     renderer's affine one, their difference x DIFF_SCALE, and a profile up the middle."""
-    import scenes
+    import _scenes as scenes
 
     from classic_shading.addon import measure
 
@@ -290,7 +290,7 @@ def perspective_vs_affine(out_dir):
     scene = bpy_scene()
     scenes.add_camera(location=(0.0, -3.8, 1.5), rotation=(math.radians(71), 0.0, 0.0),
                       lens=26.0, resolution=size)
-    mat = scenes.add_material("Floor", use=True, mode="gouraud", ambient=(0.0, 0.0, 0.0, 1.0),
+    mat = scenes.add_material("Floor", use=True, mode="GOURAUD", ambient=(0.0, 0.0, 0.0, 1.0),
                               diffuse=(1.0, 1.0, 1.0, 1.0), specular=(0.0, 0.0, 0.0, 1.0))
     # 4 wide, 10 deep
     verts = [(-2.0, -1.0, 0.0), (2.0, -1.0, 0.0), (2.0, 9.0, 0.0), (-2.0, 9.0, 0.0)]
@@ -357,14 +357,14 @@ def vertex_normals(out_dir):
     """5. A low-poly cylinder (side quads, caps cut into triangle fans from one rim vertex)
     shaded per pixel with the vertex normals of Blender, the plain average, area and angle
     weights; its polygons drawn first."""
-    import scenes
+    import _scenes as scenes
 
     scenes.clear()
     size = (200, 240)
     scene = bpy_scene()
     scenes.add_camera(location=(0.0, -7.5, 5.0), rotation=(math.radians(58), 0.0, 0.0),
                       lens=82.0, resolution=size)
-    mat = scenes.add_material("Shiny", use=True, mode="pixel", ambient=(0.2, 0.2, 0.2, 1.0),
+    mat = scenes.add_material("Shiny", use=True, mode="PIXEL", ambient=(0.2, 0.2, 0.2, 1.0),
                               diffuse=(0.3, 0.65, 0.3, 1.0), specular=(0.8, 0.8, 0.8, 1.0),
                               shininess=20.0)
     cylinder = scenes.add_cylinder("Cylinder", radius=1.0, depth=2.4, segments=8,
@@ -395,7 +395,7 @@ def bpy_scene():
 
 
 def _write(out_dir, name, image):
-    import png
+    import _png as png
 
     png.write_png(os.path.join(out_dir, name), image)
 
@@ -408,7 +408,7 @@ def make_all(out_dir):
     """Make every picture in ``out_dir``; returns [(file name, caption)] in course order.
     Clears the current Blender file (each picture builds its own scene)."""
     classic_loader.ensure_registered()
-    import scenes
+    import _scenes as scenes
 
     os.makedirs(out_dir, exist_ok=True)
     made = [picture(out_dir) for picture in PICTURES]

@@ -13,7 +13,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import classic_loader  # noqa: E402
+import _classic_loader as classic_loader  # noqa: E402
 
 MODES = ("pixel", "flat", "gouraud")
 
@@ -63,7 +63,7 @@ def main(argv=None):
         if args.mode:
             for mat in bpy.data.materials:
                 if mat.classic_shading.use and mat.library is None:
-                    mat.classic_shading.mode = args.mode
+                    mat.classic_shading.mode = args.mode.upper()  # pixel -> PIXEL
         done = update.update_materials(scene)
     except StateError as exc:
         raise SystemExit(f"render.py: error: {exc}") from None
