@@ -78,15 +78,7 @@ PUBLIC = sorted(f for f in os.listdir(os.path.join(ROOT, "scripts"))
                 if f.endswith(".py") and not f.startswith("_"))
 
 
-def _has_cli(script):
-    with open(os.path.join(ROOT, "scripts", script), encoding="utf-8") as f:
-        return "argparse" in f.read()
-
-
-@pytest.mark.parametrize("script", [
-    pytest.param(s, marks=pytest.mark.xfail(
-        not _has_cli(s), strict=True, reason="gl_offscreen.py gets its CLI on the lead's branch"))
-    if s == "gl_offscreen.py" else s for s in PUBLIC])
+@pytest.mark.parametrize("script", PUBLIC)
 def test_every_public_script_answers_help(script):
     """Every public scripts/*.py is a command-line tool (helpers are _private.py)."""
     r = run(script, "--help", timeout=60)
