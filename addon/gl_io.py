@@ -71,16 +71,18 @@ def export_file(scene, path, **options):
 
 def read_file(path):
     """The validated document of ``path`` (never more than gl_import.MAX_BYTES read)."""
+    if os.path.isdir(path):
+        raise StateError("file", "path", path, "is a directory, not a lighting file")
     try:
         size = os.path.getsize(path)
+        if size > gl_import.MAX_BYTES:
+            raise gl_import.ImportError_("file", "size", f"{size} bytes",
+                                         f"is larger than the {gl_import.MAX_BYTES} bytes a "
+                                         "lighting file may have")
+        with open(path, "rb") as f:
+            data = f.read(gl_import.MAX_BYTES + 1)
     except OSError as exc:
         raise StateError("file", "path", path, f"cannot be read: {exc.strerror}") from None
-    if size > gl_import.MAX_BYTES:
-        raise gl_import.ImportError_("file", "size", f"{size} bytes",
-                                     f"is larger than the {gl_import.MAX_BYTES} bytes a "
-                                     "lighting file may have")
-    with open(path, "rb") as f:
-        data = f.read(gl_import.MAX_BYTES + 1)
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError:

@@ -117,6 +117,10 @@ class ClassicSceneSettings(bpy.types.PropertyGroup):
                     "exposure, no dither). EXR files stay scene-linear either way")
     saved_view: bpy.props.StringProperty(options={"HIDDEN"},
                                          description="The view settings before the look")
+    look_chosen: BoolProperty(
+        options={"HIDDEN"}, default=False,
+        description="The user switched the OpenGL Look on or off: it is not switched on "
+                    "by itself any more (addon/look.py)")
 
 
 CLASSES = (ClassicLightSettings, ClassicMaterialSettings, ClassicSceneSettings)

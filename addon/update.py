@@ -50,7 +50,8 @@ def tree_key(gathered, full=False) -> str:
 def update_materials(scene, targets=None, view_layer=None, warnings=None):
     """Make ``targets`` classic (all classic materials when None) and regenerate the trees.
 
-    Raises StateError (naming the object and value) before changing anything.
+    Raises StateError (naming the object and value) before changing anything. A scene made
+    classic gets the OpenGL look unless the user has chosen their view (``look.adopt``).
     Returns the list of materials updated; ``warnings`` (a list) receives what was skipped.
     """
     if view_layer is None:
@@ -89,6 +90,10 @@ def update_materials(scene, targets=None, view_layer=None, warnings=None):
             build_material_tree(mat, gathered, VERSION, full=full)
             mat.node_tree[SIGNATURE_KEY] = tree_key(gathered, full)
         write_bakes(bakes)
+        if targets:  # the scene is classic now: show it as OpenGL would, unless the user chose
+            from . import look
+
+            look.adopt(scene)
     return targets
 
 

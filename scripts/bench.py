@@ -18,7 +18,6 @@ default run took about four minutes and --quick about 80 s, a third to a half of
 bake; --no-cycles leaves that out.
 """
 
-import argparse
 import contextlib
 import functools
 import gc
@@ -44,7 +43,7 @@ _T0 = time.perf_counter()
 
 
 def parse(argv):
-    p = argparse.ArgumentParser(prog="bench.py", description=__doc__.split("\n\n")[0])
+    p = classic_loader.ArgumentParser(prog="bench.py", description=__doc__.split("\n\n")[0])
     p.add_argument("--repeat", type=int, metavar="N",
                    help="timed runs per figure of sections 1 and 3, the median is reported "
                         "(default 5; 2 with --quick)")
@@ -668,6 +667,7 @@ class Bench:
 
 def main(argv=None):
     args = parse(classic_loader.script_args(argv))
+    out = classic_loader.check_output(args.out, "bench.py")  # before any work
     classic_loader.ensure_registered()
     from classic_shading.addon import live
 
@@ -696,10 +696,9 @@ def main(argv=None):
                f"{load0} at the start, {load_average()} at the end: other work on the "
                "machine slows the figures down.", ""]
     text = "\n".join(report)
-    out = os.path.abspath(args.out)
-    os.makedirs(os.path.dirname(out), exist_ok=True)
-    with open(out, "w") as fh:
-        fh.write(text)
+    with classic_loader.atomic_output(out) as partial:
+        with open(partial, "w") as fh:
+            fh.write(text)
     print(text)
     log(f"wrote {out}")
 

@@ -15,7 +15,6 @@ the export of a big scene. Prints figures; asserts nothing.
 3. Exporting a scene of 1,000 lights and 1,000 materials.
 """
 
-import argparse
 import os
 import platform
 import statistics
@@ -30,7 +29,7 @@ import classic_loader  # noqa: E402
 
 
 def parse(argv):
-    p = argparse.ArgumentParser(prog="bench_trees.py", description=__doc__.split("\n\n")[0])
+    p = classic_loader.ArgumentParser(prog="bench_trees.py", description=__doc__.split("\n\n")[0])
     p.add_argument("--quick", action="store_true", help="fewer repeats, no EEVEE")
     p.add_argument("--repeat", type=int, default=3)
     p.add_argument("--eevee-repeat", type=int, default=5,
@@ -391,6 +390,7 @@ def eevee_compile(blend, tmp, obj_name, mat_name, copies=EEVEE_COPIES):
 
 def main(argv=None):
     args = parse(classic_loader.script_args(argv))
+    out_path = classic_loader.check_output(args.out, "bench_trees.py")  # before any work
     classic_loader.ensure_registered()
     import bpy
 
@@ -546,9 +546,9 @@ def main(argv=None):
 
     text = "\n".join(lines)
     print(text)
-    os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
-    with open(args.out, "w") as f:
-        f.write(text + "\n")
+    with classic_loader.atomic_output(out_path) as partial:
+        with open(partial, "w") as f:
+            f.write(text + "\n")
 
 
 if __name__ == "__main__":

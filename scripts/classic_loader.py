@@ -2,12 +2,19 @@
 
 The repository root is the extension root (``blender_manifest.toml`` + ``__init__.py``), and
 its name may hold a dash; scripts and tests import it under the fixed name instead.
+
+Also what every script shares on bad input: a .blend that is missing, a directory, not a
+.blend or damaged, a scene without a camera, an output that cannot be written, an unknown
+option value -- each stops the script with one line naming it (``run_main``), never a
+traceback unless ``--debug``.
 """
 
+import argparse
 import contextlib
 import importlib.util
 import os
 import sys
+import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 NAME = "classic_shading"
@@ -37,16 +44,118 @@ def ensure_registered():
 
 def open_scene(path, prog):
     """Open ``path`` (``python X.py SCENE.blend``), or keep the file Blender was started with
-    (``blender -b SCENE.blend --python X.py``); then register the extension."""
+    (``blender -b SCENE.blend --python X.py``); then register the extension. A missing,
+    unreadable, corrupt or non-.blend file (or a directory) stops with one line naming it."""
     import bpy
 
     if path:
-        if not os.path.isfile(path):
-            raise SystemExit(f"{prog}: error: no such file: {path}")
-        bpy.ops.wm.open_mainfile(filepath=os.path.abspath(path), load_ui=False)
+        path = check_blend(path, prog)
+        try:
+            bpy.ops.wm.open_mainfile(filepath=path, load_ui=False)
+        except RuntimeError as exc:  # Blender's own reason, which names the file
+            raise SystemExit(f"{prog}: error: {blender_message(exc)}") from None
     elif not bpy.data.filepath:
         raise SystemExit(f"{prog}: error: give SCENE.blend (or run under blender -b FILE)")
     return ensure_registered()
+
+
+BLEND_MAGIC = (b"BLENDER", b"\x1f\x8b", b"\x28\xb5\x2f\xfd")  # plain, gzip, zstd
+
+
+def check_blend(path, prog):
+    """The absolute path of a file that at least starts like a .blend file (SystemExit with
+    one line naming it otherwise): Blender's reader then only meets truncated or damaged
+    ones, whose reason ``open_scene`` passes on."""
+    if not os.path.exists(path):
+        raise SystemExit(f"{prog}: error: no such file: {path}")
+    if os.path.isdir(path):
+        raise SystemExit(f"{prog}: error: {path} is a directory, not a .blend file")
+    try:
+        with open(path, "rb") as f:
+            head = f.read(7)
+    except OSError as exc:
+        raise SystemExit(f"{prog}: error: cannot read {path}: {exc.strerror}") from None
+    if not head.startswith(BLEND_MAGIC):
+        raise SystemExit(f"{prog}: error: {path} is not a .blend file (no BLENDER header)")
+    return os.path.abspath(path)
+
+
+def require_camera(scene, prog):
+    """Stop with one line when ``scene`` has no camera to render or export with."""
+    import bpy
+
+    if scene.camera is None:
+        where = os.path.basename(bpy.data.filepath) or "the file"
+        raise SystemExit(f"{prog}: error: scene {scene.name!r} of {where} has no camera "
+                         "(add one, or pick it in Scene > Camera)")
+
+
+def blender_message(exc):
+    """The first line of a bpy error, without Blender's "Error: " prefix."""
+    text = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+    return text[len("Error: "):] if text.startswith("Error: ") else text
+
+
+def _probe_folder(folder, shown, prog):
+    """Create ``folder`` if needed and prove it writable with a temporary file."""
+    probe = folder
+    while not os.path.exists(probe):
+        probe = os.path.dirname(probe)
+    if not os.path.isdir(probe):
+        raise SystemExit(f"{prog}: error: cannot write {shown}: {probe} is a file, not a folder")
+    try:
+        os.makedirs(folder, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=".classic_shading_probe_", dir=folder)
+        os.close(fd)
+        os.remove(tmp)
+    except OSError as exc:
+        raise SystemExit(f"{prog}: error: cannot write {shown}: "
+                         f"{exc.strerror or exc} ({exc.filename or folder})") from None
+
+
+def check_output(path, prog):
+    """The absolute path of an output file whose folder exists (or is made) and takes a new
+    file; one line naming it otherwise. Checked before any work, so nothing runs for naught."""
+    out = os.path.abspath(path)
+    if os.path.isdir(out):
+        raise SystemExit(f"{prog}: error: cannot write {path}: it is a directory")
+    _probe_folder(os.path.dirname(out), path, prog)
+    return out
+
+
+def check_output_folder(path, prog):
+    """The absolute path of an output folder that exists (or is made) and takes new files."""
+    out = os.path.abspath(path)
+    _probe_folder(out, path, prog)
+    return out
+
+
+@contextlib.contextmanager
+def atomic_output(path):
+    """Yield a temporary path beside ``path`` (same extension); renamed onto ``path`` when the
+    block succeeds, removed when it fails: a file is written whole or not at all."""
+    folder, name = os.path.split(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(prefix=".classic_shading_", suffix=os.path.splitext(name)[1],
+                               dir=folder)
+    os.close(fd)
+    try:
+        yield tmp
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+
+
+class ArgumentParser(argparse.ArgumentParser):
+    """argparse with errors as one line (no usage block) and a ``--debug`` switch."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.add_argument("--debug", action="store_true",
+                          help="on an unexpected error, show the Python traceback")
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
 
 
 @contextlib.contextmanager
@@ -77,18 +186,27 @@ def exit_now(code=0):
 
 
 def run_main(main):
-    """Run a script's ``main`` and exit with its status, skipping bpy's teardown."""
+    """Run a script's ``main`` and exit with its status, skipping bpy's teardown. Every error
+    is one line on stderr; the traceback of an unexpected one only with ``--debug``."""
+    prog = os.path.basename(main.__globals__.get("__file__") or sys.argv[0])
     try:
         main()
         code = 0
     except SystemExit as exc:
-        if exc.code not in (None, 0):
-            print(exc.code if isinstance(exc.code, str) else "", file=sys.stderr)
+        if isinstance(exc.code, str):
+            print(exc.code, file=sys.stderr)
         code = exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
-    except BaseException:
-        import traceback
+    except KeyboardInterrupt:
+        print(f"{prog}: interrupted", file=sys.stderr)
+        code = 130
+    except BaseException as exc:
+        debug = "--debug" in script_args()
+        if debug:
+            import traceback
 
-        traceback.print_exc()
+            traceback.print_exc()
+        print(f"{prog}: error: {type(exc).__name__}: {blender_message(exc)}"
+              + ("" if debug else " (--debug shows where)"), file=sys.stderr)
         code = 1
     exit_now(code)
 

@@ -11,7 +11,6 @@ colour management); the affine picture also uses the float64 reference renderer,
 Blender cannot interpolate affinely. ``make_all(out_dir)`` returns (file name, caption) pairs.
 """
 
-import argparse
 import math
 import os
 import sys
@@ -417,7 +416,7 @@ def make_all(out_dir):
 
 
 def parse(argv):
-    p = argparse.ArgumentParser(prog="course_pictures.py", description=__doc__.split("\n\n")[0])
+    p = classic_loader.ArgumentParser(prog="course_pictures.py", description=__doc__.split("\n\n")[0])
     p.add_argument("--out", default=os.path.join(classic_loader.ROOT, "out", "course"),
                    help="folder for the PNGs (default: out/course)")
     return p.parse_args(argv)
@@ -425,8 +424,8 @@ def parse(argv):
 
 def main(argv=None):
     args = parse(classic_loader.script_args(argv))
+    out = classic_loader.check_output_folder(args.out, "course_pictures.py")  # before any work
     classic_loader.ensure_registered()
-    out = os.path.abspath(args.out)
     start = time.perf_counter()
     made = make_all(out)
     for name, caption in made:

@@ -9,7 +9,6 @@ framebuffer holds them), out/demo_compare.png (render | reference | error x 1000
 out/demo_report.md, and the course's pictures into out/course/ (scripts/course_pictures.py).
 """
 
-import argparse
 import os
 import platform
 import sys
@@ -20,7 +19,7 @@ import classic_loader  # noqa: E402
 
 
 def parse(argv):
-    p = argparse.ArgumentParser(prog="demo.py", description=__doc__.split("\n\n")[0])
+    p = classic_loader.ArgumentParser(prog="demo.py", description=__doc__.split("\n\n")[0])
     p.add_argument("--resolution", nargs=2, type=int, default=(480, 270), metavar=("W", "H"))
     p.add_argument("--out", default=os.path.join(classic_loader.ROOT, "out"))
     return p.parse_args(argv)
@@ -28,6 +27,7 @@ def parse(argv):
 
 def main(argv=None):
     args = parse(classic_loader.script_args(argv))
+    out = classic_loader.check_output_folder(args.out, "demo.py")  # before any work
     classic_loader.ensure_registered()
     import bpy
     import numpy as np
@@ -37,8 +37,6 @@ def main(argv=None):
     from classic_shading.addon import measure
     from classic_shading.addon.lighting.metrics import figures
 
-    out = os.path.abspath(args.out)
-    os.makedirs(out, exist_ok=True)
     scene = scenes.demo_scene(tuple(args.resolution))
     t0 = time.perf_counter()
     bpy.ops.classic_shading.update_materials()

@@ -8,7 +8,6 @@ The file is written whole or not at all; warnings (what was approximated or left
 stderr. Exits non-zero with a one-line message naming the object and value on bad input.
 """
 
-import argparse
 import os
 import sys
 
@@ -17,7 +16,7 @@ import classic_loader  # noqa: E402
 
 
 def parse(argv):
-    p = argparse.ArgumentParser(prog="export_gl.py", description=__doc__.split("\n\n")[0])
+    p = classic_loader.ArgumentParser(prog="export_gl.py", description=__doc__.split("\n\n")[0])
     p.add_argument("scene", nargs="?", help="the .blend file (omit under blender -b FILE)")
     p.add_argument("--output", required=True, help="the file to write")
     p.add_argument("--form", choices=("json", "c", "glsl"),
@@ -36,6 +35,7 @@ def parse(argv):
 
 def main(argv=None):
     args = parse(classic_loader.script_args(argv))
+    output = classic_loader.check_output(args.output, "export_gl.py")  # before any work
     import bpy
 
     classic_loader.open_scene(args.scene, "export_gl.py")
@@ -43,7 +43,7 @@ def main(argv=None):
     from classic_shading.addon.lighting.state import StateError
 
     try:
-        doc = gl_io.export_file(bpy.context.scene, os.path.abspath(args.output),
+        doc = gl_io.export_file(bpy.context.scene, output,
                                 form=args.form, frame=args.frame, axes=args.axes,
                                 keep_strongest=args.keep_strongest)
     except (StateError, OSError) as exc:

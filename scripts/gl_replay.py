@@ -12,7 +12,6 @@ the polygon's last vertex. An .exr holds the float framebuffer (clamped, as fixe
 OpenGL clamps), a .png the same numbers in 8 bits, with no colour management.
 """
 
-import argparse
 import os
 import sys
 
@@ -22,7 +21,7 @@ import classic_loader  # noqa: E402
 
 
 def parse(argv):
-    p = argparse.ArgumentParser(prog="gl_replay.py", description=__doc__.split("\n\n")[0])
+    p = classic_loader.ArgumentParser(prog="gl_replay.py", description=__doc__.split("\n\n")[0])
     p.add_argument("scene", help="the .blend file whose meshes are drawn")
     p.add_argument("state", help="the exported lighting state (JSON)")
     p.add_argument("--output", required=True, help="OUT.exr (float) or OUT.png (8-bit)")
@@ -101,7 +100,8 @@ def replay(doc, draws, width, height, info=None):
     from classic_shading.addon.lighting import gl_export
 
     if doc["camera"] is None:
-        raise SystemExit("gl_replay.py: error: the lighting file has no camera to draw with")
+        raise SystemExit("gl_replay.py: error: the lighting file has no camera to draw with "
+                         "(export it from a scene with a camera)")
     cam = doc["camera"]
     with gl_offscreen.Offscreen(width, height) as gl:
         if info is not None:
@@ -125,6 +125,7 @@ def replay(doc, draws, width, height, info=None):
 
 
 def write_image(path, image):
+    """Write the framebuffer whole or not at all (a temporary file beside it, renamed)."""
     import numpy as np
 
     if path.lower().endswith(".png"):
@@ -135,35 +136,35 @@ def write_image(path, image):
     import OpenEXR
 
     header = {"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage}
-    with OpenEXR.File(header, {"RGBA": np.ascontiguousarray(image, dtype=np.float32)}) as f:
-        f.write(path)
+    with classic_loader.atomic_output(path) as partial:
+        with OpenEXR.File(header, {"RGBA": np.ascontiguousarray(image, dtype=np.float32)}) as f:
+            f.write(partial)
 
 
 def main(argv=None):
     args = parse(classic_loader.script_args(argv))
+    output = classic_loader.check_output(args.output, "gl_replay.py")  # before any work
     import bpy
 
-    for path in (args.scene, args.state):
-        if not os.path.isfile(path):
-            raise SystemExit(f"gl_replay.py: error: no such file: {path}")
     ok, why = gl_offscreen.available()
     if not ok:
         raise SystemExit(f"gl_replay.py: error: no OpenGL here: {why}")
-    bpy.ops.wm.open_mainfile(filepath=os.path.abspath(args.scene), load_ui=False)
-    classic_loader.ensure_registered()
+    classic_loader.load()
     from classic_shading.addon import gl_io
     from classic_shading.addon.lighting.state import StateError
 
     try:
-        doc = gl_io.read_file(args.state)
+        doc = gl_io.read_file(args.state)  # checked before the scene is opened
     except StateError as exc:
-        raise SystemExit(f"gl_replay.py: error: {exc}") from None
+        raise SystemExit(f"gl_replay.py: error: {args.state}: {exc}") from None
+    classic_loader.open_scene(args.scene, "gl_replay.py")
     width, height = args.resolution or (doc["camera"] or {}).get("resolution", (None, None))
     if not width:
-        raise SystemExit("gl_replay.py: error: give --resolution (the file has no camera)")
+        raise SystemExit(f"gl_replay.py: error: {args.state} has no camera: give --resolution "
+                         "and export from a scene with a camera")
     info = {}
     image = replay(doc, scene_draws(bpy.context.scene, doc), int(width), int(height), info)
-    write_image(os.path.abspath(args.output), image)
+    write_image(output, image)
     print(f"gl_replay.py: wrote {args.output} ({info.get('GL_RENDERER')}, "
           f"{info.get('GL_VERSION')}, {info.get('platform')})")
 

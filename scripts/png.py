@@ -1,5 +1,6 @@
 """A minimal PNG writer (zlib + struct), so pictures need no imaging library."""
 
+import os
 import struct
 import zlib
 
@@ -20,8 +21,14 @@ def write_png(path, rgb):
         return struct.pack(">I", len(body)) + tag + body + \
             struct.pack(">I", zlib.crc32(tag + body) & 0xFFFFFFFF)
 
-    with open(path, "wb") as f:
-        f.write(b"\x89PNG\r\n\x1a\n")
-        f.write(chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, color_type, 0, 0, 0)))
-        f.write(chunk(b"IDAT", zlib.compress(raw, 6)))
-        f.write(chunk(b"IEND", b""))
+    body = (b"\x89PNG\r\n\x1a\n"
+            + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, color_type, 0, 0, 0))
+            + chunk(b"IDAT", zlib.compress(raw, 6)) + chunk(b"IEND", b""))
+    partial = f"{path}.partial"  # written whole, then renamed: never half a picture
+    try:
+        with open(partial, "wb") as f:
+            f.write(body)
+        os.replace(partial, path)
+    finally:
+        if os.path.exists(partial):
+            os.remove(partial)

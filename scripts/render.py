@@ -4,11 +4,12 @@
     blender -b SCENE.blend --python scripts/render.py -- --output OUT.exr [options]
 
 The classic trees are brought up to date for the file's lights first (what the extension
-does by itself in the interface). An .exr output is scene-linear float; a .png is 8-bit.
-Exits non-zero with a one-line message on any error.
+does by itself in the interface). An .exr output is scene-linear float; a .png is 8-bit,
+with the OpenGL look (round(255 x value), as a GL framebuffer holds it) unless ``--look
+blender``. Exits non-zero with a one-line message naming the file, object or value on any
+error; the output is written whole or not at all.
 """
 
-import argparse
 import os
 import sys
 
@@ -19,16 +20,17 @@ MODES = ("pixel", "flat", "gouraud")
 
 
 def parse(argv):
-    p = argparse.ArgumentParser(prog="render.py", description=__doc__.split("\n\n")[0])
+    p = classic_loader.ArgumentParser(prog="render.py", description=__doc__.split("\n\n")[0])
     p.add_argument("scene", nargs="?", help="the .blend file (omit under blender -b FILE)")
     p.add_argument("--mode", choices=MODES, help="override every classic material's mode")
     p.add_argument("--engine", choices=("cycles", "eevee"), default="cycles")
     p.add_argument("--resolution", nargs=2, type=int, metavar=("W", "H"))
     p.add_argument("--samples", type=int, default=1, help="samples per pixel (default 1)")
     p.add_argument("--output", required=True, help="OUT.exr (float) or OUT.png (8-bit)")
-    p.add_argument("--look", choices=("opengl", "file"), default="file",
-                   help="opengl: save 8-bit images as an OpenGL framebuffer holds them "
-                        "(the scene's OpenGL Look, for this render); file: as the file says")
+    p.add_argument("--look", choices=("opengl", "blender", "file"), default="opengl",
+                   help="opengl (default): 8-bit images as an OpenGL framebuffer holds them "
+                        "(the OpenGL Look); blender: Blender's view transform, the one the "
+                        "look replaced (AgX in a new file); file: the file's setting as saved")
     p.add_argument("--lighting", metavar="STATE.json",
                    help="apply an OpenGL lighting file first (replacing the scene's lights)")
     args = p.parse_args(argv)
@@ -44,6 +46,7 @@ def parse(argv):
 
 def main(argv=None):
     args = parse(classic_loader.script_args(argv))
+    output = classic_loader.check_output(args.output, "render.py")  # before any work
     import bpy
 
     classic_loader.open_scene(args.scene, "render.py")
@@ -51,8 +54,8 @@ def main(argv=None):
     from classic_shading.addon.lighting.state import StateError
 
     scene = bpy.context.scene
-    if scene.camera is None:
-        raise SystemExit(f"render.py: error: scene {scene.name!r} has no camera")
+    classic_loader.require_camera(scene, "render.py")
+    saved_look = scene.classic_shading.opengl_look
     try:
         if args.lighting:
             from classic_shading.addon import gl_io
@@ -69,15 +72,15 @@ def main(argv=None):
         raise SystemExit(f"render.py: error: {exc}") from None
     if not done:
         print("render.py: warning: no classic materials in this scene", file=sys.stderr)
-    if args.look == "opengl":
-        scene.classic_shading.opengl_look = True
-    output = os.path.abspath(args.output)
-    os.makedirs(os.path.dirname(output), exist_ok=True)
+    # switching the look off restores exactly the view settings it replaced
+    scene.classic_shading.opengl_look = {"opengl": True, "blender": False,
+                                         "file": saved_look}[args.look]
     render_setup.configure(scene, args.engine, args.resolution, args.samples,
                            exr=output.lower().endswith(".exr"))
-    render_setup.render_to(scene, output)
-    if not os.path.isfile(output):
-        raise SystemExit(f"render.py: error: Blender wrote no file at {output}")
+    with classic_loader.atomic_output(output) as partial:
+        render_setup.render_to(scene, partial)
+        if not os.path.isfile(partial) or os.path.getsize(partial) == 0:
+            raise SystemExit(f"render.py: error: Blender wrote no image for {args.output}")
     print(f"render.py: wrote {output}")
 
 

@@ -854,7 +854,7 @@ def plot(path, rows, specs):
 # --- main -------------------------------------------------------------------------------
 
 def parse(argv):
-    p = argparse.ArgumentParser(prog="report.py", description=__doc__.split("\n\n")[0])
+    p = classic_loader.ArgumentParser(prog="report.py", description=__doc__.split("\n\n")[0])
     p.add_argument("--quick", action="store_true",
                    help="3 tessellations, 1 and 4 spp, 1 timed run, 96 px wide, no EEVEE "
                         "(well under a minute)")
@@ -904,9 +904,8 @@ def parse(argv):
 
 def main(argv=None):
     args = parse(classic_loader.script_args(argv))
+    out = classic_loader.check_output_folder(args.out, "report.py")  # before any work
     classic_loader.ensure_registered()
-    out = os.path.abspath(args.out)
-    os.makedirs(out, exist_ok=True)
     args.csv = os.path.join(out, "report.csv")
     specs = [SPECS[name] for name in args.scenes]
     load0 = os.getloadavg()[0] if hasattr(os, "getloadavg") else math.nan

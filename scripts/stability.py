@@ -14,7 +14,6 @@ outside its tolerance or produced a NaN/Inf.
 
 from __future__ import annotations
 
-import argparse
 import copy
 import json
 import math
@@ -530,7 +529,7 @@ def markdown(rows, backends, title="Stability table"):
 
 
 def parse(argv):
-    p = argparse.ArgumentParser(prog="stability.py", description=__doc__.split("\n\n")[0])
+    p = classic_loader.ArgumentParser(prog="stability.py", description=__doc__.split("\n\n")[0])
     p.add_argument("--eevee", action="store_true",
                    help="also render the few EEVEE cases (slow shader compiles)")
     p.add_argument("--eevee-all", action="store_true", help="EEVEE for every case (2 to 4 minutes more)")
@@ -551,6 +550,7 @@ def parse(argv):
 
 def main(argv=None):
     args = parse(classic_loader.script_args(argv))
+    out = classic_loader.check_output(args.out, "stability.py")  # before any work
     classic_loader.ensure_registered()
     import stability_cases
 
@@ -583,10 +583,9 @@ def main(argv=None):
     table += f"\nRun time {time.perf_counter() - start:.0f} s at {args.resolution[0]}x" \
              f"{args.resolution[1]} px.\n"
     print(table)
-    out = os.path.abspath(args.out)
-    os.makedirs(os.path.dirname(out), exist_ok=True)
-    with open(out, "w", encoding="utf-8") as f:
-        f.write(table)
+    with classic_loader.atomic_output(out) as partial:
+        with open(partial, "w", encoding="utf-8") as f:
+            f.write(table)
     print(f"stability.py: wrote {out}")
     if any(not r.ok or r.nan_inf for _, rs in rows for r in rs):
         raise SystemExit(1)
