@@ -293,18 +293,20 @@ SCOPES = [("SELECTED", "Selected", "The selected objects'"),
 class _MaterialOptions:
     ambient_factor: FloatProperty(
         name="Ambient Factor", default=1.0, min=0.0, soft_max=1.0,
-        description="k_a = factor x k_d (1: the world's ambient lights it as in Cycles; "
-                    "OpenGL's defaults have 0.25)")
+        description="GL_AMBIENT k_a = factor x GL_DIFFUSE k_d (default 1: the world's "
+                    "ambient lights it as in Cycles; OpenGL's defaults, 0.2 and 0.8, have 0.25)")
     max_shininess: FloatProperty(
         name="Max Shininess", default=128.0, min=1.0, soft_max=1024.0,
-        description="Clamp of n = 2/a^2 - 2, a = roughness^2 (OpenGL accepts up to 128)")
+        description="Upper limit of GL_SHININESS n = 2/a^2 - 2, a = roughness^2 (default "
+                    "128, the most OpenGL accepts)")
     normalize_specular: BoolProperty(
         name="Normalised Highlight", default=False,
-        description="k_s x (n + 8)/8: the energy of a normalised Blinn-Phong lobe (highlights "
-                    "about as bright as Cycles' under lights converted to match it)")
+        description="GL_SPECULAR k_s x (n + 8)/8: the energy of a normalised Blinn-Phong "
+                    "lobe (highlights about as bright as Cycles' under lights converted to "
+                    "match it; default off: k_s as converted)")
     make_classic: BoolProperty(
         name="Make Classic", default=True,
-        description="Switch Classic Material on and build the trees")
+        description="Switch Classic Material on and build the trees (default on)")
 
 
 class _LightOptions:
@@ -316,7 +318,8 @@ class _LightOptions:
                ("COLOR", "Colour Only", "I = the light's colour, no attenuation (OpenGL's look)"),
                ("ENERGY", "Colour x Power", "I = colour x power (strength), no attenuation")])
     factor: FloatProperty(name="Factor", default=1.0, min=0.0, soft_max=10.0,
-                          description="Multiplies the intensities")
+                          description="Multiplies the intensities GL_DIFFUSE and "
+                                      "GL_SPECULAR (default 1)")
 
 
 def _context_material(context):
@@ -442,7 +445,8 @@ class CLASSIC_SHADING_OT_convert_scene(_LightOptions, _MaterialOptions, bpy.type
     bl_options = {"REGISTER", "UNDO"}
 
     world: BoolProperty(name="World to Ambient", default=True,
-                        description="GL_LIGHT_MODEL_AMBIENT = the world's colour x strength")
+                        description="GL_LIGHT_MODEL_AMBIENT = the world's colour x strength "
+                                    "(default on; off: the scene's ambient is kept)")
 
     @classmethod
     def poll(cls, context):

@@ -3,7 +3,7 @@
 import os
 
 import bpy
-from bpy.props import BoolProperty, EnumProperty, StringProperty
+from bpy.props import BoolProperty, CollectionProperty, EnumProperty, StringProperty
 from bpy_extras.io_utils import ExportHelper, ImportHelper
 
 from . import gl_io
@@ -31,7 +31,9 @@ class EXPORT_SCENE_OT_classic_gl_lighting(bpy.types.Operator, ExportHelper):
         ("gl", "OpenGL (Y up)", "Convert to Y up: (x, y, z) -> (x, z, -y)")])
     keep_strongest: BoolProperty(
         name="Keep 8 Strongest", default=False,
-        description="C form: with more than 8 lights, keep the 8 strongest (else refuse)")
+        description="C form: with more than 8 lights (GL_MAX_LIGHTS is at least 8: "
+                    "GL_LIGHT0..GL_LIGHT7), keep the 8 strongest by summed RGB (default off: "
+                    "refuse)")
 
     def check(self, context):
         ext = gl_io.EXTENSIONS[self.form]
@@ -60,7 +62,8 @@ class EXPORT_SCENE_OT_classic_gl_lighting(bpy.types.Operator, ExportHelper):
 
 class IMPORT_SCENE_OT_classic_gl_lighting(bpy.types.Operator, ImportHelper):
     """Import OpenGL lighting state (version-1 JSON): create or update lights and the
-    classic settings of materials with the same names"""
+    classic settings of materials with the same names. Also what a .json dropped on the 3D
+    viewport runs"""
 
     bl_idname = "import_scene.classic_gl_lighting"
     bl_label = "Import OpenGL Lighting"
@@ -68,20 +71,62 @@ class IMPORT_SCENE_OT_classic_gl_lighting(bpy.types.Operator, ImportHelper):
 
     filename_ext = ".json"
     filter_glob: StringProperty(default="*.json", options={"HIDDEN"})
+    # what Blender's file browser and a drag and drop (FileHandler) fill in, as for the
+    # bundled importers: the folder and the names in it
+    directory: StringProperty(subtype="DIR_PATH", options={"SKIP_SAVE", "HIDDEN"})
+    files: CollectionProperty(type=bpy.types.OperatorFileListElement,
+                              options={"SKIP_SAVE", "HIDDEN"})
     replace_lights: BoolProperty(
         name="Replace Lights", default=False,
-        description="Remove the scene's lights that the file does not name")
+        description="Remove the scene's lights that the file does not name (default off: "
+                    "lights the file does not name are kept, as extra GL_LIGHTi)")
+
+    def paths(self):
+        """The files to import: each of ``files`` in ``directory``, else ``filepath``."""
+        names = [f.name for f in self.files if f.name]
+        if self.directory and names:
+            return [os.path.join(self.directory, n) for n in names]
+        return [self.filepath] if self.filepath else []
+
+    def invoke(self, context, event):
+        """A drop (the path is set): confirm in a popup; the menu: the file browser."""
+        return self.invoke_popup(context)
 
     def execute(self, context):
+        paths = self.paths()
+        if not paths:
+            self.report({"ERROR"}, "Nothing changed: no file given")
+            return {"CANCELLED"}
+        path, done, warnings = paths[0], 0, []
         try:
-            warnings = gl_io.import_file(context.scene, self.filepath, self.replace_lights)
+            for path in paths:  # every file checked whole before any is applied
+                gl_io.read_file(path)
+            for path in paths:
+                warnings += gl_io.import_file(context.scene, path, self.replace_lights)
+                done += 1
         except StateError as exc:
-            self.report({"ERROR"}, f"Nothing changed: {exc}")
+            what = f"stopped after {done} file(s)" if done else "Nothing changed"
+            self.report({"ERROR"}, f"{what}: {os.path.basename(path)}: {exc}")
             return {"CANCELLED"}
         for w in warnings:
             self.report({"WARNING"}, w)
-        self.report({"INFO"}, f"Imported {self.filepath}")
+        self.report({"INFO"}, f"Imported {', '.join(paths)}")
         return {"FINISHED"}
+
+
+class CLASSIC_SHADING_FH_gl_lighting(bpy.types.FileHandler):
+    """Drag and drop: a lighting .json dropped on the 3D viewport runs the importer (with
+    the same checks as File > Import > OpenGL Lighting)."""
+
+    bl_idname = "CLASSIC_SHADING_FH_gl_lighting"
+    bl_label = "OpenGL Lighting"
+    bl_import_operator = IMPORT_SCENE_OT_classic_gl_lighting.bl_idname
+    bl_file_extensions = ".json"
+
+    @classmethod
+    def poll_drop(cls, context):
+        area = getattr(context, "area", None)
+        return area is not None and area.type == "VIEW_3D"
 
 
 def _export_menu(self, context):
@@ -94,7 +139,8 @@ def _import_menu(self, context):
                          text="OpenGL Lighting (.json)")
 
 
-CLASSES = (EXPORT_SCENE_OT_classic_gl_lighting, IMPORT_SCENE_OT_classic_gl_lighting)
+CLASSES = (EXPORT_SCENE_OT_classic_gl_lighting, IMPORT_SCENE_OT_classic_gl_lighting,
+           CLASSIC_SHADING_FH_gl_lighting)
 
 
 def register():

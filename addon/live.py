@@ -51,6 +51,9 @@ def refresh_now(scenes=None):
             message = f"Classic Shading: not updated: {exc}"
             if message != last_error:
                 print(message, file=sys.stderr)
+                from . import notify
+
+                notify.to_interface(message)  # the status bar and the Info log
             last_error = message
 
 

@@ -3,12 +3,14 @@
 import bpy
 from bpy.props import EnumProperty
 
-from . import update
+from . import notify, update
 from .lighting.state import StateError
 
 
 class CLASSIC_SHADING_OT_update_materials(bpy.types.Operator):
-    """Make or update the classic node trees of the selected or all materials"""
+    """Make or update the classic node trees of the selected or all materials: OpenGL's
+    glLight/glMaterial/glLightModel equation as shader nodes. A scene made classic gets the
+    OpenGL Look (Raw view) unless you chose a view transform"""
 
     bl_idname = "classic_shading.update_materials"
     bl_label = "Update Classic Materials"
@@ -45,9 +47,9 @@ class CLASSIC_SHADING_OT_update_materials(bpy.types.Operator):
 
 
 class CLASSIC_SHADING_OT_bake_gouraud(bpy.types.Operator):
-    """Bake the Gouraud colours (and flat lighting points) of the selected objects, or of
-    all objects with classic Gouraud or flat materials. Esc cancels a long bake; an object
-    is written whole or not at all"""
+    """Bake the Gouraud colours (glShadeModel(GL_SMOOTH): lit per vertex) and flat lighting
+    points (GL_FLAT) of the selected objects, or of all objects with classic Gouraud or flat
+    materials. Esc cancels a long bake; an object is written whole or not at all"""
 
     bl_idname = "classic_shading.bake_gouraud"
     bl_label = "Bake Classic Lighting"
@@ -136,7 +138,8 @@ class CLASSIC_SHADING_OT_bake_gouraud(bpy.types.Operator):
 
 
 class CLASSIC_SHADING_OT_add_node_groups(bpy.types.Operator):
-    """Add every Classic Shading node group to this file, for wiring by hand"""
+    """Add every Classic Shading node group (ambient, diffuse, Phong and Blinn-Phong
+    specular, the three light types) to this file, for wiring by hand"""
 
     bl_idname = "classic_shading.add_node_groups"
     bl_label = "Add Classic Node Groups"
@@ -153,7 +156,7 @@ class CLASSIC_SHADING_OT_add_node_groups(bpy.types.Operator):
 
 
 CLASSES = (CLASSIC_SHADING_OT_update_materials, CLASSIC_SHADING_OT_bake_gouraud,
-           CLASSIC_SHADING_OT_add_node_groups)
+           CLASSIC_SHADING_OT_add_node_groups, *notify.CLASSES)
 
 
 register, unregister = bpy.utils.register_classes_factory(CLASSES)

@@ -1,8 +1,54 @@
-"""Panels where Blender users look: Light, Material and Scene properties."""
+"""Panels where Blender users look: Light, Material and Scene properties, and the 3D
+viewport's sidebar (with a first step while the scene has no classic material, and the
+manifest's website)."""
+
+import os
+import tomllib
 
 import bpy
 
 AREA_NOTE = "Area light: lit as a spot (cutoff 90, exponent 1)"
+MANIFEST = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                        "blender_manifest.toml")
+_website = {}
+
+
+def website(manifest=None):
+    """The manifest's ``website`` (the one place it is written), or None without one."""
+    manifest = manifest or MANIFEST
+    if manifest not in _website:
+        try:
+            with open(manifest, "rb") as f:
+                _website[manifest] = tomllib.load(f).get("website")
+        except (OSError, tomllib.TOMLDecodeError):
+            _website[manifest] = None
+    return _website[manifest]
+
+
+def draw_website(layout):
+    url = website()
+    if url:
+        layout.operator("wm.url_open", text="Documentation", icon="HELP").url = url
+
+
+def getting_started(scene, view_layer):
+    """What to do first, while the scene has no classic material (None once it has one)."""
+    from .gather import renders
+
+    objects = [o for o in scene.objects if renders(o, view_layer)]
+    mats = [s.material for o in objects for s in getattr(o, "material_slots", ())
+            if s.material is not None]
+    if any(m.classic_shading.use for m in mats):
+        return None
+    if scene.camera is None:
+        step = "add a camera"
+    elif not any(o.type == "LIGHT" for o in objects):
+        step = "add a light (Sun, Point or Spot)"
+    elif not mats:
+        step = "give a mesh a material"
+    else:
+        step = "press Update Classic Materials"
+    return f"Getting started: {step}"
 
 
 class CLASSIC_SHADING_PT_light(bpy.types.Panel):
@@ -97,6 +143,7 @@ class CLASSIC_SHADING_PT_scene(bpy.types.Panel):
             layout.label(text=live.last_error, icon="ERROR")
         from . import presets  # conversion and headlight (addon/presets.py)
         presets.draw_scene_tools(self, context)
+        draw_website(layout)
 
 
 def register():
@@ -125,6 +172,9 @@ class CLASSIC_SHADING_PT_sidebar(bpy.types.Panel):
         scene, layer = context.scene, context.view_layer
         layout = self.layout
         cs = scene.classic_shading
+        first = getting_started(scene, layer)
+        if first:
+            layout.label(text=first, icon="INFO")
         row = layout.row(align=True)
         row.prop(cs, "local_viewer", toggle=True)
         row.prop(cs, "two_side", toggle=True)
@@ -179,6 +229,7 @@ class CLASSIC_SHADING_PT_sidebar(bpy.types.Panel):
         col.operator("classic_shading.bake_gouraud", icon="RENDER_STILL")
         col.operator("export_scene.classic_gl_lighting", icon="EXPORT")
         col.operator("import_scene.classic_gl_lighting", icon="IMPORT")
+        draw_website(layout)
 
 
 def classes():
