@@ -31,11 +31,9 @@ def draw_website(layout):
         layout.operator("wm.url_open", text="Documentation", icon="HELP").url = url
 
 
-def getting_started(scene, view_layer):
+def getting_started(scene):
     """What to do first, while the scene has no classic material (None once it has one)."""
-    from .gather import renders
-
-    objects = [o for o in scene.objects if renders(o, view_layer)]
+    objects = list(scene.objects)
     mats = [s.material for o in objects for s in getattr(o, "material_slots", ())
             if s.material is not None]
     if any(m.classic_shading.use for m in mats):
@@ -172,7 +170,7 @@ class CLASSIC_SHADING_PT_sidebar(bpy.types.Panel):
         scene, layer = context.scene, context.view_layer
         layout = self.layout
         cs = scene.classic_shading
-        first = getting_started(scene, layer)
+        first = getting_started(scene)
         if first:
             layout.label(text=first, icon="INFO")
         row = layout.row(align=True)

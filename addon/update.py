@@ -117,6 +117,10 @@ def plan_bakes(scene, gathered, view_layer, objects=None, force=False, warnings=
     Raises StateError naming the object for a mesh that cannot be baked; an object that is
     not a mesh (curves, text) is skipped with a warning: it renders black in those modes."""
     depsgraph = view_layer.depsgraph
+    if depsgraph is None:  # just after a file is loaded (load_post, background mode)
+        with live.suspended():
+            view_layer.update()
+        depsgraph = view_layer.depsgraph
     out = []
     candidates = objects if objects is not None else [
         o for o in scene.objects if gather_mod.renders(o, view_layer)]

@@ -60,8 +60,12 @@ def main(argv=None):
         if args.lighting:
             from classic_shading.addon import gl_io
 
-            for w in gl_io.import_file(scene, os.path.abspath(args.lighting),
-                                       replace_lights=True):
+            try:
+                warnings = gl_io.import_file(scene, os.path.abspath(args.lighting),
+                                             replace_lights=True)
+            except StateError as exc:
+                raise SystemExit(f"render.py: error: {args.lighting}: {exc}") from None
+            for w in warnings:
                 print(f"render.py: warning: {w}", file=sys.stderr)
         if args.mode:
             for mat in bpy.data.materials:

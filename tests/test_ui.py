@@ -84,3 +84,43 @@ def test_material_scene_and_sidebar_panels(bpy_clean):
 def test_preferences_defaults_from_a_checkout(bpy_clean):
     prefs = preferences.get()
     assert prefs.default_mode == "pixel" and prefs.auto_refresh is True
+
+
+def sidebar_labels(bpy):
+    ctx = dict(scene=bpy.context.scene, view_layer=bpy.context.view_layer)
+    return [k for t, k in draw(ui.CLASSIC_SHADING_PT_sidebar, **ctx) if t == "label"]
+
+
+def started(labels):
+    return [text for text in labels if text.startswith("Getting started")]
+
+
+def test_the_sidebar_says_what_to_do_first_until_a_material_is_classic(bpy_clean):
+    bpy = bpy_clean
+    assert started(sidebar_labels(bpy)) == ["Getting started: add a camera"]  # empty scene
+    scenes.add_camera()
+    assert started(sidebar_labels(bpy)) == ["Getting started: add a light (Sun, Point or Spot)"]
+    scenes.add_light("Sun", "SUN", (0, 0, 5))
+    sphere = scenes.add_sphere(segments=8, rings=4)
+    assert started(sidebar_labels(bpy)) == ["Getting started: give a mesh a material"]
+    sphere.data.materials.append(scenes.add_material("Plain"))  # not classic yet
+    assert started(sidebar_labels(bpy)) == ["Getting started: press Update Classic Materials"]
+    bpy.ops.classic_shading.update_materials()  # the button the line names
+    assert bpy.data.materials["Plain"].classic_shading.use
+    assert started(sidebar_labels(bpy)) == []
+
+
+def test_the_website_of_the_manifest_is_a_button_in_the_panels(bpy_clean, tmp_path):
+    import tomllib
+
+    with open(ui.MANIFEST, "rb") as f:
+        expected = tomllib.load(f).get("website")  # read here on its own, not through ui
+    assert ui.website() == expected
+    ctx = dict(scene=bpy_clean.context.scene, view_layer=bpy_clean.context.view_layer)
+    for panel in (ui.CLASSIC_SHADING_PT_sidebar, ui.CLASSIC_SHADING_PT_scene):
+        assert (("operator", "wm.url_open") in draw(panel, **ctx)) == bool(expected), panel
+    manifest = tmp_path / "blender_manifest.toml"
+    manifest.write_text('id = "classic_shading"\nwebsite = "https://example.org/classic"\n')
+    assert ui.website(str(manifest)) == "https://example.org/classic"
+    (tmp_path / "none.toml").write_text('id = "classic_shading"\n')
+    assert ui.website(str(tmp_path / "none.toml")) is None
