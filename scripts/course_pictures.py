@@ -416,7 +416,8 @@ def make_all(out_dir):
 
 
 def parse(argv):
-    p = classic_loader.ArgumentParser(prog="course_pictures.py", description=__doc__.split("\n\n")[0])
+    p = classic_loader.ArgumentParser(prog="course_pictures.py",
+                                      description=__doc__.split("\n\n")[0])
     p.add_argument("--out", default=os.path.join(classic_loader.ROOT, "out", "course"),
                    help="folder for the PNGs (default: out/course)")
     return p.parse_args(argv)
