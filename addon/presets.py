@@ -344,8 +344,9 @@ class CLASSIC_SHADING_OT_apply_material_preset(bpy.types.Operator):
                              "the context's material, else the active object's)")
     make_classic: BoolProperty(
         name="Make Classic", default=False,
-        description="Also switch Classic Material on and build its tree (else only the "
-                    "classic values change)")
+        description="Also switch Classic Material on and build its tree (default off: only "
+                    "the GL_EMISSION, GL_AMBIENT, GL_DIFFUSE, GL_SPECULAR and GL_SHININESS values "
+                    "change)")
 
     def execute(self, context):
         from . import update
@@ -436,7 +437,8 @@ class CLASSIC_SHADING_OT_add_headlight(bpy.types.Operator):
                                   "positional light at the eye)"),
                ("SUN", "Directional", "A directional light along the view"),
                ("SPOT", "Spot", "A spot light at the camera, along the view")])
-    name: StringProperty(name="Name", default="Headlight")
+    name: StringProperty(name="Name", default="Headlight",
+                         description="The new light's name (default Headlight)")
 
     @classmethod
     def poll(cls, context):
