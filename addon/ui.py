@@ -39,14 +39,15 @@ def getting_started(scene):
     if any(m.classic_shading.use for m in mats):
         return None
     if scene.camera is None:
-        step = "add a camera"
-    elif not any(o.type == "LIGHT" for o in objects):
-        step = "add a light (Sun, Point or Spot)"
-    elif not mats:
-        step = "give a mesh a material"
-    else:
-        step = "press Update Classic Materials"
-    return f"Getting started: {step}"
+        return "Add a camera"
+    if not any(o.type == "LIGHT" for o in objects):
+        return "Add a light (Sun, Point or Spot)"
+    if not mats:
+        return "Give a mesh a material"
+    return PRESS_UPDATE
+
+
+PRESS_UPDATE = "Press Update Classic Materials"
 
 
 class CLASSIC_SHADING_PT_light(bpy.types.Panel):
@@ -171,8 +172,12 @@ class CLASSIC_SHADING_PT_sidebar(bpy.types.Panel):
         layout = self.layout
         cs = scene.classic_shading
         first = getting_started(scene)
-        if first:
-            layout.label(text=first, icon="INFO")
+        if first:  # what to do first, on two lines: a narrow sidebar clips long labels
+            box = layout.box()
+            box.label(text="Getting started:", icon="INFO")
+            box.label(text=first)
+            if first == PRESS_UPDATE:
+                box.operator("classic_shading.update_materials", icon="FILE_REFRESH")
         row = layout.row(align=True)
         row.prop(cs, "local_viewer", toggle=True)
         row.prop(cs, "two_side", toggle=True)

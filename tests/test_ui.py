@@ -92,22 +92,25 @@ def sidebar_labels(bpy):
 
 
 def started(labels):
-    return [text for text in labels if text.startswith("Getting started")]
+    """The line after "Getting started:" (the sidebar draws them in a box), or None."""
+    if "Getting started:" not in labels:
+        return None
+    return labels[labels.index("Getting started:") + 1]
 
 
 def test_the_sidebar_says_what_to_do_first_until_a_material_is_classic(bpy_clean):
     bpy = bpy_clean
-    assert started(sidebar_labels(bpy)) == ["Getting started: add a camera"]  # empty scene
+    assert started(sidebar_labels(bpy)) == "Add a camera"  # an empty scene
     scenes.add_camera()
-    assert started(sidebar_labels(bpy)) == ["Getting started: add a light (Sun, Point or Spot)"]
+    assert started(sidebar_labels(bpy)) == "Add a light (Sun, Point or Spot)"
     scenes.add_light("Sun", "SUN", (0, 0, 5))
     sphere = scenes.add_sphere(segments=8, rings=4)
-    assert started(sidebar_labels(bpy)) == ["Getting started: give a mesh a material"]
+    assert started(sidebar_labels(bpy)) == "Give a mesh a material"
     sphere.data.materials.append(scenes.add_material("Plain"))  # not classic yet
-    assert started(sidebar_labels(bpy)) == ["Getting started: press Update Classic Materials"]
+    assert started(sidebar_labels(bpy)) == "Press Update Classic Materials"
     bpy.ops.classic_shading.update_materials()  # the button the line names
     assert bpy.data.materials["Plain"].classic_shading.use
-    assert started(sidebar_labels(bpy)) == []
+    assert started(sidebar_labels(bpy)) is None
 
 
 def test_the_website_of_the_manifest_is_a_button_in_the_panels(bpy_clean, tmp_path):
