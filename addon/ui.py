@@ -1,8 +1,53 @@
-"""Panels where Blender users look: Light, Material and Scene properties."""
+"""Panels where Blender users look: Light, Material and Scene properties, and the 3D
+viewport's sidebar (with a first step while the scene has no classic material, and the
+manifest's website)."""
+
+import os
+import tomllib
 
 import bpy
 
 AREA_NOTE = "Area light: lit as a spot (cutoff 90, exponent 1)"
+MANIFEST = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                        "blender_manifest.toml")
+_website = {}
+
+
+def website(manifest=None):
+    """The manifest's ``website`` (the one place it is written), or None without one."""
+    manifest = manifest or MANIFEST
+    if manifest not in _website:
+        try:
+            with open(manifest, "rb") as f:
+                _website[manifest] = tomllib.load(f).get("website")
+        except (OSError, tomllib.TOMLDecodeError):
+            _website[manifest] = None
+    return _website[manifest]
+
+
+def draw_website(layout):
+    url = website()
+    if url:
+        layout.operator("wm.url_open", text="Documentation", icon="HELP").url = url
+
+
+def getting_started(scene):
+    """What to do first, while the scene has no classic material (None once it has one)."""
+    objects = list(scene.objects)
+    mats = [s.material for o in objects for s in getattr(o, "material_slots", ())
+            if s.material is not None]
+    if any(m.classic_shading.use for m in mats):
+        return None
+    if scene.camera is None:
+        return "Add a camera"
+    if not any(o.type == "LIGHT" for o in objects):
+        return "Add a light (Sun, Point or Spot)"
+    if not mats:
+        return "Give a mesh a material"
+    return PRESS_UPDATE
+
+
+PRESS_UPDATE = "Press Update Classic Materials"
 
 
 class CLASSIC_SHADING_PT_light(bpy.types.Panel):
@@ -97,6 +142,7 @@ class CLASSIC_SHADING_PT_scene(bpy.types.Panel):
             layout.label(text=live.last_error, icon="ERROR")
         from . import presets  # conversion and headlight (addon/presets.py)
         presets.draw_scene_tools(self, context)
+        draw_website(layout)
 
 
 def register():
@@ -125,6 +171,13 @@ class CLASSIC_SHADING_PT_sidebar(bpy.types.Panel):
         scene, layer = context.scene, context.view_layer
         layout = self.layout
         cs = scene.classic_shading
+        first = getting_started(scene)
+        if first:  # what to do first, on two lines: a narrow sidebar clips long labels
+            box = layout.box()
+            box.label(text="Getting started:", icon="INFO")
+            box.label(text=first)
+            if first == PRESS_UPDATE:
+                box.operator("classic_shading.update_materials", icon="FILE_REFRESH")
         row = layout.row(align=True)
         row.prop(cs, "local_viewer", toggle=True)
         row.prop(cs, "two_side", toggle=True)
@@ -179,6 +232,7 @@ class CLASSIC_SHADING_PT_sidebar(bpy.types.Panel):
         col.operator("classic_shading.bake_gouraud", icon="RENDER_STILL")
         col.operator("export_scene.classic_gl_lighting", icon="EXPORT")
         col.operator("import_scene.classic_gl_lighting", icon="IMPORT")
+        draw_website(layout)
 
 
 def classes():

@@ -12,7 +12,6 @@ framebuffer holds them), out/demo_compare.png (render | reference | error x 1000
 out/demo_report.md, and the course's pictures into out/course/ (scripts/course_pictures.py).
 """
 
-import argparse
 import contextlib
 import os
 import platform
@@ -24,7 +23,7 @@ import _classic_loader as classic_loader  # noqa: E402
 
 
 def parse(argv):
-    p = argparse.ArgumentParser(prog="demo.py", description=__doc__.split("\n\n")[0])
+    p = classic_loader.ArgumentParser(prog="demo.py", description=__doc__.split("\n\n")[0])
     p.add_argument("--resolution", nargs=2, type=int, default=(480, 270), metavar=("W", "H"))
     p.add_argument("--out", default=os.path.join(classic_loader.ROOT, "out"))
     p.add_argument("--verbose", action="store_true",
@@ -34,10 +33,11 @@ def parse(argv):
 
 def main(argv=None):
     args = parse(classic_loader.script_args(argv))
+    out = classic_loader.check_output_folder(args.out, "demo.py")  # before any work
     started = time.perf_counter()
     quiet = contextlib.nullcontext() if args.verbose else classic_loader.quiet_stdout()
     with quiet:
-        out, report, pictures = make(args)
+        report, pictures = make(args, out)
     summary = [line for line in report if not line.startswith("- `course/")]
     print("\n".join(summary).rstrip())
     print(f"\nMade in {time.perf_counter() - started:.0f} s, in {out}:")
@@ -46,8 +46,8 @@ def main(argv=None):
     print(f"  course/: {', '.join(name for name, _ in pictures)}")
 
 
-def make(args):
-    """Build, render, measure and write everything; (out folder, report lines, pictures)."""
+def make(args, out):
+    """Build, render, measure and write everything into ``out``; (report lines, pictures)."""
     classic_loader.ensure_registered()
     import bpy
     import numpy as np
@@ -57,8 +57,6 @@ def make(args):
     from classic_shading.addon import measure
     from classic_shading.addon.lighting.metrics import figures
 
-    out = os.path.abspath(args.out)
-    os.makedirs(out, exist_ok=True)
     scene = scenes.demo_scene(tuple(args.resolution))
     t0 = time.perf_counter()
     bpy.ops.classic_shading.update_materials()
@@ -117,7 +115,7 @@ def make(args):
     del ref_s
     if not np.isfinite(m.image).all():
         raise SystemExit("demo.py: error: the render holds NaN or infinity")
-    return out, report, pictures
+    return report, pictures
 
 
 if __name__ == "__main__":
