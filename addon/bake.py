@@ -165,9 +165,10 @@ class VertexBake:
         V = len(self.positions)
         rgba = np.ones((V, 4), np.float32)  # the colours land straight in the attribute's array
         lit = light_points(state, state.material(self.material.name), self.positions,
-                           self.normals, dtype=np.float32, matrix=M, front=rgba[:, :3])
+                           self.normals, dtype=np.float32, matrix=M, front=rgba[:, :3],
+                           label=f"{self.obj.name} / {self.material.name}")
         self.positions = self.normals = None
-        bake = Bake(self.obj)  # light_points stores no NaN or infinity
+        bake = Bake(self.obj)  # light_points stores no NaN or infinity (and warns of any)
         bake.add(GOURAUD, "FLOAT_COLOR", "POINT", rgba)
         for name, rgb in ((GOURAUD_SPECULAR, lit.specular), (GOURAUD_BACK, lit.back),
                           (GOURAUD_BACK_SPECULAR, lit.back_specular)):
@@ -303,7 +304,8 @@ def _plan_gouraud(bake, arrays, state, mats, slots, corner_slot, corner_normals,
             sel = corner_slot == i
             P = world[arrays.poly.corner_vert[sel]]
             n = mg.transform_normals(M, cn[sel])
-        lit = light_points(state, material, P, n, dtype=np.float32)
+        lit = light_points(state, material, P, n, dtype=np.float32,
+                           label=f"{bake.obj.name} / {material.name}")
         out[GOURAUD][sel] = lit.front
         if sep:
             out[GOURAUD_SPECULAR][sel] = lit.specular

@@ -10,17 +10,26 @@ worst error against the float64 reference, the tolerance at that point (derived 
 and the case's conditioning: see stability_cases.py) and whether a NaN or an infinity
 appeared anywhere. Prints the Markdown table and writes it to --out. Exits 1 when a case is
 outside its tolerance or produced a NaN/Inf.
+
+NaN and infinities are counted where they are made, before a guard hides them: the bake
+counts them before storing (``vertex_lighting._store``, ``PointColors.nonfinite``); a render
+is made a second time with the trees' clamp and HDR limit left out (``guards_off``) and its
+float32 EXR counted. A case passes only if it made no NaN, and infinities only where the
+exact (float64, unlimited) colour itself is beyond float32's largest number, where an
+infinity is float32's correctly rounded value (``Result.made_ok``).
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import copy
 import json
 import math
 import os
 import sys
 import time
+import warnings
 from dataclasses import dataclass, field, replace
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -33,6 +42,7 @@ EEVEE_HALF = 2.0 ** -10  # EEVEE's half-float film: one step (10-bit mantissa), 
 EEVEE_HALF_MAX = 65504.0  # and its largest value: EEVEE saturates there
 EEVEE_NORMAL = 2e-3  # 10-bit packed normals (steps of 1/511)
 CYCLES5_SMOOTH_NORMAL = 4e-5  # bpy 5.x stores smooth normals compactly (measured 3.8e-5)
+FLOAT32_MAX = 3.4028234663852886e38
 BACKENDS = ("cycles", "eevee", "bake", "export")
 DEFAULT_OUT = os.path.join(classic_loader.ROOT, "out", "report", "stability.md")
 
@@ -44,7 +54,11 @@ class Result:
     error: float = 0.0  # worst error
     tol: float = 0.0  # the tolerance where err / tol is largest
     ratio: float = 0.0  # max err / tol: <= 1 passes
-    nan_inf: bool = False
+    nan_inf: bool = False  # a NaN or infinity stored (in the image, the colours, the file)
+    made_nan: int = 0  # NaNs made, counted before any guard
+    made_inf: int = 0  # infinities made (renders: also samples the renderer dropped)
+    overflow: int = 0  # values whose exact colour is beyond float32 (an infinity is right)
+    unexplained: int = 0  # infinities made where the exact colour fits float32
     points: int = 0
     failure: str = ""  # an exception or a refusal, instead of figures
     skipped: str = ""  # why the backend does not apply
@@ -55,7 +69,13 @@ class Result:
     def ok(self) -> bool:
         if self.skipped:
             return True
-        return not self.failure and not self.nan_inf and self.ratio <= 1.0
+        return (not self.failure and not self.nan_inf and self.made_ok
+                and self.ratio <= 1.0)
+
+    @property
+    def made_ok(self) -> bool:
+        """No NaN made, and infinities only where the exact colour is beyond float32."""
+        return self.made_nan == 0 and self.unexplained == 0
 
     def cell(self) -> str:
         if self.skipped:
@@ -64,6 +84,10 @@ class Result:
             return f"**fails**: {self.failure[:70]}"
         mark = "ok" if self.ratio <= 1.0 else f"**over** (x{self.ratio:.3g})"
         nan = "**NaN/Inf**" if self.nan_inf else "finite"
+        if not self.made_ok:
+            nan += f", **made {self.made_nan} NaN, {self.unexplained} inf**"
+        elif self.made_inf:
+            nan += f" ({self.made_inf} inf made where the exact value is beyond float32)"
         return f"{self.error:.2g} / {self.tol:.2g} {mark}, {nan}"
 
 
@@ -90,7 +114,9 @@ def pixel_hits(state, meshes):
                 result=rr)
 
 
-def shade_pixels(state, hits, P, n, v):
+def shade_pixels(state, hits, P, n, v, raw=False):
+    """The float64 colour at the pixel hits; ``raw``: without the clamp and the HDR limit
+    (what the trees compute before their guards)."""
     import numpy as np
 
     from classic_shading.addon.lighting.backend import NumpyBackend
@@ -106,7 +132,10 @@ def shade_pixels(state, hits, P, n, v):
         sel = names == name
         surface = Surface(P=P[sel], n=n[sel], v=v[sel], backfacing=hits["backfacing"][sel])
         primary, secondary = shade(B, state, by_name[name], surface)
-        c = finish(B, primary, secondary, state.light_model.clamp)
+        if raw:
+            c = primary if secondary is None else B.add(primary, secondary)
+        else:
+            c = finish(B, primary, secondary, state.light_model.clamp)
         out[sel] = np.broadcast_to(np.asarray(c, dtype=np.float64), (int(sel.sum()), 3))
     return out
 
@@ -276,12 +305,41 @@ def _meshes(scene):
     return gather_mesh.scene_meshes(scene, bpy.context.evaluated_depsgraph_get())
 
 
+@contextlib.contextmanager
+def guards_off():
+    """Trees built without their clamp and HDR limit (``equation.finish``), so that a render
+    shows the NaN and infinities a tree makes before its guards would store them as
+    finite values."""
+    from classic_shading.addon import material_builder
+    from classic_shading.addon.lighting import equation
+
+    def unguarded(B, state, material, surface, full=False):
+        primary, secondary = equation.shade(B, state, material, surface, full=full)
+        return primary if secondary is None else B.add(primary, secondary)
+
+    saved = material_builder.lit_color
+    material_builder.lit_color = unguarded
+    try:
+        yield
+    finally:
+        material_builder.lit_color = saved
+
+
+def overflows(values):
+    """How many exact (float64) values are beyond float32's largest number."""
+    import numpy as np
+
+    with np.errstate(invalid="ignore"):
+        return int(np.count_nonzero(np.abs(np.asarray(values, np.float64)) > FLOAT32_MAX))
+
+
 def run_render(case, scene, engine):
     """Per-pixel material rendered by ``engine`` against the reference at its sample point."""
     import bpy
     import numpy as np
 
     from classic_shading.addon import measure, update
+    from classic_shading.addon.lighting import nonfinite
 
     res = Result(case.name, engine)
     if not case.renders:
@@ -295,6 +353,13 @@ def run_render(case, scene, engine):
         res.failure = f"{type(exc).__name__}: {exc}"
         return res
     res.nan_inf = bool(not np.isfinite(image).all())
+    try:  # the same trees without their guards: what they make before a guard hides it
+        with guards_off():
+            update.update_materials(scene)
+        raw_image = measure.render_exr(scene, engine=engine)
+    except Exception as exc:
+        res.failure = f"unguarded render: {type(exc).__name__}: {exc}"
+        return res
     g = _gathered(scene, case)
     state = g.state
     offset = measure.cycles_sample_offset() if engine == "cycles" else (0.0, 0.0)
@@ -327,6 +392,19 @@ def run_render(case, scene, engine):
     covered = image[..., 3] > 0.999
     sel = (keep & covered)[hits["hit"]]
     got = image[..., :3][hits["hit"]]
+    # per value: NaN; an infinity, or one Cycles dropped (it writes 0 for a colour component
+    # that is not finite: a 0, on a compared pixel, where the exact value is farther from 0
+    # than the tolerance there and than 1e-6, which no render within its tolerance gives);
+    # allowed only where the exact value overflows float32
+    raw = raw_image[..., :3][hits["hit"]].astype(np.float64)
+    exact = shade_pixels(state, hits, P, n, v, raw=True)
+    with np.errstate(invalid="ignore"):
+        nan = np.isnan(raw)
+        made = np.isinf(raw) | ((raw == 0) & sel[:, None]
+                                & (np.abs(exact) > np.maximum(tol, 1e-6)))
+        over = np.abs(exact) > FLOAT32_MAX
+    res.made_nan, res.made_inf = int(nan.sum()), int(made.sum())
+    res.overflow, res.unexplained = int(over.sum()), int((made & ~over).sum())
     _figures(res, got, ref, tol, sel)
     res.seconds = time.perf_counter() - start
     res.extra["coverage"] = int(covered.sum())
@@ -369,6 +447,8 @@ def run_bake(case, scene):
     import numpy as np
 
     from classic_shading.addon.lighting.backend import NumpyBackend
+    from classic_shading.addon.lighting.equation import Surface, shade
+    from classic_shading.addon.lighting.nonfinite import NonFiniteWarning
     from classic_shading.addon.lighting.vertex_lighting import (combine, evaluate,
                                                                 light_points, view_vectors)
 
@@ -381,14 +461,26 @@ def run_bake(case, scene):
         return res
     C = np.asarray(state.camera.location, dtype=np.float64)
     worst = Result(case.name, "bake")
+    made_nan = made_inf = overflow = 0
+    lm = state.light_model
     for mat, P, n in bake_inputs(state, _meshes(scene), case):
-        with np.errstate(all="ignore"):
+        with np.errstate(all="ignore"), warnings.catch_warnings():
+            # counted here (PointColors.nonfinite) and asserted: not printed as well
+            warnings.simplefilter("ignore", NonFiniteWarning)
             lit32 = light_points(state, mat, P, n, dtype=np.float32)
+        made_nan += lit32.nonfinite.nan
+        made_inf += lit32.nonfinite.inf
+        v = view_vectors(state, P)
+        # the exact colours the bake stores (each side, primary and secondary), unlimited
+        B64 = NumpyBackend(state, np.float64)
+        for normal in ([n, -n] if lm.two_side else [n]):
+            for c in shade(B64, state, mat, Surface(P=P, n=normal, v=v)):
+                if c is not None:
+                    overflow += overflows(np.broadcast_to(np.asarray(c, np.float64), P.shape))
         got = combine(lit32, None, state.light_model.clamp)
         nan_inf = bool(not np.isfinite(got).all()) or any(
             a is not None and not np.isfinite(a).all()
             for a in (lit32.front, lit32.back, lit32.specular, lit32.back_specular))
-        v = view_vectors(state, P)
 
         def f(s, P_, n_, v_, mat=mat):
             B = NumpyBackend(s, np.float64)
@@ -407,6 +499,8 @@ def run_bake(case, scene):
             worst = r
         worst.nan_inf = worst.nan_inf or nan_inf
         worst.points = points
+    worst.made_nan, worst.made_inf, worst.overflow = made_nan, made_inf, overflow
+    worst.unexplained = max(made_inf - overflow, 0)  # totals: the bake counts per call
     worst.seconds = time.perf_counter() - start
     return worst
 
@@ -474,6 +568,8 @@ def run_export(case, scene):
     got = np.array([a for a, _ in pairs])
     want = np.array([b for _, b in pairs])
     res.nan_inf = res.nan_inf or not np.isfinite(got).all()
+    res.made_nan = int(np.isnan(got).sum())  # the export has no guard: what it made is what
+    res.made_inf = int(np.isinf(got).sum())  # it wrote (and the C, GLSL text is searched)
     tol = U * np.abs(want) + 1e-45
     _figures(res, got[:, None], want[:, None], tol[:, None])
     res.seconds = time.perf_counter() - start
@@ -512,7 +608,9 @@ def markdown(rows, backends, title="Stability table"):
              "Each cell: worst error against the float64 reference / the tolerance at that "
              "pixel (point, number); `ok` when every pixel is within its own tolerance "
              "(else the largest error/tolerance); whether any NaN or infinity appeared "
-             "(anywhere in the image, the colours, the file). Tolerances: "
+             "(anywhere in the image, the colours, the file), and any NaN or infinity made "
+             "before a guard (counted by the bake; a render without the trees' guards). "
+             "Tolerances: "
              "scripts/stability_cases.py.", "",
              "| case | stresses | " + " | ".join(HEADERS[b] for b in backends) + " |",
              "|---|---|" + "---|" * len(backends)]
@@ -522,8 +620,11 @@ def markdown(rows, backends, title="Stability table"):
                      + " | ".join(cells.get(b, "n/a") for b in backends) + " |")
     bad = [(c.name, r.backend) for c, rs in rows for r in rs if not r.ok]
     nan = [(c.name, r.backend) for c, rs in rows for r in rs if r.nan_inf]
-    lines += ["", f"{sum(len(rs) for _, rs in rows)} evaluations; outside tolerance or "
-              f"failed: {len(bad)}; with NaN/Inf: {len(nan)}."]
+    made = sum(r.made_nan + r.made_inf for _, rs in rows for r in rs)
+    lines += ["", f"{len(rows)} cases, {sum(len(rs) for _, rs in rows)} evaluations; outside "
+              f"tolerance or failed: {len(bad)}; with NaN/Inf stored: {len(nan)}; NaN and "
+              f"infinities made before the guards: {made} (allowed: infinities where the "
+              "exact value is beyond float32)."]
     if bad:
         lines.append("Outside: " + "; ".join(f"{c} ({b})" for c, b in bad) + ".")
     return "\n".join(lines) + "\n"

@@ -30,9 +30,14 @@ KNOWN_LIMITS = {
 
 def check(results, case):
     for r in results:
-        print(f"\n{case.name} / {r.backend}: {r.cell()} ({r.points} points)")
+        print(f"\n{case.name} / {r.backend}: {r.cell()} ({r.points} points; made before "
+              f"the guards: {r.made_nan} NaN, {r.made_inf} inf, {r.overflow} exact values "
+              "beyond float32)")
         assert not r.failure, (case.name, r.backend, r.failure)
         assert not r.nan_inf, (case.name, r.backend)
+        # counted where they are made, before a guard stores them as something finite
+        assert r.made_nan == 0, (case.name, r.backend, r.made_nan)
+        assert r.unexplained == 0, (case.name, r.backend, r.made_inf, r.overflow)
         if r.skipped:
             continue
         assert r.points > 0, (case.name, r.backend)

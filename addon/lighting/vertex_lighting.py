@@ -7,12 +7,14 @@ float32 for the bake (what a renderer interpolates), float64 for the reference.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import nonfinite
 from .block_backend import Recorder
 from .equation import CONST_LIMIT, Surface, shade
+from .nonfinite import NonFinite
 
 BLOCK = 32768
 
@@ -27,6 +29,7 @@ class PointColors:
     back: np.ndarray | None = None
     specular: np.ndarray | None = None
     back_specular: np.ndarray | None = None
+    nonfinite: NonFinite = field(default_factory=NonFinite)  # counted before ``_store``
 
 
 def view_vectors(state, P):
@@ -59,15 +62,18 @@ def _rows(value, N, dtype):
     return np.broadcast_to(value[:, None] if value.ndim == 1 else value, (3, N))
 
 
-def _store(out, rows, clamp):
+def _store(out, rows, clamp) -> NonFinite:
     """Rows (3, N) into ``out`` (N, 3): clamped to [0, 1], or kept inside float32 (HDR, as
-    equation.finish does); a NaN (which no case of the stability suite makes) stored as 0,
-    so that none can reach a colour attribute."""
+    equation.finish does); a NaN stored as 0 and an infinity as the bound, so that none can
+    reach a colour attribute. Returns what this guard met (counted before it), for
+    ``light_points`` to report."""
+    found = nonfinite.count(rows)
     if clamp:  # fmax/fmin: a NaN operand gives the other one, 0
         np.fmin(np.fmax(rows.T, 0, out=out), 1, out=out)
     else:
         np.clip(rows.T, -CONST_LIMIT, CONST_LIMIT, out=out)
         np.nan_to_num(out, copy=False, nan=0.0)
+    return found
 
 
 def origin_of(state, P):
@@ -81,7 +87,7 @@ def origin_of(state, P):
 
 
 def light_points(state, material, P, n, dtype=np.float32, block=BLOCK,
-                 threads=None, matrix=None, front=None) -> PointColors:
+                 threads=None, matrix=None, front=None, label=None) -> PointColors:
     """Light points ``P`` (N, 3) with unit normals ``n`` (world space) by ``material``.
 
     The points go in blocks of ``block``, laid out by component, over ``threads`` threads
@@ -91,7 +97,11 @@ def light_points(state, material, P, n, dtype=np.float32, block=BLOCK,
     memory (about 90 B per point of a block, per thread). With ``matrix``, ``P`` and ``n``
     are in object space and each block is brought to world space on its own (no world-space
     copy of the mesh); ``front`` may be given to receive the colours (an (N, 3) view of the
-    bake's RGBA array, say)."""
+    bake's RGBA array, say).
+
+    NaN and infinities are counted before they are stored as finite values
+    (``PointColors.nonfinite``); any is reported in a ``nonfinite.NonFiniteWarning`` naming
+    ``label`` (default: the material)."""
     import concurrent.futures
     import os
 
@@ -115,6 +125,8 @@ def light_points(state, material, P, n, dtype=np.float32, block=BLOCK,
     inputs = [rec.input(), rec.input()] + ([rec.input()] if lm.local_viewer else [])
     surface = Surface(P=inputs[0], n=inputs[1], v=inputs[2] if lm.local_viewer else None)
     program = rec.program(*shade(rec, state, material, surface))
+
+    found = []  # one NonFinite per stored block (list.append is atomic across threads)
 
     def run(start):
         sl = slice(start, min(start + block, N))
@@ -142,9 +154,9 @@ def light_points(state, material, P, n, dtype=np.float32, block=BLOCK,
         for normal, out, out_spec in sides:
             primary, secondary = program.run(p, normal, *v)
             count = sl.stop - sl.start
-            _store(out[sl], _rows(primary, count, dtype), lm.clamp)
+            found.append(_store(out[sl], _rows(primary, count, dtype), lm.clamp))
             if separate:
-                _store(out_spec[sl], _rows(secondary, count, dtype), lm.clamp)
+                found.append(_store(out_spec[sl], _rows(secondary, count, dtype), lm.clamp))
 
     starts = range(0, N, block)
     workers = threads or min(os.cpu_count() or 1, 4)
@@ -155,7 +167,10 @@ def light_points(state, material, P, n, dtype=np.float32, block=BLOCK,
         with concurrent.futures.ThreadPoolExecutor(workers) as pool:
             for _ in pool.map(run, starts):
                 pass
-    return PointColors(front, back, spec, back_spec)
+    total = sum(found, NonFinite())
+    nonfinite.report(total, label or material.name,
+                     "stored as 0 (NaN) or the colour's bound (infinity) by the bake")
+    return PointColors(front, back, spec, back_spec, total)
 
 
 def combine(colors: PointColors, backfacing=None, clamp=True):
