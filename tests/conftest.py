@@ -15,6 +15,13 @@ import classic_loader  # noqa: E402
 classic_loader.load()
 
 
+def pytest_configure(config):
+    # a bake guard that fires anywhere in the suite fails the test it fires in
+    # (tests/test_nonfinite.py); added here, once classic_shading can be imported
+    config.addinivalue_line(
+        "filterwarnings", "error::classic_shading.addon.lighting.nonfinite.NonFiniteWarning")
+
+
 @pytest.fixture(scope="session")
 def registered():
     """bpy with the extension registered (once per session)."""

@@ -2,7 +2,8 @@
 exported C form run as a C program against gl_replay.py.
 
 The export is what a GL programmer gets; replaying it in OpenGL and comparing with Cycles'
-EXR proves that the two agree. Target: 2/255 over pixels not on a triangle edge.
+EXR proves that the two agree. The issue's target was 2/255 over pixels not on a triangle
+edge; the assertion is at the level measured (0.014/255), derived per pixel (``allowed``).
 """
 
 import math
@@ -20,7 +21,28 @@ from classic_shading.addon.lighting import gl_import
 
 OK, WHY = gl_offscreen.available()
 pytestmark = pytest.mark.skipif(not OK, reason=f"no OpenGL: {WHY}")
-TOL = 2.0 / 255.0
+TOL = 2.0 / 255.0  # the issue's target, for the record; what is asserted is ``allowed``
+
+U = 2.0 ** -24
+# Two float32 evaluations of the equation and of the interpolation (the bake or Cycles'
+# tree, and Mesa's): each within the 64 u floor of the stability suite (the tree's own
+# roundings on colours <= 1: scripts/stability_cases.py), so 2 x 64 u = 7.6e-6 = 0.002/255
+FLOAT32_FLOOR = 2 * 64 * U
+# Cycles samples each pixel at (+1/2048, -1/2048) px from its centre, Mesa at the centre:
+# inside a triangle (the pixels compared have all 8 neighbours on their triangle) the
+# interpolated colour is linear in the pixel up to perspective's second order, so the two
+# sample points differ by |dc/dx|/2048 + |dc/dy|/2048, with the slopes read off the GL image
+# by central differences (exact for a linear field); x2 for the perspective curvature and
+# for Cycles' colour attribute, stored in float32 too.
+SLOPE_HEADROOM = 2.0
+
+
+def allowed(gl_image):
+    """The difference allowed per pixel and channel between Cycles and Mesa (see above)."""
+    ox, oy = measure.cycles_sample_offset()
+    c = np.asarray(gl_image[..., :3], np.float64)
+    gy, gx = np.abs(np.gradient(c, axis=0)), np.abs(np.gradient(c, axis=1))
+    return SLOPE_HEADROOM * (abs(ox) * gx + abs(oy) * gy) + FLOAT32_FLOOR
 
 
 def replayed(scene, frame="world", axes="blender"):
@@ -37,12 +59,15 @@ def compare(scene, label, frame="world", axes="blender", min_pixels=500):
     m = measure.measure(scene)
     image, _, info = replayed(scene, frame, axes)
     sel = m.off_edges & (image[..., 3] > 0.5)
+    assert sel.sum() > min_pixels, (label, int(sel.sum()))
     d = np.abs(image[..., :3] - m.image[..., :3])[sel]
+    tol = allowed(image)[sel]
     print(f"\n{label} (bpy {bpy.app.version_string}, {info['GL_RENDERER']}): max "
-          f"{d.max():.3g} = {d.max() * 255:.3f}/255 over {sel.sum()} px")
-    assert sel.sum() > min_pixels
+          f"{d.max():.3g} = {d.max() * 255:.4f}/255 over {sel.sum()} px; allowed up to "
+          f"{tol.max():.3g} = {tol.max() * 255:.4f}/255, worst difference/allowed "
+          f"{(d / tol).max():.3g}")
     assert np.isfinite(image).all()
-    assert d.max() <= TOL
+    assert (d <= tol).all(), (label, float(d.max()), float((d / tol).max()))
     return m, image
 
 
@@ -148,7 +173,8 @@ def test_gl_replay_script(bpy_clean, tmp_path):
     gl_img = measure.read_exr(out)
     m = measure.measure(scene)
     sel = m.off_edges & (gl_img[..., 3] > 0.5)
-    assert np.abs(gl_img[..., :3] - m.image[..., :3])[sel].max() <= TOL
+    assert sel.sum() > 500, int(sel.sum())
+    assert (np.abs(gl_img[..., :3] - m.image[..., :3])[sel] <= allowed(gl_img)[sel]).all()
 
 
 @pytest.mark.parametrize("two_side", [False, True])
