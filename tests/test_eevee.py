@@ -25,5 +25,7 @@ def test_eevee_matches_the_reference(bpy_clean):
     f = figures(m.image, m.reference.color, m.interior)
     print(f"\nEEVEE ({bpy.app.version_string}), interior pixels: {f}; render {m.seconds:.1f} s")
     assert np.isfinite(m.image).all()
+    # the comparison covers the sphere: most of its pixels are interior (not on a silhouette)
+    assert f.pixels >= 0.5 * m.reference.mask.sum() > 0, (f.pixels, int(m.reference.mask.sum()))
     assert f.max_abs <= EEVEE_TOL
     assert f.rmse <= EEVEE_RMSE_TOL

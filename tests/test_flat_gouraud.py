@@ -28,7 +28,7 @@ def check(scene, label, tol=TOL):
     print(f"\n{label} (bpy {bpy.app.version_string}): pixel centres, off triangle edges: "
           f"{centre}; at Cycles' sample point: {sample}")
     assert np.isfinite(m.image).all()
-    assert m.off_edges.sum() > 150
+    assert centre.pixels == m.off_edges.sum() > 150 and sample.pixels > 150
     assert centre.max_abs <= tol
     assert sample.max_abs <= 2e-5
     return m
@@ -145,6 +145,10 @@ def test_recomputed_vertex_normals_match_the_reference(bpy_clean, method, mode):
     mask = m.off_edges if mode == "gouraud" else m.interior
     f = figures(m.image, m.reference.color, mask)
     print(f"\n{mode} with {method} vertex normals: {f}")
+    # compared over much of the sphere: measured 2750 interior pixels (per-pixel) and 999 off
+    # triangle edges (Gouraud) of its 2996, so at least a half and a quarter
+    share = 0.25 if mode == "gouraud" else 0.5
+    assert f.pixels >= share * m.reference.mask.sum() > 0, (f.pixels, int(m.reference.mask.sum()))
     assert f.max_abs <= (TOL if mode == "gouraud" else 3e-4)
 
 
