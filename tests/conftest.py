@@ -11,6 +11,8 @@ sys.path.insert(0, os.path.join(ROOT, "scripts"))
 sys.path.insert(0, TESTS)
 
 import classic_loader  # noqa: E402
+import needs  # noqa: E402
+from needs import pytest_runtest_makereport  # noqa: E402,F401  (CI: a missing tool fails)
 
 classic_loader.load()
 

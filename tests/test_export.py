@@ -8,6 +8,7 @@ import subprocess
 import numpy as np
 import pytest
 
+import needs
 import scenes
 from classic_shading.addon import gl_io
 from classic_shading.addon.lighting import gl_export, gl_import, gl_writers
@@ -125,6 +126,7 @@ def test_shininess_beyond_128_and_zero(three, bpy_clean):
 
 
 def _compile(tmp_path, source, name="state.c"):
+    needs.check(needs.has_c_compiler(), needs.C_COMPILER)  # in CI a missing compiler fails
     path = tmp_path / name
     path.write_text(source)
     r = subprocess.run(["cc", "-std=c99", "-Wall", "-Wextra", "-Werror", "-c", str(path), "-o",

@@ -12,9 +12,10 @@ import numpy as np
 import pytest
 
 import gl_offscreen  # before anything else imports OpenGL (conftest puts scripts/ on sys.path)
+import needs
 
 OK, WHY = gl_offscreen.available()
-pytestmark = pytest.mark.skipif(not OK, reason=f"no headless OpenGL: {WHY}")
+pytestmark = needs.mark(OK, needs.MESA, WHY)  # in CI a missing Mesa fails
 
 W = H = 32
 TOL = 1.0 / 255.0

@@ -15,12 +15,13 @@ import pytest
 
 import gl_offscreen  # noqa: F401  (first: it picks PyOpenGL's platform)
 import gl_replay
+import needs
 import scenes
 from classic_shading.addon import gl_io, measure
 from classic_shading.addon.lighting import gl_import
 
 OK, WHY = gl_offscreen.available()
-pytestmark = pytest.mark.skipif(not OK, reason=f"no OpenGL: {WHY}")
+pytestmark = needs.mark(OK, needs.MESA, WHY)  # in CI a missing Mesa fails
 TOL = 2.0 / 255.0  # the target, for the record; what is asserted is ``allowed``
 
 U = 2.0 ** -24
@@ -133,6 +134,8 @@ def _geometry_file(path, doc, draws):
 
 @pytest.mark.parametrize("frame", ["world", "eye"])
 def test_c_form_draws_what_gl_replay_draws(bpy_clean, tmp_path, frame):
+    needs.check(needs.has_c_compiler(), needs.C_COMPILER)
+    needs.check(needs.has_gl_headers(), needs.GL_HEADERS)
     scene = lit_scene("gouraud", two_side=True)
     bpy_clean.ops.classic_shading.update_materials()
     text, _ = gl_io.export_text(scene, form="c", frame=frame)

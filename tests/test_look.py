@@ -5,6 +5,7 @@ import pytest
 
 import gl_offscreen  # noqa: F401  (first: it picks PyOpenGL's platform)
 import gl_replay
+import needs
 import scenes
 from classic_shading.addon import gl_io, measure, render_setup
 from classic_shading.addon.lighting import gl_import
@@ -22,7 +23,7 @@ def read_png_bytes(bpy, path):
     return np.round(px.reshape(h, w, 4)[::-1] * 255.0)  # Blender's rows start at the bottom
 
 
-@pytest.mark.skipif(not OK, reason=f"no OpenGL: {WHY}")
+@needs.mark(OK, needs.MESA, WHY)  # in CI a missing Mesa fails
 @pytest.mark.parametrize("mode", ["gouraud", "flat"])
 def test_opengl_look_png_matches_opengl_within_one_level(bpy_clean, tmp_path, mode):
     scene = scenes.coarse_sphere_scene(mode, flat_rule="PROVOKING")

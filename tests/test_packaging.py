@@ -17,6 +17,8 @@ import zipfile
 
 import pytest
 
+import needs
+
 pytestmark = pytest.mark.bpy
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -35,7 +37,7 @@ def _blender_ext():
     """The bpy build tool ``bl_pkg/cli/blender_ext.py``, found without importing bpy."""
     spec = importlib.util.find_spec("bpy")
     if spec is None or not spec.submodule_search_locations:
-        pytest.skip("bpy is not installed")
+        needs.check(False, needs.BPY)
     found = []
     for location in spec.submodule_search_locations:
         found += glob.glob(os.path.join(
