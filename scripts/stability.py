@@ -35,13 +35,39 @@ from dataclasses import dataclass, field, replace
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import classic_loader  # noqa: E402
 
-U = 2.0 ** -24
-SAFETY = 4.0
-FLOOR = 64.0 * U
-EEVEE_HALF = 2.0 ** -10  # EEVEE's half-float film: one step (10-bit mantissa), relative
-EEVEE_HALF_MAX = 65504.0  # and its largest value: EEVEE saturates there
-EEVEE_NORMAL = 2e-3  # 10-bit packed normals (steps of 1/511)
-CYCLES5_SMOOTH_NORMAL = 4e-5  # bpy 5.x stores smooth normals compactly (measured 3.8e-5)
+# Every constant of the tolerances, as a formula with its reason (stability_cases.py has the
+# rule they enter):
+U = 2.0 ** -24  # float32's unit roundoff: a value rounded to float32 is off by <= u relative
+# A stable float32 evaluation is the exact result for inputs each moved by a few u (its
+# backward error): an input reaches a colour through at most about 4 rounded operations that
+# act on it as a relative perturbation of u each (l = (L - P) * (1 / max(|L - P|, floor)):
+# the difference, the length, the reciprocal, the scaling; n.l then rounds the product), so
+# the first-order sum of one-u perturbations is scaled by that count.
+ROUNDINGS_PER_INPUT = 4
+SAFETY = float(ROUNDINGS_PER_INPUT)
+# The roundings that are no input's: each step of the equation's program rounds its result
+# (u relative, on values of at most max(1, |colour|) with sensitivities of at most 1 in these
+# well-scaled cases). The cases' programs have 9 to 28 steps (block_backend.Recorder, one
+# light); a step puts at most about 2.3 scalar roundings on any one path (a dot product: 3 of
+# its 5), so at most 28 x 2.3 = 64 roundings reach a colour.
+FLOOR_ROUNDINGS = 64
+FLOOR = FLOOR_ROUNDINGS * U  # 3.8e-6
+# EEVEE's film is half float: a 10-bit mantissa, a step of 2^-10 relative (a whole step, not
+# the half of rounding to nearest: the film accumulates in half floats), saturating at 65504.
+EEVEE_HALF = 2.0 ** -10
+EEVEE_HALF_MAX = 65504.0
+# EEVEE hands the shader normals packed to 10-bit signed normalized components: steps of
+# 1/511 per component (a whole step: the GPU's packing may truncate).
+EEVEE_NORMAL = 1.0 / 511.0  # 2.0e-3
+# EEVEE rebuilds P from its depth buffer: depth, NDC, the inverse projection, view to world:
+# four float32 roundings of |P| and |P - C| instead of Cycles' one.
+EEVEE_POSITION_ROUNDINGS = 4
+# Cycles 5.x stores smooth normals octahedrally in 2 x 16-bit signed integers (its
+# ``packed_normal``): each coordinate rounded to within half a step of 1/32767; moving the
+# octahedral coordinates (u, v) by (e, e) moves the point (u, v, 1 - |u| - |v|) by at most
+# sqrt(6) e, and normalizing a point of length >= 1/sqrt(3) turns the unit vector by at
+# most sqrt(3) times that: sqrt(18) e = 6.5e-5 rad (measured: 3.8e-5 at most).
+CYCLES5_SMOOTH_NORMAL = math.sqrt(18.0) * 0.5 / 32767.0
 FLOAT32_MAX = 3.4028234663852886e38
 BACKENDS = ("cycles", "eevee", "bake", "export")
 DEFAULT_OUT = os.path.join(classic_loader.ROOT, "out", "report", "stability.md")
@@ -64,13 +90,15 @@ class Result:
     skipped: str = ""  # why the backend does not apply
     seconds: float = 0.0
     extra: dict = field(default_factory=dict)
+    limit_ok: object = None  # a known limit (Case.limits): True when under its ceiling
+    limit: str = ""  # what the ceiling check compared
 
     @property
     def ok(self) -> bool:
         if self.skipped:
             return True
         return (not self.failure and not self.nan_inf and self.made_ok
-                and self.ratio <= 1.0)
+                and (self.ratio <= 1.0 or bool(self.limit_ok)))
 
     @property
     def made_ok(self) -> bool:
@@ -83,6 +111,9 @@ class Result:
         if self.failure:
             return f"**fails**: {self.failure[:70]}"
         mark = "ok" if self.ratio <= 1.0 else f"**over** (x{self.ratio:.3g})"
+        if self.ratio > 1.0 and self.limit_ok is not None:
+            mark += (", known limit held: " if self.limit_ok else
+                     ", **known limit exceeded**: ") + self.limit
         nan = "**NaN/Inf**" if self.nan_inf else "finite"
         if not self.made_ok:
             nan += f", **made {self.made_nan} NaN, {self.unexplained} inf**"
@@ -279,6 +310,7 @@ def _figures(res: Result, got, ref, tol, mask=None):
         err[~np.isfinite(err)] = np.inf
         ratio = np.where(tol > 0, err / tol, np.where(err > 0, np.inf, 0.0))
     at = np.unravel_index(int(np.argmax(err)), err.shape)
+    res.extra["over"] = (ratio > 1.0).reshape(len(ratio), -1).any(axis=1)  # per point
     res.error = float(err[at])
     res.tol = float(tol[at])
     res.ratio = float(ratio.max())
@@ -375,9 +407,17 @@ def run_render(case, scene, engine):
     dP = U * (np.linalg.norm(P, axis=1, keepdims=True)
               + np.linalg.norm(P - C, axis=1, keepdims=True))
     dn = U
+    if case.world_positions:
+        # the problem itself (the same picture as at the origin): what the bake achieves; the
+        # renderers' own world-space float32 positions are a known limit, held under a
+        # ceiling (stability_cases.Case.limits), their first-order effect reported
+        world = dP
+        dP = U * np.linalg.norm(P - C, axis=1, keepdims=True)
     if engine == "eevee":
         dn = EEVEE_NORMAL
-        dP = 4.0 * dP
+        dP = EEVEE_POSITION_ROUNDINGS * dP
+        if case.world_positions:
+            world = EEVEE_POSITION_ROUNDINGS * world
     elif case.smooth and bpy.app.version >= (5, 0, 0):
         dn = CYCLES5_SMOOTH_NORMAL
 
@@ -406,6 +446,10 @@ def run_render(case, scene, engine):
     res.made_nan, res.made_inf = int(nan.sum()), int(made.sum())
     res.overflow, res.unexplained = int(over.sum()), int((made & ~over).sum())
     _figures(res, got, ref, tol, sel)
+    if case.world_positions:  # the first-order effect of the renderer's own positions
+        _, tol_world = tolerance(f, state, P, n, v, world, dn, U, C)
+        w = _figures(Result(case.name, engine), got, ref, tol_world, sel)
+        res.extra["world_ratio"] = w.ratio
     res.seconds = time.perf_counter() - start
     res.extra["coverage"] = int(covered.sum())
     return res
@@ -462,6 +506,7 @@ def run_bake(case, scene):
     C = np.asarray(state.camera.location, dtype=np.float64)
     worst = Result(case.name, "bake")
     made_nan = made_inf = overflow = 0
+    over_angle = 0.0  # the largest angle from a spot's axis of a point over its tolerance
     lm = state.light_model
     for mat, P, n in bake_inputs(state, _meshes(scene), case):
         with np.errstate(all="ignore"), warnings.catch_warnings():
@@ -492,6 +537,8 @@ def run_bake(case, scene):
         dP = U * np.linalg.norm(P - C, axis=1, keepdims=True)
         ref, tol = tolerance(f, state, P, n, v, dP, U, U, C)
         r = _figures(Result(case.name, "bake"), got, ref, tol)
+        angles = spot_angles(state, P[r.extra.get("over", np.zeros(len(P), bool))])
+        over_angle = max(over_angle, float(angles.max()) if angles.size else 0.0)
         r.nan_inf = nan_inf
         points = worst.points + r.points
         if r.ratio >= worst.ratio or r.nan_inf:
@@ -501,8 +548,41 @@ def run_bake(case, scene):
         worst.points = points
     worst.made_nan, worst.made_inf, worst.overflow = made_nan, made_inf, overflow
     worst.unexplained = max(made_inf - overflow, 0)  # totals: the bake counts per call
+    worst.extra["over_spot_angle"] = over_angle
     worst.seconds = time.perf_counter() - start
     return worst
+
+
+def spot_angles(state, P):
+    """Per point, the smallest angle (radians) between a spot's axis and the direction from
+    the spot to the point (none: an empty array or inf where the state has no cone)."""
+    import numpy as np
+
+    spots = [L for L in state.lights if L.has_cone]
+    if not len(P):
+        return np.zeros(0)
+    if not spots:
+        return np.full(len(P), np.inf)
+    out = np.full(len(P), np.inf)
+    for L in spots:
+        d = np.asarray(P, float) - np.asarray(L.position, float)
+        s = np.asarray(L.spot_direction, float) / np.linalg.norm(L.spot_direction)
+        c = (d @ s) / np.maximum(np.linalg.norm(d, axis=1), 1e-300)
+        out = np.minimum(out, np.arccos(np.clip(c, -1.0, 1.0)))
+    return out
+
+
+def limit_holds(case, r):
+    """(whether ``r`` stays inside its case's known limit for its backend, what was checked);
+    (None, "") when the case states no limit there."""
+    limit = case.limits.get(r.backend)
+    if limit is None:
+        return None, ""
+    if limit.error is not None:
+        return r.error <= limit.error, f"error {r.error:.3g} <= ceiling {limit.error:g}"
+    angle = r.extra.get("over_spot_angle", math.inf)
+    return angle <= limit.cone, (f"every point over tolerance within {angle:.3g} rad of the "
+                                 f"spot's axis <= ceiling {limit.cone:.3g} rad")
 
 
 def _numbers(doc_value, state_value):
@@ -592,6 +672,8 @@ def evaluate(case, backends=("cycles", "bake", "export"), resolution=(32, 32)):
             results.append(run_export(case, scene))
         else:
             raise ValueError(f"unknown backend {backend!r}")
+    for r in results:
+        r.limit_ok, r.limit = limit_holds(case, r)
     return results
 
 

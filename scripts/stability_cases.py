@@ -50,13 +50,32 @@ The export has no arithmetic: its tolerance is float32 rounding of each number w
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import bpy
 
 import scenes
 
 U = 2.0 ** -24
+
+
+@dataclass(frozen=True)
+class Limit:
+    """A known limit of one backend, not made stable, held under a ceiling so that it may
+    not get worse: ``error`` bounds the worst error; ``cone`` bounds the angle (radians)
+    from a spot's axis of every point over its tolerance."""
+
+    reason: str
+    error: float | None = None
+    cone: float | None = None
+
+
+# float32's cone test: -l.s, a float32 dot product of float32 unit vectors, is within about
+# 4 u of its exact value (2 u from normalizing l, 2 u from the dot product), and cos(cutoff)
+# rounds to 1 below 0.02 degrees; so a point is inside a cone of cutoff ~0 when
+# 1 - theta^2 / 2 >= 1 - 4 u: theta <= sqrt(8 u) = 6.9e-4 rad. No point farther from the
+# axis may be lit.
+FLOAT32_CONE = math.sqrt(8.0 * 2.0 ** -24)
 
 
 @dataclass
@@ -72,6 +91,8 @@ class Case:
     extra_points: object = None  # state -> [(material name, P (N,3), n (N,3))] for the bake
     eevee: bool = False  # one of the few EEVEE cases of the report
     notes: str = ""
+    world_positions: bool = False  # far from the origin: the renderers' float32 world positions
+    limits: dict = field(default_factory=dict)  # backend -> Limit (known, held under a ceiling)
 
 
 # --- scene pieces ---------------------------------------------------------------------------
@@ -282,8 +303,19 @@ def far_case(offset):
         scenes.add_light("Lamp", "POINT", (o + 0.5, o - 0.5, 1.5), linear_attenuation=0.1)
         return scene
 
+    # Known limit of the renderers, held under a ceiling: they hand the shader P in world
+    # space float32, spaced ulp(offset) (0.0625 at 1e6, 1 at 1e7), which no node can undo;
+    # the first-order effect of that spacing is stability.py's "world_ratio" (the worst
+    # error within it). Ceilings: the worst error measured on bpy 4.2.23 and 5.3.1 (0.028 at
+    # 1e6; 0.35 at 1e7) with a quarter of headroom (Cycles' own intersection code may round
+    # differently between versions), so that it cannot grow unnoticed.
+    ceiling = {1e6: 0.035, 1e7: 0.44}[float(offset)]
+    why = "renderers' float32 world-space positions"
     return Case(f"scene at {offset:.0e}", "cancellation in L - P and in the view vector at "
-                f"{offset:.0e} units from the origin", build, eevee=(offset == 1e6))
+                f"{offset:.0e} units from the origin", build, eevee=(offset == 1e6),
+                world_positions=True,
+                limits={"cycles": Limit(why, error=ceiling),
+                        "eevee": Limit(why, error=ceiling)})
 
 
 def scale_case(name, stresses, scale, rotation=(0.0, 0.0, 0.0)):
@@ -418,9 +450,13 @@ def spot_case(cutoff, exponent=2.0, name=None, stresses=None):
                 if light.type == "SPOT":
                     light.spot_cutoff = float(cutoff)
             return state
+    limits = {}
+    if cutoff < 0.02:  # below what a float32 cosine resolves: a known limit of the bake
+        limits["bake"] = Limit("float32 cone test (cos cutoff rounds to 1)", cone=FLOAT32_CONE)
     return Case(name or f"spot cutoff {cutoff:g}",
                 stresses or f"spot cutoff {cutoff:g} degrees, exponent {exponent:g}",
                 build, edit_state=edit, renders=representable, extra_points=extra,
+                limits=limits,
                 why_no_render="" if representable else
                 "Blender's spot size is 1..180 degrees (cutoff 0.5..90)")
 
@@ -528,4 +564,4 @@ def by_name(name):
     raise KeyError(name)
 
 
-__all__ = ["Case", "U", "all_cases", "by_name"]
+__all__ = ["Case", "Limit", "FLOAT32_CONE", "U", "all_cases", "by_name"]

@@ -19,13 +19,18 @@ import stability_cases
 
 CASES = stability_cases.all_cases()
 
-# Not made stable, stated in the report: the cone test compares cosines, as OpenGL does;
-# cos(1e-4 deg) rounds to 1 in float32, so below about 0.02 degrees every float32 backend's
-# cone is 3.5e-4 rad wide. Blender's smallest spot is 0.5 degrees (edge to 7e-6 rad).
-KNOWN_LIMITS = {
-    ("spot cutoff 0", "bake"): "float32 cos test: cone 3.5e-4 rad wide, not 0",
-    ("spot cutoff 0.0001", "bake"): "float32 cos test: cone 3.5e-4 rad wide, not 1.7e-6",
-}
+# Not made stable, stated in the report, each held under a ceiling (stability_cases.Limit:
+# it may not get worse): the bake's float32 cone test below about 0.02 degrees (every point
+# over tolerance within FLOAT32_CONE of the axis), the renderers' float32 world positions
+# 1e6 and 1e7 from the origin (the worst error under a ceiling).
+KNOWN_LIMITS = {(c.name, b): limit for c in CASES for b, limit in c.limits.items()}
+
+
+def test_the_known_limits_are_the_stated_ones():
+    assert sorted(KNOWN_LIMITS) == [("scene at 1e+06", "cycles"), ("scene at 1e+06", "eevee"),
+                                    ("scene at 1e+07", "cycles"), ("scene at 1e+07", "eevee"),
+                                    ("spot cutoff 0", "bake"), ("spot cutoff 0.0001", "bake")]
+    assert stability_cases.FLOAT32_CONE == pytest.approx(6.9e-4, rel=1e-2)
 
 
 def check(results, case):
@@ -42,8 +47,12 @@ def check(results, case):
             continue
         assert r.points > 0, (case.name, r.backend)
         if (case.name, r.backend) in KNOWN_LIMITS:
-            # still the stated limit; if this starts passing, move it out of KNOWN_LIMITS
+            # still the stated limit (if this starts passing, remove the limit), and no worse
+            # than its ceiling
+            print(f"known limit: {r.limit}; first-order effect of the renderer's world "
+                  f"positions: x{r.extra.get('world_ratio', float('nan')):.3g}")
             assert r.ratio > 1.0, (case.name, r.backend)
+            assert r.limit_ok, (case.name, r.backend, r.limit)
             continue
         assert r.ratio <= 1.0, (case.name, r.backend, r.error, r.tol)
 
@@ -58,6 +67,17 @@ def test_case_on_cycles_bake_and_export(bpy_clean, case):
 def test_case_on_eevee(bpy_clean, name):
     case = stability_cases.by_name(name)
     check(stability.evaluate(case, ("eevee",), (32, 32)), case)
+
+
+def test_the_readme_states_the_number_of_cases():
+    """The README's count of stability cases is the suite's (it said 41 when there were 40)."""
+    import os
+    import re
+
+    readme = open(os.path.join(os.path.dirname(__file__), "..", "README.md"),
+                  encoding="utf-8").read()
+    stated = re.findall(r"evaluates (\d+) cases", readme)
+    assert stated == [str(len(CASES))], (stated, len(CASES))
 
 
 def test_every_case_stresses_something_and_the_list_covers_the_issue():
