@@ -1,9 +1,12 @@
 """Property-based tests (hypothesis): random and hostile values and files never crash,
 never reach a file as NaN or infinity, and always give a message that names the culprit.
 
-The counts tried are printed (run with -s)."""
+Each test checks its own count of examples tried once hypothesis is done with it (``tried``):
+at least the ``max_examples`` it asked for, the README's figures, whichever tests run.
+The counts are printed (run with -s)."""
 
 import copy
+import functools
 import json
 import math
 
@@ -33,6 +36,23 @@ def _count(name):
     COUNTS[name] = COUNTS.get(name, 0) + 1
 
 
+def tried(name, at_least):
+    """Around a hypothesis test: after it ran, assert that it tried at least ``at_least``
+    examples (counted by ``_count(name)`` in its body), so that a fuzz test cannot pass
+    having tried nothing, whichever tests run."""
+    def wrap(test):
+        @functools.wraps(test)
+        def run(*args, **kwargs):
+            before = COUNTS.get(name, 0)
+            test(*args, **kwargs)
+            ran = COUNTS.get(name, 0) - before
+            print(f"\nfuzz: {name}: {ran} tried")
+            assert ran >= at_least, (name, ran, at_least)
+        return run
+    return wrap
+
+
+@tried("validator: hostile light values", 1500)
 @FAST
 @given(key=st.sampled_from(["ambient", "diffuse", "specular", "position", "direction",
                             "spot_direction", "spot_cutoff", "spot_exponent",
@@ -53,6 +73,7 @@ def test_validator_names_the_light_and_key(key, value):
         pytest.fail(f"{type(exc).__name__}: {exc} for {key}={value!r}")
 
 
+@tried("validator: hostile material values", 1500)
 @FAST
 @given(key=st.sampled_from(["emission", "ambient", "diffuse", "specular", "shininess",
                             "specular_model", "mode", "flat_rule", "vertex_normals"]),
@@ -100,6 +121,7 @@ json_value = st.recursive(
     max_leaves=12)
 
 
+@tried("importer: mutated files", 1500)
 @FAST
 @given(path=st.sampled_from(ALL_PATHS), action=st.sampled_from(["replace", "delete", "add"]),
        value=json_value)
@@ -134,6 +156,7 @@ def test_importer_refuses_mutated_files_by_key(path, action, value):
     gl_export.check_finite(parsed)  # whatever it accepts is finite
 
 
+@tried("importer: random bytes", 1500)
 @FAST
 @given(st.binary(max_size=200))
 def test_importer_refuses_garbage(data):
@@ -182,6 +205,7 @@ def states(draw):
     return LightingState(lights, materials, model, _camera())
 
 
+@tried("export: random valid states", 400)
 @settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(state=states(), frame=st.sampled_from(["eye", "world"]),
        axes=st.sampled_from(["blender", "gl"]))
@@ -200,11 +224,7 @@ def test_export_of_any_valid_state_is_finite_and_reimports(state, frame, axes):
             assert form == "c" and len(doc["lights"]) > 8, str(exc)
 
 
-def test_counts_tried():
-    print("\nfuzz counts: " + ", ".join(f"{k}: {v}" for k, v in sorted(COUNTS.items())))
-    assert sum(COUNTS.values()) >= 1000 or not COUNTS
-
-
+@tried("import operator: hostile files", 60)
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow,
                                                                HealthCheck.function_scoped_fixture])
 @given(path=st.sampled_from(ALL_PATHS), value=json_value)
