@@ -22,22 +22,32 @@ directions (light, spot, camera axis): u per component; the normal and the view 
 turn of u per component (a direction error; their length is no input); light positions:
 u |L - camera| per component; cos(cutoff): u theta sin(theta), the input being the float32
 spot size (the float32 rounding of the cosine itself is the cone test's weakness, not the
-problem's, and is not allowed for); the normal also 4e-5 on bpy 5.x for smooth normals
-(Cycles stores them in a compact form, measured 3.8e-5) and 2e-3 for EEVEE (10-bit packed
-normals); the shaded point P:
+problem's, and is not allowed for); the normal also sqrt(18)/(2 x 32767) = 6.5e-5 on bpy 5.x
+for smooth normals (Cycles stores them octahedrally in 2 x 16-bit integers; measured 3.8e-5)
+and 1/511 for EEVEE (10-bit packed normals); the shaded point P:
 
-- renderers (Cycles, EEVEE): u (|P| + |P - camera|) per component. Both hand the shader a
-  world-space float32 position, computed from world-space float32 vertices: at 1e6 units
-  from the origin its spacing is 0.0625, and no node can recover the lost digits (l = L - P
-  is already exact in float32 there: Sterbenz). This is the renderer's own input error,
-  so the tolerance carries it.
+- renderers (Cycles, EEVEE): u (|P| + |P - camera|) per component (EEVEE: 4 times that, P
+  rebuilt from its depth buffer by four float32 steps). Both hand the shader a world-space
+  float32 position, computed from world-space float32 vertices: at 1e6 units from the
+  origin its spacing is 0.0625, and no node can recover the lost digits (l = L - P is
+  already exact in float32 there: Sterbenz). Near the origin this is the renderer's own
+  input error, and the tolerance carries it; for the scenes 1e6 and 1e7 away
+  (``world_positions``) the tolerance is the problem's (u |P - camera|, as the bake's) and
+  the renderers' error is a known limit held under a ceiling (``Limit``).
 - numpy bake: u |P - camera| per component. The bake has the float64 positions, so it can
   and must work in coordinates relative to the camera, where float32 keeps them exact.
 
-4 is the safety factor between the first-order estimate and a stable algorithm doing
-about 20 rounded operations; 64 u (3.8e-6) is the floor for the tree's own roundings
-(measured 3.6e-6 on the shiny test sphere, bpy 4.2). EEVEE adds 2^-10 |ref| (its film is
-half float: one step) and saturates at 65504 (half float's largest value). Where a case's
+4 (``stability.ROUNDINGS_PER_INPUT``) is the backward error, in u, that a stable float32
+evaluation puts on each input (about 4 roundings act on an input on its way to a colour);
+64 u (3.8e-6, ``stability.FLOOR_ROUNDINGS``) is the floor for the roundings that are no
+input's: the cases' programs have 9 to 28 steps, at most about 2.3 scalar roundings each on
+a path. EEVEE adds 2^-10 |ref| (its film is half float: one step) and saturates at 65504
+(half float's largest value). stability.py states each constant as that formula.
+
+Known limits (``Case.limits``), not made stable and held under a ceiling so that they may
+not get worse: the renderers' float32 world positions 1e6 and 1e7 from the origin (worst
+error under 0.035 and 0.44), and the bake's float32 cone test below 0.02 degrees (every
+point over tolerance within ``FLOAT32_CONE`` = sqrt(8 u) = 6.9e-4 rad of the axis). Where a case's
 conditioning is known in closed form, the docstring gives it as a check: e.g. a highlight
 of shininess s moves by about sqrt(s) u for a u turn of its vectors (its width is sqrt(8/s)
 rad), but by s u if the power is taken of a rounded n.h near 1 (a float32 unit vector is
