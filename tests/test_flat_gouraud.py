@@ -14,6 +14,7 @@ import pytest
 import scenes
 from classic_shading.addon import bake, measure
 from classic_shading.addon.lighting.metrics import figures
+from tolerances import FLOAT32_FLOOR, sample_offset_allowance
 
 TOL = 1e-4  # the issue's target, pixels off triangle edges, pixel-centre rays
 
@@ -25,12 +26,21 @@ def check(scene, label, tol=TOL):
     at_sample = measure.reference_of(scene, measure.cycles_sample_offset())
     centre = figures(m.image, m.reference.color, m.off_edges)
     sample = figures(m.image, at_sample.color, m.off_edges & at_sample.mask)
+    # at pixel centres: the issue's target ``tol``, and per pixel the sample offset times the
+    # reference's slope plus two float32 floors (tests/tolerances.py); at Cycles' own sample
+    # point only the two float32 floors (2 x 64 u = 7.6e-6) are left
+    sel = m.off_edges
+    d = np.abs(m.image[..., :3] - m.reference.color[..., :3])[sel]
+    allow = sample_offset_allowance(m.reference.color, measure.cycles_sample_offset())[sel]
     print(f"\n{label} (bpy {bpy.app.version_string}): pixel centres, off triangle edges: "
-          f"{centre}; at Cycles' sample point: {sample}")
+          f"{centre} (allowed up to {allow.max():.3g}, worst difference/allowed "
+          f"{(d / allow).max():.3g}); at Cycles' sample point: {sample} (allowed "
+          f"{FLOAT32_FLOOR:.3g})")
     assert np.isfinite(m.image).all()
     assert centre.pixels == m.off_edges.sum() > 150 and sample.pixels > 150
     assert centre.max_abs <= tol
-    assert sample.max_abs <= 2e-5
+    assert (d <= allow).all(), (label, float((d / allow).max()))
+    assert sample.max_abs <= FLOAT32_FLOOR
     return m
 
 

@@ -18,32 +18,19 @@ import gl_replay
 import needs
 import scenes
 from classic_shading.addon import gl_io, measure
+from tolerances import sample_offset_allowance
 from classic_shading.addon.lighting import gl_import
 
 OK, WHY = gl_offscreen.available()
 pytestmark = needs.mark(OK, needs.MESA, WHY)  # in CI a missing Mesa fails
 TOL = 2.0 / 255.0  # the issue's target, for the record; what is asserted is ``allowed``
 
-U = 2.0 ** -24
-# Two float32 evaluations of the equation and of the interpolation (the bake or Cycles'
-# tree, and Mesa's): each within the 64 u floor of the stability suite (the tree's own
-# roundings on colours <= 1: scripts/stability_cases.py), so 2 x 64 u = 7.6e-6 = 0.002/255
-FLOAT32_FLOOR = 2 * 64 * U
-# Cycles samples each pixel at (+1/2048, -1/2048) px from its centre, Mesa at the centre:
-# inside a triangle (the pixels compared have all 8 neighbours on their triangle) the
-# interpolated colour is linear in the pixel up to perspective's second order, so the two
-# sample points differ by |dc/dx|/2048 + |dc/dy|/2048, with the slopes read off the GL image
-# by central differences (exact for a linear field); x2 for the perspective curvature and
-# for Cycles' colour attribute, stored in float32 too.
-SLOPE_HEADROOM = 2.0
 
 
 def allowed(gl_image):
-    """The difference allowed per pixel and channel between Cycles and Mesa (see above)."""
-    ox, oy = measure.cycles_sample_offset()
-    c = np.asarray(gl_image[..., :3], np.float64)
-    gy, gx = np.abs(np.gradient(c, axis=0)), np.abs(np.gradient(c, axis=1))
-    return SLOPE_HEADROOM * (abs(ox) * gx + abs(oy) * gy) + FLOAT32_FLOOR
+    """The difference allowed per pixel and channel between Cycles (at its sample point) and
+    Mesa (at pixel centres): the offset times the slope, plus two float32 floors."""
+    return sample_offset_allowance(gl_image, measure.cycles_sample_offset())
 
 
 def replayed(scene, frame="world", axes="blender"):
