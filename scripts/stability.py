@@ -371,7 +371,6 @@ def run_render(case, scene, engine):
     import numpy as np
 
     from classic_shading.addon import measure, update
-    from classic_shading.addon.lighting import nonfinite
 
     res = Result(case.name, engine)
     if not case.renders:
