@@ -9,7 +9,8 @@ per-pixel with --eevee, the float32 numpy Gouraud bake, the OpenGL export) it re
 worst error against the float64 reference, the tolerance at that point (derived from float32
 and the case's conditioning: see stability_cases.py) and whether a NaN or an infinity
 appeared anywhere. Prints the Markdown table and writes it to --out. Exits 1 when a case is
-outside its tolerance or produced a NaN/Inf.
+outside its tolerance (a known limit: above its ceiling), stored a NaN/Inf or made one where
+it may not.
 
 NaN and infinities are counted where they are made, before a guard hides them: the bake
 counts them before storing (``vertex_lighting._store``, ``PointColors.nonfinite``); a render
