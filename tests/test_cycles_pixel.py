@@ -41,6 +41,11 @@ def check(scene, label):
           f"interior: {centre_in}; at Cycles' sample point: {sample_all}")
     assert np.isfinite(m.image).all()
     assert m.covered.sum() > 200
+    # the figures are over most of the surface: interior pixels are the covered ones less a
+    # one-pixel rim, and the sample-point set all covered pixels the offset rays also hit
+    assert centre_all.pixels == m.covered.sum()
+    assert centre_in.pixels >= 0.5 * m.covered.sum(), (centre_in.pixels, int(m.covered.sum()))
+    assert sample_all.pixels >= 0.9 * m.covered.sum(), (sample_all.pixels, int(m.covered.sum()))
     assert abs(int(m.reference.mask.sum()) - int((m.image[..., 3] > 0.5).sum())) <= 2
     assert centre_in.max_abs <= PIXEL_CENTRE_INTERIOR_TOL
     assert sample_all.max_abs <= sample_point_tolerance()
