@@ -138,3 +138,26 @@ def test_drivers_pass_tiny_values_exactly(bpy_clean):
     want = list(bpy.data.objects["Lamp"].matrix_world.translation)
     assert got == want, (got, want)
     assert all(len(fc.keyframe_points) == 0 for fc in tree.animation_data.drivers)
+
+
+def test_the_floor_covers_the_longest_program(bpy_clean):
+    """stability.FLOOR_ROUNDINGS (64) is derived from the cases' programs: at most 28 steps
+    (block_backend.Recorder, as the bake records them), about 2.3 scalar roundings each on a
+    path. If a case's program grows, the floor's derivation must be redone."""
+    from classic_shading.addon.lighting.block_backend import Recorder
+    from classic_shading.addon.lighting.equation import Surface, shade
+
+    bpy = bpy_clean
+    lengths = []
+    for case in CASES:
+        scene = case.build((8, 8))
+        bpy.context.view_layer.update()
+        state = stability._gathered(scene, case).state
+        for mat in state.materials:
+            rec = Recorder(state, np.float32)
+            P, n, v = rec.input(), rec.input(), rec.input()
+            program = rec.program(*shade(rec, state, mat, Surface(P=P, n=n, v=v)))
+            lengths.append(len(program.steps))
+    print(f"\nprogram steps: {min(lengths)} to {max(lengths)}")
+    assert max(lengths) <= 28
+    assert round(28 * 2.3) <= stability.FLOOR_ROUNDINGS
