@@ -161,3 +161,18 @@ def test_the_floor_covers_the_longest_program(bpy_clean):
     print(f"\nprogram steps: {min(lengths)} to {max(lengths)}")
     assert max(lengths) <= 28
     assert round(28 * 2.3) <= stability.FLOOR_ROUNDINGS
+
+
+def test_a_nan_the_bake_guard_hides_fails_the_case(bpy_clean, monkeypatch):
+    """With the equation's folding of 1e30 x 1e30 undone (the fault the colours-1e30 case
+    was made for), the float32 bake makes inf * max(n.l, 0) = NaN on the sphere's dark side.
+    Its guard stores finite colours, so only the count made shows it: the case fails."""
+    from classic_shading.addon.lighting import block_backend, equation
+
+    monkeypatch.setattr(equation, "factors", lambda k, I: (k, I))
+    monkeypatch.setattr(block_backend, "limited", lambda x: x)
+    case = stability_cases.by_name("colours 1e30")
+    (r,) = stability.evaluate(case, ("bake",), (16, 16))
+    print(f"\n{r.cell()}: made {r.made_nan} NaN, {r.made_inf} inf")
+    assert not r.nan_inf  # what is stored is finite: the old check saw nothing
+    assert r.made_nan > 0 and r.unexplained > 0 and not r.ok
