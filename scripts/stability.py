@@ -662,7 +662,7 @@ def evaluate(case, backends=("cycles", "bake", "export"), resolution=(32, 32)):
     import bpy
 
     for backend in backends:
-        scene = case.build(tuple(resolution))
+        scene = case.build(tuple(case.resolution or resolution))
         bpy.context.view_layer.update()  # the new objects take part in the render
         if backend in ("cycles", "eevee"):
             results.append(run_render(case, scene, backend))

@@ -103,6 +103,7 @@ class Case:
     notes: str = ""
     world_positions: bool = False  # far from the origin: the renderers' float32 world positions
     limits: dict = field(default_factory=dict)  # backend -> Limit (known, held under a ceiling)
+    resolution: tuple = None  # the render's, where the suite's 32 x 32 shows too few pixels
 
 
 # --- scene pieces ---------------------------------------------------------------------------
@@ -346,7 +347,9 @@ def scale_case(name, stresses, scale, rotation=(0.0, 0.0, 0.0)):
                          quadratic_attenuation=0.02 / size ** 2)
         return scene
 
-    return Case(name, stresses, build, smooth=True)
+    # small in the frame (a few dozen pixels at 32 x 32, one for (1, 3, 0.2)): rendered at
+    # 96 x 96 so that the comparison covers the surface (82 to 614 pixels)
+    return Case(name, stresses, build, smooth=True, resolution=(96, 96))
 
 
 def degenerate_mesh_case():
@@ -378,8 +381,9 @@ def degenerate_mesh_case():
         scenes.add_light("Lamp", "POINT", (0.5, -1.0, 1.5))
         return scene
 
+    # 96 x 96: at 32 x 32 one pixel has all its neighbours on its own triangle (594 here)
     return Case("zero-area faces", "facet normals of length 0 among smooth faces", build,
-                smooth=True, mask="triangles")
+                smooth=True, mask="triangles", resolution=(96, 96))
 
 
 def custom_normals_case():

@@ -33,6 +33,11 @@ def test_the_known_limits_are_the_stated_ones():
     assert stability_cases.FLOAT32_CONE == pytest.approx(6.9e-4, rel=1e-2)
 
 
+# Pixels every render comparison covers at least (an 8 x 8 patch of the surface): the
+# smallest scenes render at 96 x 96 for it (Case.resolution)
+MIN_RENDER_POINTS = 64
+
+
 def check(results, case):
     for r in results:
         print(f"\n{case.name} / {r.backend}: {r.cell()} ({r.points} points; made before "
@@ -46,6 +51,8 @@ def check(results, case):
         if r.skipped:
             continue
         assert r.points > 0, (case.name, r.backend)
+        if r.backend in ("cycles", "eevee"):  # a surface, not a lone pixel
+            assert r.points >= MIN_RENDER_POINTS, (case.name, r.backend, r.points)
         if (case.name, r.backend) in KNOWN_LIMITS:
             # still the stated limit (if this starts passing, remove the limit), and no worse
             # than its ceiling
