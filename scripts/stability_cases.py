@@ -46,7 +46,7 @@ a path. EEVEE adds 2^-10 |ref| (its film is half float: one step) and saturates 
 
 Known limits (``Case.limits``), not made stable and held under a ceiling so that they may
 not get worse: the renderers' float32 world positions 1e6 and 1e7 from the origin (worst
-error under 0.035 and 0.44), and the bake's float32 cone test below 0.02 degrees (every
+error under 0.035 and 0.44 in Cycles, 0.095 and 0.57 in EEVEE), and the bake's float32 cone test below 0.02 degrees (every
 point over tolerance within ``FLOAT32_CONE`` = sqrt(8 u) = 6.9e-4 rad of the axis). Where a case's
 conditioning is known in closed form, the docstring gives it as a check: e.g. a highlight
 of shininess s moves by about sqrt(s) u for a u turn of its vectors (its width is sqrt(8/s)
@@ -317,16 +317,17 @@ def far_case(offset):
     # Known limit of the renderers, held under a ceiling: they hand the shader P in world
     # space float32, spaced ulp(offset) (0.0625 at 1e6, 1 at 1e7), which no node can undo;
     # the first-order effect of that spacing is stability.py's "world_ratio" (the worst
-    # error within it). Ceilings: the worst error measured on bpy 4.2.23 and 5.3.1 (0.028 at
-    # 1e6; 0.35 at 1e7) with a quarter of headroom (Cycles' own intersection code may round
-    # differently between versions), so that it cannot grow unnoticed.
-    ceiling = {1e6: 0.035, 1e7: 0.44}[float(offset)]
+    # error within it: 0.14 and 0.43 for Cycles, 0.11 and 0.43 for EEVEE). Ceilings: the worst
+    # error measured on bpy 4.2.23 and 5.3.1 (the same on both: Cycles 0.028 at 1e6, 0.35 at
+    # 1e7; EEVEE 0.076 and 0.455, its P rebuilt from depth) with a quarter of headroom (the
+    # renderers' own intersection code may round differently between versions), so that it
+    # cannot grow unnoticed.
+    cycles, eevee = {1e6: (0.035, 0.095), 1e7: (0.44, 0.57)}[float(offset)]
     why = "renderers' float32 world-space positions"
     return Case(f"scene at {offset:.0e}", "cancellation in L - P and in the view vector at "
                 f"{offset:.0e} units from the origin", build, eevee=(offset == 1e6),
                 world_positions=True,
-                limits={"cycles": Limit(why, error=ceiling),
-                        "eevee": Limit(why, error=ceiling)})
+                limits={"cycles": Limit(why, error=cycles), "eevee": Limit(why, error=eevee)})
 
 
 def scale_case(name, stresses, scale, rotation=(0.0, 0.0, 0.0)):

@@ -56,8 +56,9 @@ def check(results, case):
         if (case.name, r.backend) in KNOWN_LIMITS:
             # still the stated limit (if this starts passing, remove the limit), and no worse
             # than its ceiling
-            print(f"known limit: {r.limit}; first-order effect of the renderer's world "
-                  f"positions: x{r.extra.get('world_ratio', float('nan')):.3g}")
+            world = r.extra.get("world_ratio")
+            print(f"known limit: {r.limit}" + ("" if world is None else
+                  f"; first-order effect of the renderer's world positions: x{world:.3g}"))
             assert r.ratio > 1.0, (case.name, r.backend)
             assert r.limit_ok, (case.name, r.backend, r.limit)
             continue
