@@ -22,22 +22,32 @@ directions (light, spot, camera axis): u per component; the normal and the view 
 turn of u per component (a direction error; their length is no input); light positions:
 u |L - camera| per component; cos(cutoff): u theta sin(theta), the input being the float32
 spot size (the float32 rounding of the cosine itself is the cone test's weakness, not the
-problem's, and is not allowed for); the normal also 4e-5 on bpy 5.x for smooth normals
-(Cycles stores them in a compact form, measured 3.8e-5) and 2e-3 for EEVEE (10-bit packed
-normals); the shaded point P:
+problem's, and is not allowed for); the normal also sqrt(18)/(2 x 32767) = 6.5e-5 on bpy 5.x
+for smooth normals (Cycles stores them octahedrally in 2 x 16-bit integers; measured 3.8e-5)
+and 1/511 for EEVEE (10-bit packed normals); the shaded point P:
 
-- renderers (Cycles, EEVEE): u (|P| + |P - camera|) per component. Both hand the shader a
-  world-space float32 position, computed from world-space float32 vertices: at 1e6 units
-  from the origin its spacing is 0.0625, and no node can recover the lost digits (l = L - P
-  is already exact in float32 there: Sterbenz). This is the renderer's own input error,
-  so the tolerance carries it.
+- renderers (Cycles, EEVEE): u (|P| + |P - camera|) per component (EEVEE: 4 times that, P
+  rebuilt from its depth buffer by four float32 steps). Both hand the shader a world-space
+  float32 position, computed from world-space float32 vertices: at 1e6 units from the
+  origin its spacing is 0.0625, and no node can recover the lost digits (l = L - P is
+  already exact in float32 there: Sterbenz). Near the origin this is the renderer's own
+  input error, and the tolerance carries it; for the scenes 1e6 and 1e7 away
+  (``world_positions``) the tolerance is the problem's (u |P - camera|, as the bake's) and
+  the renderers' error is a known limit held under a ceiling (``Limit``).
 - numpy bake: u |P - camera| per component. The bake has the float64 positions, so it can
   and must work in coordinates relative to the camera, where float32 keeps them exact.
 
-4 is the safety factor between the first-order estimate and a stable algorithm doing
-about 20 rounded operations; 64 u (3.8e-6) is the floor for the tree's own roundings
-(measured 3.6e-6 on the shiny test sphere, bpy 4.2). EEVEE adds 2^-10 |ref| (its film is
-half float: one step) and saturates at 65504 (half float's largest value). Where a case's
+4 (``stability.ROUNDINGS_PER_INPUT``) is the backward error, in u, that a stable float32
+evaluation puts on each input (about 4 roundings act on an input on its way to a colour);
+64 u (3.8e-6, ``stability.FLOOR_ROUNDINGS``) is the floor for the roundings that are no
+input's: the cases' programs have 9 to 28 steps, at most about 2.3 scalar roundings each on
+a path. EEVEE adds 2^-10 |ref| (its film is half float: one step) and saturates at 65504
+(half float's largest value). stability.py states each constant as that formula.
+
+Known limits (``Case.limits``), not made stable and held under a ceiling so that they may
+not get worse: the renderers' float32 world positions 1e6 and 1e7 from the origin (worst
+error under 0.035 and 0.44 in Cycles, 0.095 and 0.57 in EEVEE), and the bake's float32 cone test below 0.02 degrees (every
+point over tolerance within ``FLOAT32_CONE`` = sqrt(8 u) = 6.9e-4 rad of the axis). Where a case's
 conditioning is known in closed form, the docstring gives it as a check: e.g. a highlight
 of shininess s moves by about sqrt(s) u for a u turn of its vectors (its width is sqrt(8/s)
 rad), but by s u if the power is taken of a rounded n.h near 1 (a float32 unit vector is
@@ -50,13 +60,32 @@ The export has no arithmetic: its tolerance is float32 rounding of each number w
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import bpy
 
 import _scenes as scenes
 
 U = 2.0 ** -24
+
+
+@dataclass(frozen=True)
+class Limit:
+    """A known limit of one backend, not made stable, held under a ceiling so that it may
+    not get worse: ``error`` bounds the worst error; ``cone`` bounds the angle (radians)
+    from a spot's axis of every point over its tolerance."""
+
+    reason: str
+    error: float | None = None
+    cone: float | None = None
+
+
+# float32's cone test: -l.s, a float32 dot product of float32 unit vectors, is within about
+# 4 u of its exact value (2 u from normalizing l, 2 u from the dot product), and cos(cutoff)
+# rounds to 1 below 0.02 degrees; so a point is inside a cone of cutoff ~0 when
+# 1 - theta^2 / 2 >= 1 - 4 u: theta <= sqrt(8 u) = 6.9e-4 rad. No point farther from the
+# axis may be lit.
+FLOAT32_CONE = math.sqrt(8.0 * 2.0 ** -24)
 
 
 @dataclass
@@ -72,6 +101,9 @@ class Case:
     extra_points: object = None  # state -> [(material name, P (N,3), n (N,3))] for the bake
     eevee: bool = False  # one of the few EEVEE cases of the report
     notes: str = ""
+    world_positions: bool = False  # far from the origin: the renderers' float32 world positions
+    limits: dict = field(default_factory=dict)  # backend -> Limit (known, held under a ceiling)
+    resolution: tuple = None  # the render's, where the suite's 32 x 32 shows too few pixels
 
 
 # --- scene pieces ---------------------------------------------------------------------------
@@ -282,8 +314,20 @@ def far_case(offset):
         scenes.add_light("Lamp", "POINT", (o + 0.5, o - 0.5, 1.5), linear_attenuation=0.1)
         return scene
 
+    # Known limit of the renderers, held under a ceiling: they hand the shader P in world
+    # space float32, spaced ulp(offset) (0.0625 at 1e6, 1 at 1e7), which no node can undo;
+    # the first-order effect of that spacing is stability.py's "world_ratio" (the worst
+    # error within it: 0.14 and 0.43 for Cycles, 0.11 and 0.43 for EEVEE). Ceilings: the worst
+    # error measured on bpy 4.2.23 and 5.3.1 (the same on both: Cycles 0.028 at 1e6, 0.35 at
+    # 1e7; EEVEE 0.076 and 0.455, its P rebuilt from depth) with a quarter of headroom (the
+    # renderers' own intersection code may round differently between versions), so that it
+    # cannot grow unnoticed.
+    cycles, eevee = {1e6: (0.035, 0.095), 1e7: (0.44, 0.57)}[float(offset)]
+    why = "renderers' float32 world-space positions"
     return Case(f"scene at {offset:.0e}", "cancellation in L - P and in the view vector at "
-                f"{offset:.0e} units from the origin", build, eevee=(offset == 1e6))
+                f"{offset:.0e} units from the origin", build, eevee=(offset == 1e6),
+                world_positions=True,
+                limits={"cycles": Limit(why, error=cycles), "eevee": Limit(why, error=eevee)})
 
 
 def scale_case(name, stresses, scale, rotation=(0.0, 0.0, 0.0)):
@@ -304,7 +348,9 @@ def scale_case(name, stresses, scale, rotation=(0.0, 0.0, 0.0)):
                          quadratic_attenuation=0.02 / size ** 2)
         return scene
 
-    return Case(name, stresses, build, smooth=True)
+    # small in the frame (a few dozen pixels at 32 x 32, one for (1, 3, 0.2)): rendered at
+    # 96 x 96 so that the comparison covers the surface (82 to 614 pixels)
+    return Case(name, stresses, build, smooth=True, resolution=(96, 96))
 
 
 def degenerate_mesh_case():
@@ -336,8 +382,9 @@ def degenerate_mesh_case():
         scenes.add_light("Lamp", "POINT", (0.5, -1.0, 1.5))
         return scene
 
+    # 96 x 96: at 32 x 32 one pixel has all its neighbours on its own triangle (594 here)
     return Case("zero-area faces", "facet normals of length 0 among smooth faces", build,
-                smooth=True, mask="triangles")
+                smooth=True, mask="triangles", resolution=(96, 96))
 
 
 def custom_normals_case():
@@ -418,9 +465,13 @@ def spot_case(cutoff, exponent=2.0, name=None, stresses=None):
                 if light.type == "SPOT":
                     light.spot_cutoff = float(cutoff)
             return state
+    limits = {}
+    if cutoff < 0.02:  # below what a float32 cosine resolves: a known limit of the bake
+        limits["bake"] = Limit("float32 cone test (cos cutoff rounds to 1)", cone=FLOAT32_CONE)
     return Case(name or f"spot cutoff {cutoff:g}",
                 stresses or f"spot cutoff {cutoff:g} degrees, exponent {exponent:g}",
                 build, edit_state=edit, renders=representable, extra_points=extra,
+                limits=limits,
                 why_no_render="" if representable else
                 "Blender's spot size is 1..180 degrees (cutoff 0.5..90)")
 
@@ -528,4 +579,4 @@ def by_name(name):
     raise KeyError(name)
 
 
-__all__ = ["Case", "U", "all_cases", "by_name"]
+__all__ = ["Case", "Limit", "FLOAT32_CONE", "U", "all_cases", "by_name"]

@@ -9,29 +9,66 @@ per-pixel with --eevee, the float32 numpy Gouraud bake, the OpenGL export) it re
 worst error against the float64 reference, the tolerance at that point (derived from float32
 and the case's conditioning: see _stability_cases.py) and whether a NaN or an infinity
 appeared anywhere. Prints the Markdown table and writes it to --out. Exits 1 when a case is
-outside its tolerance or produced a NaN/Inf.
+outside its tolerance (a known limit: above its ceiling), stored a NaN/Inf or made one where
+it may not.
+
+NaN and infinities are counted where they are made, before a guard hides them: the bake
+counts them before storing (``vertex_lighting._store``, ``PointColors.nonfinite``); a render
+is made a second time with the trees' clamp and HDR limit left out (``guards_off``) and its
+float32 EXR counted. A case passes only if it made no NaN, and infinities only where the
+exact (float64, unlimited) colour itself is beyond float32's largest number, where an
+infinity is float32's correctly rounded value (``Result.made_ok``).
 """
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import json
 import math
 import os
 import sys
 import time
+import warnings
 from dataclasses import dataclass, field, replace
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import _classic_loader as classic_loader  # noqa: E402
 
-U = 2.0 ** -24
-SAFETY = 4.0
-FLOOR = 64.0 * U
-EEVEE_HALF = 2.0 ** -10  # EEVEE's half-float film: one step (10-bit mantissa), relative
-EEVEE_HALF_MAX = 65504.0  # and its largest value: EEVEE saturates there
-EEVEE_NORMAL = 2e-3  # 10-bit packed normals (steps of 1/511)
-CYCLES5_SMOOTH_NORMAL = 4e-5  # bpy 5.x stores smooth normals compactly (measured 3.8e-5)
+# Every constant of the tolerances, as a formula with its reason (stability_cases.py has the
+# rule they enter):
+U = 2.0 ** -24  # float32's unit roundoff: a value rounded to float32 is off by <= u relative
+# A stable float32 evaluation is the exact result for inputs each moved by a few u (its
+# backward error): an input reaches a colour through at most about 4 rounded operations that
+# act on it as a relative perturbation of u each (l = (L - P) * (1 / max(|L - P|, floor)):
+# the difference, the length, the reciprocal, the scaling; n.l then rounds the product), so
+# the first-order sum of one-u perturbations is scaled by that count.
+ROUNDINGS_PER_INPUT = 4
+SAFETY = float(ROUNDINGS_PER_INPUT)
+# The roundings that are no input's: each step of the equation's program rounds its result
+# (u relative, on values of at most max(1, |colour|) with sensitivities of at most 1 in these
+# well-scaled cases). The cases' programs have 9 to 28 steps (block_backend.Recorder, one
+# light); a step puts at most about 2.3 scalar roundings on any one path (a dot product: 3 of
+# its 5), so at most 28 x 2.3 = 64 roundings reach a colour.
+FLOOR_ROUNDINGS = 64
+FLOOR = FLOOR_ROUNDINGS * U  # 3.8e-6
+# EEVEE's film is half float: a 10-bit mantissa, a step of 2^-10 relative (a whole step, not
+# the half of rounding to nearest: the film accumulates in half floats), saturating at 65504.
+EEVEE_HALF = 2.0 ** -10
+EEVEE_HALF_MAX = 65504.0
+# EEVEE hands the shader normals packed to 10-bit signed normalized components: steps of
+# 1/511 per component (a whole step: the GPU's packing may truncate).
+EEVEE_NORMAL = 1.0 / 511.0  # 2.0e-3
+# EEVEE rebuilds P from its depth buffer: depth, NDC, the inverse projection, view to world:
+# four float32 roundings of |P| and |P - C| instead of Cycles' one.
+EEVEE_POSITION_ROUNDINGS = 4
+# Cycles 5.x stores smooth normals octahedrally in 2 x 16-bit signed integers (its
+# ``packed_normal``): each coordinate rounded to within half a step of 1/32767; moving the
+# octahedral coordinates (u, v) by (e, e) moves the point (u, v, 1 - |u| - |v|) by at most
+# sqrt(6) e, and normalizing a point of length >= 1/sqrt(3) turns the unit vector by at
+# most sqrt(3) times that: sqrt(18) e = 6.5e-5 rad (measured: 3.8e-5 at most).
+CYCLES5_SMOOTH_NORMAL = math.sqrt(18.0) * 0.5 / 32767.0
+FLOAT32_MAX = 3.4028234663852886e38
 BACKENDS = ("cycles", "eevee", "bake", "export")
 DEFAULT_OUT = os.path.join(classic_loader.ROOT, "out", "report", "stability.md")
 
@@ -43,18 +80,30 @@ class Result:
     error: float = 0.0  # worst error
     tol: float = 0.0  # the tolerance where err / tol is largest
     ratio: float = 0.0  # max err / tol: <= 1 passes
-    nan_inf: bool = False
+    nan_inf: bool = False  # a NaN or infinity stored (in the image, the colours, the file)
+    made_nan: int = 0  # NaNs made, counted before any guard
+    made_inf: int = 0  # infinities made (renders: also samples the renderer dropped)
+    overflow: int = 0  # values whose exact colour is beyond float32 (an infinity is right)
+    unexplained: int = 0  # infinities made where the exact colour fits float32
     points: int = 0
     failure: str = ""  # an exception or a refusal, instead of figures
     skipped: str = ""  # why the backend does not apply
     seconds: float = 0.0
     extra: dict = field(default_factory=dict)
+    limit_ok: object = None  # a known limit (Case.limits): True when under its ceiling
+    limit: str = ""  # what the ceiling check compared
 
     @property
     def ok(self) -> bool:
         if self.skipped:
             return True
-        return not self.failure and not self.nan_inf and self.ratio <= 1.0
+        return (not self.failure and not self.nan_inf and self.made_ok
+                and (self.ratio <= 1.0 or bool(self.limit_ok)))
+
+    @property
+    def made_ok(self) -> bool:
+        """No NaN made, and infinities only where the exact colour is beyond float32."""
+        return self.made_nan == 0 and self.unexplained == 0
 
     def cell(self) -> str:
         if self.skipped:
@@ -62,7 +111,14 @@ class Result:
         if self.failure:
             return f"**fails**: {self.failure[:70]}"
         mark = "ok" if self.ratio <= 1.0 else f"**over** (x{self.ratio:.3g})"
+        if self.ratio > 1.0 and self.limit_ok is not None:
+            mark += (", known limit held: " if self.limit_ok else
+                     ", **known limit exceeded**: ") + self.limit
         nan = "**NaN/Inf**" if self.nan_inf else "finite"
+        if not self.made_ok:
+            nan += f", **made {self.made_nan} NaN, {self.unexplained} inf**"
+        elif self.made_inf:
+            nan += f" ({self.made_inf} inf made where the exact value is beyond float32)"
         return f"{self.error:.2g} / {self.tol:.2g} {mark}, {nan}"
 
 
@@ -89,7 +145,9 @@ def pixel_hits(state, meshes):
                 result=rr)
 
 
-def shade_pixels(state, hits, P, n, v):
+def shade_pixels(state, hits, P, n, v, raw=False):
+    """The float64 colour at the pixel hits; ``raw``: without the clamp and the HDR limit
+    (what the trees compute before their guards)."""
     import numpy as np
 
     from classic_shading.addon.lighting.backend import NumpyBackend
@@ -105,7 +163,10 @@ def shade_pixels(state, hits, P, n, v):
         sel = names == name
         surface = Surface(P=P[sel], n=n[sel], v=v[sel], backfacing=hits["backfacing"][sel])
         primary, secondary = shade(B, state, by_name[name], surface)
-        c = finish(B, primary, secondary, state.light_model.clamp)
+        if raw:
+            c = primary if secondary is None else B.add(primary, secondary)
+        else:
+            c = finish(B, primary, secondary, state.light_model.clamp)
         out[sel] = np.broadcast_to(np.asarray(c, dtype=np.float64), (int(sel.sum()), 3))
     return out
 
@@ -249,6 +310,7 @@ def _figures(res: Result, got, ref, tol, mask=None):
         err[~np.isfinite(err)] = np.inf
         ratio = np.where(tol > 0, err / tol, np.where(err > 0, np.inf, 0.0))
     at = np.unravel_index(int(np.argmax(err)), err.shape)
+    res.extra["over"] = (ratio > 1.0).reshape(len(ratio), -1).any(axis=1)  # per point
     res.error = float(err[at])
     res.tol = float(tol[at])
     res.ratio = float(ratio.max())
@@ -275,6 +337,34 @@ def _meshes(scene):
     return gather_mesh.scene_meshes(scene, bpy.context.evaluated_depsgraph_get())
 
 
+@contextlib.contextmanager
+def guards_off():
+    """Trees built without their clamp and HDR limit (``equation.finish``), so that a render
+    shows the NaN and infinities a tree makes before its guards would store them as
+    finite values."""
+    from classic_shading.addon import material_builder
+    from classic_shading.addon.lighting import equation
+
+    def unguarded(B, state, material, surface, full=False):
+        primary, secondary = equation.shade(B, state, material, surface, full=full)
+        return primary if secondary is None else B.add(primary, secondary)
+
+    saved = material_builder.lit_color
+    material_builder.lit_color = unguarded
+    try:
+        yield
+    finally:
+        material_builder.lit_color = saved
+
+
+def overflows(values):
+    """How many exact (float64) values are beyond float32's largest number."""
+    import numpy as np
+
+    with np.errstate(invalid="ignore"):
+        return int(np.count_nonzero(np.abs(np.asarray(values, np.float64)) > FLOAT32_MAX))
+
+
 def run_render(case, scene, engine):
     """Per-pixel material rendered by ``engine`` against the reference at its sample point."""
     import bpy
@@ -294,6 +384,13 @@ def run_render(case, scene, engine):
         res.failure = f"{type(exc).__name__}: {exc}"
         return res
     res.nan_inf = bool(not np.isfinite(image).all())
+    try:  # the same trees without their guards: what they make before a guard hides it
+        with guards_off():
+            update.update_materials(scene)
+        raw_image = measure.render_exr(scene, engine=engine)
+    except Exception as exc:
+        res.failure = f"unguarded render: {type(exc).__name__}: {exc}"
+        return res
     g = _gathered(scene, case)
     state = g.state
     offset = measure.cycles_sample_offset() if engine == "cycles" else (0.0, 0.0)
@@ -309,9 +406,17 @@ def run_render(case, scene, engine):
     dP = U * (np.linalg.norm(P, axis=1, keepdims=True)
               + np.linalg.norm(P - C, axis=1, keepdims=True))
     dn = U
+    if case.world_positions:
+        # the problem itself (the same picture as at the origin): what the bake achieves; the
+        # renderers' own world-space float32 positions are a known limit, held under a
+        # ceiling (stability_cases.Case.limits), their first-order effect reported
+        world = dP
+        dP = U * np.linalg.norm(P - C, axis=1, keepdims=True)
     if engine == "eevee":
         dn = EEVEE_NORMAL
-        dP = 4.0 * dP
+        dP = EEVEE_POSITION_ROUNDINGS * dP
+        if case.world_positions:
+            world = EEVEE_POSITION_ROUNDINGS * world
     elif case.smooth and bpy.app.version >= (5, 0, 0):
         dn = CYCLES5_SMOOTH_NORMAL
 
@@ -326,7 +431,24 @@ def run_render(case, scene, engine):
     covered = image[..., 3] > 0.999
     sel = (keep & covered)[hits["hit"]]
     got = image[..., :3][hits["hit"]]
+    # per value: NaN; an infinity, or one Cycles dropped (it writes 0 for a colour component
+    # that is not finite: a 0, on a compared pixel, where the exact value is farther from 0
+    # than the tolerance there and than 1e-6, which no render within its tolerance gives);
+    # allowed only where the exact value overflows float32
+    raw = raw_image[..., :3][hits["hit"]].astype(np.float64)
+    exact = shade_pixels(state, hits, P, n, v, raw=True)
+    with np.errstate(invalid="ignore"):
+        nan = np.isnan(raw)
+        made = np.isinf(raw) | ((raw == 0) & sel[:, None]
+                                & (np.abs(exact) > np.maximum(tol, 1e-6)))
+        over = np.abs(exact) > FLOAT32_MAX
+    res.made_nan, res.made_inf = int(nan.sum()), int(made.sum())
+    res.overflow, res.unexplained = int(over.sum()), int((made & ~over).sum())
     _figures(res, got, ref, tol, sel)
+    if case.world_positions:  # the first-order effect of the renderer's own positions
+        _, tol_world = tolerance(f, state, P, n, v, world, dn, U, C)
+        w = _figures(Result(case.name, engine), got, ref, tol_world, sel)
+        res.extra["world_ratio"] = w.ratio
     res.seconds = time.perf_counter() - start
     res.extra["coverage"] = int(covered.sum())
     return res
@@ -368,6 +490,8 @@ def run_bake(case, scene):
     import numpy as np
 
     from classic_shading.addon.lighting.backend import NumpyBackend
+    from classic_shading.addon.lighting.equation import Surface, shade
+    from classic_shading.addon.lighting.nonfinite import NonFiniteWarning
     from classic_shading.addon.lighting.vertex_lighting import (combine, evaluate,
                                                                 light_points, view_vectors)
 
@@ -380,14 +504,27 @@ def run_bake(case, scene):
         return res
     C = np.asarray(state.camera.location, dtype=np.float64)
     worst = Result(case.name, "bake")
+    made_nan = made_inf = overflow = 0
+    over_angle = 0.0  # the largest angle from a spot's axis of a point over its tolerance
+    lm = state.light_model
     for mat, P, n in bake_inputs(state, _meshes(scene), case):
-        with np.errstate(all="ignore"):
+        with np.errstate(all="ignore"), warnings.catch_warnings():
+            # counted here (PointColors.nonfinite) and asserted: not printed as well
+            warnings.simplefilter("ignore", NonFiniteWarning)
             lit32 = light_points(state, mat, P, n, dtype=np.float32)
+        made_nan += lit32.nonfinite.nan
+        made_inf += lit32.nonfinite.inf
+        v = view_vectors(state, P)
+        # the exact colours the bake stores (each side, primary and secondary), unlimited
+        B64 = NumpyBackend(state, np.float64)
+        for normal in ([n, -n] if lm.two_side else [n]):
+            for c in shade(B64, state, mat, Surface(P=P, n=normal, v=v)):
+                if c is not None:
+                    overflow += overflows(np.broadcast_to(np.asarray(c, np.float64), P.shape))
         got = combine(lit32, None, state.light_model.clamp)
         nan_inf = bool(not np.isfinite(got).all()) or any(
             a is not None and not np.isfinite(a).all()
             for a in (lit32.front, lit32.back, lit32.specular, lit32.back_specular))
-        v = view_vectors(state, P)
 
         def f(s, P_, n_, v_, mat=mat):
             B = NumpyBackend(s, np.float64)
@@ -399,6 +536,8 @@ def run_bake(case, scene):
         dP = U * np.linalg.norm(P - C, axis=1, keepdims=True)
         ref, tol = tolerance(f, state, P, n, v, dP, U, U, C)
         r = _figures(Result(case.name, "bake"), got, ref, tol)
+        angles = spot_angles(state, P[r.extra.get("over", np.zeros(len(P), bool))])
+        over_angle = max(over_angle, float(angles.max()) if angles.size else 0.0)
         r.nan_inf = nan_inf
         points = worst.points + r.points
         if r.ratio >= worst.ratio or r.nan_inf:
@@ -406,8 +545,43 @@ def run_bake(case, scene):
             worst = r
         worst.nan_inf = worst.nan_inf or nan_inf
         worst.points = points
+    worst.made_nan, worst.made_inf, worst.overflow = made_nan, made_inf, overflow
+    worst.unexplained = max(made_inf - overflow, 0)  # totals: the bake counts per call
+    worst.extra["over_spot_angle"] = over_angle
     worst.seconds = time.perf_counter() - start
     return worst
+
+
+def spot_angles(state, P):
+    """Per point, the smallest angle (radians) between a spot's axis and the direction from
+    the spot to the point (none: an empty array or inf where the state has no cone)."""
+    import numpy as np
+
+    spots = [L for L in state.lights if L.has_cone]
+    if not len(P):
+        return np.zeros(0)
+    if not spots:
+        return np.full(len(P), np.inf)
+    out = np.full(len(P), np.inf)
+    for L in spots:
+        d = np.asarray(P, float) - np.asarray(L.position, float)
+        s = np.asarray(L.spot_direction, float) / np.linalg.norm(L.spot_direction)
+        c = (d @ s) / np.maximum(np.linalg.norm(d, axis=1), 1e-300)
+        out = np.minimum(out, np.arccos(np.clip(c, -1.0, 1.0)))
+    return out
+
+
+def limit_holds(case, r):
+    """(whether ``r`` stays inside its case's known limit for its backend, what was checked);
+    (None, "") when the case states no limit there."""
+    limit = case.limits.get(r.backend)
+    if limit is None:
+        return None, ""
+    if limit.error is not None:
+        return r.error <= limit.error, f"error {r.error:.3g} <= ceiling {limit.error:g}"
+    angle = r.extra.get("over_spot_angle", math.inf)
+    return angle <= limit.cone, (f"every point over tolerance within {angle:.3g} rad of the "
+                                 f"spot's axis <= ceiling {limit.cone:.3g} rad")
 
 
 def _numbers(doc_value, state_value):
@@ -473,6 +647,8 @@ def run_export(case, scene):
     got = np.array([a for a, _ in pairs])
     want = np.array([b for _, b in pairs])
     res.nan_inf = res.nan_inf or not np.isfinite(got).all()
+    res.made_nan = int(np.isnan(got).sum())  # the export has no guard: what it made is what
+    res.made_inf = int(np.isinf(got).sum())  # it wrote (and the C, GLSL text is searched)
     tol = U * np.abs(want) + 1e-45
     _figures(res, got[:, None], want[:, None], tol[:, None])
     res.seconds = time.perf_counter() - start
@@ -485,7 +661,7 @@ def evaluate(case, backends=("cycles", "bake", "export"), resolution=(32, 32)):
     import bpy
 
     for backend in backends:
-        scene = case.build(tuple(resolution))
+        scene = case.build(tuple(case.resolution or resolution))
         bpy.context.view_layer.update()  # the new objects take part in the render
         if backend in ("cycles", "eevee"):
             results.append(run_render(case, scene, backend))
@@ -495,6 +671,8 @@ def evaluate(case, backends=("cycles", "bake", "export"), resolution=(32, 32)):
             results.append(run_export(case, scene))
         else:
             raise ValueError(f"unknown backend {backend!r}")
+    for r in results:
+        r.limit_ok, r.limit = limit_holds(case, r)
     return results
 
 
@@ -511,7 +689,9 @@ def markdown(rows, backends, title="Stability table"):
              "Each cell: worst error against the float64 reference / the tolerance at that "
              "pixel (point, number); `ok` when every pixel is within its own tolerance "
              "(else the largest error/tolerance); whether any NaN or infinity appeared "
-             "(anywhere in the image, the colours, the file). Tolerances: "
+             "(anywhere in the image, the colours, the file), and any NaN or infinity made "
+             "before a guard (counted by the bake; a render without the trees' guards). "
+             "Tolerances: "
              "scripts/_stability_cases.py.", "",
              "| case | stresses | " + " | ".join(HEADERS[b] for b in backends) + " |",
              "|---|---|" + "---|" * len(backends)]
@@ -521,8 +701,11 @@ def markdown(rows, backends, title="Stability table"):
                      + " | ".join(cells.get(b, "n/a") for b in backends) + " |")
     bad = [(c.name, r.backend) for c, rs in rows for r in rs if not r.ok]
     nan = [(c.name, r.backend) for c, rs in rows for r in rs if r.nan_inf]
-    lines += ["", f"{sum(len(rs) for _, rs in rows)} evaluations; outside tolerance or "
-              f"failed: {len(bad)}; with NaN/Inf: {len(nan)}."]
+    made = sum(r.made_nan + r.made_inf for _, rs in rows for r in rs)
+    lines += ["", f"{len(rows)} cases, {sum(len(rs) for _, rs in rows)} evaluations; outside "
+              f"tolerance or failed: {len(bad)}; with NaN/Inf stored: {len(nan)}; NaN and "
+              f"infinities made before the guards: {made} (allowed: infinities where the "
+              "exact value is beyond float32)."]
     if bad:
         lines.append("Outside: " + "; ".join(f"{c} ({b})" for c, b in bad) + ".")
     return "\n".join(lines) + "\n"

@@ -11,8 +11,17 @@ sys.path.insert(0, os.path.join(ROOT, "scripts"))
 sys.path.insert(0, TESTS)
 
 import _classic_loader as classic_loader  # noqa: E402
+import needs  # noqa: E402
+from needs import pytest_runtest_makereport  # noqa: E402,F401  (CI: a missing tool fails)
 
 classic_loader.load()
+
+
+def pytest_configure(config):
+    # a bake guard that fires anywhere in the suite fails the test it fires in
+    # (tests/test_nonfinite.py); added here, once classic_shading can be imported
+    config.addinivalue_line(
+        "filterwarnings", "error::classic_shading.addon.lighting.nonfinite.NonFiniteWarning")
 
 
 @pytest.fixture(scope="session")

@@ -2,7 +2,8 @@
 exported C form run as a C program against gl_replay.py.
 
 The export is what a GL programmer gets; replaying it in OpenGL and comparing with Cycles'
-EXR proves that the two agree. Target: 2/255 over pixels not on a triangle edge.
+EXR proves that the two agree. The issue's target was 2/255 over pixels not on a triangle
+edge; the assertion is at the level measured (0.014/255), derived per pixel (``allowed``).
 """
 
 import math
@@ -14,13 +15,22 @@ import pytest
 
 import gl_offscreen  # noqa: F401  (first: it picks PyOpenGL's platform)
 import gl_replay
+import needs
 import _scenes as scenes
 from classic_shading.addon import gl_io, measure
+from tolerances import sample_offset_allowance
 from classic_shading.addon.lighting import gl_import
 
 OK, WHY = gl_offscreen.available()
-pytestmark = pytest.mark.skipif(not OK, reason=f"no OpenGL: {WHY}")
-TOL = 2.0 / 255.0
+pytestmark = needs.mark(OK, needs.MESA, WHY)  # in CI a missing Mesa fails
+TOL = 2.0 / 255.0  # the issue's target, for the record; what is asserted is ``allowed``
+
+
+
+def allowed(gl_image):
+    """The difference allowed per pixel and channel between Cycles (at its sample point) and
+    Mesa (at pixel centres): the offset times the slope, plus two float32 floors."""
+    return sample_offset_allowance(gl_image, measure.cycles_sample_offset())
 
 
 def replayed(scene, frame="world", axes="blender"):
@@ -37,12 +47,15 @@ def compare(scene, label, frame="world", axes="blender", min_pixels=500):
     m = measure.measure(scene)
     image, _, info = replayed(scene, frame, axes)
     sel = m.off_edges & (image[..., 3] > 0.5)
+    assert sel.sum() > min_pixels, (label, int(sel.sum()))
     d = np.abs(image[..., :3] - m.image[..., :3])[sel]
+    tol = allowed(image)[sel]
     print(f"\n{label} (bpy {bpy.app.version_string}, {info['GL_RENDERER']}): max "
-          f"{d.max():.3g} = {d.max() * 255:.3f}/255 over {sel.sum()} px")
-    assert sel.sum() > min_pixels
+          f"{d.max():.3g} = {d.max() * 255:.4f}/255 over {sel.sum()} px; allowed up to "
+          f"{tol.max():.3g} = {tol.max() * 255:.4f}/255, worst difference/allowed "
+          f"{(d / tol).max():.3g}")
     assert np.isfinite(image).all()
-    assert d.max() <= TOL
+    assert (d <= tol).all(), (label, float(d.max()), float((d / tol).max()))
     return m, image
 
 
@@ -108,6 +121,8 @@ def _geometry_file(path, doc, draws):
 
 @pytest.mark.parametrize("frame", ["world", "eye"])
 def test_c_form_draws_what_gl_replay_draws(bpy_clean, tmp_path, frame):
+    needs.check(needs.has_c_compiler(), needs.C_COMPILER)
+    needs.check(needs.has_gl_headers(), needs.GL_HEADERS)
     scene = lit_scene("GOURAUD", two_side=True)
     bpy_clean.ops.classic_shading.update_materials()
     text, _ = gl_io.export_text(scene, form="c", frame=frame)
@@ -148,7 +163,8 @@ def test_gl_replay_script(bpy_clean, tmp_path):
     gl_img = measure.read_exr(out)
     m = measure.measure(scene)
     sel = m.off_edges & (gl_img[..., 3] > 0.5)
-    assert np.abs(gl_img[..., :3] - m.image[..., :3])[sel].max() <= TOL
+    assert sel.sum() > 500, int(sel.sum())
+    assert (np.abs(gl_img[..., :3] - m.image[..., :3])[sel] <= allowed(gl_img)[sel]).all()
 
 
 @pytest.mark.parametrize("two_side", [False, True])

@@ -5,6 +5,7 @@ import pytest
 
 import gl_offscreen  # noqa: F401  (first: it picks PyOpenGL's platform)
 import gl_replay
+import needs
 import _scenes as scenes
 from classic_shading.addon import gl_io, live, measure, render_setup
 from classic_shading.addon.lighting import gl_import
@@ -22,7 +23,7 @@ def read_png_bytes(bpy, path):
     return np.round(px.reshape(h, w, 4)[::-1] * 255.0)  # Blender's rows start at the bottom
 
 
-@pytest.mark.skipif(not OK, reason=f"no OpenGL: {WHY}")
+@needs.mark(OK, needs.MESA, WHY)  # in CI a missing Mesa fails
 @pytest.mark.parametrize("mode", ["GOURAUD", "FLAT"])
 def test_opengl_look_png_matches_opengl_within_one_level(bpy_clean, tmp_path, mode):
     scene = scenes.coarse_sphere_scene(mode, flat_rule="PROVOKING")
@@ -156,7 +157,7 @@ def run_script(*args):
     return r
 
 
-@pytest.mark.skipif(not OK, reason=f"no OpenGL: {WHY}")
+@needs.mark(OK, needs.MESA, WHY)  # in CI a missing Mesa fails
 @pytest.mark.parametrize("mode", ["GOURAUD", "FLAT"])
 def test_the_demo_png_of_render_py_is_the_gl_framebuffer(bpy_clean, tmp_path, mode):
     """The demo as scripts/demo.py builds it (in a mode a GL program can draw), saved,

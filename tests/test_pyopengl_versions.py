@@ -12,6 +12,11 @@ import textwrap
 
 import pytest
 
+import gl_offscreen  # noqa: F401  (first: it picks PyOpenGL's platform)
+import needs
+
+OK, WHY = gl_offscreen.available()
+pytestmark = needs.mark(OK, needs.MESA, WHY)  # in CI a missing Mesa fails
 SCRIPTS = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "scripts")
 
 
