@@ -113,7 +113,8 @@ def test_sharp_lobe_is_the_power_within_its_bound():
     b = np.stack([np.sin(theta), np.zeros_like(theta), np.cos(theta)], -1)
     for s in (128.5, 1e3, 1e5, 1e7):
         lobe = equation.sharp_lobe(B, a, b, s)
-        exact = np.exp(0.5 * s * np.log1p(-np.sin(theta) ** 2))  # cos^s, accurately
+        with np.errstate(divide="ignore"):  # theta = pi/2: log1p(-1) = -inf, exp(-inf) = 0
+            exact = np.exp(0.5 * s * np.log1p(-np.sin(theta) ** 2))  # cos^s, accurately
         assert np.abs(lobe - exact).max() <= 67.0 / s ** 4 + 1e-15, s
 
 
