@@ -51,7 +51,14 @@ def socket_by_name(sockets, name):
 
 
 class NodeBackend(FoldingBackend):
-    """Builds nodes into ``tree``. ``sources`` answers light_position() and the like."""
+    """Builds nodes into ``tree``. ``sources`` answers light_position() and the like.
+
+    ``TREE_TYPE`` and ``GROUP_NODE`` say which kind of tree it emits into (a subclass emits
+    into Geometry Nodes, ``geometry_backend.py``); Math and Vector Math exist in both."""
+
+    TREE_TYPE = "ShaderNodeTree"
+    GROUP_NODE = "ShaderNodeGroup"
+    GROUP_SUFFIX = ""  # added to a group's datablock name (both kinds live in node_groups)
 
     def __init__(self, tree, sources=None, full=False, version=""):
         self.tree = tree
@@ -222,8 +229,8 @@ class NodeBackend(FoldingBackend):
     def group(self, name, fn, *args):
         if not self.full and all(is_const(a) for a in args):
             return fn(self, *args)  # folds to a constant: no node at all
-        tree = ensure_group(name, fn, self.version)
-        node = self.node("ShaderNodeGroup", label=name)
+        tree = ensure_group(name, fn, self.version, backend=type(self))
+        node = self.node(self.GROUP_NODE, label=name)
         node.node_tree = tree
         pairs = []
         for item, value in zip(_interface_sockets(tree, "INPUT"), args):
@@ -291,12 +298,12 @@ def _interface_sockets(tree, in_out):
     return [i for i in tree.interface.items_tree if i.item_type == "SOCKET" and i.in_out == in_out]
 
 
-def find_group(name):
+def find_group(name, tree_type="ShaderNodeTree"):
     """The extension's own group for ``name`` (a user's group of the same name is not ours)."""
     import bpy
 
     for tree in bpy.data.node_groups:
-        if tree.get(GROUP_KEY) == name and tree.bl_idname == "ShaderNodeTree" and \
+        if tree.get(GROUP_KEY) == name and tree.bl_idname == tree_type and \
                 not getattr(tree, "library", None):
             return tree
     return None
@@ -315,16 +322,18 @@ def group_version(name, fn, version=""):
     return f"{version}+{hashlib.sha1(text.encode()).hexdigest()[:12]}"
 
 
-def ensure_group(name, fn, version=""):
-    """The node group for term ``fn``, built from the equation if missing or outdated."""
+def ensure_group(name, fn, version="", backend=None):
+    """The node group for term ``fn``, built from the equation if missing or outdated, in
+    ``backend``'s kind of tree (a shader group by default)."""
     import bpy
 
+    backend = backend or NodeBackend
     base, version = version, group_version(name, fn, version)
-    tree = find_group(name)
+    tree = find_group(name, backend.TREE_TYPE)
     if tree is not None and tree.get(VERSION_KEY) == version:
         return tree
     if tree is None:
-        tree = bpy.data.node_groups.new(name, "ShaderNodeTree")
+        tree = bpy.data.node_groups.new(name + backend.GROUP_SUFFIX, backend.TREE_TYPE)
     else:
         tree.nodes.clear()
         tree.interface.clear()
@@ -341,7 +350,7 @@ def ensure_group(name, fn, version=""):
         item = tree.interface.new_socket(sock.name, in_out="OUTPUT", socket_type=sock.socket_type)
         item.description = sock.description
 
-    inner = NodeBackend(tree, version=base)  # nested groups get the same base version
+    inner = backend(tree, version=base)  # nested groups: the same kind and base version
     gin = tree.nodes.new("NodeGroupInput")
     gout = tree.nodes.new("NodeGroupOutput")
     inner.depth[gin.name] = 0

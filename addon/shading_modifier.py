@@ -1,0 +1,419 @@
+"""Gouraud and flat lit by Blender itself: the "Classic Shading" Geometry Nodes modifier.
+
+The equation (``lighting/equation.py``) is emitted by the Geometry Nodes backend into one
+node tree per object, used by a Nodes modifier last in the object's stack. It stores exactly
+the attributes the numpy bake (``bake.py``) stores, under the same names, so the material
+trees read them unchanged:
+
+- Gouraud: the lit colour per vertex (``POINT``), or per corner where normals split or the
+  object has several materials; the back colour (two-sided) and the secondary colour
+  (separate specular) beside it; clamped to [0, 1] before interpolation as OpenGL does, or
+  kept inside +-CONST_LIMIT (HDR).
+- Flat: each polygon's lighting point and normal (``FACE``, object space): the polygon's
+  centre and facet normal, or the provoking vertex (the polygon's last corner) and its
+  normal; the material tree lights them live.
+
+Colours and classic settings are constants of the tree (a change rebuilds it); the object's,
+the lights' and the camera's transforms are read live (Self Object, Object Info, Active
+Camera) and the spot size through a Sum driver, so the modifier follows animation, any
+modifier before it (Subdivision, armatures, shape keys) and a saved file opened without the
+extension and with auto-exec off. Positions are lit relative to the camera, as the numpy
+bake does (float32 keeps its digits near the viewer).
+
+Not expressed in the tree (the numpy bake keeps those, and refuses topology changes there):
+the recomputed vertex normals (average, area, angle weighted).
+"""
+
+from __future__ import annotations
+
+import hashlib
+
+from ..node_groups.geometry_backend import GeometryNodeBackend
+from ..node_groups.node_backend import PREFIX, NodeValue, socket_by_name
+from . import bake as bake_mod
+from .lighting.equation import (BOUND_ROOM, CONST_LIMIT, Surface, _below, color_bounds,
+                                hdr_limit, shade)
+from .lighting.signature import structure_key
+from .lighting.state import SEPARATE_SPECULAR_COLOR, StateError
+from .material_builder import DrivenSources, exact  # noqa: F401  (exact: drivers, as there)
+
+MODIFIER = "Classic Shading"
+TREE_KEY = "classic_shading_modifier"  # on the tree: the object it was made for
+BUILD_KEY = "classic_shading_modifier_key"  # on the tree: what it was built from
+INLINE = True  # every term inline (measured faster to build and no slower to evaluate)
+VERSION = "1"
+
+
+def _mode(mat) -> str:
+    return str(mat.classic_shading.mode).lower()  # the enum's identifiers may be upper case
+
+
+class GeometrySources(DrivenSources):
+    """Live values inside the modifier: transforms from Object Info nodes, positions relative
+    to the camera (the origin), the spot size from a driver (it is light data)."""
+
+    def _info(self, B, obj, label, key):
+        def make():
+            node = B.node("GeometryNodeObjectInfo", label=label, transform_space="ORIGINAL")
+            if obj is None:  # the modifier's own object, or the active camera
+                src = B.node("GeometryNodeSelfObject" if key == "self" else
+                             "GeometryNodeInputActiveCamera", label=key)
+                B.depth[src.name] = 0
+                B.tree.links.new(src.outputs[0], socket_by_name(node.inputs, "Object"))
+            else:
+                socket_by_name(node.inputs, "Object").default_value = obj
+            B.depth[node.name] = 1
+            return node
+        return self._once(("info", key), make)
+
+    def _location(self, B, node):
+        return NodeValue(socket_by_name(node.outputs, "Location"), "V")
+
+    def _matrix(self, node):
+        return NodeValue(socket_by_name(node.outputs, "Transform"), "M")
+
+    def transform_direction(self, B, matrix, vector, label=""):
+        node = B.node("FunctionNodeTransformDirection", label=label)
+        B._wire(node, [(socket_by_name(node.inputs, "Direction"), vector),
+                       (socket_by_name(node.inputs, "Transform"), matrix)])
+        return NodeValue(socket_by_name(node.outputs, "Direction"), "V")
+
+    def self_info(self, B):
+        return self._info(B, None, "object", "self")
+
+    def origin(self, B):
+        """Where positions start: the camera, as in the numpy bake (else the object)."""
+        if self.gathered.camera_object is None:
+            return self._location(B, self.self_info(B))
+        return self._location(B, self._info(B, None, "camera", "camera"))
+
+    def surface(self, B):
+        """P (world, relative to the origin), the unit world normal n, and v (local viewer)."""
+        def make():
+            pos = B.node("GeometryNodeInputPosition", label="Position")
+            nor = B.node("GeometryNodeInputNormal", label="Normal")
+            B.depth[pos.name] = B.depth[nor.name] = 0
+            info = self.self_info(B)
+            M = self._matrix(info)
+            shift = B.sub(self._location(B, info), self.origin(B))
+            P = B.add(self.transform_direction(
+                B, M, NodeValue(socket_by_name(pos.outputs, "Position"), "V"), "rotate, scale"),
+                shift)
+            inv = B.node("FunctionNodeInvertMatrix", label="inverse")
+            B._wire(inv, [(socket_by_name(inv.inputs, "Matrix"), M)])
+            tr = B.node("FunctionNodeTransposeMatrix", label="normal matrix")
+            B._wire(tr, [(socket_by_name(tr.inputs, "Matrix"),
+                          NodeValue(socket_by_name(inv.outputs, "Matrix"), "M"))])
+            n = B.normalize(self.transform_direction(
+                B, NodeValue(socket_by_name(tr.outputs, "Matrix"), "M"),
+                NodeValue(socket_by_name(nor.outputs, "Normal"), "V"), "normal to world"))
+            return P, n
+        return self._once(("surface",), make)
+
+    def light_position(self, B, light):
+        return self._once(("pos", light.name), lambda: B.sub(self._location(
+            B, self._info(B, self._obj(light), light.name, light.name)), self.origin(B)))
+
+    def _z(self, B, light):
+        info = self._info(B, self._obj(light), light.name, light.name)
+        return self._once(("z", light.name), lambda: self.transform_direction(
+            B, self._matrix(info), (0.0, 0.0, 1.0), f"{light.name} +Z"))
+
+    def light_direction(self, B, light):
+        return self._z(B, light)
+
+    def spot_direction(self, B, light):
+        return self._once(("spot", light.name),
+                          lambda: B.neg(B.normalize(self._z(B, light))))
+
+    def eye_axis(self, B):
+        if self.gathered.camera_object is None:
+            return (0.0, 0.0, 1.0)
+        info = self._info(B, None, "camera", "camera")
+        return self._once(("eye",), lambda: B.normalize(self.transform_direction(
+            B, self._matrix(info), (0.0, 0.0, 1.0), "camera axis (infinite viewer)")))
+
+
+def _stored(B, color, bound, bounds, clamp):
+    """A colour as the bake stores it: clamped to [0, 1] (or kept inside +-CONST_LIMIT),
+    unless the equation's bounds prove it stays there."""
+    if color is None:
+        return None
+    if clamp:
+        return color if bounds.nonnegative and _below(bound, 1.0) else B.clamp01(color)
+    return color if bounds.magnitude <= CONST_LIMIT * (1.0 - BOUND_ROOM) else \
+        hdr_limit(B, color)
+
+
+def gouraud_fields(B, sources, state, material):
+    """{attribute name: field} of one Gouraud material, as ``light_points`` computes them."""
+    lm = state.light_model
+    separate = lm.color_control == SEPARATE_SPECULAR_COLOR
+    bounds = color_bounds(state, material)
+    P, n = sources.surface(B)
+
+    def v():
+        return B.normalize(B.neg(P))  # towards the camera, the origin of P
+
+    out = {}
+    sides = [("", n)] + ([("back", B.neg(n))] if lm.two_side else [])
+    for side, normal in sides:
+        primary, secondary = shade(B, state, material,
+                                   Surface(P=P, n=normal, v=v if lm.local_viewer else None))
+        front_name = bake_mod.GOURAUD_BACK if side else bake_mod.GOURAUD
+        out[front_name] = _stored(B, primary, bounds.primary, bounds, lm.clamp)
+        if separate:
+            name = bake_mod.GOURAUD_BACK_SPECULAR if side else bake_mod.GOURAUD_SPECULAR
+            out[name] = _stored(B, secondary if secondary is not None else (0.0, 0.0, 0.0),
+                                bounds.secondary, bounds, lm.clamp)
+    return out
+
+
+def _corner_value(B, geometry, field, index, label):
+    node = B.node("GeometryNodeSampleIndex", label=label, data_type="FLOAT_VECTOR",
+                  domain="CORNER")
+    B._wire(node, [(socket_by_name(node.inputs, "Geometry"), geometry),
+                   (socket_by_name(node.inputs, "Value"), field),
+                   (socket_by_name(node.inputs, "Index"), index)])
+    return NodeValue(socket_by_name(node.outputs, "Value"), "V")
+
+
+def flat_fields(B, geometry, rule):
+    """{attribute name: field} of flat polygons (object space), evaluated on faces: the
+    centre (mean of the vertices) and facet normal, or the last corner's position and normal
+    (OpenGL's provoking vertex)."""
+    pos = B.node("GeometryNodeInputPosition", label="Position")
+    nor = B.node("GeometryNodeInputNormal", label="Normal")
+    B.depth[pos.name] = B.depth[nor.name] = 0
+    P = NodeValue(socket_by_name(pos.outputs, "Position"), "V")
+    N = NodeValue(socket_by_name(nor.outputs, "Normal"), "V")
+    if str(rule).upper() == "CENTER":
+        return {bake_mod.FACE_POINT: P, bake_mod.FACE_NORMAL: N}
+    corners = B.node("GeometryNodeCornersOfFace", label="first corner")
+    socket_by_name(corners.inputs, "Sort Index").default_value = 0
+    last = B.node("GeometryNodeOffsetCornerInFace", label="last corner")
+    B._wire(last, [(socket_by_name(last.inputs, "Corner Index"),
+                    NodeValue(socket_by_name(corners.outputs, "Corner Index"), "S"))])
+    socket_by_name(last.inputs, "Offset").default_value = -1  # cyclic: the last corner
+    index = NodeValue(socket_by_name(last.outputs, "Corner Index"), "S")
+    return {bake_mod.FACE_POINT: _corner_value(B, geometry, P, index, "provoking position"),
+            bake_mod.FACE_NORMAL: _corner_value(B, geometry, N, index, "provoking normal")}
+
+
+def _select(B, parts):
+    """One field from [(material or None, field)]: None covers every face; otherwise the
+    faces of each material get its field, the rest 0 (as the bake writes)."""
+    if len(parts) == 1 and parts[0][0] is None:
+        return parts[0][1]
+    value = (0.0, 0.0, 0.0)
+    for material, field in parts:
+        sel = B.node("GeometryNodeMaterialSelection", label=material.name)
+        socket_by_name(sel.inputs, "Material").default_value = material
+        B.depth[sel.name] = 0
+        switch = B.node("GeometryNodeSwitch", label=f"{material.name}?", input_type="VECTOR")
+        B._wire(switch, [(socket_by_name(switch.inputs, "Switch"),
+                          NodeValue(socket_by_name(sel.outputs, "Selection"), "S")),
+                         (socket_by_name(switch.inputs, "False"), value),
+                         (socket_by_name(switch.inputs, "True"), field)])
+        value = NodeValue(socket_by_name(switch.outputs, "Output"), "V")
+    return value
+
+
+class ModifierPlan:
+    """What one object's modifier will be; ``write`` builds its tree (when its key changed)
+    and puts the modifier last in the stack. Nothing is changed before ``write``."""
+
+    def __init__(self, obj, gathered, slots, gouraud_domain, version):
+        self.obj, self.gathered, self.slots = obj, gathered, slots
+        self.gouraud_domain = gouraud_domain
+        h = hashlib.sha1(structure_key(gathered.state, extra=f"{version} modifier {VERSION} "
+                                       f"inline={INLINE}").encode())
+        h.update(repr([(m.name, _mode(m), m.classic_shading.flat_rule) if m else None
+                       for m in slots]).encode())
+        h.update(f"{gouraud_domain}:{gathered.camera_object is not None}".encode())
+        self.key = h.hexdigest()
+        self.version = version
+
+    def current(self) -> bool:
+        mod = self.obj.modifiers.get(MODIFIER)
+        return mod is not None and mod.type == "NODES" and mod.node_group is not None and \
+            mod.node_group.get(BUILD_KEY) == self.key and \
+            self.obj.modifiers[-1] == mod and mod.show_render and mod.show_viewport
+
+    def write(self):
+        tree = _tree_for(self.obj)
+        if tree.get(BUILD_KEY) != self.key:
+            build_tree(tree, self.obj, self.gathered, self.slots, self.gouraud_domain,
+                       self.version)
+            tree[BUILD_KEY] = self.key
+        mod = self.obj.modifiers.get(MODIFIER)
+        if mod is None:
+            mod = self.obj.modifiers.new(MODIFIER, "NODES")
+        if mod.node_group != tree:
+            mod.node_group = tree
+        mod.show_viewport = mod.show_render = True
+        index = list(self.obj.modifiers).index(mod)
+        if index != len(self.obj.modifiers) - 1:
+            self.obj.modifiers.move(index, len(self.obj.modifiers) - 1)
+
+
+class RemovePlan:
+    """The object's modifier has no job left (no Gouraud or flat material, or the numpy bake
+    lights it): remove it and its tree."""
+
+    key = None
+
+    def __init__(self, obj):
+        self.obj = obj
+
+    def write(self):
+        remove(self.obj)
+
+
+def _tree_for(obj):
+    import bpy
+
+    for tree in bpy.data.node_groups:
+        if tree.get(TREE_KEY) == obj.name and tree.bl_idname == "GeometryNodeTree" and \
+                tree.library is None:
+            mod = obj.modifiers.get(MODIFIER)
+            if mod is None or mod.node_group in (None, tree):
+                return tree
+    tree = bpy.data.node_groups.new(f"{MODIFIER}: {obj.name}", "GeometryNodeTree")
+    tree[TREE_KEY] = obj.name
+    return tree
+
+
+def ours(obj) -> bool:
+    mod = obj.modifiers.get(MODIFIER) if hasattr(obj, "modifiers") else None
+    return mod is not None and mod.type == "NODES" and (
+        mod.node_group is None or mod.node_group.get(TREE_KEY) is not None)
+
+
+def remove(obj):
+    if not ours(obj):
+        return
+    mod = obj.modifiers[MODIFIER]
+    tree = mod.node_group
+    obj.modifiers.remove(mod)
+    if tree is not None and tree.users == 0:
+        import bpy
+
+        bpy.data.node_groups.remove(tree)
+
+
+def plan(obj, gathered, depsgraph, version):
+    """The modifier ``obj`` needs (a ModifierPlan), or None where it is not the modifier's
+    job: no Gouraud or flat material, or a material with recomputed vertex normals (the
+    numpy bake's). Raises StateError naming the object for what the modifier cannot do."""
+    mats = [s.material for s in obj.material_slots]
+    classic = [m for m in mats if m is not None and m.classic_shading.use]
+    lit = [m for m in classic if _mode(m) in ("gouraud", "flat")]
+    if not lit or any(m.classic_shading.vertex_normals != "BLENDER" for m in classic
+                      if bake_mod.needs_bake(m)):
+        return None
+    if obj.type != "MESH":
+        return None  # warned by the caller
+    if obj.library is not None or getattr(obj, "override_library", None) is not None:
+        raise StateError(obj.name, "object", obj.name,
+                         "is linked from another file (read-only): make it local to add the "
+                         "Classic Shading modifier")
+    mod = obj.modifiers.get(MODIFIER)
+    if mod is not None and not ours(obj):
+        raise StateError(obj.name, "modifier", MODIFIER,
+                         "exists but was not made by Classic Shading; rename it")
+    own = set(obj.data.get(bake_mod.OWN, []))
+    for name in _names(gathered.state, lit):
+        if name in obj.data.attributes and name not in own:
+            raise StateError(obj.name, "attribute", name,
+                             "exists on the mesh but was not made by Classic Shading; "
+                             "rename it")
+    mesh = obj.evaluated_get(depsgraph).data
+    gouraud = [m for m in lit if _mode(m) == "gouraud"]
+    domain = "CORNER"
+    if len({m.name for m in gouraud}) == 1 and getattr(mesh, "normals_domain", "") == "POINT" \
+            and _covers_all(mats, gouraud[0], mesh):
+        domain = "POINT"
+    return ModifierPlan(obj, gathered, mats, domain, version)
+
+
+def _covers_all(mats, material, mesh) -> bool:
+    slots = [i for i, m in enumerate(mats) if m is not None and m.name == material.name]
+    if len(mats) <= 1 or len(slots) == len(mats):
+        return True
+    import numpy as np
+
+    index = np.empty(len(mesh.polygons), np.int32)
+    mesh.polygons.foreach_get("material_index", index)
+    return bool(np.isin(np.clip(index, 0, len(mats) - 1), slots).all())
+
+
+def _names(state, lit):
+    lm = state.light_model
+    sep = lm.color_control == SEPARATE_SPECULAR_COLOR
+    names = []
+    if any(_mode(m) == "gouraud" for m in lit):
+        names += [bake_mod.GOURAUD] + ([bake_mod.GOURAUD_SPECULAR] if sep else []) + \
+            ([bake_mod.GOURAUD_BACK] if lm.two_side else []) + \
+            ([bake_mod.GOURAUD_BACK_SPECULAR] if sep and lm.two_side else [])
+    if any(_mode(m) == "flat" for m in lit):
+        names += [bake_mod.FACE_POINT, bake_mod.FACE_NORMAL]
+    return names
+
+
+def _clear(tree):
+    anim = tree.animation_data
+    if anim is not None:
+        for fcurve in list(anim.drivers):
+            anim.drivers.remove(fcurve)
+    tree.nodes.clear()
+    tree.interface.clear()
+
+
+def build_tree(tree, obj, gathered, slots, gouraud_domain, version):
+    """(Re)build ``tree``: Group Input -> Store Named Attribute per attribute -> Output."""
+    _clear(tree)
+    tree.interface.new_socket("Geometry", in_out="INPUT", socket_type="NodeSocketGeometry")
+    tree.interface.new_socket("Geometry", in_out="OUTPUT", socket_type="NodeSocketGeometry")
+    tree.description = ("Classic Shading: Gouraud colours and flat lighting points, lit by "
+                        "OpenGL's fixed-function equation (made by the extension; rebuilt "
+                        "when a classic setting changes)")
+    B = GeometryNodeBackend(tree, sources=GeometrySources(gathered), version=version,
+                            inline=INLINE)
+    sources = B.sources
+    gin = B.node("NodeGroupInput", label="Group Input")
+    B.depth[gin.name] = 0
+    geometry = NodeValue(gin.outputs[0], "G")
+    state = gathered.state
+    classic = [m for m in slots if m is not None and m.classic_shading.use]
+    distinct = {m.name: m for m in classic}
+    gouraud = [m for m in distinct.values() if _mode(m) == "gouraud"]
+    flat = [m for m in distinct.values() if _mode(m) == "flat"]
+    whole = len(distinct) == 1 and all(m is not None and m.name in distinct for m in slots)
+
+    fields = {}  # name -> [(material or None, field)]
+    for mat in gouraud:
+        for name, field in gouraud_fields(B, sources, state, state.material(mat.name)).items():
+            fields.setdefault(name, []).append((None if whole else mat, field))
+    stores = [(name, "FLOAT_COLOR", gouraud_domain, parts) for name, parts in fields.items()]
+    flat_parts = {}
+    for mat in flat:
+        for name, field in flat_fields(B, geometry, mat.classic_shading.flat_rule).items():
+            flat_parts.setdefault(name, []).append((None if whole else mat, field))
+    stores += [(name, "FLOAT_VECTOR", "FACE", parts) for name, parts in flat_parts.items()]
+
+    for name, data_type, domain, parts in stores:
+        value = _select(B, parts)
+        node = B.node("GeometryNodeStoreNamedAttribute", label=f"store {name}",
+                      data_type=data_type, domain=domain)
+        socket_by_name(node.inputs, "Name").default_value = name
+        B._wire(node, [(socket_by_name(node.inputs, "Geometry"), geometry),
+                       (socket_by_name(node.inputs, "Value"), value)])
+        geometry = NodeValue(socket_by_name(node.outputs, "Geometry"), "G")
+    gout = B.node("NodeGroupOutput", label="Group Output")
+    B._wire(gout, [(gout.inputs[0], geometry)])
+    B.layout()
+    for node in tree.nodes:
+        if not node.name.startswith(PREFIX):
+            node.name = PREFIX + node.name
+    return len(B.made)
