@@ -52,6 +52,10 @@ class GeometrySources(DrivenSources):
     """Live values inside the modifier: transforms from Object Info nodes, positions relative
     to the camera (the origin), the spot size from a driver (it is light data)."""
 
+    def __init__(self, gathered, normals_domain):
+        super().__init__(gathered)
+        self.normals_domain = normals_domain
+
     def _info(self, B, obj, label, key):
         def make():
             node = B.node("GeometryNodeObjectInfo", label=label, transform_space="ORIGINAL")
@@ -91,8 +95,7 @@ class GeometrySources(DrivenSources):
         """P (world, relative to the origin), the unit world normal n, and v (local viewer)."""
         def make():
             pos = B.node("GeometryNodeInputPosition", label="Position")
-            nor = B.node("GeometryNodeInputNormal", label="Normal")
-            B.depth[pos.name] = B.depth[nor.name] = 0
+            B.depth[pos.name] = 0
             info = self.self_info(B)
             M = self._matrix(info)
             shift = B.sub(self._location(B, info), self.origin(B))
@@ -106,7 +109,7 @@ class GeometrySources(DrivenSources):
                           NodeValue(socket_by_name(inv.outputs, "Matrix"), "M"))])
             n = B.normalize(self.transform_direction(
                 B, NodeValue(socket_by_name(tr.outputs, "Matrix"), "M"),
-                NodeValue(socket_by_name(nor.outputs, "Normal"), "V"), "normal to world"))
+                normal_field(B, self.normals_domain), "normal to world"))
             return P, n
         return self._once(("surface",), make)
 
@@ -132,6 +135,34 @@ class GeometrySources(DrivenSources):
         info = self._info(B, None, "camera", "camera")
         return self._once(("eye",), lambda: B.normalize(self.transform_direction(
             B, self._matrix(info), (0.0, 0.0, 1.0), "camera axis (infinite viewer)")))
+
+
+def corner_normals_in_nodes() -> bool:
+    """Whether Geometry Nodes' Normal gives Blender's corner normals (split and custom) on
+    the face-corner domain: from 4.5/5.x (its node has a True Normal output beside it); 4.2
+    gives the face's normal there, and has no node for the corner normals."""
+    import bpy
+
+    tree = bpy.data.node_groups.new("classic shading probe", "GeometryNodeTree")
+    try:
+        return "True Normal" in tree.nodes.new("GeometryNodeInputNormal").outputs
+    finally:
+        bpy.data.node_groups.remove(tree)
+
+
+def normal_field(B, normals_domain):
+    """The mesh's own normals as a field that means the same on every domain: vertex normals
+    (a smooth mesh), facet normals (a flat one) or corner normals (split or custom; only
+    where ``corner_normals_in_nodes``), the numpy bake's ``corner_normals``."""
+    nor = B.node("GeometryNodeInputNormal", label="Normal")
+    B.depth[nor.name] = 0
+    value = NodeValue(socket_by_name(nor.outputs, "Normal"), "V")
+    if normals_domain == "CORNER":
+        return value
+    node = B.node("GeometryNodeFieldOnDomain", label=f"{normals_domain.lower()} normal",
+                  data_type="FLOAT_VECTOR", domain=normals_domain)
+    B._wire(node, [(socket_by_name(node.inputs, "Value"), value)])
+    return NodeValue(socket_by_name(node.outputs, "Value"), "V")
 
 
 def _stored(B, color, bound, bounds, clamp):
@@ -178,17 +209,16 @@ def _corner_value(B, geometry, field, index, label):
     return NodeValue(socket_by_name(node.outputs, "Value"), "V")
 
 
-def flat_fields(B, geometry, rule):
+def flat_fields(B, geometry, rule, normals_domain):
     """{attribute name: field} of flat polygons (object space), evaluated on faces: the
     centre (mean of the vertices) and facet normal, or the last corner's position and normal
     (OpenGL's provoking vertex)."""
     pos = B.node("GeometryNodeInputPosition", label="Position")
-    nor = B.node("GeometryNodeInputNormal", label="Normal")
-    B.depth[pos.name] = B.depth[nor.name] = 0
+    B.depth[pos.name] = 0
     P = NodeValue(socket_by_name(pos.outputs, "Position"), "V")
-    N = NodeValue(socket_by_name(nor.outputs, "Normal"), "V")
     if str(rule).upper() == "CENTER":
-        return {bake_mod.FACE_POINT: P, bake_mod.FACE_NORMAL: N}
+        return {bake_mod.FACE_POINT: P, bake_mod.FACE_NORMAL: normal_field(B, "FACE")}
+    N = normal_field(B, normals_domain)
     corners = B.node("GeometryNodeCornersOfFace", label="first corner")
     socket_by_name(corners.inputs, "Sort Index").default_value = 0
     last = B.node("GeometryNodeOffsetCornerInFace", label="last corner")
@@ -223,14 +253,15 @@ class ModifierPlan:
     """What one object's modifier will be; ``write`` builds its tree (when its key changed)
     and puts the modifier last in the stack. Nothing is changed before ``write``."""
 
-    def __init__(self, obj, gathered, slots, gouraud_domain, version):
+    def __init__(self, obj, gathered, slots, gouraud_domain, normals_domain, version):
         self.obj, self.gathered, self.slots = obj, gathered, slots
-        self.gouraud_domain = gouraud_domain
+        self.gouraud_domain, self.normals_domain = gouraud_domain, normals_domain
         h = hashlib.sha1(structure_key(gathered.state, extra=f"{version} modifier {VERSION} "
                                        f"inline={INLINE}").encode())
         h.update(repr([(m.name, _mode(m), m.classic_shading.flat_rule) if m else None
                        for m in slots]).encode())
-        h.update(f"{gouraud_domain}:{gathered.camera_object is not None}".encode())
+        h.update(f"{gouraud_domain}:{normals_domain}:{gathered.camera_object is not None}"
+                 .encode())
         self.key = h.hexdigest()
         self.version = version
 
@@ -244,7 +275,7 @@ class ModifierPlan:
         tree = _tree_for(self.obj)
         if tree.get(BUILD_KEY) != self.key:
             build_tree(tree, self.obj, self.gathered, self.slots, self.gouraud_domain,
-                       self.version)
+                       self.normals_domain, self.version)
             tree[BUILD_KEY] = self.key
         mod = self.obj.modifiers.get(MODIFIER)
         if mod is None:
@@ -329,12 +360,24 @@ def plan(obj, gathered, depsgraph, version):
                              "exists on the mesh but was not made by Classic Shading; "
                              "rename it")
     mesh = obj.evaluated_get(depsgraph).data
+    normals_domain = mesh.normals_domain
+    if normals_domain == "CORNER" and not _corner_normals():
+        return None  # split or custom normals on 4.x: the numpy bake reads them
     gouraud = [m for m in lit if _mode(m) == "gouraud"]
     domain = "CORNER"
-    if len({m.name for m in gouraud}) == 1 and getattr(mesh, "normals_domain", "") == "POINT" \
+    if len({m.name for m in gouraud}) == 1 and normals_domain == "POINT" \
             and _covers_all(mats, gouraud[0], mesh):
         domain = "POINT"
-    return ModifierPlan(obj, gathered, mats, domain, version)
+    return ModifierPlan(obj, gathered, mats, domain, normals_domain, version)
+
+
+_CORNER_NORMALS = []
+
+
+def _corner_normals() -> bool:
+    if not _CORNER_NORMALS:
+        _CORNER_NORMALS.append(corner_normals_in_nodes())
+    return _CORNER_NORMALS[0]
 
 
 def _covers_all(mats, material, mesh) -> bool:
@@ -370,7 +413,7 @@ def _clear(tree):
     tree.interface.clear()
 
 
-def build_tree(tree, obj, gathered, slots, gouraud_domain, version):
+def build_tree(tree, obj, gathered, slots, gouraud_domain, normals_domain, version):
     """(Re)build ``tree``: Group Input -> Store Named Attribute per attribute -> Output."""
     _clear(tree)
     tree.interface.new_socket("Geometry", in_out="INPUT", socket_type="NodeSocketGeometry")
@@ -378,7 +421,8 @@ def build_tree(tree, obj, gathered, slots, gouraud_domain, version):
     tree.description = ("Classic Shading: Gouraud colours and flat lighting points, lit by "
                         "OpenGL's fixed-function equation (made by the extension; rebuilt "
                         "when a classic setting changes)")
-    B = GeometryNodeBackend(tree, sources=GeometrySources(gathered), version=version,
+    B = GeometryNodeBackend(tree, sources=GeometrySources(gathered, normals_domain),
+                            version=version,
                             inline=INLINE)
     sources = B.sources
     gin = B.node("NodeGroupInput", label="Group Input")
@@ -398,7 +442,8 @@ def build_tree(tree, obj, gathered, slots, gouraud_domain, version):
     stores = [(name, "FLOAT_COLOR", gouraud_domain, parts) for name, parts in fields.items()]
     flat_parts = {}
     for mat in flat:
-        for name, field in flat_fields(B, geometry, mat.classic_shading.flat_rule).items():
+        for name, field in flat_fields(B, geometry, mat.classic_shading.flat_rule,
+                                       normals_domain).items():
             flat_parts.setdefault(name, []).append((None if whole else mat, field))
     stores += [(name, "FLOAT_VECTOR", "FACE", parts) for name, parts in flat_parts.items()]
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 from . import bake as bake_mod
 from . import gather as gather_mod
 from . import live
+from . import shading_modifier
 from .gather import renders  # noqa: F401  (operators select objects with it)
 from .lighting.signature import structure_key
 from .material_builder import SIGNATURE_KEY, build_material_tree
@@ -101,13 +102,19 @@ def bake_objects(scene, view_layer=None, objects=None, warnings=None):
     gathered = gather_mod.gather(scene, view_layer)
     with live.suspended():
         bakes = plan_bakes(scene, gathered, view_layer, objects=objects, force=True,
-                           warnings=warnings)
+                           warnings=warnings, use_modifier=False)
         write_bakes(bakes)
     return [b.obj for b, _ in bakes]
 
 
-def plan_bakes(scene, gathered, view_layer, objects=None, force=False, warnings=None):
+def plan_bakes(scene, gathered, view_layer, objects=None, force=False, warnings=None,
+               use_modifier=True):
     """(bake, key) for every object whose bake is out of date (all of them when ``force``).
+
+    With ``use_modifier``, Gouraud and flat objects get the Classic Shading modifier
+    (``shading_modifier.py``: Blender lights them at evaluation) instead of a numpy bake,
+    and an object whose modifier has no job left loses it; without, everything is baked in
+    numpy onto the mesh (``classic_shading.bake_gouraud``: a permanent attribute).
 
     Raises StateError naming the object for a mesh that cannot be baked; an object that is
     not a mesh (curves, text) is skipped with a warning: it renders black in those modes."""
@@ -116,6 +123,14 @@ def plan_bakes(scene, gathered, view_layer, objects=None, force=False, warnings=
     candidates = objects if objects is not None else [
         o for o in scene.objects if gather_mod.renders(o, view_layer)]
     for obj in sorted(candidates, key=lambda o: o.name):
+        if use_modifier and obj.type == "MESH":
+            modifier = shading_modifier.plan(obj, gathered, depsgraph, VERSION)
+            if modifier is not None:
+                if force or not modifier.current() or obj.get(bake_mod.KEY) != modifier.key:
+                    out.append((modifier, modifier.key))
+                continue
+            if shading_modifier.ours(obj):
+                out.append((shading_modifier.RemovePlan(obj), None))
         if not bake_mod.wants_bake(obj):
             continue
         if obj.type != "MESH":
@@ -137,7 +152,8 @@ def plan_bakes(scene, gathered, view_layer, objects=None, force=False, warnings=
 def write_bakes(bakes):
     for b, key in bakes:
         b.write()
-        b.obj[bake_mod.KEY] = key
+        if key is not None:
+            b.obj[bake_mod.KEY] = key
 
 
 def refresh(scene, view_layer=None):

@@ -64,7 +64,8 @@ def test_text_and_curves_are_skipped_with_a_warning(bpy_clean, capsys):
     out = capsys.readouterr().out
     assert "Title: a font object cannot hold flat or Gouraud lighting" in out, out
     assert "Wire: a curve object cannot hold" in out, out
-    assert bake.GOURAUD in bpy.data.objects["Sphere"].data.attributes
+    sphere = bpy.data.objects["Sphere"]  # lit by the Classic Shading modifier
+    assert bake.GOURAUD in sphere.evaluated_get(bpy.context.evaluated_depsgraph_get()).data.attributes
 
 
 def snapshot(mesh):
@@ -73,6 +74,8 @@ def snapshot(mesh):
 
 
 def test_shared_mesh_is_refused_by_name(bpy_clean):
+    """The numpy bake stores colours on the mesh: a shared one is refused by name (the
+    modifier, per object, lights it: tests/test_geometry_nodes.py)."""
     bpy = bpy_clean
     gouraud_scene(bpy)
     mesh = bpy.data.objects["Sphere"].data
@@ -80,18 +83,20 @@ def test_shared_mesh_is_refused_by_name(bpy_clean):
     bpy.context.scene.collection.objects.link(twin)
     before = snapshot(mesh)
     with pytest.raises(RuntimeError, match="Sphere: mesh = 'Sphere' is shared by Sphere, Twin"):
-        bpy.ops.classic_shading.update_materials()
+        bpy.ops.classic_shading.bake_gouraud(scope="ALL")
     assert snapshot(mesh) == before
 
 
 def test_topology_changing_modifier_is_refused(bpy_clean):
+    """By the numpy bake (a bake lives on the mesh); the modifier lights the subdivided mesh
+    (tests/test_geometry_nodes.py)."""
     bpy = bpy_clean
     gouraud_scene(bpy)
     sphere = bpy.data.objects["Sphere"]
     before = snapshot(sphere.data)
     sphere.modifiers.new("Subdivision", "SUBSURF")
-    with pytest.raises(RuntimeError, match=r"Sphere: modifiers = \['Subdivision'\] change"):
-        bpy.ops.classic_shading.update_materials()
+    with pytest.raises(RuntimeError, match=r"Sphere: modifiers = \['Subdivision'.*\] change"):
+        bpy.ops.classic_shading.bake_gouraud(scope="ALL")
     assert snapshot(sphere.data) == before
 
 
@@ -127,6 +132,7 @@ def test_bake_operator_selected_or_all(bpy_clean):
     gouraud_scene(bpy)
     sphere = bpy.data.objects["Sphere"]
     bpy.ops.classic_shading.update_materials()
+    assert bpy.ops.classic_shading.bake_gouraud(scope="ALL") == {"FINISHED"}
     before = attribute_values(sphere.data, bake.GOURAUD)
     bpy.data.objects["Point"].location = (0.0, -3.0, 0.0)
     assert bpy.ops.classic_shading.bake_gouraud(scope="ALL") == {"FINISHED"}

@@ -116,7 +116,9 @@ def test_user_colour_attributes_are_kept(bpy_clean):
     mesh.color_attributes["Paint"].data.foreach_get("color", values)
     assert np.all(values == 0.25)
     assert mesh.color_attributes.active_color.name == "Paint"
-    assert bake.GOURAUD in mesh.color_attributes
+    evaluated = bpy_clean.data.objects["Sphere"].evaluated_get(
+        bpy_clean.context.evaluated_depsgraph_get()).data  # lit by the modifier
+    assert bake.GOURAUD in evaluated.color_attributes
 
 
 def test_a_user_attribute_with_our_name_is_not_overwritten(bpy_clean):
