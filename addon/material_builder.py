@@ -156,16 +156,18 @@ def _geometry_surface(B, two_side):
     return Surface(P=P, n=front, v=v, backfacing=None)
 
 
-GOURAUD_LABEL = "Gouraud colours are baked by Classic Shading: see this note"
+GOURAUD_LABEL = "Gouraud colours come from the Classic Shading modifier: see this note"
 GOURAUD_NOTE = (
-    "Gouraud shading: the colours are lit per vertex by the Classic Shading extension and "
-    "baked into the mesh's colour attribute 'classic_shading_gouraud'; this tree only "
-    "interpolates them.\n"
-    "With the extension: they re-bake by themselves when a light, the camera, a classic "
-    "setting or the mesh changes, and before every frame of a render (blender -b -f / -a).\n"
-    "Without it (or with auto-run off and no extension): they stay as last baked. Moving "
-    "lights, the camera and animation are not followed. Per-pixel and flat materials follow "
-    "them either way (drivers).\n")
+    "Gouraud shading: the colours are lit per vertex by the 'Classic Shading' Geometry Nodes "
+    "modifier, last in each object's stack, into the colour attribute "
+    "'classic_shading_gouraud'; this tree only interpolates them.\n"
+    "The modifier reads the object, the lights and the camera live: animation, modifiers "
+    "before it (Subdivision, armatures, shape keys) and a farm without the extension or with "
+    "auto-run off follow by themselves. A change of a classic setting (colours, shininess, "
+    "modes) needs the extension, which rebuilds the modifier.\n"
+    "Recomputed vertex normals (average, area, angle) and, on Blender 4.x, split or custom "
+    "normals are baked by the extension into the mesh instead: without it those stay as "
+    "last baked.\n")
 NOTE_TEXT = "Classic Shading - Gouraud.txt"
 
 

@@ -2,7 +2,8 @@
 ``blender -b file.blend -f N``), auto-exec off and on, the extension absent or present.
 
 Per-pixel and flat trees follow animated lights by themselves (drivers); Gouraud colours
-re-bake per frame when the extension is present, also in an animation render."""
+come from the Classic Shading modifier, which reads the lights live: every frame is lit
+from that frame, the extension present or not, also in an animation render."""
 
 import math
 import subprocess
@@ -76,7 +77,7 @@ def error(bpy, scene, image, frame, mode):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("mode", ["pixel", "flat"])
+@pytest.mark.parametrize("mode", ["pixel", "flat", "gouraud"])
 def test_without_the_extension_frames_follow_the_lights(bpy_clean, tmp_path, mode):
     bpy = bpy_clean
     scene = animated_scene(bpy, mode)
@@ -103,7 +104,7 @@ def test_gouraud_rebakes_per_frame_with_the_extension(bpy_clean, tmp_path):
     scene = animated_scene(bpy, "gouraud")
     tree = bpy.data.materials["Shiny"].node_tree
     note = next(n for n in tree.nodes if n.bl_idname == "NodeFrame" and n.label == GOURAUD_LABEL)
-    assert note.text.as_string() == GOURAUD_NOTE and "Without it" in GOURAUD_NOTE
+    assert note.text.as_string() == GOURAUD_NOTE and "modifier" in GOURAUD_NOTE
     scene.frame_set(1)
     blend = tmp_path / "farm.blend"
     bpy.ops.wm.save_as_mainfile(filepath=str(blend))
@@ -120,8 +121,7 @@ def test_gouraud_rebakes_per_frame_with_the_extension(bpy_clean, tmp_path):
         err = error(bpy, scene, image, frame, "gouraud")
         print(f"Gouraud, animation render, frame {frame}: max error {err:.3g}")
         assert err <= 1e-4
-    # without the extension the colours stay as baked (frame 1): said in the tree's note
+    # without the extension the modifier still lights frame 3 (said in the tree's note)
     out = tmp_path / "absent3.exr"
     run_frame(blend, 3, out, extension=False)
-    stale = measure.read_exr(out)
-    assert error(bpy, scene, stale, 1, "gouraud") <= 1e-4
+    assert error(bpy, scene, measure.read_exr(out), 3, "gouraud") <= 1e-4

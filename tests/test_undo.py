@@ -84,4 +84,5 @@ def test_export_changes_nothing(scene_with_history, tmp_path):
     before = snapshot(bpy)
     bpy.ops.export_scene.classic_gl_lighting(filepath=str(tmp_path / "x.c"), form="c")
     assert snapshot(bpy) == before
-    assert bake.GOURAUD in bpy.data.objects["Sphere"].data.attributes
+    sphere = bpy.data.objects["Sphere"]  # lit by the Classic Shading modifier
+    assert bake.GOURAUD in sphere.evaluated_get(bpy.context.evaluated_depsgraph_get()).data.attributes

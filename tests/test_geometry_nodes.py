@@ -1,0 +1,282 @@
+"""The Classic Shading modifier (Geometry Nodes) against the numpy bake and the float64 model.
+
+The modifier and the numpy bake evaluate the same equation in float32, in a different order
+of operations: per vertex they differ by a few float32 roundings magnified by the equation's
+condition (a shininess of 40 multiplies the relative error of n.h by 40): ``TOL32`` = 1e-5
+covers 40 x 4 ulps (6e-8 each) with room. Against float64, the float32 inputs (positions,
+normals) add their own rounding: the same bound. Flat attributes are positions and unit
+points: float32 rounding of the mean of a few vertices (2e-7 relative), ``TOL_FLAT`` = 1e-6;
+facet normals: Newell's cross products of float32 edges of length h ~ 0.2 on coordinates of
+size 1 lose 1/h of float32's relative precision, 6e-8 x 5 x a few terms: ``TOL_NORMAL`` 5e-6.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+import scenes
+from classic_shading.addon import bake, gather, live, measure, mesh_read, shading_modifier
+from classic_shading.addon.lighting import mesh_geometry as mg
+from classic_shading.addon.lighting.metrics import figures
+from classic_shading.addon.lighting.vertex_lighting import light_points
+
+TOL32 = 1e-5
+TOL_FLAT = 1e-6
+TOL_NORMAL = 5e-6
+
+
+def evaluated(bpy, obj):
+    return obj.evaluated_get(bpy.context.evaluated_depsgraph_get()).data
+
+
+def values(mesh, name):
+    attr = mesh.attributes[name]
+    width = 4 if attr.data_type == "FLOAT_COLOR" else 3
+    out = np.empty(len(attr.data) * width, np.float32)
+    attr.data.foreach_get("color" if width == 4 else "vector", out)
+    return attr.domain, out.reshape(-1, width)
+
+
+def numpy_vertex_colours(bpy, obj, dtype):
+    """The bake's per-vertex lighting of ``obj``'s evaluated mesh (any topology), by
+    ``light_points`` with Blender's vertex normals: what VertexBake computes."""
+    dg = bpy.context.evaluated_depsgraph_get()
+    state = gather.gather(bpy.context.scene).state
+    arrays = mesh_read.read_evaluated(obj, dg)
+    normals = np.zeros_like(arrays.poly.positions)
+    normals[arrays.poly.corner_vert] = arrays.corner_normals
+    material = state.material(obj.material_slots[0].material.name)
+    return light_points(state, material, arrays.poly.positions.astype(dtype),
+                        normals.astype(dtype), dtype=dtype, matrix=arrays.matrix_world)
+
+
+def check_against_numpy(bpy, obj, label):
+    mesh = evaluated(bpy, obj)
+    lm = bpy.context.scene.classic_shading
+    worst = {}
+    for dtype in (np.float32, np.float64):
+        lit = numpy_vertex_colours(bpy, obj, dtype)
+        expected = {bake.GOURAUD: lit.front, bake.GOURAUD_BACK: lit.back,
+                    bake.GOURAUD_SPECULAR: lit.specular,
+                    bake.GOURAUD_BACK_SPECULAR: lit.back_specular}
+        for name, ref in expected.items():
+            if ref is None:
+                assert name not in mesh.attributes, name
+                continue
+            domain, got = values(mesh, name)
+            assert domain == "POINT"
+            assert np.isfinite(got).all(), name
+            assert np.all(got[:, 3] == 1.0)
+            err = float(np.abs(got[:, :3] - ref).max())
+            worst[(name, np.dtype(dtype).name)] = err
+            assert err <= TOL32, (label, name, dtype, err)
+    print(f"\n{label} (two_side={lm.two_side}, {lm.color_control}, local_viewer="
+          f"{lm.local_viewer}, clamp={lm.clamp}): modifier vs numpy, worst per vertex: "
+          + ", ".join(f"{n[0].replace('classic_shading_', '')}/{n[1]} {e:.2g}"
+                      for n, e in worst.items()))
+    return worst
+
+
+def gouraud_sphere(bpy, **light_model):
+    scene = scenes.coarse_sphere_scene("gouraud")
+    for key, value in light_model.items():
+        setattr(scene.classic_shading, key, value)
+    bpy.ops.classic_shading.update_materials()
+    obj = bpy.data.objects["Sphere"]
+    assert shading_modifier.ours(obj) and obj.modifiers[-1].name == shading_modifier.MODIFIER
+    assert not any(n.startswith("classic_shading") for n in obj.data.attributes.keys())
+    return scene, obj
+
+
+@pytest.mark.parametrize("two_side,separate,local_viewer,clamp", [
+    (False, False, True, True), (True, False, False, True), (False, True, True, True),
+    (True, True, False, False)])
+def test_modifier_matches_the_numpy_bake_per_vertex(bpy_clean, two_side, separate,
+                                                      local_viewer, clamp):
+    bpy = bpy_clean
+    scene, obj = gouraud_sphere(
+        bpy, two_side=two_side, local_viewer=local_viewer, clamp=clamp,
+        color_control="SEPARATE_SPECULAR_COLOR" if separate else "SINGLE_COLOR")
+    if not clamp:
+        bpy.data.lights["Point"].classic_shading.diffuse = (2.5, 2.0, 1.5, 1.0)
+        bpy.ops.classic_shading.update_materials()
+    check_against_numpy(bpy, obj, "sun + point + spot")
+
+
+def test_eight_attenuated_point_lights_far_from_the_origin(bpy_clean):
+    """The benchmark's lighting (8 attenuated points, Blinn-Phong), the scene 1e5 away from
+    the world's origin: positions are lit relative to the camera, as the bake does."""
+    bpy = bpy_clean
+    scene = scenes.coarse_sphere_scene("gouraud", segments=32, rings=16)
+    for name in ("Sun", "Spot"):
+        bpy.data.objects.remove(bpy.data.objects[name])
+    for i in range(8):
+        a = 2 * math.pi * i / 8
+        scenes.add_light(f"P{i}", "POINT", (3 * math.cos(a), 3 * math.sin(a), 1.0 + 0.2 * i),
+                         diffuse=(0.2, 0.15, 0.1, 1.0), specular=(0.2, 0.2, 0.2, 1.0),
+                         linear_attenuation=0.1, quadratic_attenuation=0.05)
+    bpy.data.objects.remove(bpy.data.objects["Point"])
+    for obj in scene.objects:
+        obj.location = tuple(c + 1e5 for c in obj.location)
+    bpy.ops.classic_shading.update_materials()
+    check_against_numpy(bpy, bpy.data.objects["Sphere"], "8 point lights at 1e5")
+
+
+def test_follows_a_moved_light_and_camera_without_python(bpy_clean):
+    bpy = bpy_clean
+    scene, obj = gouraud_sphere(bpy)
+    before = values(evaluated(bpy, obj), bake.GOURAUD)[1].copy()
+    with live.suspended():  # no handler of the extension runs: Blender alone
+        bpy.data.objects["Point"].location = (0.0, -3.0, 0.0)
+        bpy.data.objects["Spot"].rotation_euler[2] += 0.3
+        bpy.data.lights["Spot"].spot_size = math.radians(30)
+        bpy.data.objects["Camera"].location.x += 0.5
+        obj.location.z += 0.25
+        bpy.context.view_layer.update()
+        after = values(evaluated(bpy, obj), bake.GOURAUD)[1]
+        assert np.abs(after - before).max() > 0.01
+        check_against_numpy(bpy, obj, "after moving lights, camera and object")
+
+
+def test_subdivision_renders_like_the_reference(bpy_clean):
+    bpy = bpy_clean
+    scene = scenes.coarse_sphere_scene("gouraud", resolution=(128, 128))
+    obj = bpy.data.objects["Sphere"]
+    sub = obj.modifiers.new("Subdivision", "SUBSURF")
+    sub.levels = sub.render_levels = 1
+    bpy.ops.classic_shading.update_materials()
+    assert [m.name for m in obj.modifiers] == ["Subdivision", shading_modifier.MODIFIER]
+    mesh = evaluated(bpy, obj)
+    assert len(mesh.vertices) > len(obj.data.vertices)
+    check_against_numpy(bpy, obj, "subdivided")
+    m = measure.measure(scene, "cycles")
+    centre = figures(m.image, m.reference.color, m.off_edges)
+    print(f"subdivided Gouraud, Cycles vs float64 reference off triangle edges: {centre}")
+    assert np.isfinite(m.image).all() and m.off_edges.sum() > 100
+    assert centre.max_abs <= 1e-4
+
+
+def test_a_modifier_added_later_is_lit_and_ours_stays_last(bpy_clean):
+    bpy = bpy_clean
+    scene, obj = gouraud_sphere(bpy)
+    obj.modifiers.new("Wave", "WAVE")  # after ours
+    bpy.ops.classic_shading.update_materials()
+    assert obj.modifiers[-1].name == shading_modifier.MODIFIER
+    check_against_numpy(bpy, obj, "wave")
+
+
+def test_shared_mesh_is_lit_per_object(bpy_clean):
+    bpy = bpy_clean
+    scenes.coarse_sphere_scene("gouraud")
+    obj = bpy.data.objects["Sphere"]
+    twin = bpy.data.objects.new("Twin", obj.data)
+    bpy.context.scene.collection.objects.link(twin)
+    twin.location = (1.5, 1.0, 0.0)
+    bpy.ops.classic_shading.update_materials()
+    a = values(evaluated(bpy, obj), bake.GOURAUD)[1]
+    b = values(evaluated(bpy, twin), bake.GOURAUD)[1]
+    assert np.abs(a - b).max() > 0.01
+    for o in (obj, twin):
+        check_against_numpy(bpy, o, o.name)
+
+
+@pytest.mark.parametrize("rule", ["CENTER", "PROVOKING"])
+def test_flat_attributes_match_the_bake_definitions(bpy_clean, rule):
+    bpy = bpy_clean
+    scenes.coarse_sphere_scene("flat", flat_rule=rule)
+    obj = bpy.data.objects["Sphere"]
+    obj.modifiers.new("Subdivision", "SUBSURF").levels = 1
+    bpy.ops.classic_shading.update_materials()
+    arrays = mesh_read.read_evaluated(obj, bpy.context.evaluated_depsgraph_get())
+    points, normals = mg.flat_points(arrays, rule, mg.corner_normals_by(arrays, "BLENDER"))
+    mesh = evaluated(bpy, obj)
+    errs = []
+    for name, ref in ((bake.FACE_POINT, points), (bake.FACE_NORMAL, normals)):
+        domain, got = values(mesh, name)
+        assert domain == "FACE" and len(got) == len(ref) > len(obj.data.polygons)
+        errs.append(float(np.abs(got - ref).max()))
+    print(f"\nflat {rule}, subdivided: face point {errs[0]:.2g}, face normal {errs[1]:.2g} "
+          "from mesh_geometry.flat_points (float64)")
+    assert errs[0] <= TOL_FLAT and errs[1] <= TOL_NORMAL
+
+
+def test_several_materials_in_several_modes_on_one_object(bpy_clean):
+    """Two Gouraud materials, a flat one and a per-pixel one on one mesh: Gouraud colours per
+    corner (materials differ at shared vertices), each face by its own material, 0 on the
+    others, exactly as the numpy bake writes them."""
+    bpy = bpy_clean
+    scene = scenes.coarse_sphere_scene("gouraud")
+    obj = bpy.data.objects["Sphere"]
+    shiny = bpy.data.materials["Shiny"]
+    matte = scenes.add_material("Matte", use=True, mode="gouraud", diffuse=(0.2, 0.6, 0.3, 1))
+    flat = scenes.add_material("Flat", use=True, mode="flat", flat_rule="PROVOKING")
+    pixel = scenes.add_material("Pixel", use=True, mode="pixel")
+    for m in (matte, flat, pixel):
+        obj.data.materials.append(m)
+    index = np.arange(len(obj.data.polygons)) % 4
+    obj.data.polygons.foreach_set("material_index", index.astype(np.int32))
+    obj.data.update()
+    bpy.ops.classic_shading.update_materials()
+    assert shiny.classic_shading.use and shading_modifier.ours(obj)
+    dg = bpy.context.evaluated_depsgraph_get()
+    gathered = gather.gather(scene)
+    planned = {name: data for name, _, _, data in bake.plan(obj, gathered, dg).writes}
+    mesh = evaluated(bpy, obj)
+    for name in (bake.GOURAUD, bake.FACE_POINT, bake.FACE_NORMAL):
+        domain, got = values(mesh, name)
+        ref = planned[name]
+        assert domain == ("CORNER" if name == bake.GOURAUD else "FACE")
+        assert got.shape == ref.shape and np.isfinite(got).all()
+        err = float(np.abs(got - ref).max())
+        print(f"{name}: {domain}, modifier vs numpy bake {err:.2g}")
+        assert err <= TOL32
+    # switched to per-pixel everywhere: the modifier has no job left and goes
+    for m in (shiny, matte, flat):
+        m.classic_shading.mode = "pixel"
+    bpy.ops.classic_shading.update_materials()
+    assert not shading_modifier.ours(obj) and shading_modifier.MODIFIER not in obj.modifiers
+
+
+def test_degenerate_meshes_give_finite_attributes(bpy_clean):
+    bpy = bpy_clean
+    scenes.three_lights_scene()
+    mat = bpy.data.materials["Shiny"]
+    for mode in ("gouraud", "flat"):
+        mat.classic_shading.mode = mode
+        objs = []
+        for name, verts, faces in (
+                ("Degenerate", [(0, 0, 0), (1, 0, 0), (2, 0, 0), (0, 1, 0), (5, 5, 5)],
+                 [(0, 1, 2), (0, 1, 3)]),
+                ("Points", [(0, 0, 0), (1, 1, 1)], [])):
+            mesh = bpy.data.meshes.new(f"{name} {mode}")
+            mesh.from_pydata(verts, [], faces)
+            mesh.materials.append(mat)
+            obj = bpy.data.objects.new(f"{name} {mode}", mesh)
+            bpy.context.scene.collection.objects.link(obj)
+            objs.append(obj)
+        bpy.ops.classic_shading.update_materials()
+        for obj in objs:
+            mesh = evaluated(bpy, obj)
+            names = [n for n in mesh.attributes.keys() if n.startswith("classic_shading")]
+            assert names or not len(mesh.vertices)
+            for name in names:
+                assert np.isfinite(values(mesh, name)[1]).all(), (obj.name, name)
+        for obj in objs:
+            bpy.data.objects.remove(obj)
+
+
+def test_modifier_tree_is_built_once_per_change_of_the_classic_settings(bpy_clean):
+    bpy = bpy_clean
+    scene, obj = gouraud_sphere(bpy)
+    tree = obj.modifiers[shading_modifier.MODIFIER].node_group
+    key = tree[shading_modifier.BUILD_KEY]
+    first = tree.nodes[0].name
+    bpy.data.objects["Point"].location.x += 1.0
+    bpy.ops.classic_shading.update_materials()
+    assert tree[shading_modifier.BUILD_KEY] == key and tree.nodes[0].name == first
+    assert all(not n.bl_idname.startswith("GeometryNodeScript") for n in tree.nodes)
+    bpy.data.materials["Shiny"].classic_shading.shininess = 12.0
+    bpy.ops.classic_shading.update_materials()
+    assert tree[shading_modifier.BUILD_KEY] != key
+    check_against_numpy(bpy, obj, "shininess 12")
