@@ -156,7 +156,7 @@ def _geometry_surface(B, two_side):
     return Surface(P=P, n=front, v=v, backfacing=None)
 
 
-GOURAUD_LABEL = "Gouraud colours come from the Classic Shading modifier: see this note"
+GOURAUD_LABEL = "Gouraud colours: the Classic Shading modifier (see this note)"
 GOURAUD_NOTE = (
     "Gouraud shading: the colours are lit per vertex by the 'Classic Shading' Geometry Nodes "
     "modifier, last in each object's stack, into the colour attribute "

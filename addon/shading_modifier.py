@@ -40,7 +40,7 @@ from .material_builder import DrivenSources, exact  # noqa: F401  (exact: driver
 MODIFIER = "Classic Shading"
 TREE_KEY = "classic_shading_modifier"  # on the tree: the object it was made for
 BUILD_KEY = "classic_shading_modifier_key"  # on the tree: what it was built from
-INLINE = True  # every term inline (measured faster to build and no slower to evaluate)
+INLINE = False  # term node groups: 6x faster to build than inline nodes, evaluated alike (bench.py)
 VERSION = "1"
 
 

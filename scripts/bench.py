@@ -11,6 +11,10 @@
    (``bpy.ops.object.bake(type='EMIT', target='VERTEX_COLORS')``) on the same mesh, the time
    ratio, and how far the two bakes' vertex colours are apart.
 3. Bake time and peak memory for 10k, 100k, 1M and 4M vertices x 1, 2, 4 and 8 lights.
+4. The Classic Shading modifier (Geometry Nodes) on the same mesh: from "light moved" to
+   "evaluated mesh holds the new colours" (the depsgraph's evaluation), beside the numpy
+   bake of the same change; the tree built inline and from node groups; how far the
+   modifier's colours are from the bake's (``--modifier-only``: this section alone).
 
 Figures only (medians of repeated runs): nothing is asserted. The tables are printed and
 written to out/bench/bench.md; progress goes to stderr. On two busy cores (load 5) the
@@ -57,6 +61,10 @@ def parse(argv):
                    help="timed runs of Cycles' bake of the 1M mesh (default 1: one takes "
                         "tens of seconds)")
     p.add_argument("--no-cycles", action="store_true", help="leave out section 2 (Cycles)")
+    p.add_argument("--no-modifier", action="store_true",
+                   help="leave out section 4 (the Geometry Nodes modifier)")
+    p.add_argument("--modifier-only", action="store_true",
+                   help="section 4 alone (the modifier against the numpy bake)")
     p.add_argument("--sizes", nargs="+", choices=tuple(SIZES), metavar="SIZE",
                    help=f"rows of the scaling table, of {', '.join(SIZES)} (default: all; "
                         "no 4M with --quick)")
@@ -340,6 +348,29 @@ def use_lights(lights, count):
         light.data.classic_shading.use = k < count
 
 
+def overhead_tree(light):
+    """A Nodes modifier's tree that stores Position + the light's location as a colour: what
+    any modifier that depends on the light costs, without the equation."""
+    import bpy
+
+    tree = bpy.data.node_groups.new("bench overhead", "GeometryNodeTree")
+    tree.interface.new_socket("Geometry", in_out="INPUT", socket_type="NodeSocketGeometry")
+    tree.interface.new_socket("Geometry", in_out="OUTPUT", socket_type="NodeSocketGeometry")
+    gin, gout = tree.nodes.new("NodeGroupInput"), tree.nodes.new("NodeGroupOutput")
+    info = tree.nodes.new("GeometryNodeObjectInfo")
+    info.inputs["Object"].default_value = light
+    add = tree.nodes.new("ShaderNodeVectorMath")
+    tree.links.new(tree.nodes.new("GeometryNodeInputPosition").outputs[0], add.inputs[0])
+    tree.links.new(info.outputs["Location"], add.inputs[1])
+    store = tree.nodes.new("GeometryNodeStoreNamedAttribute")
+    store.data_type, store.domain = "FLOAT_COLOR", "POINT"
+    store.inputs["Name"].default_value = "bench_overhead"
+    tree.links.new(gin.outputs[0], store.inputs["Geometry"])
+    tree.links.new(add.outputs[0], store.inputs["Value"])
+    tree.links.new(store.outputs[0], gout.inputs[0])
+    return tree
+
+
 def read_colors(mesh, name):
     """(values (n, 4), domain) of a colour attribute."""
     import numpy as np
@@ -399,6 +430,103 @@ class Bench:
         t0 = time.perf_counter()
         self.bpy.ops.classic_shading.update_materials()
         self.op_s = time.perf_counter() - t0
+        self.modifier_enabled(False)  # sections 1-3 time the numpy bake alone
+
+    def modifier_enabled(self, on):
+        from classic_shading.addon import shading_modifier
+
+        mod = self.obj.modifiers.get(shading_modifier.MODIFIER)
+        if mod is not None:
+            mod.show_viewport = mod.show_render = on
+        self.view_layer.update()
+        return mod
+
+    # --- 4. the Geometry Nodes modifier ---------------------------------------------------
+    def section_modifier(self):
+        import numpy as np
+
+        from classic_shading.addon import shading_modifier
+
+        R, V = self.R, len(self.obj.data.vertices)
+        light = self.lights[0]
+        mod = self.modifier_enabled(True)
+        step = [0]
+
+        def move():
+            step[0] += 1
+            light.location.x += 1e-3 if step[0] % 2 else -1e-3
+
+        def evaluate():
+            move()
+            self.view_layer.update()  # the depsgraph re-evaluates the modifier
+        log(f"section 4: modifier, light moved -> evaluated x {R}")
+        rows = []
+        builds = {}
+        default = shading_modifier.INLINE
+        for inline in (True, False):
+            shading_modifier.INLINE = inline
+            gathered = self.gather_mod.gather(self.scene, self.view_layer)
+            plan = shading_modifier.plan(self.obj, gathered, self.view_layer.depsgraph,
+                                         self.update.VERSION)
+            tree = mod.node_group
+            if tree is not None and shading_modifier.BUILD_KEY in tree:
+                del tree[shading_modifier.BUILD_KEY]  # build it now, timed
+            t0 = time.perf_counter()
+            plan.write()
+            builds[inline] = (time.perf_counter() - t0, len(mod.node_group.nodes))
+            self.view_layer.update()  # first evaluation (compiles the tree)
+            med, times, cpu = timed(evaluate, R)
+            rows.append((f"modifier, {'inline nodes' if inline else 'term node groups'}",
+                         fmt_s(med), fmt_s(cpu), fmt_runs(times)))
+        ours = mod.node_group
+        mod.node_group = overhead_tree(light)
+        self.view_layer.update()
+        med, times, cpu = timed(evaluate, R)
+        rows.append(("a Nodes modifier storing one colour field that reads the light "
+                     "(the cost around the equation)", fmt_s(med), fmt_s(cpu),
+                     fmt_runs(times)))
+        self.bpy.data.node_groups.remove(mod.node_group)
+        mod.node_group = ours
+        shading_modifier.INLINE = default
+        gathered = self.gather_mod.gather(self.scene, self.view_layer)
+        shading_modifier.plan(self.obj, gathered, self.view_layer.depsgraph,
+                              self.update.VERSION).write()
+        self.view_layer.update()
+        evaluated = self.obj.evaluated_get(self.view_layer.depsgraph).data
+        got, domain = read_colors(evaluated, self.bake_mod.GOURAUD)
+        got = got.copy()
+        del evaluated
+        where = tuple(light.location)
+
+        self.modifier_enabled(False)
+
+        def numpy_bake():
+            move()
+            self.bake()
+        log(f"section 4: numpy bake of the same change x {R}")
+        med, times, cpu = timed(numpy_bake, R)
+        rows.append(("numpy bake (`bake_objects`, modifier off)", fmt_s(med), fmt_s(cpu),
+                     fmt_runs(times)))
+        light.location = where  # where the modifier lit it
+        self.bake()
+        baked, _ = read_colors(self.obj.data, self.bake_mod.GOURAUD)
+        diff = float(np.abs(got[:, :3] - baked[:, :3]).max())
+        finite = bool(np.isfinite(got).all())
+        self.modifier_enabled(True)
+        out = ["## 4. The Classic Shading modifier (Geometry Nodes)", "",
+               f"{V:,} vertices, {MAIN_LIGHTS} attenuated point lights with specular: a light "
+               "moved by 1e-3, then `view_layer.update()` (the depsgraph evaluates the "
+               "modifier, the colours land in the evaluated mesh) against the numpy bake of "
+               f"the same change. Median of {R}; CPU time is the process's, all threads "
+               "(on a busy machine the wall clock waits for other processes: compare CPU "
+               "seconds there).", ""]
+        out += table(("what", "wall s", "CPU s", "runs (s)"), rows) + [""]
+        out += [f"Tree built inline: {builds[True][0]:.3f} s, {builds[True][1]} nodes; from "
+                f"term node groups: {builds[False][0]:.3f} s, {builds[False][1]} nodes "
+                "(built once per change of the classic settings). Modifier against numpy "
+                f"bake, per vertex ({domain} domain): max |difference| {diff:.2g}; all "
+                f"finite: {finite}.", ""]
+        return out
 
     # --- 1. our bake, split ---------------------------------------------------------------
     def section_bake(self):
@@ -685,10 +813,13 @@ def main(argv=None):
     # otherwise run the automatic refresh at once (a read + hash of the mesh, or a bake).
     with live.suspended():
         bench.setup()
-        report += bench.section_bake()
-        if not args.no_cycles:
-            report += bench.section_cycles()
-        report += bench.section_scaling()
+        if not args.modifier_only:
+            report += bench.section_bake()
+            if not args.no_cycles:
+                report += bench.section_cycles()
+            report += bench.section_scaling()
+        if not args.no_modifier:
+            report += bench.section_modifier()
 
     shown = " ".join(classic_loader.script_args(argv))
     report += [f"Whole benchmark: {time.perf_counter() - started:.0f} s "
