@@ -186,7 +186,8 @@ def test_flat_attributes_match_the_bake_definitions(bpy_clean, rule):
     bpy = bpy_clean
     scenes.coarse_sphere_scene("flat", flat_rule=rule)
     obj = bpy.data.objects["Sphere"]
-    obj.modifiers.new("Subdivision", "SUBSURF").levels = 1
+    sub = obj.modifiers.new("Subdivision", "SUBSURF")
+    sub.levels = sub.render_levels = 1
     bpy.ops.classic_shading.update_materials()
     arrays = mesh_read.read_evaluated(obj, bpy.context.evaluated_depsgraph_get())
     points, normals = mg.flat_points(arrays, rule, mg.corner_normals_by(arrays, "BLENDER"))

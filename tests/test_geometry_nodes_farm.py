@@ -1,0 +1,95 @@
+"""The Classic Shading modifier on a farm: a subdivided, armature-deformed, shape-keyed,
+animated mesh, saved, each frame rendered by Cycles in a fresh process with the extension
+absent and auto-exec off, against the float64 reference of that frame's evaluated mesh
+(pixels off triangle edges; target 1e-4, the flat and Gouraud target of
+tests/test_flat_gouraud.py)."""
+
+import math
+
+import numpy as np
+import pytest
+
+import scenes
+from classic_shading.addon import render_setup, shading_modifier
+from test_farm import error, run_frame
+
+TOL = 1e-4
+
+
+def deformed_scene(bpy, mode, **material):
+    """A coarse sphere: a shape key (bulge), an armature bending it, a Subdivision, all
+    animated over frames 1..3 with the Point light and the Sun."""
+    scene = scenes.coarse_sphere_scene(mode, resolution=(192, 192), segments=8, rings=4,
+                                       **material)
+    scene.frame_start, scene.frame_end = 1, 3
+    obj = bpy.data.objects["Sphere"]
+    obj.shape_key_add(name="Basis")
+    bulge = obj.shape_key_add(name="Bulge", from_mix=False)
+    for i, v in enumerate(obj.data.vertices):
+        bulge.data[i].co = v.co * (1.0 + 0.15 * v.co.z)
+    for frame, value in ((1, 0.0), (3, 1.0)):
+        bulge.value = value
+        bulge.keyframe_insert("value", frame=frame)
+    arm = bpy.data.objects.new("Rig", bpy.data.armatures.new("Rig"))
+    scene.collection.objects.link(arm)
+    bpy.context.view_layer.objects.active = arm
+    bpy.ops.object.mode_set(mode="EDIT")
+    bone = arm.data.edit_bones.new("Bone")
+    bone.head, bone.tail = (0.0, 0.0, -1.0), (0.0, 0.0, 1.0)
+    bpy.ops.object.mode_set(mode="OBJECT")
+    group = obj.vertex_groups.new(name="Bone")
+    for v in obj.data.vertices:
+        group.add([v.index], 0.5 + 0.25 * v.co.z, "REPLACE")
+    obj.modifiers.new("Armature", "ARMATURE").object = arm
+    sub = obj.modifiers.new("Subdivision", "SUBSURF")
+    sub.levels = sub.render_levels = 1  # the reference lights the viewport's evaluated mesh
+    pose = arm.pose.bones["Bone"]
+    pose.rotation_mode = "XYZ"
+    for frame, angle in ((1, 0.0), (3, 0.6)):
+        pose.rotation_euler = (angle, 0.0, 0.3 * angle)
+        pose.keyframe_insert("rotation_euler", frame=frame)
+    point = bpy.data.objects["Point"]
+    for frame, loc in ((1, (2.0, -2.5, 1.5)), (3, (-2.0, -2.0, -1.0))):
+        point.location = loc
+        point.keyframe_insert("location", frame=frame)
+    sun = bpy.data.objects["Sun"]
+    for frame, rot in ((1, (0.7, -0.5, 0.0)), (3, (-0.4, 0.9, 0.2))):
+        sun.rotation_euler = rot
+        sun.keyframe_insert("rotation_euler", frame=frame)
+    scene.frame_set(1)
+    return scene, obj
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("mode,clamp,rule", [("gouraud", True, "CENTER"),
+                                             ("gouraud", False, "CENTER"),
+                                             ("flat", True, "CENTER"),
+                                             ("flat", True, "PROVOKING")])
+def test_deformed_animated_mesh_renders_each_frame_without_the_extension(
+        bpy_clean, tmp_path, mode, clamp, rule):
+    bpy = bpy_clean
+    scene, obj = deformed_scene(bpy, mode, flat_rule=rule)
+    scene.classic_shading.clamp = clamp
+    if not clamp:
+        bpy.data.lights["Point"].classic_shading.diffuse = (2.5, 2.0, 1.5, 1.0)
+    bpy.ops.classic_shading.update_materials()
+    assert [m.name for m in obj.modifiers] == ["Armature", "Subdivision",
+                                               shading_modifier.MODIFIER]
+    render_setup.configure(scene, "cycles")
+    blend = tmp_path / "deformed.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(blend))
+    seen = []
+    for frame in (1, 2, 3):
+        out = tmp_path / f"f{frame}.exr"
+        run_frame(blend, frame, out, extension=False, autoexec=False)
+        image = __import__("classic_shading.addon.measure", fromlist=["x"]).read_exr(out)
+        err = error(bpy, scene, image, frame, mode)
+        seen.append(image)
+        print(f"\n{mode} clamp={clamp} {rule if mode == 'flat' else ''}: subdivided, armature, "
+              f"shape key, frame {frame}, fresh process, extension absent, auto-exec off: "
+              f"max error {err:.3g}")
+        assert np.isfinite(image).all() and err <= TOL
+    assert np.abs(seen[0] - seen[2]).max() > 0.05  # the frames really differ
+    if not clamp:
+        assert float(seen[0][..., :3].max()) > 1.0 + 1e-3  # HDR kept
+    assert math.isfinite(float(seen[1].sum()))
