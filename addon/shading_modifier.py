@@ -404,6 +404,36 @@ def _names(state, lit):
     return names
 
 
+def copy_bake(obj, gathered, depsgraph):
+    """A numpy ``bake.Bake`` holding what the current modifier has already lit (its
+    attributes on the evaluated mesh, copied), so that ``bake_gouraud`` does not light the
+    mesh a second time; None where the evaluated mesh's topology is not the mesh's own (a
+    bake stored on the mesh cannot hold it: the numpy bake refuses such a mesh by name)."""
+    import numpy as np
+
+    evaluated = obj.evaluated_get(depsgraph).data
+    base = obj.data
+    if (len(evaluated.vertices), len(evaluated.loops), len(evaluated.polygons)) != \
+            (len(base.vertices), len(base.loops), len(base.polygons)):
+        return None
+    lit = [s.material for s in obj.material_slots if s.material is not None
+           and s.material.classic_shading.use and _mode(s.material) in ("gouraud", "flat")]
+    out = bake_mod.Bake(obj)
+    for name in _names(gathered.state, lit):
+        attr = evaluated.attributes.get(name)
+        if attr is None:
+            return None
+        width = 4 if attr.data_type == "FLOAT_COLOR" else 3
+        values = np.empty(len(attr.data) * width, np.float32)
+        attr.data.foreach_get("color" if width == 4 else "vector", values)
+        if not np.isfinite(values).all():
+            raise StateError(obj.name, "attribute", name,
+                             "holds a NaN or an infinity from the Classic Shading modifier "
+                             "(a bug: please report it); nothing was written")
+        out.add(name, attr.data_type, attr.domain, values.reshape(-1, width))
+    return out
+
+
 def _clear(tree):
     anim = tree.animation_data
     if anim is not None:

@@ -123,14 +123,21 @@ def plan_bakes(scene, gathered, view_layer, objects=None, force=False, warnings=
     candidates = objects if objects is not None else [
         o for o in scene.objects if gather_mod.renders(o, view_layer)]
     for obj in sorted(candidates, key=lambda o: o.name):
-        if use_modifier and obj.type == "MESH":
-            modifier = shading_modifier.plan(obj, gathered, depsgraph, VERSION)
+        modifier = shading_modifier.plan(obj, gathered, depsgraph, VERSION) \
+            if obj.type == "MESH" else None
+        if use_modifier:
             if modifier is not None:
                 if force or not modifier.current() or obj.get(bake_mod.KEY) != modifier.key:
                     out.append((modifier, modifier.key))
                 continue
             if shading_modifier.ours(obj):
                 out.append((shading_modifier.RemovePlan(obj), None))
+        elif modifier is not None and modifier.current():
+            bake_mod.check_bakeable(obj)  # shared or linked meshes hold no bake
+            copied = shading_modifier.copy_bake(obj, gathered, depsgraph)
+            if copied is not None:  # already lit by the modifier: copied, not lit again
+                out.append((copied, obj.get(bake_mod.KEY)))
+                continue
         if not bake_mod.wants_bake(obj):
             continue
         if obj.type != "MESH":

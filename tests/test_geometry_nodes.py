@@ -281,3 +281,29 @@ def test_modifier_tree_is_built_once_per_change_of_the_classic_settings(bpy_clea
     bpy.ops.classic_shading.update_materials()
     assert tree[shading_modifier.BUILD_KEY] != key
     check_against_numpy(bpy, obj, "shininess 12")
+
+
+def test_bake_operator_copies_what_the_current_modifier_lit(bpy_clean, monkeypatch):
+    """bake_gouraud writes the permanent attribute onto the mesh; with the modifier current it
+    copies the modifier's colours (no second lighting: the numpy lighting is made to fail),
+    and they agree with the float64 model; after a light moved they follow."""
+    bpy = bpy_clean
+    scene, obj = gouraud_sphere(bpy, two_side=True)
+
+    def not_again(*args, **kwargs):
+        raise AssertionError("lit a second time")
+
+    monkeypatch.setattr(bake, "light_points", not_again)
+    assert bpy.ops.classic_shading.bake_gouraud(scope="ALL") == {"FINISHED"}
+    ref = numpy_vertex_colours(bpy, obj, np.float64)
+    for name, expected in ((bake.GOURAUD, ref.front), (bake.GOURAUD_BACK, ref.back)):
+        domain, stored = values(obj.data, name)
+        assert domain == "POINT" and np.array_equal(stored, values(evaluated(bpy, obj), name)[1])
+        assert float(np.abs(stored[:, :3] - expected).max()) <= TOL32
+    before = values(obj.data, bake.GOURAUD)[1].copy()
+    bpy.data.objects["Point"].location = (0.0, -3.0, 0.0)
+    assert bpy.ops.classic_shading.bake_gouraud(scope="ALL") == {"FINISHED"}
+    after = values(obj.data, bake.GOURAUD)[1]
+    assert np.abs(after - before).max() > 0.01
+    assert float(np.abs(after[:, :3] - numpy_vertex_colours(bpy, obj, np.float64).front)
+                 .max()) <= TOL32
