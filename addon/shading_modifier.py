@@ -20,8 +20,11 @@ modifier before it (Subdivision, armatures, shape keys) and a saved file opened 
 extension and with auto-exec off. Positions are lit relative to the camera, as the numpy
 bake does (float32 keeps its digits near the viewer).
 
-Not expressed in the tree (the numpy bake keeps those, and refuses topology changes there):
-the recomputed vertex normals (average, area, angle weighted).
+The vertex normals are Blender's own or the course's recipes (average, area, angle weighted),
+computed in the tree as ``mesh_geometry`` defines them; per-pixel materials with recomputed
+normals get their corner normals from it too. Not expressed in the tree: Blender's split or
+custom corner normals on 4.x (4.2's Normal node gives the face's normal on the corner domain
+and no node gives the corner normals); such a mesh is left to the numpy bake.
 """
 
 from __future__ import annotations
@@ -91,27 +94,41 @@ class GeometrySources(DrivenSources):
             return self._location(B, self.self_info(B))
         return self._location(B, self._info(B, None, "camera", "camera"))
 
-    def surface(self, B):
-        """P (world, relative to the origin), the unit world normal n, and v (local viewer)."""
+    def position(self, B):
+        """P: world space, relative to the origin (the camera)."""
         def make():
             pos = B.node("GeometryNodeInputPosition", label="Position")
             B.depth[pos.name] = 0
             info = self.self_info(B)
-            M = self._matrix(info)
             shift = B.sub(self._location(B, info), self.origin(B))
-            P = B.add(self.transform_direction(
-                B, M, NodeValue(socket_by_name(pos.outputs, "Position"), "V"), "rotate, scale"),
-                shift)
+            return B.add(self.transform_direction(
+                B, self._matrix(info), NodeValue(socket_by_name(pos.outputs, "Position"), "V"),
+                "rotate, scale"), shift)
+        return self._once(("P",), make)
+
+    def normal_matrix(self, B):
+        def make():
             inv = B.node("FunctionNodeInvertMatrix", label="inverse")
-            B._wire(inv, [(socket_by_name(inv.inputs, "Matrix"), M)])
+            B._wire(inv, [(socket_by_name(inv.inputs, "Matrix"),
+                           self._matrix(self.self_info(B)))])
             tr = B.node("FunctionNodeTransposeMatrix", label="normal matrix")
             B._wire(tr, [(socket_by_name(tr.inputs, "Matrix"),
                           NodeValue(socket_by_name(inv.outputs, "Matrix"), "M"))])
+            return NodeValue(socket_by_name(tr.outputs, "Matrix"), "M")
+        return self._once(("normal matrix",), make)
+
+    def object_normal(self, B, method):
+        """The unit object-space vertex normal by ``method`` (vertex_normal_field)."""
+        return self._once(("normal", method),
+                          lambda: vertex_normal_field(B, method, self.normals_domain))
+
+    def surface(self, B, method="BLENDER"):
+        """P (world, relative to the origin) and the unit world normal n by ``method``."""
+        def make():
             n = B.normalize(self.transform_direction(
-                B, NodeValue(socket_by_name(tr.outputs, "Matrix"), "M"),
-                normal_field(B, self.normals_domain), "normal to world"))
-            return P, n
-        return self._once(("surface",), make)
+                B, self.normal_matrix(B), self.object_normal(B, method), "normal to world"))
+            return self.position(B), n
+        return self._once(("surface", method), make)
 
     def light_position(self, B, light):
         return self._once(("pos", light.name), lambda: B.sub(self._location(
@@ -165,6 +182,69 @@ def normal_field(B, normals_domain):
     return NodeValue(socket_by_name(node.outputs, "Value"), "V")
 
 
+def _on(B, domain, value, data_type="FLOAT_VECTOR"):
+    """``value`` evaluated on ``domain`` (then adapted to where it is used: a corner field on
+    points is the mean of the vertex's corners; a point field on corners is the vertex's)."""
+    node = B.node("GeometryNodeFieldOnDomain", label=f"on {domain.lower()}",
+                  data_type=data_type, domain=domain)
+    B._wire(node, [(socket_by_name(node.inputs, "Value"), value)])
+    return NodeValue(socket_by_name(node.outputs, "Value"), "S" if data_type == "FLOAT" else "V")
+
+
+def _vertex_position(B, offset):
+    """In a corner context: the position of the vertex ``offset`` corners on in the face."""
+    corner = B.node("GeometryNodeOffsetCornerInFace", label=f"corner {offset:+d}")
+    socket_by_name(corner.inputs, "Offset").default_value = offset
+    vertex = B.node("GeometryNodeVertexOfCorner", label="its vertex")
+    B._wire(vertex, [(socket_by_name(vertex.inputs, "Corner Index"),
+                      NodeValue(socket_by_name(corner.outputs, "Corner Index"), "S"))])
+    pos = B.node("GeometryNodeInputPosition", label="Position")
+    sample = B.node("GeometryNodeSampleIndex", label="its position", data_type="FLOAT_VECTOR",
+                    domain="POINT")
+    B._wire(sample, [(socket_by_name(sample.inputs, "Geometry"), B.sources.geometry),
+                     (socket_by_name(sample.inputs, "Value"),
+                      NodeValue(socket_by_name(pos.outputs, "Position"), "V")),
+                     (socket_by_name(sample.inputs, "Index"),
+                      NodeValue(socket_by_name(vertex.outputs, "Vertex Index"), "S"))])
+    return NodeValue(socket_by_name(sample.outputs, "Value"), "V")
+
+
+def _corner_angle(B):
+    """The polygon's interior angle at each corner, 0 at a degenerate corner
+    (mesh_geometry.corner_angles)."""
+    pos = B.node("GeometryNodeInputPosition", label="Position")
+    p = NodeValue(socket_by_name(pos.outputs, "Position"), "V")
+    a = B.normalize(B.sub(_vertex_position(B, 1), p))
+    b = B.normalize(B.sub(_vertex_position(B, -1), p))
+    cos = B.minimum(B.maximum(B.dot(a, b), -1.0), 1.0)
+    angle = B._math("ARCCOSINE", cos)
+    both = B.mul(B.greater(B.length(a), 0.0), B.greater(B.length(b), 0.0))
+    return B.mul(angle, both)
+
+
+def vertex_normal_field(B, method, normals_domain):
+    """Object-space unit vertex normals as a field: Blender's own (``normal_field``), or the
+    course's recipes exactly as mesh_geometry.vertex_normals defines them: the sum over a
+    vertex's corners of its face's unit normal times 1 (AVERAGE; 0 for a degenerate face), the
+    face's area (AREA) or the corner's angle (ANGLE), normalized (0 where it sums to 0). The
+    sum is the mean of the corner values on the point domain (the same direction)."""
+    if method == "BLENDER":
+        return normal_field(B, normals_domain)
+    facet = normal_field(B, "FACE")
+    if method == "AVERAGE":
+        weight = B.greater(B.length(facet), 0.0)
+    elif method == "AREA":
+        area = B.node("GeometryNodeInputMeshFaceArea", label="face area")
+        B.depth[area.name] = 0
+        weight = _on(B, "FACE", NodeValue(socket_by_name(area.outputs, "Area"), "S"), "FLOAT")
+    elif method == "ANGLE":
+        weight = _corner_angle(B)
+    else:
+        raise ValueError(f"unknown vertex normal method {method!r}")
+    summed = _on(B, "POINT", _on(B, "CORNER", B.scale(facet, weight)))
+    return B.normalize(summed)
+
+
 def _stored(B, color, bound, bounds, clamp):
     """A colour as the bake stores it: clamped to [0, 1] (or kept inside +-CONST_LIMIT),
     unless the equation's bounds prove it stays there."""
@@ -181,7 +261,7 @@ def gouraud_fields(B, sources, state, material):
     lm = state.light_model
     separate = lm.color_control == SEPARATE_SPECULAR_COLOR
     bounds = color_bounds(state, material)
-    P, n = sources.surface(B)
+    P, n = sources.surface(B, material.vertex_normals)
 
     def v():
         return B.normalize(B.neg(P))  # towards the camera, the origin of P
@@ -209,7 +289,7 @@ def _corner_value(B, geometry, field, index, label):
     return NodeValue(socket_by_name(node.outputs, "Value"), "V")
 
 
-def flat_fields(B, geometry, rule, normals_domain):
+def flat_fields(B, geometry, rule, method):
     """{attribute name: field} of flat polygons (object space), evaluated on faces: the
     centre (mean of the vertices) and facet normal, or the last corner's position and normal
     (OpenGL's provoking vertex)."""
@@ -218,7 +298,7 @@ def flat_fields(B, geometry, rule, normals_domain):
     P = NodeValue(socket_by_name(pos.outputs, "Position"), "V")
     if str(rule).upper() == "CENTER":
         return {bake_mod.FACE_POINT: P, bake_mod.FACE_NORMAL: normal_field(B, "FACE")}
-    N = normal_field(B, normals_domain)
+    N = B.sources.object_normal(B, method)
     corners = B.node("GeometryNodeCornersOfFace", label="first corner")
     socket_by_name(corners.inputs, "Sort Index").default_value = 0
     last = B.node("GeometryNodeOffsetCornerInFace", label="last corner")
@@ -258,7 +338,8 @@ class ModifierPlan:
         self.gouraud_domain, self.normals_domain = gouraud_domain, normals_domain
         h = hashlib.sha1(structure_key(gathered.state, extra=f"{version} modifier {VERSION} "
                                        f"inline={INLINE}").encode())
-        h.update(repr([(m.name, _mode(m), m.classic_shading.flat_rule) if m else None
+        h.update(repr([(m.name, _mode(m), m.classic_shading.flat_rule,
+                        m.classic_shading.vertex_normals, m.classic_shading.use) if m else None
                        for m in slots]).encode())
         h.update(f"{gouraud_domain}:{normals_domain}:{gathered.camera_object is not None}"
                  .encode())
@@ -335,13 +416,13 @@ def remove(obj):
 
 def plan(obj, gathered, depsgraph, version):
     """The modifier ``obj`` needs (a ModifierPlan), or None where it is not the modifier's
-    job: no Gouraud or flat material, or a material with recomputed vertex normals (the
-    numpy bake's). Raises StateError naming the object for what the modifier cannot do."""
+    job: nothing to bake (no Gouraud or flat material, no per-pixel one with recomputed
+    normals), or Blender's split or custom normals needed on 4.x (the numpy bake's). Raises
+    StateError naming the object for what the modifier cannot do."""
     mats = [s.material for s in obj.material_slots]
     classic = [m for m in mats if m is not None and m.classic_shading.use]
-    lit = [m for m in classic if _mode(m) in ("gouraud", "flat")]
-    if not lit or any(m.classic_shading.vertex_normals != "BLENDER" for m in classic
-                      if bake_mod.needs_bake(m)):
+    lit = [m for m in classic if bake_mod.needs_bake(m)]
+    if not lit:
         return None
     if obj.type != "MESH":
         return None  # warned by the caller
@@ -361,12 +442,14 @@ def plan(obj, gathered, depsgraph, version):
                              "rename it")
     mesh = obj.evaluated_get(depsgraph).data
     normals_domain = mesh.normals_domain
-    if normals_domain == "CORNER" and not _corner_normals():
+    own_normals = [m for m in lit if m.classic_shading.vertex_normals == "BLENDER" and (
+        _mode(m) == "gouraud" or str(m.classic_shading.flat_rule).upper() == "PROVOKING")]
+    if own_normals and normals_domain == "CORNER" and not _corner_normals():
         return None  # split or custom normals on 4.x: the numpy bake reads them
     gouraud = [m for m in lit if _mode(m) == "gouraud"]
     domain = "CORNER"
-    if len({m.name for m in gouraud}) == 1 and normals_domain == "POINT" \
-            and _covers_all(mats, gouraud[0], mesh):
+    if len({m.name for m in gouraud}) == 1 and _covers_all(mats, gouraud[0], mesh) and (
+            normals_domain == "POINT" or gouraud[0].classic_shading.vertex_normals != "BLENDER"):
         domain = "POINT"
     return ModifierPlan(obj, gathered, mats, domain, normals_domain, version)
 
@@ -401,6 +484,8 @@ def _names(state, lit):
             ([bake_mod.GOURAUD_BACK_SPECULAR] if sep and lm.two_side else [])
     if any(_mode(m) == "flat" for m in lit):
         names += [bake_mod.FACE_POINT, bake_mod.FACE_NORMAL]
+    if any(_mode(m) == "pixel" and m.classic_shading.vertex_normals != "BLENDER" for m in lit):
+        names.append(bake_mod.NORMAL)
     return names
 
 
@@ -416,8 +501,8 @@ def copy_bake(obj, gathered, depsgraph):
     if (len(evaluated.vertices), len(evaluated.loops), len(evaluated.polygons)) != \
             (len(base.vertices), len(base.loops), len(base.polygons)):
         return None
-    lit = [s.material for s in obj.material_slots if s.material is not None
-           and s.material.classic_shading.use and _mode(s.material) in ("gouraud", "flat")]
+    lit = [s.material for s in obj.material_slots
+           if s.material is not None and bake_mod.needs_bake(s.material)]
     out = bake_mod.Bake(obj)
     for name in _names(gathered.state, lit):
         attr = evaluated.attributes.get(name)
@@ -457,7 +542,7 @@ def build_tree(tree, obj, gathered, slots, gouraud_domain, normals_domain, versi
     sources = B.sources
     gin = B.node("NodeGroupInput", label="Group Input")
     B.depth[gin.name] = 0
-    geometry = NodeValue(gin.outputs[0], "G")
+    geometry = sources.geometry = NodeValue(gin.outputs[0], "G")
     state = gathered.state
     classic = [m for m in slots if m is not None and m.classic_shading.use]
     distinct = {m.name: m for m in classic}
@@ -473,9 +558,15 @@ def build_tree(tree, obj, gathered, slots, gouraud_domain, normals_domain, versi
     flat_parts = {}
     for mat in flat:
         for name, field in flat_fields(B, geometry, mat.classic_shading.flat_rule,
-                                       normals_domain).items():
+                                       mat.classic_shading.vertex_normals).items():
             flat_parts.setdefault(name, []).append((None if whole else mat, field))
     stores += [(name, "FLOAT_VECTOR", "FACE", parts) for name, parts in flat_parts.items()]
+    pixel = [m for m in distinct.values() if _mode(m) == "pixel"
+             and m.classic_shading.vertex_normals != "BLENDER"]
+    if pixel:  # per-pixel with recomputed normals: the corner normals its tree interpolates
+        stores.append((bake_mod.NORMAL, "FLOAT_VECTOR", "CORNER", [
+            (None if whole else m, sources.object_normal(B, m.classic_shading.vertex_normals))
+            for m in pixel]))
 
     for name, data_type, domain, parts in stores:
         value = _select(B, parts)

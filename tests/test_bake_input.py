@@ -42,11 +42,13 @@ def test_zero_area_faces_loose_vertices_and_no_faces(bpy_clean, mode):
     for method in ("BLENDER", "AVERAGE", "AREA", "ANGLE"):
         mat.classic_shading.vertex_normals = method
         bpy.ops.classic_shading.update_materials()
-        for obj in (degenerate, points):
-            for name in bpy.data.meshes[obj.data.name].attributes.keys():
+        for obj in (degenerate, points):  # lit by the Classic Shading modifier
+            mesh = obj.evaluated_get(bpy.context.evaluated_depsgraph_get()).data
+            for name in mesh.attributes.keys():
                 if name.startswith("classic_shading"):
-                    assert np.isfinite(attribute_values(obj.data, name)).all(), (obj.name, name)
-    assert any(n.startswith("classic_shading") for n in degenerate.data.attributes.keys())
+                    assert np.isfinite(attribute_values(mesh, name)).all(), (obj.name, name)
+        mesh = degenerate.evaluated_get(bpy.context.evaluated_depsgraph_get()).data
+        assert any(n.startswith("classic_shading") for n in mesh.attributes.keys())
     m = measure.measure(bpy.context.scene)
     assert np.isfinite(m.image).all()
 

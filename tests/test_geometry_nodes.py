@@ -307,3 +307,67 @@ def test_bake_operator_copies_what_the_current_modifier_lit(bpy_clean, monkeypat
     assert np.abs(after - before).max() > 0.01
     assert float(np.abs(after[:, :3] - numpy_vertex_colours(bpy, obj, np.float64).front)
                  .max()) <= TOL32
+
+
+@pytest.mark.parametrize("method", ["AVERAGE", "AREA", "ANGLE"])
+def test_vertex_normal_recipes_in_the_tree(bpy_clean, method):
+    """Gouraud, flat (provoking vertex) and per-pixel materials with recomputed normals on one
+    subdivided, unevenly triangulated mesh: the modifier's attributes against the numpy
+    bake's (bake.plan on the same evaluated mesh, float32) and the recipes' float64 normals."""
+    bpy = bpy_clean
+    scene = scenes.coarse_sphere_scene("gouraud", vertex_normals=method)
+    obj = bpy.data.objects["Sphere"]
+    flat = scenes.add_material("Flat", use=True, mode="flat", flat_rule="PROVOKING",
+                               vertex_normals=method)
+    pixel = scenes.add_material("Pixel", use=True, mode="pixel", vertex_normals=method)
+    obj.data.materials.append(flat)
+    obj.data.materials.append(pixel)
+    index = (np.arange(len(obj.data.polygons)) % 3).astype(np.int32)
+    obj.data.polygons.foreach_set("material_index", index)
+    obj.data.update()
+    tri = obj.modifiers.new("Triangulate", "TRIANGULATE")  # uneven fans: recipes differ
+    tri.quad_method = "FIXED"
+    bpy.ops.classic_shading.update_materials()
+    assert shading_modifier.ours(obj)
+    dg = bpy.context.evaluated_depsgraph_get()
+    arrays = mesh_read.read_evaluated(obj, dg)
+    assert len(arrays.poly.corner_vert) != len(obj.data.loops)  # the topology changed
+    planned = _numpy_plan(bpy, obj, scene, arrays)
+    mesh = evaluated(bpy, obj)
+    for name in (bake.GOURAUD, bake.FACE_POINT, bake.FACE_NORMAL, bake.NORMAL):
+        domain, got = values(mesh, name)
+        ref = planned[name]
+        assert got.shape == ref.shape and np.isfinite(got).all(), name
+        err = float(np.abs(got - ref).max())
+        print(f"{method} {name}: {domain}, modifier vs numpy {err:.2g}")
+        assert err <= TOL_NORMAL, (name, err)
+    exact = mg.vertex_normals(arrays.poly, method)[arrays.poly.corner_vert]
+    sel = (arrays.poly_material == 2)[arrays.poly.corner_poly]
+    err = float(np.abs(values(mesh, bake.NORMAL)[1][sel] - exact[sel]).max())
+    print(f"{method}: corner normals vs float64 recipe {err:.2g}")
+    assert err <= TOL_NORMAL
+
+
+def _numpy_plan(bpy, obj, scene, arrays):
+    """bake.plan's arrays for the evaluated mesh, its topology check bypassed (the base mesh
+    has fewer corners): what the numpy bake would store if the mesh could hold it."""
+    from classic_shading.addon import bake as bake_module
+
+    class Same:  # the evaluated topology, as the base's
+        vertices = range(len(arrays.poly.positions))
+        loops = range(len(arrays.poly.corner_vert))
+
+    real = obj.data
+    dg = bpy.context.evaluated_depsgraph_get()
+    gathered = gather.gather(scene)
+    fake = type("O", (), {})()
+    fake.name, fake.data, fake.material_slots = obj.name, Same, obj.material_slots
+    fake.library, fake.type = None, "MESH"
+    original = bake_module.check_bakeable
+    bake_module.check_bakeable = lambda *a, **k: None
+    try:
+        planned = bake_module.plan(fake, gathered, dg, arrays)
+    finally:
+        bake_module.check_bakeable = original
+    assert real is obj.data
+    return {name: data for name, _, _, data in planned.writes}
