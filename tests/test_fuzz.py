@@ -172,7 +172,7 @@ def states(draw):
         lights.append(light)
     materials = [Material(f"M{i}", diffuse=draw(good_rgba), specular=draw(good_rgba),
                           shininess=draw(st.floats(0, 1e7)),
-                          mode=draw(st.sampled_from(["flat", "gouraud", "pixel"])),
+                          mode=draw(st.sampled_from(["FLAT", "GOURAUD", "PIXEL"])),
                           specular_model=draw(st.sampled_from(["PHONG", "BLINN_PHONG"])))
                  for i in range(draw(st.integers(0, 3)))]
     model = LightModel(ambient=draw(good_rgba), local_viewer=draw(st.booleans()),
@@ -210,7 +210,7 @@ def test_counts_tried():
 @given(path=st.sampled_from(ALL_PATHS), value=json_value)
 def test_hostile_files_through_the_import_operator_change_nothing(bpy_clean, tmp_path, path,
                                                                    value):
-    import scenes
+    import _scenes as scenes
 
     _count("import operator: hostile files")
     bpy = bpy_clean

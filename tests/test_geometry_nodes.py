@@ -15,7 +15,7 @@ import math
 import numpy as np
 import pytest
 
-import scenes
+import _scenes as scenes
 from classic_shading.addon import bake, gather, live, measure, mesh_read, shading_modifier
 from classic_shading.addon.lighting import mesh_geometry as mg
 from classic_shading.addon.lighting.metrics import figures
@@ -79,7 +79,7 @@ def check_against_numpy(bpy, obj, label):
 
 
 def gouraud_sphere(bpy, **light_model):
-    scene = scenes.coarse_sphere_scene("gouraud")
+    scene = scenes.coarse_sphere_scene("GOURAUD")
     for key, value in light_model.items():
         setattr(scene.classic_shading, key, value)
     bpy.ops.classic_shading.update_materials()
@@ -108,7 +108,7 @@ def test_eight_attenuated_point_lights_far_from_the_origin(bpy_clean):
     """The benchmark's lighting (8 attenuated points, Blinn-Phong), the scene 1e5 away from
     the world's origin: positions are lit relative to the camera, as the bake does."""
     bpy = bpy_clean
-    scene = scenes.coarse_sphere_scene("gouraud", segments=32, rings=16)
+    scene = scenes.coarse_sphere_scene("GOURAUD", segments=32, rings=16)
     for name in ("Sun", "Spot"):
         bpy.data.objects.remove(bpy.data.objects[name])
     for i in range(8):
@@ -141,7 +141,7 @@ def test_follows_a_moved_light_and_camera_without_python(bpy_clean):
 
 def test_subdivision_renders_like_the_reference(bpy_clean):
     bpy = bpy_clean
-    scene = scenes.coarse_sphere_scene("gouraud", resolution=(128, 128))
+    scene = scenes.coarse_sphere_scene("GOURAUD", resolution=(128, 128))
     obj = bpy.data.objects["Sphere"]
     sub = obj.modifiers.new("Subdivision", "SUBSURF")
     sub.levels = sub.render_levels = 1
@@ -168,7 +168,7 @@ def test_a_modifier_added_later_is_lit_and_ours_stays_last(bpy_clean):
 
 def test_shared_mesh_is_lit_per_object(bpy_clean):
     bpy = bpy_clean
-    scenes.coarse_sphere_scene("gouraud")
+    scenes.coarse_sphere_scene("GOURAUD")
     obj = bpy.data.objects["Sphere"]
     twin = bpy.data.objects.new("Twin", obj.data)
     bpy.context.scene.collection.objects.link(twin)
@@ -184,7 +184,7 @@ def test_shared_mesh_is_lit_per_object(bpy_clean):
 @pytest.mark.parametrize("rule", ["CENTER", "PROVOKING"])
 def test_flat_attributes_match_the_bake_definitions(bpy_clean, rule):
     bpy = bpy_clean
-    scenes.coarse_sphere_scene("flat", flat_rule=rule)
+    scenes.coarse_sphere_scene("FLAT", flat_rule=rule)
     obj = bpy.data.objects["Sphere"]
     sub = obj.modifiers.new("Subdivision", "SUBSURF")
     sub.levels = sub.render_levels = 1
@@ -207,12 +207,12 @@ def test_several_materials_in_several_modes_on_one_object(bpy_clean):
     corner (materials differ at shared vertices), each face by its own material, 0 on the
     others, exactly as the numpy bake writes them."""
     bpy = bpy_clean
-    scene = scenes.coarse_sphere_scene("gouraud")
+    scene = scenes.coarse_sphere_scene("GOURAUD")
     obj = bpy.data.objects["Sphere"]
     shiny = bpy.data.materials["Shiny"]
-    matte = scenes.add_material("Matte", use=True, mode="gouraud", diffuse=(0.2, 0.6, 0.3, 1))
-    flat = scenes.add_material("Flat", use=True, mode="flat", flat_rule="PROVOKING")
-    pixel = scenes.add_material("Pixel", use=True, mode="pixel")
+    matte = scenes.add_material("Matte", use=True, mode="GOURAUD", diffuse=(0.2, 0.6, 0.3, 1))
+    flat = scenes.add_material("Flat", use=True, mode="FLAT", flat_rule="PROVOKING")
+    pixel = scenes.add_material("Pixel", use=True, mode="PIXEL")
     for m in (matte, flat, pixel):
         obj.data.materials.append(m)
     index = np.arange(len(obj.data.polygons)) % 4
@@ -234,7 +234,7 @@ def test_several_materials_in_several_modes_on_one_object(bpy_clean):
         assert err <= TOL32
     # switched to per-pixel everywhere: the modifier has no job left and goes
     for m in (shiny, matte, flat):
-        m.classic_shading.mode = "pixel"
+        m.classic_shading.mode = "PIXEL"
     bpy.ops.classic_shading.update_materials()
     assert not shading_modifier.ours(obj) and shading_modifier.MODIFIER not in obj.modifiers
 
@@ -243,7 +243,7 @@ def test_degenerate_meshes_give_finite_attributes(bpy_clean):
     bpy = bpy_clean
     scenes.three_lights_scene()
     mat = bpy.data.materials["Shiny"]
-    for mode in ("gouraud", "flat"):
+    for mode in ("GOURAUD", "FLAT"):
         mat.classic_shading.mode = mode
         objs = []
         for name, verts, faces in (
@@ -315,11 +315,11 @@ def test_vertex_normal_recipes_in_the_tree(bpy_clean, method):
     subdivided, unevenly triangulated mesh: the modifier's attributes against the numpy
     bake's (bake.plan on the same evaluated mesh, float32) and the recipes' float64 normals."""
     bpy = bpy_clean
-    scene = scenes.coarse_sphere_scene("gouraud", vertex_normals=method)
+    scene = scenes.coarse_sphere_scene("GOURAUD", vertex_normals=method)
     obj = bpy.data.objects["Sphere"]
-    flat = scenes.add_material("Flat", use=True, mode="flat", flat_rule="PROVOKING",
+    flat = scenes.add_material("Flat", use=True, mode="FLAT", flat_rule="PROVOKING",
                                vertex_normals=method)
-    pixel = scenes.add_material("Pixel", use=True, mode="pixel", vertex_normals=method)
+    pixel = scenes.add_material("Pixel", use=True, mode="PIXEL", vertex_normals=method)
     obj.data.materials.append(flat)
     obj.data.materials.append(pixel)
     index = (np.arange(len(obj.data.polygons)) % 3).astype(np.int32)

@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-import scenes
+import _scenes as scenes
 from classic_shading.addon import render_setup, shading_modifier
 from test_farm import error, run_frame
 
@@ -61,10 +61,10 @@ def deformed_scene(bpy, mode, **material):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("mode,clamp,rule", [("gouraud", True, "CENTER"),
-                                             ("gouraud", False, "CENTER"),
-                                             ("flat", True, "CENTER"),
-                                             ("flat", True, "PROVOKING")])
+@pytest.mark.parametrize("mode,clamp,rule", [("GOURAUD", True, "CENTER"),
+                                             ("GOURAUD", False, "CENTER"),
+                                             ("FLAT", True, "CENTER"),
+                                             ("FLAT", True, "PROVOKING")])
 def test_deformed_animated_mesh_renders_each_frame_without_the_extension(
         bpy_clean, tmp_path, mode, clamp, rule):
     bpy = bpy_clean
@@ -85,7 +85,7 @@ def test_deformed_animated_mesh_renders_each_frame_without_the_extension(
         image = __import__("classic_shading.addon.measure", fromlist=["x"]).read_exr(out)
         err = error(bpy, scene, image, frame, mode)
         seen.append(image)
-        print(f"\n{mode} clamp={clamp} {rule if mode == 'flat' else ''}: subdivided, armature, "
+        print(f"\n{mode} clamp={clamp} {rule if mode == 'FLAT' else ''}: subdivided, armature, "
               f"shape key, frame {frame}, fresh process, extension absent, auto-exec off: "
               f"max error {err:.3g}")
         assert np.isfinite(image).all() and err <= TOL

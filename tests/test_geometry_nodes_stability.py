@@ -1,4 +1,4 @@
-"""The Classic Shading modifier on the stability suite's cases (scripts/stability_cases.py),
+"""The Classic Shading modifier on the stability suite's cases (scripts/_stability_cases.py),
 every material in Gouraud mode, every mesh subdivided (Simple, 4 levels: 289 points on a
 plane, not its 4 corners), per stored vertex (or corner) against the float64 model.
 
@@ -7,7 +7,7 @@ same evaluated mesh; the float64 evaluation (``light_points`` in float64, from t
 inputs) is the reference. The modifier must be as stable as the bake: its error may exceed
 the bake's by the case-independent factor 4 (the two order their roundings differently,
 about 20 operations each), or the arithmetic floor 64 u max(1, |ref|) (u = 2^-24, as in
-stability_cases.py), whichever is larger; and no NaN or infinity, ever. Cases the state
+_stability_cases.py), whichever is larger; and no NaN or infinity, ever. Cases the state
 edits after gathering (values Blender cannot hold) are the bake's alone: the modifier lights
 the scene as Blender holds it.
 """
@@ -15,7 +15,7 @@ the scene as Blender holds it.
 import numpy as np
 import pytest
 
-import stability_cases
+import _stability_cases as stability_cases
 from classic_shading.addon import bake, gather, mesh_read, shading_modifier
 from classic_shading.addon.lighting.vertex_lighting import light_points
 
@@ -42,7 +42,7 @@ def test_modifier_as_stable_as_the_bake(bpy_clean, case):
             sub.subdivision_type, sub.levels, sub.render_levels = "SIMPLE", 4, 4
     for mat in bpy.data.materials:
         if mat.classic_shading.use:
-            mat.classic_shading.mode = "gouraud"
+            mat.classic_shading.mode = "GOURAUD"
     bpy.ops.classic_shading.update_materials()
     dg = bpy.context.evaluated_depsgraph_get()
     state = gather.gather(scene).state
