@@ -38,13 +38,16 @@ from .lighting.equation import (BOUND_ROOM, CONST_LIMIT, Surface, _below, color_
                                 hdr_limit, shade)
 from .lighting.signature import structure_key
 from .lighting.state import SEPARATE_SPECULAR_COLOR, StateError
-from .material_builder import DrivenSources, exact  # noqa: F401  (exact: drivers, as there)
+from .material_builder import DrivenSources
 
 MODIFIER = "Classic Shading"
 TREE_KEY = "classic_shading_modifier"  # on the tree: the object it was made for
 BUILD_KEY = "classic_shading_modifier_key"  # on the tree: what it was built from
 INLINE = False  # term node groups: 6x faster to build than inline nodes, evaluated alike (bench.py)
 VERSION = "1"
+# False: every object is the numpy bake's, as before the modifier existed (the benchmark's
+# sections on the numpy bake measure that path alone)
+ENABLED = True
 
 
 def _mode(mat) -> str:
@@ -419,6 +422,8 @@ def plan(obj, gathered, depsgraph, version):
     job: nothing to bake (no Gouraud or flat material, no per-pixel one with recomputed
     normals), or Blender's split or custom normals needed on 4.x (the numpy bake's). Raises
     StateError naming the object for what the modifier cannot do."""
+    if not ENABLED:
+        return None
     mats = [s.material for s in obj.material_slots]
     classic = [m for m in mats if m is not None and m.classic_shading.use]
     lit = [m for m in classic if bake_mod.needs_bake(m)]

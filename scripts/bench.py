@@ -428,18 +428,24 @@ class Bench:
         self.view_layer = self.bpy.context.view_layer
         log("update_materials operator (tree + one bake)")
         t0 = time.perf_counter()
-        self.bpy.ops.classic_shading.update_materials()
-        self.op_s = time.perf_counter() - t0
-        self.modifier_enabled(False)  # sections 1-3 time the numpy bake alone
-
-    def modifier_enabled(self, on):
         from classic_shading.addon import shading_modifier
 
-        mod = self.obj.modifiers.get(shading_modifier.MODIFIER)
-        if mod is not None:
-            mod.show_viewport = mod.show_render = on
+        shading_modifier.ENABLED = False  # sections 1-3: the numpy bake, as before the modifier
+        self.bpy.ops.classic_shading.update_materials()
+        self.op_s = time.perf_counter() - t0
+
+    def use_modifier(self, on):
+        """Whether the extension lights Gouraud with the Classic Shading modifier (section 4)
+        or in numpy (sections 1-3, and the numpy row of section 4)."""
+        from classic_shading.addon import shading_modifier
+
+        shading_modifier.ENABLED = on
+        side = SIZES[MAIN_SIZE]
+        if len(self.obj.data.vertices) != side * side:  # section 3 left another size
+            replace_mesh(self.obj, self.mat, side)
+        self.bpy.ops.classic_shading.update_materials()  # adds or removes the modifier
         self.view_layer.update()
-        return mod
+        return self.obj.modifiers.get(shading_modifier.MODIFIER)
 
     # --- 4. the Geometry Nodes modifier ---------------------------------------------------
     def section_modifier(self):
@@ -447,9 +453,12 @@ class Bench:
 
         from classic_shading.addon import shading_modifier
 
-        R, V = self.R, len(self.obj.data.vertices)
+        R = self.R
         light = self.lights[0]
-        mod = self.modifier_enabled(True)
+        use_lights(self.lights, MAIN_LIGHTS)
+        mod = self.use_modifier(True)
+        assert mod is not None, "the Classic Shading modifier was not added"
+        V = len(self.obj.data.vertices)
         step = [0]
 
         def move():
@@ -498,21 +507,21 @@ class Bench:
         del evaluated
         where = tuple(light.location)
 
-        self.modifier_enabled(False)
+        self.use_modifier(False)
 
         def numpy_bake():
             move()
             self.bake()
         log(f"section 4: numpy bake of the same change x {R}")
         med, times, cpu = timed(numpy_bake, R)
-        rows.append(("numpy bake (`bake_objects`, modifier off)", fmt_s(med), fmt_s(cpu),
+        rows.append(("numpy bake (`bake_objects`, no modifier)", fmt_s(med), fmt_s(cpu),
                      fmt_runs(times)))
         light.location = where  # where the modifier lit it
         self.bake()
         baked, _ = read_colors(self.obj.data, self.bake_mod.GOURAUD)
         diff = float(np.abs(got[:, :3] - baked[:, :3]).max())
         finite = bool(np.isfinite(got).all())
-        self.modifier_enabled(True)
+        self.use_modifier(True)
         out = ["## 4. The Classic Shading modifier (Geometry Nodes)", "",
                f"{V:,} vertices, {MAIN_LIGHTS} attenuated point lights with specular: a light "
                "moved by 1e-3, then `view_layer.update()` (the depsgraph evaluates the "
