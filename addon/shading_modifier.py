@@ -1,335 +1,42 @@
 """Gouraud and flat lit by Blender itself: the "Classic Shading" Geometry Nodes modifier.
 
-The equation (``lighting/equation.py``) is emitted by the Geometry Nodes backend into one
-node tree per object, used by a Nodes modifier last in the object's stack. It stores exactly
-the attributes the numpy bake (``bake.py``) stores, under the same names, so the material
-trees read them unchanged:
+A Nodes modifier, last in each mesh object's stack, whose tree (``modifier_tree.py``) stores
+the attributes the numpy bake (``bake.py``) defines, lit from the evaluated mesh at every
+evaluation: Gouraud colours per vertex (``POINT``), or per corner where normals split or the
+object has several materials; flat lighting points and normals per face; the corner normals
+of per-pixel materials with recomputed normals. ``plan`` checks an object first and says
+what its modifier will be (nothing is changed before ``ModifierPlan.write``), so that
+``update.py`` can validate everything before it changes anything.
 
-- Gouraud: the lit colour per vertex (``POINT``), or per corner where normals split or the
-  object has several materials; the back colour (two-sided) and the secondary colour
-  (separate specular) beside it; clamped to [0, 1] before interpolation as OpenGL does, or
-  kept inside +-CONST_LIMIT (HDR).
-- Flat: each polygon's lighting point and normal (``FACE``, object space): the polygon's
-  centre and facet normal, or the provoking vertex (the polygon's last corner) and its
-  normal; the material tree lights them live.
-
-Colours and classic settings are constants of the tree (a change rebuilds it); the object's,
-the lights' and the camera's transforms are read live (Self Object, Object Info, Active
-Camera) and the spot size through a Sum driver, so the modifier follows animation, any
-modifier before it (Subdivision, armatures, shape keys) and a saved file opened without the
-extension and with auto-exec off. Positions are lit relative to the camera, as the numpy
-bake does (float32 keeps its digits near the viewer).
-
-The vertex normals are Blender's own or the course's recipes (average, area, angle weighted),
-computed in the tree as ``mesh_geometry`` defines them; per-pixel materials with recomputed
-normals get their corner normals from it too. Not expressed in the tree: Blender's split or
-custom corner normals on 4.x (4.2's Normal node gives the face's normal on the corner domain
-and no node gives the corner normals); such a mesh is left to the numpy bake.
+Left to the numpy bake: Blender's split or custom corner normals on 4.x (4.2's Normal node
+gives the face's normal on the corner domain and no node gives the corner normals).
 """
 
 from __future__ import annotations
 
 import hashlib
 
-from ..node_groups.geometry_backend import GeometryNodeBackend
-from ..node_groups.node_backend import PREFIX, NodeValue, socket_by_name
 from . import bake as bake_mod
-from .lighting.equation import (BOUND_ROOM, CONST_LIMIT, Surface, _below, color_bounds,
-                                hdr_limit, shade)
+from . import modifier_tree
 from .lighting.signature import structure_key
 from .lighting.state import SEPARATE_SPECULAR_COLOR, StateError
-from .material_builder import DrivenSources
+from .modifier_tree import _mode, build_tree, corner_normals_in_nodes
 
 MODIFIER = "Classic Shading"
+
+
 TREE_KEY = "classic_shading_modifier"  # on the tree: the object it was made for
+
+
 BUILD_KEY = "classic_shading_modifier_key"  # on the tree: what it was built from
-INLINE = False  # term node groups: 6x faster to build than inline nodes, evaluated alike (bench.py)
+
+
 VERSION = "1"
+
+
 # False: every object is the numpy bake's, as before the modifier existed (the benchmark's
 # sections on the numpy bake measure that path alone)
 ENABLED = True
-
-
-def _mode(mat) -> str:
-    return str(mat.classic_shading.mode).lower()  # the enum's identifiers may be upper case
-
-
-class GeometrySources(DrivenSources):
-    """Live values inside the modifier: transforms from Object Info nodes, positions relative
-    to the camera (the origin), the spot size from a driver (it is light data)."""
-
-    def __init__(self, gathered, normals_domain):
-        super().__init__(gathered)
-        self.normals_domain = normals_domain
-
-    def _info(self, B, obj, label, key):
-        def make():
-            node = B.node("GeometryNodeObjectInfo", label=label, transform_space="ORIGINAL")
-            if obj is None:  # the modifier's own object, or the active camera
-                src = B.node("GeometryNodeSelfObject" if key == "self" else
-                             "GeometryNodeInputActiveCamera", label=key)
-                B.depth[src.name] = 0
-                B.tree.links.new(src.outputs[0], socket_by_name(node.inputs, "Object"))
-            else:
-                socket_by_name(node.inputs, "Object").default_value = obj
-            B.depth[node.name] = 1
-            return node
-        return self._once(("info", key), make)
-
-    def _location(self, B, node):
-        return NodeValue(socket_by_name(node.outputs, "Location"), "V")
-
-    def _matrix(self, node):
-        return NodeValue(socket_by_name(node.outputs, "Transform"), "M")
-
-    def transform_direction(self, B, matrix, vector, label=""):
-        node = B.node("FunctionNodeTransformDirection", label=label)
-        B._wire(node, [(socket_by_name(node.inputs, "Direction"), vector),
-                       (socket_by_name(node.inputs, "Transform"), matrix)])
-        return NodeValue(socket_by_name(node.outputs, "Direction"), "V")
-
-    def self_info(self, B):
-        return self._info(B, None, "object", "self")
-
-    def origin(self, B):
-        """Where positions start: the camera, as in the numpy bake (else the object)."""
-        if self.gathered.camera_object is None:
-            return self._location(B, self.self_info(B))
-        return self._location(B, self._info(B, None, "camera", "camera"))
-
-    def position(self, B):
-        """P: world space, relative to the origin (the camera)."""
-        def make():
-            pos = B.node("GeometryNodeInputPosition", label="Position")
-            B.depth[pos.name] = 0
-            info = self.self_info(B)
-            shift = B.sub(self._location(B, info), self.origin(B))
-            return B.add(self.transform_direction(
-                B, self._matrix(info), NodeValue(socket_by_name(pos.outputs, "Position"), "V"),
-                "rotate, scale"), shift)
-        return self._once(("P",), make)
-
-    def normal_matrix(self, B):
-        def make():
-            inv = B.node("FunctionNodeInvertMatrix", label="inverse")
-            B._wire(inv, [(socket_by_name(inv.inputs, "Matrix"),
-                           self._matrix(self.self_info(B)))])
-            tr = B.node("FunctionNodeTransposeMatrix", label="normal matrix")
-            B._wire(tr, [(socket_by_name(tr.inputs, "Matrix"),
-                          NodeValue(socket_by_name(inv.outputs, "Matrix"), "M"))])
-            return NodeValue(socket_by_name(tr.outputs, "Matrix"), "M")
-        return self._once(("normal matrix",), make)
-
-    def object_normal(self, B, method):
-        """The unit object-space vertex normal by ``method`` (vertex_normal_field)."""
-        return self._once(("normal", method),
-                          lambda: vertex_normal_field(B, method, self.normals_domain))
-
-    def surface(self, B, method="BLENDER"):
-        """P (world, relative to the origin) and the unit world normal n by ``method``."""
-        def make():
-            n = B.normalize(self.transform_direction(
-                B, self.normal_matrix(B), self.object_normal(B, method), "normal to world"))
-            return self.position(B), n
-        return self._once(("surface", method), make)
-
-    def light_position(self, B, light):
-        return self._once(("pos", light.name), lambda: B.sub(self._location(
-            B, self._info(B, self._obj(light), light.name, light.name)), self.origin(B)))
-
-    def _z(self, B, light):
-        info = self._info(B, self._obj(light), light.name, light.name)
-        return self._once(("z", light.name), lambda: self.transform_direction(
-            B, self._matrix(info), (0.0, 0.0, 1.0), f"{light.name} +Z"))
-
-    def light_direction(self, B, light):
-        return self._z(B, light)
-
-    def spot_direction(self, B, light):
-        return self._once(("spot", light.name),
-                          lambda: B.neg(B.normalize(self._z(B, light))))
-
-    def eye_axis(self, B):
-        if self.gathered.camera_object is None:
-            return (0.0, 0.0, 1.0)
-        info = self._info(B, None, "camera", "camera")
-        return self._once(("eye",), lambda: B.normalize(self.transform_direction(
-            B, self._matrix(info), (0.0, 0.0, 1.0), "camera axis (infinite viewer)")))
-
-
-def corner_normals_in_nodes() -> bool:
-    """Whether Geometry Nodes' Normal gives Blender's corner normals (split and custom) on
-    the face-corner domain: from 4.5/5.x (its node has a True Normal output beside it); 4.2
-    gives the face's normal there, and has no node for the corner normals."""
-    import bpy
-
-    tree = bpy.data.node_groups.new("classic shading probe", "GeometryNodeTree")
-    try:
-        return "True Normal" in tree.nodes.new("GeometryNodeInputNormal").outputs
-    finally:
-        bpy.data.node_groups.remove(tree)
-
-
-def normal_field(B, normals_domain):
-    """The mesh's own normals as a field that means the same on every domain: vertex normals
-    (a smooth mesh), facet normals (a flat one) or corner normals (split or custom; only
-    where ``corner_normals_in_nodes``), the numpy bake's ``corner_normals``."""
-    nor = B.node("GeometryNodeInputNormal", label="Normal")
-    B.depth[nor.name] = 0
-    value = NodeValue(socket_by_name(nor.outputs, "Normal"), "V")
-    if normals_domain == "CORNER":
-        return value
-    node = B.node("GeometryNodeFieldOnDomain", label=f"{normals_domain.lower()} normal",
-                  data_type="FLOAT_VECTOR", domain=normals_domain)
-    B._wire(node, [(socket_by_name(node.inputs, "Value"), value)])
-    return NodeValue(socket_by_name(node.outputs, "Value"), "V")
-
-
-def _on(B, domain, value, data_type="FLOAT_VECTOR"):
-    """``value`` evaluated on ``domain`` (then adapted to where it is used: a corner field on
-    points is the mean of the vertex's corners; a point field on corners is the vertex's)."""
-    node = B.node("GeometryNodeFieldOnDomain", label=f"on {domain.lower()}",
-                  data_type=data_type, domain=domain)
-    B._wire(node, [(socket_by_name(node.inputs, "Value"), value)])
-    return NodeValue(socket_by_name(node.outputs, "Value"), "S" if data_type == "FLOAT" else "V")
-
-
-def _vertex_position(B, offset):
-    """In a corner context: the position of the vertex ``offset`` corners on in the face."""
-    corner = B.node("GeometryNodeOffsetCornerInFace", label=f"corner {offset:+d}")
-    socket_by_name(corner.inputs, "Offset").default_value = offset
-    vertex = B.node("GeometryNodeVertexOfCorner", label="its vertex")
-    B._wire(vertex, [(socket_by_name(vertex.inputs, "Corner Index"),
-                      NodeValue(socket_by_name(corner.outputs, "Corner Index"), "S"))])
-    pos = B.node("GeometryNodeInputPosition", label="Position")
-    sample = B.node("GeometryNodeSampleIndex", label="its position", data_type="FLOAT_VECTOR",
-                    domain="POINT")
-    B._wire(sample, [(socket_by_name(sample.inputs, "Geometry"), B.sources.geometry),
-                     (socket_by_name(sample.inputs, "Value"),
-                      NodeValue(socket_by_name(pos.outputs, "Position"), "V")),
-                     (socket_by_name(sample.inputs, "Index"),
-                      NodeValue(socket_by_name(vertex.outputs, "Vertex Index"), "S"))])
-    return NodeValue(socket_by_name(sample.outputs, "Value"), "V")
-
-
-def _corner_angle(B):
-    """The polygon's interior angle at each corner, 0 at a degenerate corner
-    (mesh_geometry.corner_angles)."""
-    pos = B.node("GeometryNodeInputPosition", label="Position")
-    p = NodeValue(socket_by_name(pos.outputs, "Position"), "V")
-    a = B.normalize(B.sub(_vertex_position(B, 1), p))
-    b = B.normalize(B.sub(_vertex_position(B, -1), p))
-    cos = B.minimum(B.maximum(B.dot(a, b), -1.0), 1.0)
-    angle = B._math("ARCCOSINE", cos)
-    both = B.mul(B.greater(B.length(a), 0.0), B.greater(B.length(b), 0.0))
-    return B.mul(angle, both)
-
-
-def vertex_normal_field(B, method, normals_domain):
-    """Object-space unit vertex normals as a field: Blender's own (``normal_field``), or the
-    course's recipes exactly as mesh_geometry.vertex_normals defines them: the sum over a
-    vertex's corners of its face's unit normal times 1 (AVERAGE; 0 for a degenerate face), the
-    face's area (AREA) or the corner's angle (ANGLE), normalized (0 where it sums to 0). The
-    sum is the mean of the corner values on the point domain (the same direction)."""
-    if method == "BLENDER":
-        return normal_field(B, normals_domain)
-    facet = normal_field(B, "FACE")
-    if method == "AVERAGE":
-        weight = B.greater(B.length(facet), 0.0)
-    elif method == "AREA":
-        area = B.node("GeometryNodeInputMeshFaceArea", label="face area")
-        B.depth[area.name] = 0
-        weight = _on(B, "FACE", NodeValue(socket_by_name(area.outputs, "Area"), "S"), "FLOAT")
-    elif method == "ANGLE":
-        weight = _corner_angle(B)
-    else:
-        raise ValueError(f"unknown vertex normal method {method!r}")
-    summed = _on(B, "POINT", _on(B, "CORNER", B.scale(facet, weight)))
-    return B.normalize(summed)
-
-
-def _stored(B, color, bound, bounds, clamp):
-    """A colour as the bake stores it: clamped to [0, 1] (or kept inside +-CONST_LIMIT),
-    unless the equation's bounds prove it stays there."""
-    if color is None:
-        return None
-    if clamp:
-        return color if bounds.nonnegative and _below(bound, 1.0) else B.clamp01(color)
-    return color if bounds.magnitude <= CONST_LIMIT * (1.0 - BOUND_ROOM) else \
-        hdr_limit(B, color)
-
-
-def gouraud_fields(B, sources, state, material):
-    """{attribute name: field} of one Gouraud material, as ``light_points`` computes them."""
-    lm = state.light_model
-    separate = lm.color_control == SEPARATE_SPECULAR_COLOR
-    bounds = color_bounds(state, material)
-    P, n = sources.surface(B, material.vertex_normals)
-
-    def v():
-        return B.normalize(B.neg(P))  # towards the camera, the origin of P
-
-    out = {}
-    sides = [("", n)] + ([("back", B.neg(n))] if lm.two_side else [])
-    for side, normal in sides:
-        primary, secondary = shade(B, state, material,
-                                   Surface(P=P, n=normal, v=v if lm.local_viewer else None))
-        front_name = bake_mod.GOURAUD_BACK if side else bake_mod.GOURAUD
-        out[front_name] = _stored(B, primary, bounds.primary, bounds, lm.clamp)
-        if separate:
-            name = bake_mod.GOURAUD_BACK_SPECULAR if side else bake_mod.GOURAUD_SPECULAR
-            out[name] = _stored(B, secondary if secondary is not None else (0.0, 0.0, 0.0),
-                                bounds.secondary, bounds, lm.clamp)
-    return out
-
-
-def _corner_value(B, geometry, field, index, label):
-    node = B.node("GeometryNodeSampleIndex", label=label, data_type="FLOAT_VECTOR",
-                  domain="CORNER")
-    B._wire(node, [(socket_by_name(node.inputs, "Geometry"), geometry),
-                   (socket_by_name(node.inputs, "Value"), field),
-                   (socket_by_name(node.inputs, "Index"), index)])
-    return NodeValue(socket_by_name(node.outputs, "Value"), "V")
-
-
-def flat_fields(B, geometry, rule, method):
-    """{attribute name: field} of flat polygons (object space), evaluated on faces: the
-    centre (mean of the vertices) and facet normal, or the last corner's position and normal
-    (OpenGL's provoking vertex)."""
-    pos = B.node("GeometryNodeInputPosition", label="Position")
-    B.depth[pos.name] = 0
-    P = NodeValue(socket_by_name(pos.outputs, "Position"), "V")
-    if str(rule).upper() == "CENTER":
-        return {bake_mod.FACE_POINT: P, bake_mod.FACE_NORMAL: normal_field(B, "FACE")}
-    N = B.sources.object_normal(B, method)
-    corners = B.node("GeometryNodeCornersOfFace", label="first corner")
-    socket_by_name(corners.inputs, "Sort Index").default_value = 0
-    last = B.node("GeometryNodeOffsetCornerInFace", label="last corner")
-    B._wire(last, [(socket_by_name(last.inputs, "Corner Index"),
-                    NodeValue(socket_by_name(corners.outputs, "Corner Index"), "S"))])
-    socket_by_name(last.inputs, "Offset").default_value = -1  # cyclic: the last corner
-    index = NodeValue(socket_by_name(last.outputs, "Corner Index"), "S")
-    return {bake_mod.FACE_POINT: _corner_value(B, geometry, P, index, "provoking position"),
-            bake_mod.FACE_NORMAL: _corner_value(B, geometry, N, index, "provoking normal")}
-
-
-def _select(B, parts):
-    """One field from [(material or None, field)]: None covers every face; otherwise the
-    faces of each material get its field, the rest 0 (as the bake writes)."""
-    if len(parts) == 1 and parts[0][0] is None:
-        return parts[0][1]
-    value = (0.0, 0.0, 0.0)
-    for material, field in parts:
-        sel = B.node("GeometryNodeMaterialSelection", label=material.name)
-        socket_by_name(sel.inputs, "Material").default_value = material
-        B.depth[sel.name] = 0
-        switch = B.node("GeometryNodeSwitch", label=f"{material.name}?", input_type="VECTOR")
-        B._wire(switch, [(socket_by_name(switch.inputs, "Switch"),
-                          NodeValue(socket_by_name(sel.outputs, "Selection"), "S")),
-                         (socket_by_name(switch.inputs, "False"), value),
-                         (socket_by_name(switch.inputs, "True"), field)])
-        value = NodeValue(socket_by_name(switch.outputs, "Output"), "V")
-    return value
 
 
 class ModifierPlan:
@@ -340,7 +47,7 @@ class ModifierPlan:
         self.obj, self.gathered, self.slots = obj, gathered, slots
         self.gouraud_domain, self.normals_domain = gouraud_domain, normals_domain
         h = hashlib.sha1(structure_key(gathered.state, extra=f"{version} modifier {VERSION} "
-                                       f"inline={INLINE}").encode())
+                                       f"inline={modifier_tree.INLINE}").encode())
         h.update(repr([(m.name, _mode(m), m.classic_shading.flat_rule,
                         m.classic_shading.vertex_normals, m.classic_shading.use) if m else None
                        for m in slots]).encode())
@@ -522,69 +229,3 @@ def copy_bake(obj, gathered, depsgraph):
                              "(a bug: please report it); nothing was written")
         out.add(name, attr.data_type, attr.domain, values.reshape(-1, width))
     return out
-
-
-def _clear(tree):
-    anim = tree.animation_data
-    if anim is not None:
-        for fcurve in list(anim.drivers):
-            anim.drivers.remove(fcurve)
-    tree.nodes.clear()
-    tree.interface.clear()
-
-
-def build_tree(tree, obj, gathered, slots, gouraud_domain, normals_domain, version):
-    """(Re)build ``tree``: Group Input -> Store Named Attribute per attribute -> Output."""
-    _clear(tree)
-    tree.interface.new_socket("Geometry", in_out="INPUT", socket_type="NodeSocketGeometry")
-    tree.interface.new_socket("Geometry", in_out="OUTPUT", socket_type="NodeSocketGeometry")
-    tree.description = ("Classic Shading: Gouraud colours and flat lighting points, lit by "
-                        "OpenGL's fixed-function equation (made by the extension; rebuilt "
-                        "when a classic setting changes)")
-    B = GeometryNodeBackend(tree, sources=GeometrySources(gathered, normals_domain),
-                            version=version,
-                            inline=INLINE)
-    sources = B.sources
-    gin = B.node("NodeGroupInput", label="Group Input")
-    B.depth[gin.name] = 0
-    geometry = sources.geometry = NodeValue(gin.outputs[0], "G")
-    state = gathered.state
-    classic = [m for m in slots if m is not None and m.classic_shading.use]
-    distinct = {m.name: m for m in classic}
-    gouraud = [m for m in distinct.values() if _mode(m) == "gouraud"]
-    flat = [m for m in distinct.values() if _mode(m) == "flat"]
-    whole = len(distinct) == 1 and all(m is not None and m.name in distinct for m in slots)
-
-    fields = {}  # name -> [(material or None, field)]
-    for mat in gouraud:
-        for name, field in gouraud_fields(B, sources, state, state.material(mat.name)).items():
-            fields.setdefault(name, []).append((None if whole else mat, field))
-    stores = [(name, "FLOAT_COLOR", gouraud_domain, parts) for name, parts in fields.items()]
-    flat_parts = {}
-    for mat in flat:
-        for name, field in flat_fields(B, geometry, mat.classic_shading.flat_rule,
-                                       mat.classic_shading.vertex_normals).items():
-            flat_parts.setdefault(name, []).append((None if whole else mat, field))
-    stores += [(name, "FLOAT_VECTOR", "FACE", parts) for name, parts in flat_parts.items()]
-    pixel = [m for m in distinct.values() if _mode(m) == "pixel"
-             and m.classic_shading.vertex_normals != "BLENDER"]
-    if pixel:  # per-pixel with recomputed normals: the corner normals its tree interpolates
-        stores.append((bake_mod.NORMAL, "FLOAT_VECTOR", "CORNER", [
-            (None if whole else m, sources.object_normal(B, m.classic_shading.vertex_normals))
-            for m in pixel]))
-
-    for name, data_type, domain, parts in stores:
-        value = _select(B, parts)
-        node = B.node("GeometryNodeStoreNamedAttribute", label=f"store {name}",
-                      data_type=data_type, domain=domain)
-        socket_by_name(node.inputs, "Name").default_value = name
-        B._wire(node, [(socket_by_name(node.inputs, "Geometry"), geometry),
-                       (socket_by_name(node.inputs, "Value"), value)])
-        geometry = NodeValue(socket_by_name(node.outputs, "Geometry"), "G")
-    gout = B.node("NodeGroupOutput", label="Group Output")
-    B._wire(gout, [(gout.inputs[0], geometry)])
-    B.layout()
-    for node in tree.nodes:
-        if not node.name.startswith(PREFIX):
-            node.name = PREFIX + node.name
-    return len(B.made)

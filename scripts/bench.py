@@ -471,9 +471,11 @@ class Bench:
         log(f"section 4: modifier, light moved -> evaluated x {R}")
         rows = []
         builds = {}
-        default = shading_modifier.INLINE
+        from classic_shading.addon import modifier_tree
+
+        default = modifier_tree.INLINE
         for inline in (True, False):
-            shading_modifier.INLINE = inline
+            modifier_tree.INLINE = inline
             gathered = self.gather_mod.gather(self.scene, self.view_layer)
             plan = shading_modifier.plan(self.obj, gathered, self.view_layer.depsgraph,
                                          self.update.VERSION)
@@ -496,7 +498,7 @@ class Bench:
                      fmt_runs(times)))
         self.bpy.data.node_groups.remove(mod.node_group)
         mod.node_group = ours
-        shading_modifier.INLINE = default
+        modifier_tree.INLINE = default
         gathered = self.gather_mod.gather(self.scene, self.view_layer)
         shading_modifier.plan(self.obj, gathered, self.view_layer.depsgraph,
                               self.update.VERSION).write()
