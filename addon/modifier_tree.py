@@ -30,7 +30,7 @@ from .lighting.equation import (BOUND_ROOM, CONST_LIMIT, Surface, _below, color_
 from .lighting.state import SEPARATE_SPECULAR_COLOR
 from .material_builder import DrivenSources
 
-INLINE = False  # term node groups: 3-5x faster to build than inline nodes, evaluated alike (bench.py)
+INLINE = False  # term node groups: 3-10x faster to build than inline nodes, 6-12% slower to evaluate (bench.py)
 
 
 def _mode(mat) -> str:
