@@ -30,7 +30,10 @@ from .lighting.equation import (BOUND_ROOM, CONST_LIMIT, Surface, _below, color_
 from .lighting.state import SEPARATE_SPECULAR_COLOR
 from .material_builder import DrivenSources
 
-INLINE = False  # term node groups: 3-10x faster to build than inline nodes, 6-12% slower to evaluate (bench.py)
+# Term node groups (False) build 3-10x faster than every node inline (True), which evaluates
+# 6-12% faster (bench.py section 4): a tree rebuilt on every change of a classic setting
+# while a slider is dragged matters more than 10 ms an evaluation.
+INLINE = False
 
 
 def _mode(mat) -> str:
