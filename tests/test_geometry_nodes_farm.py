@@ -93,3 +93,24 @@ def test_deformed_animated_mesh_renders_each_frame_without_the_extension(
     if not clamp:
         assert float(seen[0][..., :3].max()) > 1.0 + 1e-3  # HDR kept
     assert math.isfinite(float(seen[1].sum()))
+
+
+@pytest.mark.slow
+def test_eevee_renders_the_modifiers_gouraud_colours(bpy_clean):
+    """EEVEE (the viewport's engine) reads the modifier's colour attribute as Cycles does:
+    a subdivided Gouraud sphere against the float64 reference, off triangle edges. EEVEE's
+    film is half float (2^-11 relative: 2.4e-4 below 1); Gouraud colours need no normal,
+    so the 10-bit normals of tests/test_eevee.py do not enter: tolerance 1e-3."""
+    from classic_shading.addon import measure
+    from classic_shading.addon.lighting.metrics import figures
+
+    bpy = bpy_clean
+    scene = scenes.coarse_sphere_scene("GOURAUD", resolution=(128, 128))
+    sub = bpy.data.objects["Sphere"].modifiers.new("Subdivision", "SUBSURF")
+    sub.levels = sub.render_levels = 1
+    bpy.ops.classic_shading.update_materials()
+    m = measure.measure(scene, "eevee")
+    f = figures(m.image, m.reference.color, m.off_edges)
+    print(f"\nEEVEE ({bpy.app.version_string}), subdivided Gouraud, off triangle edges: {f}")
+    assert np.isfinite(m.image).all() and m.off_edges.sum() > 100
+    assert f.max_abs <= 1e-3
