@@ -74,10 +74,12 @@ def test_an_edit_after_opening_a_file_during_a_pending_refresh_regenerates(inter
     assert timers.is_registered(live._on_timer), "no refresh scheduled after the file load"
     fire(timers)
     assert update.stale_materials(scene) == []
-    # and the Gouraud bake followed: the colours are the new diffuse's (green, not red)
-    colors = np.empty(len(scene.objects["Sphere"].data.attributes[bake.GOURAUD].data) * 4,
-                      np.float32)
-    scene.objects["Sphere"].data.attributes[bake.GOURAUD].data.foreach_get("color", colors)
+    # and the Gouraud colours followed: the new diffuse's (green, not red), in the evaluated
+    # mesh (the Classic Shading modifier lights it)
+    evaluated = scene.objects["Sphere"].evaluated_get(bpy.context.evaluated_depsgraph_get())
+    attr = evaluated.data.attributes[bake.GOURAUD]
+    colors = np.empty(len(attr.data) * 4, np.float32)
+    attr.data.foreach_get("color", colors)
     rgb = colors.reshape(-1, 4)[:, :3].mean(axis=0)
     assert rgb[1] > rgb[0], rgb
 
@@ -106,18 +108,24 @@ FRESH = textwrap.dedent("""
     obj = bpy.data.objects["Sphere"]
     layer = bpy.context.view_layer
     g = update.gather_mod.gather(bpy.context.scene, layer)
-    key = bake.prepare(obj, g, bpy.context.evaluated_depsgraph_get()).key()
-    print("CURRENT=" + str(obj.get(bake.KEY) == key))
+    plan = update.shading_modifier.plan(obj, g, bpy.context.evaluated_depsgraph_get(),
+                                        update.VERSION)
+    current = plan.current() and obj.get(bake.KEY) == plan.key and \
+        update.stale_materials(bpy.context.scene) == []
+    print("CURRENT=" + str(current))
     classic_loader.exit_now(0)
 """)
 
 
 def test_opening_a_file_first_thing_in_a_process_refreshes_it(bpy_clean, tmp_path):
     """The refresh on load reads the evaluated meshes, which a file opened first thing in a
-    process has not made yet: a mesh edited with the refresh held back is re-baked."""
+    process has not made yet: a material edited with the refresh held back gets its tree and
+    its objects' Classic Shading modifier rebuilt (a mesh edit needs nothing: the modifier
+    lights whatever mesh it is given)."""
     bpy = bpy_clean
     saved_scene(bpy, tmp_path / "b.blend")
-    with live.suspended():  # a mesh edit the file's bake does not know about
+    with live.suspended():  # an edit the file's trees and modifier do not know about
+        bpy.data.materials["Shiny"].classic_shading.diffuse = (0.1, 0.8, 0.2, 1.0)
         mesh = bpy.data.objects["Sphere"].data
         mesh.vertices[0].co.z += 0.2
         mesh.update()

@@ -1,0 +1,231 @@
+"""Gouraud and flat lit by Blender itself: the "Classic Shading" Geometry Nodes modifier.
+
+A Nodes modifier, last in each mesh object's stack, whose tree (``modifier_tree.py``) stores
+the attributes the numpy bake (``bake.py``) defines, lit from the evaluated mesh at every
+evaluation: Gouraud colours per vertex (``POINT``), or per corner where normals split or the
+object has several materials; flat lighting points and normals per face; the corner normals
+of per-pixel materials with recomputed normals. ``plan`` checks an object first and says
+what its modifier will be (nothing is changed before ``ModifierPlan.write``), so that
+``update.py`` can validate everything before it changes anything.
+
+Left to the numpy bake: Blender's split or custom corner normals on 4.x (4.2's Normal node
+gives the face's normal on the corner domain and no node gives the corner normals).
+"""
+
+from __future__ import annotations
+
+import hashlib
+
+from . import bake as bake_mod
+from . import modifier_tree
+from .lighting.signature import structure_key
+from .lighting.state import SEPARATE_SPECULAR_COLOR, StateError
+from .modifier_tree import _mode, build_tree, corner_normals_in_nodes
+
+MODIFIER = "Classic Shading"
+
+
+TREE_KEY = "classic_shading_modifier"  # on the tree: the object it was made for
+
+
+BUILD_KEY = "classic_shading_modifier_key"  # on the tree: what it was built from
+
+
+VERSION = "1"
+
+
+# False: every object is the numpy bake's, as before the modifier existed (the benchmark's
+# sections on the numpy bake measure that path alone)
+ENABLED = True
+
+
+class ModifierPlan:
+    """What one object's modifier will be; ``write`` builds its tree (when its key changed)
+    and puts the modifier last in the stack. Nothing is changed before ``write``."""
+
+    def __init__(self, obj, gathered, slots, gouraud_domain, normals_domain, version):
+        self.obj, self.gathered, self.slots = obj, gathered, slots
+        self.gouraud_domain, self.normals_domain = gouraud_domain, normals_domain
+        h = hashlib.sha1(structure_key(gathered.state, extra=f"{version} modifier {VERSION} "
+                                       f"inline={modifier_tree.INLINE}").encode())
+        h.update(repr([(m.name, _mode(m), m.classic_shading.flat_rule,
+                        m.classic_shading.vertex_normals, m.classic_shading.use) if m else None
+                       for m in slots]).encode())
+        h.update(f"{gouraud_domain}:{normals_domain}:{gathered.camera_object is not None}"
+                 .encode())
+        self.key = h.hexdigest()
+        self.version = version
+
+    def current(self) -> bool:
+        mod = self.obj.modifiers.get(MODIFIER)
+        return mod is not None and mod.type == "NODES" and mod.node_group is not None and \
+            mod.node_group.get(BUILD_KEY) == self.key and \
+            self.obj.modifiers[-1] == mod and mod.show_render and mod.show_viewport
+
+    def write(self):
+        tree = _tree_for(self.obj)
+        if tree.get(BUILD_KEY) != self.key:
+            build_tree(tree, self.obj, self.gathered, self.slots, self.gouraud_domain,
+                       self.normals_domain, self.version)
+            tree[BUILD_KEY] = self.key
+        mod = self.obj.modifiers.get(MODIFIER)
+        if mod is None:
+            mod = self.obj.modifiers.new(MODIFIER, "NODES")
+        if mod.node_group != tree:
+            mod.node_group = tree
+        mod.show_viewport = mod.show_render = True
+        index = list(self.obj.modifiers).index(mod)
+        if index != len(self.obj.modifiers) - 1:
+            self.obj.modifiers.move(index, len(self.obj.modifiers) - 1)
+
+
+class RemovePlan:
+    """The object's modifier has no job left (no Gouraud or flat material, or the numpy bake
+    lights it): remove it and its tree."""
+
+    key = None
+
+    def __init__(self, obj):
+        self.obj = obj
+
+    def write(self):
+        remove(self.obj)
+
+
+def _tree_for(obj):
+    import bpy
+
+    for tree in bpy.data.node_groups:
+        if tree.get(TREE_KEY) == obj.name and tree.bl_idname == "GeometryNodeTree" and \
+                tree.library is None:
+            mod = obj.modifiers.get(MODIFIER)
+            if mod is None or mod.node_group in (None, tree):
+                return tree
+    tree = bpy.data.node_groups.new(f"{MODIFIER}: {obj.name}", "GeometryNodeTree")
+    tree[TREE_KEY] = obj.name
+    return tree
+
+
+def ours(obj) -> bool:
+    mod = obj.modifiers.get(MODIFIER) if hasattr(obj, "modifiers") else None
+    return mod is not None and mod.type == "NODES" and (
+        mod.node_group is None or mod.node_group.get(TREE_KEY) is not None)
+
+
+def remove(obj):
+    if not ours(obj):
+        return
+    mod = obj.modifiers[MODIFIER]
+    tree = mod.node_group
+    obj.modifiers.remove(mod)
+    if tree is not None and tree.users == 0:
+        import bpy
+
+        bpy.data.node_groups.remove(tree)
+
+
+def plan(obj, gathered, depsgraph, version):
+    """The modifier ``obj`` needs (a ModifierPlan), or None where it is not the modifier's
+    job: nothing to bake (no Gouraud or flat material, no per-pixel one with recomputed
+    normals), or Blender's split or custom normals needed on 4.x (the numpy bake's). Raises
+    StateError naming the object for what the modifier cannot do."""
+    if not ENABLED:
+        return None
+    mats = [s.material for s in obj.material_slots]
+    classic = [m for m in mats if m is not None and m.classic_shading.use]
+    lit = [m for m in classic if bake_mod.needs_bake(m)]
+    if not lit:
+        return None
+    if obj.type != "MESH":
+        return None  # warned by the caller
+    if obj.library is not None or getattr(obj, "override_library", None) is not None:
+        raise StateError(obj.name, "object", obj.name,
+                         "is linked from another file (read-only): make it local to add the "
+                         "Classic Shading modifier")
+    mod = obj.modifiers.get(MODIFIER)
+    if mod is not None and not ours(obj):
+        raise StateError(obj.name, "modifier", MODIFIER,
+                         "exists but was not made by Classic Shading; rename it")
+    own = set(obj.data.get(bake_mod.OWN, []))
+    for name in _names(gathered.state, lit):
+        if name in obj.data.attributes and name not in own:
+            raise StateError(obj.name, "attribute", name,
+                             "exists on the mesh but was not made by Classic Shading; "
+                             "rename it")
+    mesh = obj.evaluated_get(depsgraph).data
+    normals_domain = mesh.normals_domain
+    own_normals = [m for m in lit if m.classic_shading.vertex_normals == "BLENDER" and (
+        _mode(m) == "gouraud" or str(m.classic_shading.flat_rule).upper() == "PROVOKING")]
+    if own_normals and normals_domain == "CORNER" and not _corner_normals():
+        return None  # split or custom normals on 4.x: the numpy bake reads them
+    gouraud = [m for m in lit if _mode(m) == "gouraud"]
+    domain = "CORNER"
+    if len({m.name for m in gouraud}) == 1 and _covers_all(mats, gouraud[0], mesh) and (
+            normals_domain == "POINT" or gouraud[0].classic_shading.vertex_normals != "BLENDER"):
+        domain = "POINT"
+    return ModifierPlan(obj, gathered, mats, domain, normals_domain, version)
+
+
+_CORNER_NORMALS = []
+
+
+def _corner_normals() -> bool:
+    if not _CORNER_NORMALS:
+        _CORNER_NORMALS.append(corner_normals_in_nodes())
+    return _CORNER_NORMALS[0]
+
+
+def _covers_all(mats, material, mesh) -> bool:
+    slots = [i for i, m in enumerate(mats) if m is not None and m.name == material.name]
+    if len(mats) <= 1 or len(slots) == len(mats):
+        return True
+    import numpy as np
+
+    index = np.empty(len(mesh.polygons), np.int32)
+    mesh.polygons.foreach_get("material_index", index)
+    return bool(np.isin(np.clip(index, 0, len(mats) - 1), slots).all())
+
+
+def _names(state, lit):
+    lm = state.light_model
+    sep = lm.color_control == SEPARATE_SPECULAR_COLOR
+    names = []
+    if any(_mode(m) == "gouraud" for m in lit):
+        names += [bake_mod.GOURAUD] + ([bake_mod.GOURAUD_SPECULAR] if sep else []) + \
+            ([bake_mod.GOURAUD_BACK] if lm.two_side else []) + \
+            ([bake_mod.GOURAUD_BACK_SPECULAR] if sep and lm.two_side else [])
+    if any(_mode(m) == "flat" for m in lit):
+        names += [bake_mod.FACE_POINT, bake_mod.FACE_NORMAL]
+    if any(_mode(m) == "pixel" and m.classic_shading.vertex_normals != "BLENDER" for m in lit):
+        names.append(bake_mod.NORMAL)
+    return names
+
+
+def copy_bake(obj, gathered, depsgraph):
+    """A numpy ``bake.Bake`` holding what the current modifier has already lit (its
+    attributes on the evaluated mesh, copied), so that ``bake_gouraud`` does not light the
+    mesh a second time; None where the evaluated mesh's topology is not the mesh's own (a
+    bake stored on the mesh cannot hold it: the numpy bake refuses such a mesh by name)."""
+    import numpy as np
+
+    evaluated = obj.evaluated_get(depsgraph).data
+    base = obj.data
+    if (len(evaluated.vertices), len(evaluated.loops), len(evaluated.polygons)) != \
+            (len(base.vertices), len(base.loops), len(base.polygons)):
+        return None
+    lit = [s.material for s in obj.material_slots
+           if s.material is not None and bake_mod.needs_bake(s.material)]
+    out = bake_mod.Bake(obj)
+    for name in _names(gathered.state, lit):
+        attr = evaluated.attributes.get(name)
+        if attr is None:
+            return None
+        width = 4 if attr.data_type == "FLOAT_COLOR" else 3
+        values = np.empty(len(attr.data) * width, np.float32)
+        attr.data.foreach_get("color" if width == 4 else "vector", values)
+        if not np.isfinite(values).all():
+            raise StateError(obj.name, "attribute", name,
+                             "holds a NaN or an infinity from the Classic Shading modifier "
+                             "(a bug: please report it); nothing was written")
+        out.add(name, attr.data_type, attr.domain, values.reshape(-1, width))
+    return out
