@@ -12,11 +12,15 @@ edits after gathering (values Blender cannot hold) are the bake's alone: the mod
 the scene as Blender holds it.
 """
 
+import warnings
+
 import numpy as np
 import pytest
 
 import _stability_cases as stability_cases
 from classic_shading.addon import bake, gather, mesh_read, shading_modifier
+from classic_shading.addon.lighting.equation import CONST_LIMIT
+from classic_shading.addon.lighting.nonfinite import NonFiniteWarning
 from classic_shading.addon.lighting.vertex_lighting import light_points
 
 U = 2.0 ** -24
@@ -59,10 +63,21 @@ def test_modifier_as_stable_as_the_bake(bpy_clean, case):
         arrays = mesh_read.read_evaluated(obj, dg)
         P, n = _inputs(arrays, attr.domain)
         material = state.material(obj.material_slots[0].material.name)
-        ref = light_points(state, material, P, n, dtype=np.float64,
-                           matrix=arrays.matrix_world).front
-        b32 = light_points(state, material, P.astype(np.float32), n.astype(np.float32),
-                           dtype=np.float32, matrix=arrays.matrix_world).front
+        ref64 = light_points(state, material, P, n, dtype=np.float64,
+                             matrix=arrays.matrix_world)
+        ref = ref64.front
+        with warnings.catch_warnings():  # what the float32 bake makes is counted, asserted below
+            warnings.simplefilter("ignore", NonFiniteWarning)
+            lit32 = light_points(state, material, P.astype(np.float32), n.astype(np.float32),
+                                 dtype=np.float32, matrix=arrays.matrix_world)
+        b32 = lit32.front
+        # no NaN; an infinity only where the exact colour is beyond float32, which float64
+        # holds at the HDR limit (1e37): at most one per such component
+        at_limit = sum(int(np.count_nonzero(np.abs(a) >= CONST_LIMIT * (1 - 1e-6)))
+                       for a in (ref64.front, ref64.back, ref64.specular, ref64.back_specular)
+                       if a is not None)
+        assert lit32.nonfinite.nan == 0, (case.name, lit32.nonfinite)
+        assert lit32.nonfinite.inf <= at_limit, (case.name, lit32.nonfinite, at_limit)
         scale = np.maximum(1.0, np.abs(ref))
         err = np.abs(got - ref) / scale
         err_bake = np.abs(b32 - ref) / scale
