@@ -7,16 +7,22 @@ same evaluated mesh; the float64 evaluation (``light_points`` in float64, from t
 inputs) is the reference. The modifier must be as stable as the bake: its error may exceed
 the bake's by the case-independent factor 4 (the two order their roundings differently,
 about 20 operations each), or the arithmetic floor 64 u max(1, |ref|) (u = 2^-24, as in
-_stability_cases.py), whichever is larger; and no NaN or infinity, ever. Cases the state
+_stability_cases.py), whichever is larger; and no NaN or infinity in what it stores, ever
+(what the float32 bake's guards stored instead of a NaN or infinity is counted and printed;
+inside the tree nothing can count: its clamp to [0, 1] stores a NaN as 0, as the bake's does,
+its HDR limit an infinity as +-1e37, as the bake's does, and a NaN as 1e37). Cases the state
 edits after gathering (values Blender cannot hold) are the bake's alone: the modifier lights
 the scene as Blender holds it.
 """
+
+import warnings
 
 import numpy as np
 import pytest
 
 import _stability_cases as stability_cases
 from classic_shading.addon import bake, gather, mesh_read, shading_modifier
+from classic_shading.addon.lighting.nonfinite import NonFinite, NonFiniteWarning
 from classic_shading.addon.lighting.vertex_lighting import light_points
 
 U = 2.0 ** -24
@@ -48,7 +54,7 @@ def test_modifier_as_stable_as_the_bake(bpy_clean, case):
     state = gather.gather(scene).state
     lit = [o for o in scene.objects if o.type == "MESH" and shading_modifier.ours(o)]
     left = [o.name for o in scene.objects if o.type == "MESH" and not shading_modifier.ours(o)]
-    worst, worst_bake, seen = 0.0, 0.0, 0
+    worst, worst_bake, seen, made = 0.0, 0.0, 0, NonFinite()
     for obj in lit:
         mesh = obj.evaluated_get(dg).data
         attr = mesh.attributes[bake.GOURAUD]
@@ -59,10 +65,15 @@ def test_modifier_as_stable_as_the_bake(bpy_clean, case):
         arrays = mesh_read.read_evaluated(obj, dg)
         P, n = _inputs(arrays, attr.domain)
         material = state.material(obj.material_slots[0].material.name)
-        ref = light_points(state, material, P, n, dtype=np.float64,
-                           matrix=arrays.matrix_world).front
-        b32 = light_points(state, material, P.astype(np.float32), n.astype(np.float32),
-                           dtype=np.float32, matrix=arrays.matrix_world).front
+        with warnings.catch_warnings():
+            # the bake counts what its guards stored (PointColors.nonfinite): kept, printed
+            warnings.simplefilter("ignore", NonFiniteWarning)
+            lit64 = light_points(state, material, P, n, dtype=np.float64,
+                                 matrix=arrays.matrix_world)
+            lit32 = light_points(state, material, P.astype(np.float32), n.astype(np.float32),
+                                 dtype=np.float32, matrix=arrays.matrix_world)
+        ref, b32 = lit64.front, lit32.front
+        made = made + lit32.nonfinite
         scale = np.maximum(1.0, np.abs(ref))
         err = np.abs(got - ref) / scale
         err_bake = np.abs(b32 - ref) / scale
@@ -71,5 +82,6 @@ def test_modifier_as_stable_as_the_bake(bpy_clean, case):
         worst, worst_bake = max(worst, float(err.max())), max(worst_bake, float(err_bake.max()))
         seen += len(got)
     print(f"\n{case.name}: {seen} points, modifier {worst:.2g}, numpy bake {worst_bake:.2g} "
-          f"(relative to max(1, |ref|)); left to the numpy bake: {left or 'none'}")
+          f"(relative to max(1, |ref|)); the float32 bake's guards stored {made}; left to the "
+          f"numpy bake: {left or 'none'}")
     assert lit or left
