@@ -347,6 +347,13 @@ def use_lights(lights, count):
         light.data.classic_shading.use = k < count
 
 
+def max_rss():
+    """The process's peak resident memory so far, bytes (Linux reports KiB)."""
+    import resource
+
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+
+
 def overhead_tree(light):
     """A Nodes modifier's tree that stores Position + the light's location as a colour: what
     any modifier that depends on the light costs, without the equation."""
@@ -455,7 +462,9 @@ class Bench:
         R = self.R
         light = self.lights[0]
         use_lights(self.lights, MAIN_LIGHTS)
-        mod = self.use_modifier(True)
+        rss0 = max_rss()
+        mod = self.use_modifier(True)  # built and evaluated once
+        rss1 = max_rss()
         assert mod is not None, "the Classic Shading modifier was not added"
         V = len(self.obj.data.vertices)
         step = [0]
@@ -535,7 +544,11 @@ class Bench:
                 f"term node groups: {builds[False][0]:.3f} s, {builds[False][1]} nodes "
                 "(built once per change of the classic settings). Modifier against numpy "
                 f"bake, per vertex ({domain} domain): max |difference| {diff:.2g}; all "
-                f"finite: {finite}.", ""]
+                f"finite: {finite}. The process's peak resident memory grew by "
+                f"{(rss1 - rss0) / 2**20:.1f} MB when the modifier was added and first "
+                "evaluated (Blender's evaluated copy of the mesh and the fields' buffers; "
+                "tracemalloc does not see them; a lower bound: the earlier peak of the "
+                "sections before is the floor).", ""]
         return out
 
     # --- 1. our bake, split ---------------------------------------------------------------
