@@ -7,7 +7,10 @@ same evaluated mesh; the float64 evaluation (``light_points`` in float64, from t
 inputs) is the reference. The modifier must be as stable as the bake: its error may exceed
 the bake's by the case-independent factor 4 (the two order their roundings differently,
 about 20 operations each), or the arithmetic floor 64 u max(1, |ref|) (u = 2^-24, as in
-_stability_cases.py), whichever is larger; and no NaN or infinity, ever. Cases the state
+_stability_cases.py), whichever is larger; and no NaN or infinity in what it stores, ever
+(what the float32 bake's guards stored instead of a NaN or infinity is counted and printed;
+inside the tree nothing can count: its clamp to [0, 1] stores a NaN as 0, as the bake's does,
+its HDR limit an infinity as +-1e37, as the bake's does, and a NaN as 1e37). Cases the state
 edits after gathering (values Blender cannot hold) are the bake's alone: the modifier lights
 the scene as Blender holds it.
 """
@@ -20,7 +23,7 @@ import pytest
 import _stability_cases as stability_cases
 from classic_shading.addon import bake, gather, mesh_read, shading_modifier
 from classic_shading.addon.lighting.equation import CONST_LIMIT
-from classic_shading.addon.lighting.nonfinite import NonFiniteWarning
+from classic_shading.addon.lighting.nonfinite import NonFinite, NonFiniteWarning
 from classic_shading.addon.lighting.vertex_lighting import light_points
 
 U = 2.0 ** -24
@@ -52,7 +55,7 @@ def test_modifier_as_stable_as_the_bake(bpy_clean, case):
     state = gather.gather(scene).state
     lit = [o for o in scene.objects if o.type == "MESH" and shading_modifier.ours(o)]
     left = [o.name for o in scene.objects if o.type == "MESH" and not shading_modifier.ours(o)]
-    worst, worst_bake, seen = 0.0, 0.0, 0
+    worst, worst_bake, seen, made = 0.0, 0.0, 0, NonFinite()
     for obj in lit:
         mesh = obj.evaluated_get(dg).data
         attr = mesh.attributes[bake.GOURAUD]
@@ -78,6 +81,7 @@ def test_modifier_as_stable_as_the_bake(bpy_clean, case):
                        if a is not None)
         assert lit32.nonfinite.nan == 0, (case.name, lit32.nonfinite)
         assert lit32.nonfinite.inf <= at_limit, (case.name, lit32.nonfinite, at_limit)
+        made = made + lit32.nonfinite
         scale = np.maximum(1.0, np.abs(ref))
         err = np.abs(got - ref) / scale
         err_bake = np.abs(b32 - ref) / scale
@@ -86,5 +90,6 @@ def test_modifier_as_stable_as_the_bake(bpy_clean, case):
         worst, worst_bake = max(worst, float(err.max())), max(worst_bake, float(err_bake.max()))
         seen += len(got)
     print(f"\n{case.name}: {seen} points, modifier {worst:.2g}, numpy bake {worst_bake:.2g} "
-          f"(relative to max(1, |ref|)); left to the numpy bake: {left or 'none'}")
+          f"(relative to max(1, |ref|)); the float32 bake's guards stored {made}; left to the "
+          f"numpy bake: {left or 'none'}")
     assert lit or left
