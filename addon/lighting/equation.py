@@ -238,7 +238,7 @@ def plan_light(light: Light, material: Material, full: bool = False):
         diffuse=full or not is_zero(cmul(rgb(material.diffuse), rgb(light.diffuse))),
         specular=full or not is_zero(cmul(rgb(material.specular), rgb(light.specular))),
         attenuated=light.positional and (full or light.attenuated),
-        cone=light.type == "SPOT" and (full or light.has_cone),
+        cone=light.has_cone,  # even in full: a cutoff of 180 has no spot factor (1)
     )
     if not full and is_zero(ka_Ia) and not plan.diffuse and not plan.specular:
         return None

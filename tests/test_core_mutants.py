@@ -1,0 +1,834 @@
+"""The pure core over its whole domain, against references it shares no code with.
+
+Written to kill the mutants that ``scripts/mutation.py`` (mutmut) makes of addon/lighting/:
+every backend the core has (numpy arrays by points and by components, the folded constants,
+the bake's recorded program in float64 and float32, ``evaluate``) is compared with
+tests/core_reference.py (OpenGL 2.1 from tests/gl_spec.py) on random states that reach every
+light type with every flag, exponents up to 1e7, cutoff-180 and cutoff-90 spots,
+unattenuated positional lights, negative and over-bright colours, clamped and HDR; the
+limits OpenGL leaves undefined and the validator's messages against values derived by hand.
+
+Tolerances: float64 against float64, a rounding of 1e-16 relative per operation, times an
+exponent s for a power of a cosine (s up to 1e7: 2e-9 relative), over colours of at most
+``magnitude`` (the sum of |every coefficient| times the largest attenuation); a lobe above
+128 is the series of equation.sharp_lobe, off by at most 67 / s^4 of the lobe (its
+docstring's bound, checked directly below). float32 (the bake): 6e-8 relative per
+operation times the exponent (<= 128) and a few dozen operations: 2e-5 relative.
+"""
+
+import math
+import random
+
+import numpy as np
+import pytest
+
+import core_reference as ref
+from classic_shading.addon.lighting import backend, equation, mesh_geometry as mg
+from classic_shading.addon.lighting import vertex_lighting as vl
+from classic_shading.addon.lighting.backend import NumpyBackend
+from classic_shading.addon.lighting.state import (Camera, Light, LightingState, LightModel,
+                                                  Material, StateError)
+
+EXPONENTS = (0.0, 1.0, 2.5, 64.0, 128.0, 128.5, 200.0, 1e3, 1e5, 1e7)
+
+
+def _rotation(rng):
+    """A random proper rotation (3x3), from Gram-Schmidt on random vectors."""
+    a = np.array([rng.gauss(0, 1) for _ in range(3)])
+    a /= np.linalg.norm(a)
+    b = np.array([rng.gauss(0, 1) for _ in range(3)])
+    b -= a * (a @ b)
+    b /= np.linalg.norm(b)
+    return np.stack([a, b, np.cross(a, b)], axis=1)
+
+
+def random_camera(rng):
+    R = _rotation(rng)
+    eye = [rng.uniform(-6, 6), rng.uniform(-6, 6), rng.uniform(-6, 6)]
+    M = tuple(tuple(float(x) for x in R[i]) + (eye[i],) for i in range(3)) + ((0, 0, 0, 1),)
+    return Camera("Camera", M, (-0.4, 0.4, -0.3, 0.3))
+
+
+def _colour(rng, top=1.0, negative=False):
+    kind = rng.random()
+    if kind < 0.15:
+        return (0.0, 0.0, 0.0, 1.0)
+    c = [rng.uniform(0, top) for _ in range(3)]
+    if negative and rng.random() < 0.3:
+        c[rng.randrange(3)] = -rng.uniform(0, 0.5)
+    return tuple(c) + (1.0,)
+
+
+def random_light(rng, i):
+    kind = rng.choice(["DIRECTIONAL", "POINT", "SPOT", "SPOT"])
+    r3 = lambda lo, hi: tuple(rng.uniform(lo, hi) for _ in range(3))  # noqa: E731
+    top = rng.choice([1.0, 2.0])
+    light = Light(f"L{i}", kind, ambient=_colour(rng, top, True), diffuse=_colour(rng, top, True),
+                  specular=_colour(rng, top, True), position=r3(-4, 4),
+                  direction=r3(-1, 1), spot_direction=r3(-1, 1))
+    if kind != "DIRECTIONAL":
+        light.constant_attenuation, light.linear_attenuation, light.quadratic_attenuation = \
+            rng.choice([(1.0, 0.0, 0.0), (1.0, 0.0, 0.0),
+                        (rng.uniform(0.25, 2), rng.uniform(0, 1), rng.uniform(0, 1)),
+                        (1.0, rng.uniform(0, 1), 0.0), (1.0, 0.0, rng.uniform(0, 1)),
+                        (rng.uniform(0.25, 2), 0.0, 0.0)])
+    if kind == "SPOT":
+        light.spot_cutoff = rng.choice([180.0, 90.0, rng.uniform(5, 89), rng.uniform(30, 89)])
+        light.spot_exponent = rng.choice(EXPONENTS)
+    return light
+
+
+def random_case(rng, max_lights=6):
+    lights = [random_light(rng, i) for i in range(rng.randint(1, max_lights))]
+    mat = Material("M", emission=_colour(rng, 0.3, True), ambient=_colour(rng),
+                   diffuse=_colour(rng), specular=_colour(rng),
+                   shininess=rng.choice(EXPONENTS),
+                   specular_model=rng.choice(["PHONG", "BLINN_PHONG"]))
+    lm = LightModel(ambient=_colour(rng, 0.5), local_viewer=rng.random() < 0.5,
+                    two_side=rng.random() < 0.5,
+                    color_control=rng.choice(["SINGLE_COLOR", "SEPARATE_SPECULAR_COLOR"]),
+                    clamp=rng.random() < 0.6)
+    return LightingState(lights, [mat], lm, random_camera(rng)).validate(), mat
+
+
+def _unit(v):
+    v = np.asarray(v, float)
+    return v / np.linalg.norm(v)
+
+
+def _turn(axis, angle, rng):
+    """``axis`` (unit) turned by ``angle`` about a random perpendicular."""
+    p = np.cross(axis, _unit([rng.gauss(0, 1) for _ in range(3)]))
+    p = _unit(p)
+    return math.cos(angle) * axis + math.sin(angle) * p
+
+
+def points_for(state, mat, rng, count=20):
+    """Random points and normals, plus points inside every sharp lobe (a lobe of exponent s
+    is 1e-9 beyond an angle of sqrt(40 / s): random points never see it)."""
+    P = [np.array([rng.uniform(-2, 2) for _ in range(3)]) for _ in range(count)]
+    n = [_unit([rng.gauss(0, 1) for _ in range(3)]) for _ in range(count)]
+    eye = np.asarray(state.camera.location)
+    for L in state.lights:
+        for _ in range(6):
+            if L.type == "SPOT" and L.spot_exponent > 0 and L.spot_cutoff != 180.0:
+                s = _unit(L.spot_direction)
+                a = rng.uniform(0, math.sqrt(30 / L.spot_exponent))
+                a = min(a, math.radians(L.spot_cutoff) * 1.02)
+                p = np.asarray(L.position) + rng.uniform(0.5, 3) * _turn(s, a, rng)
+            else:
+                p = np.array([rng.uniform(-2, 2) for _ in range(3)])
+            l = _unit(L.direction) if L.type == "DIRECTIONAL" else _unit(np.asarray(L.position) - p)
+            v = _unit(eye - p) if state.light_model.local_viewer else \
+                _unit(state.camera.axis_z)
+            h = _unit(l + v) if np.linalg.norm(l + v) > 1e-6 else l
+            shininess = max(mat.shininess, 1.0)
+            P.append(p)
+            n.append(_turn(h, rng.uniform(0, math.sqrt(30 / shininess)), rng))
+    return np.array(P), np.array(n)
+
+
+def magnitude(state, mat):
+    """Sum of |every coefficient product| times the largest attenuation: a bound of any
+    channel of either sum, independent of the code under test."""
+    total = sum(abs(x) for x in mat.emission[:3]) + sum(
+        abs(a * b) for a, b in zip(mat.ambient[:3], state.light_model.ambient[:3]))
+    for L in state.lights:
+        att = 1.0 if L.type == "DIRECTIONAL" else 1.0 / L.constant_attenuation
+        for k, I in ((mat.ambient, L.ambient), (mat.diffuse, L.diffuse),
+                     (mat.specular, L.specular)):
+            total += att * sum(abs(a * b) for a, b in zip(k[:3], I[:3]))
+    return total
+
+
+def tolerance(state, mat):
+    """The float64 bound of the module docstring: rounding times the largest exponent, and
+    67 / s^4 (with 10 % room for the series' later terms) for each lobe above 128."""
+    big = max([mat.shininess] + [L.spot_exponent for L in state.lights] + [1.0])
+    lobe = 0.0
+    for s in [mat.shininess] + [L.spot_exponent for L in state.lights if L.type == "SPOT"]:
+        if s > equation.SHARP_EXPONENT:
+            lobe += 74.0 / s ** 4
+    return magnitude(state, mat) * (1e-12 + 4e-16 * big + lobe) + 1e-12
+
+
+def _want(state, mat, P, n, backfacing):
+    return np.array([ref.color(state, mat, p, q, b) for p, q, b in zip(P, n, backfacing)])
+
+
+def _view(state, P):
+    v = np.asarray(state.camera.location) - P
+    return v / np.linalg.norm(v, axis=1, keepdims=True)
+
+
+CASES = 150
+
+
+@pytest.fixture(scope="module")
+def cases():
+    rng = random.Random(19)
+    out = []
+    for _ in range(CASES):
+        state, mat = random_case(rng)
+        P, n = points_for(state, mat, rng)
+        backfacing = np.array([rng.random() < 0.4 for _ in range(len(P))])
+        out.append((state, mat, P, n, backfacing, _want(state, mat, P, n, backfacing)))
+    return out
+
+
+def _domain_seen(cases):
+    """What the random states reached: every light type with every flag."""
+    seen = set()
+    for state, mat, *_ in cases:
+        lm = state.light_model
+        for L in state.lights:
+            seen.add((L.type, L.attenuated, L.has_cone, L.spot_exponent > 128))
+        seen.add(("material", mat.specular_model, mat.shininess > 128, mat.shininess == 0))
+        seen.add(("model", lm.local_viewer, lm.two_side, lm.color_control, lm.clamp))
+    return seen
+
+
+def test_the_random_states_reach_the_whole_domain(cases):
+    seen = _domain_seen(cases)
+    for t in ("POINT", "SPOT"):
+        for att in (False, True):
+            assert (t, att, False, False) in seen
+    for att in (False, True):
+        for sharp in (False, True):
+            assert ("SPOT", att, True, sharp) in seen
+    assert ("DIRECTIONAL", False, False, False) in seen
+    for model in ("PHONG", "BLINN_PHONG"):
+        for sharp, zero in ((False, False), (True, False), (False, True)):
+            assert ("material", model, sharp, zero) in seen
+    for lv in (False, True):
+        for ts in (False, True):
+            for cc in ("SINGLE_COLOR", "SEPARATE_SPECULAR_COLOR"):
+                for clamp in (False, True):
+                    assert ("model", lv, ts, cc, clamp) in seen, (lv, ts, cc, clamp)
+    # and the colours: some above 1, some below 0 (the clamps matter)
+    every = np.concatenate([c[-1] for c in cases if not c[0].light_model.clamp])
+    assert every.max() > 1.0 and every.min() < 0.0
+
+
+def _check(got, want, tol, what):
+    got = np.asarray(got, float)
+    assert got.shape == want.shape, (what, got.shape, want.shape)
+    err = np.abs(got - want)
+    assert np.isfinite(got).all() and (err <= tol).all(), (what, err.max(), tol)
+
+
+@pytest.mark.parametrize("full", [False, True])
+def test_lit_color_by_points_against_the_specification(cases, full):
+    for state, mat, P, n, bf, want in cases:
+        B = NumpyBackend(state, np.float64)
+        surface = equation.Surface(P=P, n=n, v=lambda P=P, s=state: _view(s, P),
+                                   backfacing=bf.astype(float))
+        got = equation.lit_color(B, state, mat, surface, full=full)
+        _check(np.broadcast_to(got, P.shape), want, tolerance(state, mat), "lit_color")
+
+
+def test_lit_color_by_components_against_the_specification(cases):
+    for state, mat, P, n, bf, want in cases:
+        B = NumpyBackend(state, np.float64, soa=True)
+        surface = equation.Surface(P=P.T.copy(), n=n.T.copy(), v=_view(state, P).T.copy(),
+                                   backfacing=bf.astype(float))
+        got = equation.lit_color(B, state, mat, surface)
+        got = np.broadcast_to(np.asarray(got)[:, None] if np.ndim(got) == 1 else got, P.T.shape)
+        _check(got.T, want, tolerance(state, mat), "soa")
+
+
+def test_folded_constants_against_the_specification(cases):
+    """One point given as constants: the whole equation folds at build time (the node
+    backend's constant path), to a 3-tuple."""
+    for state, mat, P, n, bf, want in cases[:60]:
+        B = NumpyBackend(state, np.float64)
+        for i in range(0, len(P), 5):
+            v = tuple(float(x) for x in _view(state, P[i:i + 1])[0])
+            surface = equation.Surface(P=tuple(map(float, P[i])), n=tuple(map(float, n[i])),
+                                       v=v, backfacing=float(bf[i]))
+            got = equation.lit_color(B, state, mat, surface)
+            assert isinstance(got, tuple)
+            _check(np.array([got]), want[i:i + 1], tolerance(state, mat), "folded")
+
+
+def test_bake_program_against_the_specification(cases):
+    """light_points (blocks of 5 over 2 threads, and one block) and combine, float64."""
+    for k, (state, mat, P, n, bf, want) in enumerate(cases):
+        block, threads = (5, 2) if k % 2 else (vl.BLOCK, None)
+        lit = vl.light_points(state, mat, P, n, dtype=np.float64, block=block, threads=threads)
+        lm = state.light_model
+        assert (lit.back is not None) == lm.two_side
+        assert (lit.specular is not None) == (lm.color_control == "SEPARATE_SPECULAR_COLOR")
+        got = vl.combine(lit, backfacing=bf, clamp=lm.clamp)
+        _check(got, want, tolerance(state, mat), "light_points")
+
+
+def test_bake_in_float32_with_the_objects_matrix(cases):
+    """The bake's own call: float32, object-space input through a matrix, exponents up to
+    128 (above, float32 is the stability suite's subject)."""
+    M = np.array([[0.0, -2.0, 0.0, 0.3], [2.0, 0.0, 0.0, -0.2], [0.0, 0.0, 2.0, 0.1],
+                  [0.0, 0.0, 0.0, 1.0]])
+    inv = np.linalg.inv(M)
+    checked = 0
+    for state, mat, P, n, bf, want in cases:
+        exps = [mat.shininess] + [L.spot_exponent for L in state.lights]
+        if max(exps) > 128:
+            continue
+        local_P = P @ inv[:3, :3].T + inv[:3, 3]
+        local_n = n @ M[:3, :3]  # the inverse of the normal matrix
+        lit = vl.light_points(state, mat, local_P.astype(np.float32),
+                              local_n.astype(np.float32), dtype=np.float32, block=7,
+                              threads=2, matrix=M)
+        got = vl.combine(lit, backfacing=bf, clamp=state.light_model.clamp)
+        assert got.dtype == np.float32
+        _check(got, want, 2e-5 * (1 + magnitude(state, mat)), "float32")
+        checked += 1
+    assert checked > 25
+
+
+def test_evaluate_against_the_specification(cases):
+    for state, mat, P, n, bf, want in cases[:80]:
+        B = NumpyBackend(state, np.float64)
+        clamp = state.light_model.clamp
+        pri, sec = vl.evaluate(B, state, mat, P, n, _view(state, P), clamp)
+        parts = [ref.parts(state, mat, p, q) for p, q in zip(P, n)]
+        want_p = np.array([p for p, _ in parts])
+        want_p = np.clip(want_p, 0, 1) if clamp else want_p
+        _check(pri, want_p, tolerance(state, mat), "evaluate primary")
+        if state.light_model.color_control == "SEPARATE_SPECULAR_COLOR":
+            want_s = np.array([s for _, s in parts])
+            _check(sec, np.clip(want_s, 0, 1) if clamp else want_s, tolerance(state, mat),
+                   "evaluate secondary")
+        else:
+            assert sec is None
+
+
+# --- the sharp lobe's own bound ----------------------------------------------------------
+
+@pytest.mark.parametrize("s", [128.5, 200.0, 1e3, 1e5, 1e7])
+def test_sharp_lobe_is_the_power_of_the_cosine_within_its_bound(s):
+    B = NumpyBackend(None, np.float64)
+    angles = np.linspace(0, math.sqrt(60 / s), 400)
+    a = np.array([[0.0, 0.0, 1.0]] * len(angles))
+    b = np.stack([np.sin(angles), np.zeros_like(angles), np.cos(angles)], axis=1)
+    got = equation.sharp_lobe(B, a, b, s)
+    want = np.cos(angles) ** s
+    assert np.abs(got - want).max() <= 67 / s ** 4 * 1.1 + 4e-16 * s
+    assert want.max() == 1.0 and want.min() < 1e-12  # the whole lobe was seen
+
+
+# --- OpenGL's undefined points, defined (equation.py's docstring), by hand -----------------
+
+def _plain(kind="POINT", **kw):
+    light = Light("L", kind, ambient=(0.25, 0.25, 0.25, 1), diffuse=(0.5, 0.5, 0.5, 1),
+                  specular=(1, 1, 1, 1), **kw)
+    mat = Material("M", emission=(0.01, 0.02, 0.03, 1), ambient=(1, 1, 1, 1),
+                   diffuse=(1, 1, 1, 1), specular=(1, 1, 1, 1), shininess=10.0)
+    cam = Camera("C", ((1, 0, 0, 0), (0, 1, 0, 0), (0, 0, 1, 5), (0, 0, 0, 1)), (-1, 1, -1, 1))
+    state = LightingState([light], [mat], LightModel(ambient=(0, 0, 0, 1), clamp=False), cam)
+    return state.validate(), mat
+
+
+def _at(state, mat, P, n):
+    B = NumpyBackend(state, np.float64)
+    P, n = np.array([P], float), np.array([n], float)
+    return np.broadcast_to(equation.lit_color(B, state, mat, equation.Surface(P, n, _view(state, P))),
+                           (1, 3))[0]
+
+
+def test_a_point_at_the_light_gets_emission_and_ambient_only():
+    # l = 0 (d / max(|d|, LENGTH_FLOOR)): no diffuse, and the gate n.l > 0 shuts the highlight
+    state, mat = _plain(position=(0.0, 0.0, 0.0))
+    assert np.allclose(_at(state, mat, (0, 0, 0), (0, 0, 1)), [0.26, 0.27, 0.28], atol=1e-15)
+    # 1e-12 away, straight above along n: l = n exactly, diffuse 0.5, n.h = (1 + 1) / |.|
+    near = _at(state, mat, (0, 0, -1e-12), (0, 0, 1))
+    assert np.allclose(near, [1.76, 1.77, 1.78], atol=1e-12)
+
+
+def test_a_zero_attenuation_is_floored_and_the_colour_kept_inside_the_limit():
+    # k = (0, 0, 0): 1 / max(0, 1e-30) = 1e30; the ambient 0.25e30 and more stay finite, and
+    # the HDR limit holds the sum at 1e37 at the most
+    state, mat = _plain(constant_attenuation=0.0, position=(0.0, 0.0, 1.0))
+    c = _at(state, mat, (0, 0, 0), (1, 0, 0))  # n.l = 0: the ambient only
+    assert np.allclose(c, 0.25e30 + np.array([0.01, 0.02, 0.03]), rtol=1e-12)
+    state.lights[0].ambient = (2e7, 2e7, 2e7, 1)
+    assert np.allclose(_at(state, mat, (0, 0, 0), (1, 0, 0)), 1e37, rtol=1e-12)
+
+
+def test_huge_coefficients_are_folded_inside_the_limit():
+    # 1e30 * 1e30 would be 1e60 (an infinity in float32): folded to CONST_LIMIT = 1e37
+    assert equation.factors((1e30, 0.5, 1.0), (1e30, 2.0, 1.0)) == ((1e37, 1.0, 1.0),
+                                                                    (1.0, 1.0, 1.0))
+    assert equation.factors((-1e30, 0.5, 1.0), (1e30, 2.0, 1.0))[0] == (-1e37, 1.0, 1.0)
+    assert equation.factors((1e29, 0.5, 1.0), (1e7, 2.0, 1.0)) == ((1e29, 0.5, 1.0),
+                                                                   (1e7, 2.0, 1.0))
+    assert equation.factors((1e37, 1, 1), (1, 1, 1)) == ((1e37, 1, 1), (1, 1, 1))
+    assert backend.limited(3e38) == 1e37 and backend.limited(-3e38) == -1e37
+    assert backend.limited((2e37, -2e37, 5.0)) == (1e37, -1e37, 5.0)
+
+
+def test_shininess_zero_is_the_front_facing_gate():
+    state, mat = _plain("DIRECTIONAL", direction=(0.0, 1.0, 1.0))
+    mat.shininess = 0.0
+    # n.l = cos 45 > 0: 0.25 + 0.5 cos 45 + 1 (x ** 0 = 1, no power)
+    want = 0.25 + 0.5 * math.sqrt(0.5) + 1.0 + np.array([0.01, 0.02, 0.03])
+    assert np.allclose(_at(state, mat, (0, 0, 0), (0, 0, 1)), want, atol=1e-15)
+    # n.l = 0 exactly: no diffuse, and the gate is shut
+    assert np.allclose(_at(state, mat, (0, 0, 0), (0, 1, -1)), 0.25 + np.array([0.01, 0.02, 0.03]),
+                       atol=1e-15)
+
+
+def test_a_zero_normal_is_lit_by_the_ambient_only():
+    state, mat = _plain("DIRECTIONAL", direction=(0.0, 0.0, 1.0))
+    assert np.allclose(_at(state, mat, (0, 0, 0), (0, 0, 0)), [0.26, 0.27, 0.28], atol=1e-15)
+
+
+def test_cutoff_ninety_is_a_half_space_and_cos_cutoff_exact_there():
+    assert equation.cos_cutoff(90.0) == 0.0
+    assert equation.cos_cutoff(60.0) == pytest.approx(0.5, abs=1e-15)
+    assert equation.cos_cutoff(0.0) == 1.0
+    state, mat = _plain("SPOT", position=(0.0, 0.0, 0.0), spot_direction=(0.0, 0.0, -1.0),
+                        spot_cutoff=90.0)
+    mat.diffuse, mat.specular = (0, 0, 0, 1), (0, 0, 0, 1)
+    # a point level with the light (-l.s = 0 >= cos 90 = 0): inside, spot 0 ** 0 = 1
+    assert np.allclose(_at(state, mat, (1, 0, 0), (0, 0, 1)), [0.26, 0.27, 0.28], atol=1e-15)
+    # just above it: outside, the light's ambient is gone
+    assert np.allclose(_at(state, mat, (1, 0, 1e-9), (0, 0, 1)), [0.01, 0.02, 0.03],
+                       atol=1e-15)
+    state.lights[0].spot_exponent = 2.0  # inside, level: 0 ** 2 = 0
+    assert np.allclose(_at(state, mat, (1, 0, 0), (0, 0, 1)), [0.01, 0.02, 0.03], atol=1e-15)
+    state.lights[0].spot_exponent = 300.0  # the sharp form, on the axis: 1
+    assert np.allclose(_at(state, mat, (0, 0, -2), (0, 0, 1)), [0.26, 0.27, 0.28], atol=1e-15)
+    # and off the axis by 60 degrees (inside the cone): 0.5 ** 300 = 4.9e-91, nothing
+    assert np.allclose(_at(state, mat, (math.sqrt(3), 0, -1), (0, 0, 1)), [0.01, 0.02, 0.03],
+                       atol=1e-15)
+
+
+def test_the_folding_backend_by_hand():
+    B = NumpyBackend(None, np.float64)
+    assert B.power(0.0, 2.0) == 0.0 and B.power(0.0, 0.0) == 1.0 and B.power(2.0, 3.0) == 8.0
+    assert B.power(np.array([0.0, 4.0]), 0.5).tolist() == [0.0, 2.0]
+    a = np.array([0.0, 0.0, 2.0])
+    assert B.power(a, 1.0) is a  # x ** 1 is x
+    assert B.power(np.array([0.0, 0.0, 2.0]), np.array([0.0, 2.0, 0.5])).tolist() == \
+        [1.0, 0.0, 2.0 ** 0.5]
+    assert B.normalize((0.0, 0.0, 0.0)) == (0.0, 0.0, 0.0)
+    assert B.normalize((3.0, 0.0, 4.0)) == (0.6, 0.0, 0.8)
+    assert B.normalize(np.array([[0.0, 0.0, 0.0], [0.0, 3.0, 4.0]])).tolist() == \
+        [[0.0, 0.0, 0.0], [0.0, 0.6, 0.8]]
+    assert B.cross((1.0, 2.0, 3.0), (4.0, 5.0, 6.0)) == (-3.0, 6.0, -3.0)
+    assert B.cross(np.array([[1.0, 2.0, 3.0]]), (4.0, 5.0, 6.0)).tolist() == [[-3.0, 6.0, -3.0]]
+    assert B.dot((1.0, 2.0, 3.0), (4.0, 5.0, 6.0)) == 32.0
+    assert B.length((3.0, 4.0, 12.0)) == 13.0
+    assert B.length(np.array([[3.0, 4.0, 12.0]])).tolist() == [13.0]
+    assert B.mul_add(2.0, 3.0, 4.0) == 10.0
+    assert B.mul_add(np.array([2.0]), 3.0, 4.0).tolist() == [10.0]
+    assert B.mul_add(np.array([2.0]), 3.0, 0.0).tolist() == [6.0]
+    assert B.mul_add(2.0, 3.0, np.array([4.0])).tolist() == [10.0]
+    assert B.greater(2.0, 1.0) == 1.0 and B.greater(1.0, 1.0) == 0.0
+    assert B.not_less(1.0, 1.0) == 1.0 and B.not_less(0.5, 1.0) == 0.0
+    assert B.greater(np.array([1.0, 2.0]), 1.0).tolist() == [0.0, 1.0]
+    assert B.not_less(np.array([1.0, 0.5]), 1.0).tolist() == [1.0, 0.0]
+    assert B.clamp01((-1.0, 0.5, 2.0)) == (0.0, 0.5, 1.0)
+    assert B.clamp01(np.array([-1.0, 0.5, 2.0])).tolist() == [0.0, 0.5, 1.0]
+    assert B.maximum((1.0, -2.0, 3.0), 0.0) == (1.0, 0.0, 3.0)
+    assert B.minimum((1.0, -2.0, 3.0), 0.0) == (0.0, -2.0, 0.0)
+    assert B.minimum(np.array([1.0, -2.0]), 0.0).tolist() == [0.0, -2.0]
+    assert B.neg((1.0, -2.0, 0.0)) == (-1.0, 2.0, -0.0) and B.neg(2.0) == -2.0
+    assert B.neg(np.array([1.0])).tolist() == [-1.0]
+    assert B.sub((1.0, 2.0, 3.0), 1.0) == (0.0, 1.0, 2.0)
+    assert B.sub(np.array([1.0]), 1.0).tolist() == [0.0]
+    assert B.div(1.0, 4.0) == 0.25 and B.div(np.array([1.0]), 4.0).tolist() == [0.25]
+    assert B.exp(0.0) == 1.0 and B.exp(1000.0) == math.exp(700.0)
+    assert B.exp(np.array([0.0])).tolist() == [1.0]
+    assert B.scale((1.0, 2.0, 3.0), 2.0) == (2.0, 4.0, 6.0)
+    x = np.array([[1.0, 2.0, 3.0]])
+    assert B.add(x, 0.0) is x and B.add((0.0, 0.0, 0.0), x) is x and B.sub(x, 0.0) is x
+    assert B.mul(1.0, x) is x and B.mul(x, 1.0) is x and B.scale(x, 1.0) is x
+    assert B.mul(x, 2.0).tolist() == [[2.0, 4.0, 6.0]]
+    assert B.scale(x, np.array([2.0])).tolist() == [[2.0, 4.0, 6.0]]
+    assert B.group("g", lambda B, a, b: (a, b), 1, 2) == (1, 2)
+
+
+def test_the_numpy_backend_sources():
+    light = Light("L", "SPOT", position=(1.0, 2.0, 3.0), direction=(0.0, 2.0, 0.0),
+                  spot_direction=(0.0, 0.0, -2.0), spot_cutoff=60.0)
+    cam = Camera("C", ((1, 0, 0, 0), (0, 0, -1, 0), (0, 2, 0, 0), (0, 0, 0, 1)), (-1, 1, -1, 1))
+    B = NumpyBackend(LightingState([light], [], LightModel(), cam), origin=(1.0, 1.0, 1.0))
+    assert B.light_position(light) == (0.0, 1.0, 2.0)
+    assert B.light_direction(light) == (0.0, 2.0, 0.0)
+    assert B.spot_direction(light) == (0.0, 0.0, -1.0)
+    assert B.spot_cos_cutoff(light) == pytest.approx(0.5, abs=1e-15)
+    assert B.eye_axis() == (0.0, -1.0, 0.0)
+    assert NumpyBackend(LightingState()).eye_axis() == (0.0, 0.0, 1.0)
+
+
+# --- the bounds that drop the clamps -------------------------------------------------------
+
+def test_color_bounds_by_hand():
+    sun = Light("S", "DIRECTIONAL", ambient=(0.1, 0.2, 0.3, 1), diffuse=(0.5, 0.5, 0.5, 1),
+                specular=(1, 1, 1, 1))
+    lamp = Light("P", "POINT", ambient=(0.0, 0.0, 0.0, 1), diffuse=(1, 1, 1, 1),
+                 specular=(0, 0, 0, 1), constant_attenuation=0.5, linear_attenuation=1.0)
+    mat = Material("M", emission=(0.1, 0, 0, 1), ambient=(1, 1, 1, 1), diffuse=(0.2, 0.2, 0.2, 1),
+                   specular=(0.3, 0.3, 0.3, 1), shininess=5.0)
+    state = LightingState([sun, lamp], [mat], LightModel(ambient=(0.1, 0.1, 0.1, 1)))
+    b = equation.color_bounds(state, mat)
+    # 0.1 + 0.1 (scene) + sun: 0.1 + 0.1 + 0.3 ; lamp: 2 * 0.2 (att <= 1 / 0.5)
+    assert b.primary == pytest.approx((1.1, 1.1, 1.2), abs=1e-15)
+    assert b.secondary == (0.0, 0.0, 0.0) and b.nonnegative
+    assert b.magnitude == pytest.approx(1.2, abs=1e-15)
+    state.light_model.color_control = "SEPARATE_SPECULAR_COLOR"
+    b = equation.color_bounds(state, mat)
+    assert b.primary == pytest.approx((0.8, 0.8, 0.9), abs=1e-15)
+    assert b.secondary == pytest.approx((0.3, 0.3, 0.3), abs=1e-15)
+    assert b.magnitude == pytest.approx(1.2, abs=1e-15)
+    lamp.diffuse = (-1, 1, 1, 1)
+    b = equation.color_bounds(state, mat)
+    assert not b.nonnegative and b.magnitude == pytest.approx(1.2, abs=1e-15)
+    lamp.constant_attenuation = 0.0  # no useful bound: 1 / ATTENUATION_FLOOR
+    assert equation.color_bounds(state, mat).magnitude == pytest.approx(0.2e30, rel=1e-12)
+
+
+class Counting(NumpyBackend):
+    def __init__(self, *a, **k):
+        super().__init__(*a, **k)
+        self.clamps = self.limits = 0
+
+    def _clamp01(self, a):
+        self.clamps += 1
+        return super()._clamp01(a)
+
+    def _minimum(self, a, b):
+        self.limits += 1
+        return super()._minimum(a, b)
+
+
+def _finish_calls(primary, secondary, clamp, bounds):
+    B = Counting(None, np.float64)
+    p = np.array([[0.5, 0.5, 0.5]])
+    s = None if secondary is None else np.array([[0.25, 0.25, 0.25]])
+    out = equation.finish(B, p, s, clamp, bounds)
+    return B.clamps, B.limits, out
+
+
+def test_finish_leaves_out_only_the_clamps_the_bounds_prove_idle():
+    CB = equation.ColorBounds
+    low = 1.0 - 2.0 ** -11  # below 1 by more than BOUND_ROOM
+    edge = 1.0 - 2.0 ** -13  # within BOUND_ROOM of 1: the clamp stays
+    assert _finish_calls(None, None, True, None)[:2] == (1, 0)
+    assert _finish_calls(None, None, True, CB((low,) * 3, (0,) * 3, True, low))[:2] == (0, 0)
+    assert _finish_calls(None, None, True, CB((edge,) * 3, (0,) * 3, True, edge))[:2] == (1, 0)
+    assert _finish_calls(None, None, True, CB((low,) * 3, (0,) * 3, False, low))[:2] == (1, 0)
+    assert _finish_calls(None, None, True, CB((0.1, 0.1, 1.5), (0,) * 3, True, 1.5))[:2] == (1, 0)
+    # separate: each colour, then the sum (bounded by min(p, 1) + min(s, 1))
+    assert _finish_calls(None, 1, True, None)[:2] == (3, 0)
+    assert _finish_calls(None, 1, True, CB((0.5,) * 3, (0.25,) * 3, True, 0.75))[:2] == (0, 0)
+    assert _finish_calls(None, 1, True, CB((0.5,) * 3, (0.6,) * 3, True, 1.1))[:2] == (1, 0)
+    assert _finish_calls(None, 1, True, CB((2.0,) * 3, (0.25,) * 3, True, 2.25))[:2] == (2, 0)
+    assert _finish_calls(None, 1, True, CB((0.5,) * 3, (2.0,) * 3, True, 2.5))[:2] == (2, 0)
+    clamps, _, out = _finish_calls(None, 1, True, CB((0.5,) * 3, (0.25,) * 3, True, 0.75))
+    assert out.tolist() == [[0.75, 0.75, 0.75]]
+    # HDR: the limit, unless the magnitude is proven inside it
+    assert _finish_calls(None, None, False, None)[:2] == (0, 1)
+    assert _finish_calls(None, 1, False, CB((1e30,) * 3, (0,) * 3, True, 1e30))[:2] == (0, 0)
+    assert _finish_calls(None, 1, False, CB((1e37,) * 3, (0,) * 3, True, 1e37))[:2] == (0, 1)
+    assert _finish_calls(None, 1, False, None)[2].tolist() == [[0.75, 0.75, 0.75]]
+
+
+def test_a_matte_material_needs_no_clamp():
+    sun = Light("S", "DIRECTIONAL", diffuse=(0.5, 0.5, 0.5, 1), specular=(0, 0, 0, 1))
+    mat = Material("M", ambient=(0.2, 0.2, 0.2, 1), diffuse=(0.8, 0.8, 0.8, 1))
+    state = LightingState([sun], [mat], LightModel(), random_camera(random.Random(1)))
+    B = Counting(state, np.float64)
+    P = np.zeros((4, 3))
+    n = np.tile([0.0, 0.0, 1.0], (4, 1))
+    out = equation.lit_color(B, state, mat, equation.Surface(P, n, None))
+    assert B.clamps == 0
+    assert np.allclose(out, 0.04 + 0.4, atol=1e-15)  # 0.2 * 0.2 + 0.8 * 0.5 * 1
+    B = Counting(state, np.float64)
+    equation.lit_color(B, state, mat, equation.Surface(P, n, None), full=True)
+    assert B.clamps == 1  # "show every term" keeps the clamp
+
+
+# --- plans and pruning ---------------------------------------------------------------------
+
+def test_plan_light_by_hand():
+    mat = Material("M", ambient=(0, 0, 0, 1), diffuse=(1, 1, 1, 1), specular=(0, 0, 0, 1))
+    spot = Light("S", "SPOT", ambient=(0.5, 0.5, 0.5, 1), specular=(1, 1, 1, 1),
+                 spot_cutoff=30.0, constant_attenuation=2.0)
+    p = equation.plan_light(spot, mat)
+    assert (p.ambient, p.diffuse, p.specular, p.attenuated, p.cone) == \
+        ((0.0, 0.0, 0.0), True, False, True, True)
+    spot.spot_cutoff, spot.constant_attenuation = 180.0, 1.0
+    p = equation.plan_light(spot, mat)
+    assert (p.attenuated, p.cone) == (False, False)
+    full = equation.plan_light(spot, mat, full=True)
+    # every term, but no spot factor at cutoff 180 (OpenGL's spot_i = 1 there)
+    assert (full.diffuse, full.specular, full.attenuated, full.cone) == (True, True, True, False)
+    spot.diffuse = (0, 0, 0, 1)
+    assert equation.plan_light(spot, mat) is None
+    assert equation.plan_light(spot, mat, full=True) is not None
+    mat.ambient = (0, 0.1, 0, 1)
+    assert equation.plan_light(spot, mat).ambient == (0.0, 0.05, 0.0)
+    sun = Light("D", "DIRECTIONAL", constant_attenuation=2.0)
+    p = equation.plan_light(sun, mat, full=True)
+    assert (p.attenuated, p.cone) == (False, False)
+
+
+def test_light_flags_by_hand():
+    assert not Light("P", "POINT").attenuated
+    assert Light("P", "POINT", constant_attenuation=0.5).attenuated
+    assert Light("P", "POINT", linear_attenuation=0.5).attenuated
+    assert Light("P", "POINT", quadratic_attenuation=0.5).attenuated
+    assert not Light("D", "DIRECTIONAL", quadratic_attenuation=0.5).attenuated
+    assert Light("S", "SPOT", spot_cutoff=45.0).has_cone
+    assert not Light("S", "SPOT").has_cone and not Light("P", "POINT", spot_cutoff=45.0).has_cone
+    assert Light("P", "POINT").positional and not Light("D", "DIRECTIONAL").positional
+
+
+# --- vertex_lighting's helpers ---------------------------------------------------------------
+
+def test_view_vectors_and_origin_by_hand():
+    state, _ = _plain()  # camera at (0, 0, 5)
+    v = vl.view_vectors(state, np.array([[0.0, 0.0, 1.0], [0.0, 0.0, 5.0], [3.0, 0.0, 1.0]]))
+    assert v.tolist() == [[0.0, 0.0, 1.0], [0.0, 0.0, 0.0], [-0.6, 0.0, 0.8]]
+    assert vl.origin_of(state, np.zeros((2, 3))).tolist() == [0.0, 0.0, 5.0]
+    state.camera = None
+    assert vl.origin_of(state, np.array([[0.0, 2.0, 4.0], [2.0, 0.0, 0.0]])).tolist() == \
+        [1.0, 1.0, 2.0]
+    assert vl.origin_of(state, np.zeros((0, 3))).tolist() == [0.0, 0.0, 0.0]
+
+
+def test_combine_by_hand():
+    front = np.array([[0.5, 0.5, 0.5], [0.25, 0.25, 0.25]])
+    back = np.array([[0.125, 0.125, 0.125], [0.0, 0.0, 0.0]])
+    spec = np.array([[0.75, 0.75, 0.75], [0.0, 0.0, 0.0]])
+    bspec = np.array([[0.25, 0.0, 0.0], [0.5, 0.5, 0.5]])
+    c = vl.PointColors(front, back, spec, bspec)
+    bf = np.array([False, True])
+    assert vl.combine(c, bf).tolist() == [[1.0, 1.0, 1.0], [0.5, 0.5, 0.5]]
+    assert vl.combine(c, bf, clamp=False).tolist() == [[1.25, 1.25, 1.25], [0.5, 0.5, 0.5]]
+    assert vl.combine(c).tolist() == [[1.0, 1.0, 1.0], [0.25, 0.25, 0.25]]
+    assert vl.combine(vl.PointColors(front * 3, back), bf).tolist() == \
+        [[1.5, 1.5, 1.5], [0.0, 0.0, 0.0]]  # one colour: stored clamped already, not again
+
+
+def test_light_points_writes_into_the_callers_array_and_keeps_empty_input():
+    state, mat = _plain("DIRECTIONAL", direction=(0.0, 0.0, 1.0))
+    out = np.full((3, 3), -1.0, np.float32)
+    P = np.zeros((3, 3), np.float32)
+    n = np.tile(np.float32([0, 0, 1]), (3, 1))
+    lit = vl.light_points(state, mat, P, n, front=out)
+    assert lit.front is out
+    # emission + 0.25 + 0.5 + n.h^10 (v = (0, 0, 1) = l): 1
+    assert np.allclose(out, 1.75 + np.float32([0.01, 0.02, 0.03]), atol=1e-6)
+    empty = vl.light_points(state, mat, np.zeros((0, 3)), np.zeros((0, 3)))
+    assert empty.front.shape == (0, 3)
+
+
+# --- mesh geometry by hand ---------------------------------------------------------------
+
+# A unit square (z = 0, counter-clockwise, facing +Z) and a right triangle in the plane
+# x = 1 facing +X: (1,0,0) (1,1,0) (1,0,4), legs 1 and 4, area 2.
+SQUARE = mg.PolyMesh(
+    np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [1, 0, 4]], float),
+    np.array([0, 4]), np.array([4, 3]), np.array([0, 1, 2, 3, 1, 2, 4]))
+
+
+def test_mesh_corners_normals_areas_centres_by_hand():
+    assert SQUARE.corner_poly.tolist() == [0, 0, 0, 0, 1, 1, 1]
+    assert SQUARE.next_corner().tolist() == [1, 2, 3, 0, 5, 6, 4]
+    assert SQUARE.prev_corner().tolist() == [3, 0, 1, 2, 6, 4, 5]
+    assert mg.newell_vectors(SQUARE).tolist() == [[0, 0, 2], [4, 0, 0]]
+    assert mg.face_normals(SQUARE).tolist() == [[0, 0, 1], [1, 0, 0]]
+    assert mg.face_areas(SQUARE).tolist() == [1.0, 2.0]
+    assert np.allclose(mg.face_centers(SQUARE), [[0.5, 0.5, 0], [1, 1 / 3, 4 / 3]], atol=1e-15)
+    assert np.allclose(mg.corner_angles(SQUARE)[:4], math.pi / 2, atol=1e-15)
+    # the triangle: right angle at (1,0,0), atan(4) at (1,1,0), atan(1/4) at (1,0,4)
+    assert np.allclose(mg.corner_angles(SQUARE)[4:],
+                       [math.pi / 2, math.atan(4), math.atan(0.25)], atol=1e-12)
+    assert mg.last_corner(SQUARE).tolist() == [3, 6]
+
+
+def test_degenerate_faces_give_zero_not_nan():
+    mesh = mg.PolyMesh(np.array([[0, 0, 0], [1, 0, 0], [2, 0, 0], [5, 5, 5]], float),
+                       np.array([0]), np.array([3]), np.array([0, 1, 2]))
+    assert mg.face_normals(mesh).tolist() == [[0, 0, 0]]
+    twice = mg.PolyMesh(mesh.positions, np.array([0]), np.array([3]), np.array([0, 0, 1]))
+    angles = mg.corner_angles(twice)
+    assert angles[0] == 0.0 and angles[1] == 0.0 and np.isfinite(angles).all()
+    for method in ("AVERAGE", "AREA", "ANGLE"):
+        out = mg.vertex_normals(mesh, method)
+        assert out.tolist() == [[0, 0, 0]] * 4, method  # the unused vertex 3 too
+    with pytest.raises(ValueError, match="unknown vertex normal method 'X'"):
+        mg.vertex_normals(mesh, "X")
+
+
+def test_vertex_normals_on_the_square_and_triangle():
+    s = math.sqrt(0.5)
+    # vertex 1 is shared: +Z (square: area 1, angle 90) and +X (triangle: area 2, angle 90)
+    assert np.allclose(mg.vertex_normals(SQUARE, "AVERAGE")[1], [s, 0, s], atol=1e-15)
+    assert np.allclose(mg.vertex_normals(SQUARE, "AREA")[1], _unit([2, 0, 1]), atol=1e-15)
+    assert np.allclose(mg.vertex_normals(SQUARE, "ANGLE")[1], [s, 0, s], atol=1e-15)
+    # vertex 2: the square's 90 degrees, the triangle's atan(4)
+    want = _unit([math.atan(4), 0, math.pi / 2])
+    assert np.allclose(mg.vertex_normals(SQUARE, "ANGLE")[2], want, atol=1e-12)
+
+
+def test_transforms_and_flat_points_by_hand():
+    M = np.array([[2, 0, 0, 1], [0, 1, 0, 2], [0, 0, 1, 3], [0, 0, 0, 1]], float)
+    assert mg.transform_points(M, np.array([[1.0, 1.0, 1.0]])).tolist() == [[3.0, 3.0, 4.0]]
+    # the normal of the plane x + y = 0 under a stretch of x by 2: (1/2, 1, 0), unit
+    got = mg.transform_normals(M, np.array([[s, s, 0.0] for s in [math.sqrt(0.5)]]))
+    assert np.allclose(got, [_unit([0.5, 1, 0])], atol=1e-15)
+    corner_normals = np.arange(21, dtype=float).reshape(7, 3)
+    arrays = mg.MeshArrays("m", SQUARE, corner_normals * 2, np.zeros(2, int),
+                           np.zeros((0, 3), int), np.zeros(0, int), np.eye(4))
+    p, n = mg.flat_points(arrays, "CENTER", corner_normals)
+    assert np.allclose(p, mg.face_centers(SQUARE)) and n.tolist() == [[0, 0, 1], [1, 0, 0]]
+    p, n = mg.flat_points(arrays, "PROVOKING", corner_normals)
+    assert p.tolist() == [[0, 1, 0], [1, 0, 4]] and n.tolist() == [[9, 10, 11], [18, 19, 20]]
+    got = mg.corner_normals_by(arrays, "BLENDER")
+    assert np.allclose(got[1], _unit([6, 8, 10]), atol=1e-15)
+    got = mg.corner_normals_by(arrays, "AREA")
+    assert np.allclose(got, mg.vertex_normals(SQUARE, "AREA")[SQUARE.corner_vert])
+    assert np.allclose(got[1], _unit([2, 0, 1]), atol=1e-15)
+
+
+# --- the validator's messages ----------------------------------------------------------------
+
+def _raises(obj, message):
+    from classic_shading.addon.lighting import state as st
+
+    check = {Light: st.validate_light, Material: st.validate_material,
+             LightModel: st.validate_light_model, Camera: st.validate_camera}[type(obj)]
+    with pytest.raises(StateError) as info:
+        check(obj)
+    assert str(info.value) == message
+    return info.value
+
+
+CAM = ((1, 0, 0, 0), (0, 1, 0, 0), (0, 0, 1, 0), (0, 0, 0, 1))
+
+
+@pytest.mark.parametrize("kw,message", [
+    (dict(name=""), "<unnamed light>: name = '' must be a non-empty string"),
+    (dict(type="AREA"), "L: type = 'AREA' is not one of DIRECTIONAL, POINT, SPOT"),
+    (dict(ambient=(1, 1, 1)), "L: ambient = (1, 1, 1) has 3 components, not 4"),
+    (dict(diffuse=(0, 0, 2e30, 1)), "L: diffuse[2] = 2e+30 is beyond +-1e+30"),
+    (dict(specular=(0, 0, -2e30, 1)), "L: specular[2] = -2e+30 is beyond +-1e+30"),
+    (dict(specular=5), "L: specular = 5 is not a list of 4 numbers"),
+    (dict(position=(0, 0, float("nan"))), "L: position[2] = nan is not finite"),
+    (dict(position=(0, "x", 0)), "L: position[1] = 'x' is not a number"),
+    (dict(position=(0, [1], 0)), "L: position[1] = [1] is not a number"),
+    (dict(position=(0, None, 0)), "L: position[1] = None is not a number"),
+    (dict(position=(0, True, 0)), "L: position[1] = True is not a number"),
+    (dict(position=(0, 2e18, 0)),
+     "L: position[1] = 2e+18 is too far from the origin (more than 1e+18)"),
+    (dict(position=(0, -2e18, 0)),
+     "L: position[1] = -2e+18 is too far from the origin (more than 1e+18)"),
+    (dict(direction=(0, 0, 0)), "L: direction = (0, 0, 0) is not a usable direction (zero length)"),
+    (dict(spot_direction=(0.0, 0.0, 0.0)),
+     "L: spot_direction = (0.0, 0.0, 0.0) is not a usable direction (zero length)"),
+    (dict(direction=(1.5e308, 1.5e308, 0)),  # its length overflows
+     "L: direction = (1.5e+308, 1.5e+308, 0) is not a usable direction (zero length)"),
+    (dict(constant_attenuation=-1e-9),
+     "L: constant_attenuation = -1e-09 is negative (OpenGL requires >= 0)"),
+    (dict(linear_attenuation=-1), "L: linear_attenuation = -1 is negative (OpenGL requires >= 0)"),
+    (dict(quadratic_attenuation=-1),
+     "L: quadratic_attenuation = -1 is negative (OpenGL requires >= 0)"),
+    (dict(quadratic_attenuation=float("inf")), "L: quadratic_attenuation = inf is not finite"),
+    (dict(spot_cutoff=90.5), "L: spot_cutoff = 90.5 is outside 0..90 and not 180"),
+    (dict(spot_cutoff=-0.5), "L: spot_cutoff = -0.5 is outside 0..90 and not 180"),
+    (dict(spot_cutoff=179.0), "L: spot_cutoff = 179.0 is outside 0..90 and not 180"),
+    (dict(spot_cutoff="x"), "L: spot_cutoff = 'x' is not a number"),
+    (dict(spot_exponent=-1e-9), "L: spot_exponent = -1e-09 is negative"),
+    (dict(spot_exponent=float("nan")), "L: spot_exponent = nan is not finite"),
+    (dict(fixed_to="object"), "L: fixed_to = 'object' is not 'world' or 'camera'"),
+])
+def test_the_light_validator_names_the_light_key_and_value(kw, message):
+    e = _raises(Light(**{"name": "L", **kw}), message)
+    key = message.split(": ", 1)[1].split(" = ")[0]
+    assert e.owner == ("<unnamed light>" if kw.get("name") == "" else "L") and e.key == key
+
+
+@pytest.mark.parametrize("kw", [
+    dict(), dict(spot_cutoff=0.0), dict(spot_cutoff=90.0), dict(spot_cutoff=180.0),
+    dict(spot_exponent=0.0), dict(constant_attenuation=0.0, linear_attenuation=0.0),
+    dict(position=(1e18, -1e18, 0)), dict(diffuse=(1e30, -1e30, 0, 1)),
+    dict(diffuse=(1.0000000150474662e+30, 0, 0, 1)), dict(direction=(0, 0, -1e-30)),
+    dict(fixed_to="camera"), dict(type="DIRECTIONAL"), dict(type="SPOT"),
+])
+def test_the_light_validator_accepts_the_limits(kw):
+    from classic_shading.addon.lighting import state as st
+
+    st.validate_light(Light(**{"name": "L", **kw}))
+
+
+@pytest.mark.parametrize("kw,message", [
+    (dict(name=""), "<unnamed material>: name = '' must be a non-empty string"),
+    (dict(name=None), "<unnamed material>: name = None must be a non-empty string"),
+    (dict(emission=(0, 0, 0, float("inf"))), "M: emission[3] = inf is not finite"),
+    (dict(ambient=(0, 0, 0)), "M: ambient = (0, 0, 0) has 3 components, not 4"),
+    (dict(diffuse=(0, 3e30, 0, 1)), "M: diffuse[1] = 3e+30 is beyond +-1e+30"),
+    (dict(specular=(3e30, 0, 0, 1)), "M: specular[0] = 3e+30 is beyond +-1e+30"),
+    (dict(shininess=-1), "M: shininess = -1 is negative"),
+    (dict(shininess=float("nan")), "M: shininess = nan is not finite"),
+    (dict(specular_model="COOK"), "M: specular_model = 'COOK' is not PHONG or BLINN_PHONG"),
+    (dict(mode="wire"), "M: mode = 'wire' is not one of flat, gouraud, pixel"),
+    (dict(flat_rule="FIRST"), "M: flat_rule = 'FIRST' is not one of CENTER, PROVOKING"),
+    (dict(vertex_normals="NONE"),
+     "M: vertex_normals = 'NONE' is not one of BLENDER, AVERAGE, AREA, ANGLE"),
+])
+def test_the_material_validator_names_the_material_key_and_value(kw, message):
+    _raises(Material(**{"name": "M", **kw}), message)
+
+
+def test_the_material_validator_accepts_the_limits():
+    from classic_shading.addon.lighting import state as st
+
+    st.validate_material(Material("M", shininess=0.0, specular=(1e30, 0, 0, 1)))
+    st.validate_material(Material("M", shininess=1e7, mode="flat", flat_rule="PROVOKING",
+                                  vertex_normals="ANGLE", specular_model="PHONG"))
+
+
+def test_the_light_model_and_camera_validators():
+    _raises(LightModel(ambient=(0, 0, 0, 2e30)), "light model: ambient[3] = 2e+30 is beyond +-1e+30")
+    _raises(LightModel(color_control="BOTH"), "light model: color_control = 'BOTH' is unknown")
+    _raises(Camera("C", CAM[:3] + ((0, 0, 0),), (-1, 1, -1, 1)),
+            "C: matrix_world[3] = (0, 0, 0) has 3 components, not 4")
+    _raises(Camera("", CAM, (-1, 1, -1)), "<camera>: frame = (-1, 1, -1) has 3 components, not 4")
+    _raises(Camera("C", CAM, (1, 1, -1, 1)), "C: frame = (1, 1, -1, 1) is empty")
+    _raises(Camera("C", CAM, (-1, 1, 1, 1)), "C: frame = (-1, 1, 1, 1) is empty")
+    _raises(Camera("C", CAM, (-1, 1, -1, 1), resolution=(0, 4)),
+            "C: resolution = (0, 4) must be at least 1x1")
+    _raises(Camera("C", CAM, (-1, 1, -1, 1), resolution=(4, 0)),
+            "C: resolution = (4, 0) must be at least 1x1")
+    from classic_shading.addon.lighting import state as st
+
+    st.validate_camera(Camera("C", CAM, (-1, 1, -1, 1), resolution=(1, 1)))
+
+
+def test_the_state_validator_checks_every_part_and_chains():
+    good = LightingState([Light("A"), Light("B")], [Material("M")], LightModel(),
+                         Camera("C", CAM, (-1, 1, -1, 1)))
+    assert good.validate() is good
+    assert good.material("M") is good.materials[0]
+    with pytest.raises(KeyError):
+        good.material("N")
+    for broken, message in [
+        (LightingState([Light("A"), Light("A")]), "A: name = 'A' is used by two lights"),
+        (LightingState([Light("A", spot_exponent=-1)]), "A: spot_exponent = -1 is negative"),
+        (LightingState([], [Material("M", shininess=-1)]), "M: shininess = -1 is negative"),
+        (LightingState(light_model=LightModel(color_control="X")),
+         "light model: color_control = 'X' is unknown"),
+        (LightingState(camera=Camera("C", CAM, (1, -1, -1, 1))),
+         "C: frame = (1, -1, -1, 1) is empty"),
+    ]:
+        with pytest.raises(StateError) as info:
+            broken.validate()
+        assert str(info.value) == message
+    e = StateError("o", "k", 3, "is bad")
+    assert (e.owner, e.key, e.value, str(e)) == ("o", "k", 3, "o: k = 3 is bad")
+    assert isinstance(e, ValueError)
