@@ -38,22 +38,51 @@ PACKAGE = "classic_shading"
 
 # Where colour is computed (the exporters, metrics and signature are left to their tests).
 MODULES = ("equation", "backend", "block_backend", "vertex_lighting", "mesh_geometry",
-           "state", "reference")
+           "state")  # reference.py (the ray caster, 924 mutants): --modules ... reference
 # The fast tests: pure numpy, no bpy, no rendering (about 10 s together).
 TESTS = ("test_equation.py", "test_block_backend.py", "test_vertex_normals.py",
          "test_core_mutants.py")
 HELPERS = ("gl_spec.py", "core_reference.py")  # imported by the tests, not tests themselves
 
 # Survivors judged equivalent (no colour, error or result can tell them from the original),
-# by mutmut's name, with the reason; see the README's "Mutation testing".
+# each with the reason: a list of {"file", "function", "diff", "why"}, matched by function and
+# diff (not by mutmut's number, which moves when a function gains a line).
 EQUIVALENT_FILE = os.path.join(ROOT, "tests", "mutation_equivalent.json")
 
 
 def _load_equivalent():
     if not os.path.isfile(EQUIVALENT_FILE):
-        return {}
+        return []
     with open(EQUIVALENT_FILE, encoding="utf-8") as f:
         return json.load(f)
+
+
+def _key(mutant):
+    """(file, function, diff): what identifies a mutant across runs."""
+    where, text = diff_of(mutant)
+    return where.split(":")[0], mutant.rpartition(".")[2].rpartition("__mutmut_")[0], text
+
+
+def _why(mutant, equivalent):
+    file, function, text = _key(mutant)
+    for e in equivalent:
+        if (e["file"], e["function"], e["diff"]) == (file, function, text):
+            return e["why"]
+    return None
+
+
+# The workspace's only conftest (tests/conftest.py, which loads bpy's way, is not copied):
+# a mutant is tested with -x, so the tests that kill soonest go first.
+ORDER_CONFTEST = '''"""Mutation testing's order: this core's hand-derived tests, then its random comparisons
+(a fixture of cases made once per process), then the other files."""
+
+
+def pytest_collection_modifyitems(items):
+    def key(item):
+        own = item.fspath.basename == "test_core_mutants.py"
+        return (not own, "cases" in getattr(item, "fixturenames", ()))
+    items.sort(key=key)
+'''
 
 
 def build_workspace(modules, tests):
@@ -74,6 +103,8 @@ def build_workspace(modules, tests):
         src = os.path.join(ROOT, "tests", name)
         if os.path.isfile(src):
             shutil.copy2(src, os.path.join(WORK, "tests", name))
+    with open(os.path.join(WORK, "tests", "conftest.py"), "w", encoding="utf-8") as f:
+        f.write(ORDER_CONFTEST)
     only = "\n    ".join(f"{PACKAGE}/addon/lighting/{m}.py" for m in modules)
     with open(os.path.join(WORK, "setup.cfg"), "w", encoding="utf-8") as f:
         f.write(f"""[mutmut]
@@ -172,12 +203,12 @@ def report(verdicts, seconds, equivalent):
              "|" + "|".join("-" * (w + 2) for w in widths) + "|"]
     table += ["| " + " | ".join(v.ljust(w) for v, w in zip(r, widths)) + " |" for r in rows]
     survivors = sorted(n for n, v in verdicts.items() if v != "killed")
-    unexplained = [n for n in survivors if n not in equivalent]
+    unexplained = [n for n in survivors if _why(n, equivalent) is None]
     md = ["# Mutation testing of addon/lighting/", "",
           f"mutmut, {len(verdicts)} mutants, {seconds:.0f} s.", ""] + table + [""]
     md += ["## Not killed", ""]
     for name in survivors:
-        why = equivalent.get(name, "NOT EXPLAINED")
+        why = _why(name, equivalent) or "NOT EXPLAINED"
         where, text = diff_of(name)
         md += [f"### {where} {name.rpartition('.')[2]} ({verdicts[name]})", "", why, "",
                "```diff", text, "```", ""]
@@ -205,29 +236,49 @@ def main(argv=None):
                         help="test files of tests/ to run (default: %(default)s)")
     parser.add_argument("--report-only", action="store_true",
                         help="summarize the last run again without running")
+    parser.add_argument("--again", action="store_true",
+                        help="keep the last run's mutants and verdicts; copy the tests anew "
+                             "and test again only the mutants that were not killed")
+    parser.add_argument("--progress", action="store_true", help="show mutmut's own output")
     args = parser.parse_args(argv)
     try:
         import mutmut  # noqa: F401
     except ImportError:
         raise SystemExit("scripts/mutation.py: error: mutmut is missing; "
                          "pip install -r requirements-mutation.txt (in a venv without bpy)")
-    seconds = 0.0
-    if not args.report_only:
-        for m in args.modules:
-            if not os.path.isfile(os.path.join(ROOT, "addon", "lighting", m + ".py")):
-                raise SystemExit(f"scripts/mutation.py: error: no module addon/lighting/{m}.py")
-        build_workspace(args.modules, args.tests)
+    seconds_file = os.path.join(OUT, "seconds")
+    if args.report_only:
+        with open(seconds_file) as f:
+            seconds = float(f.read())
+    else:
+        names = []
+        if args.again:
+            if not os.path.isdir(os.path.join(WORK, "mutants")):
+                raise SystemExit("scripts/mutation.py: error: --again needs a run first")
+            names = sorted(n for n, v in results().items() if v != "killed")
+            for name in tuple(args.tests) + HELPERS:
+                for where in ("tests", os.path.join("mutants", "tests")):
+                    src = os.path.join(ROOT, "tests", name)
+                    if os.path.isfile(src):
+                        shutil.copy2(src, os.path.join(WORK, where, name))
+            with open(seconds_file) as f:
+                before = float(f.read())
+        else:
+            for m in args.modules:
+                if not os.path.isfile(os.path.join(ROOT, "addon", "lighting", m + ".py")):
+                    raise SystemExit(f"scripts/mutation.py: error: no module "
+                                     f"addon/lighting/{m}.py")
+            build_workspace(args.modules, args.tests)
+            before = 0.0
         start = time.monotonic()
         run = subprocess.run([sys.executable, "-m", "mutmut", "run", "--max-children",
-                              str(args.jobs)], cwd=WORK, stdout=subprocess.DEVNULL)
-        seconds = time.monotonic() - start
+                              str(args.jobs)] + names, cwd=WORK,
+                             stdout=None if args.progress else subprocess.DEVNULL)
+        seconds = before + time.monotonic() - start
         if run.returncode != 0:
             raise SystemExit(f"scripts/mutation.py: error: mutmut run exited {run.returncode}")
-        with open(os.path.join(OUT, "seconds"), "w") as f:
+        with open(seconds_file, "w") as f:
             f.write(f"{seconds}\n")
-    else:
-        with open(os.path.join(OUT, "seconds")) as f:
-            seconds = float(f.read())
     unexplained = report(results(), seconds, _load_equivalent())
     return 1 if unexplained else 0
 

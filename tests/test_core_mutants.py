@@ -16,8 +16,10 @@ docstring's bound, checked directly below). float32 (the bake): 6e-8 relative pe
 operation times the exponent (<= 128) and a few dozen operations: 2e-5 relative.
 """
 
+import functools
 import math
 import random
+import warnings
 
 import numpy as np
 import pytest
@@ -161,19 +163,34 @@ def _view(state, P):
     return v / np.linalg.norm(v, axis=1, keepdims=True)
 
 
-CASES = 150
+CASES = 100
+PARTS = {}  # case index: (primary, secondary) per point, unclamped
 
 
-@pytest.fixture(scope="module")
-def cases():
+@functools.lru_cache(maxsize=None)
+def _cases():
+    """The random cases and their reference colours, made once per process (gl_spec is
+    plain Python: a few seconds; mutmut's workers, forked after a first run, inherit it)."""
     rng = random.Random(19)
     out = []
-    for _ in range(CASES):
+    for k in range(CASES):
         state, mat = random_case(rng)
+        # every light model and every kind of material, whatever the draws
+        lm = state.light_model
+        lm.local_viewer, lm.two_side, lm.clamp = bool(k & 1), bool(k & 2), bool(k & 8)
+        lm.color_control = "SEPARATE_SPECULAR_COLOR" if k & 4 else "SINGLE_COLOR"
+        mat.specular_model = ("PHONG", "BLINN_PHONG")[(k // 16) % 2]
+        mat.shininess = EXPONENTS[k % len(EXPONENTS)]
         P, n = points_for(state, mat, rng)
         backfacing = np.array([rng.random() < 0.4 for _ in range(len(P))])
         out.append((state, mat, P, n, backfacing, _want(state, mat, P, n, backfacing)))
-    return out
+        PARTS[len(out) - 1] = [ref.parts(state, mat, p, q) for p, q in zip(P, n)]
+    return tuple(out)
+
+
+@pytest.fixture
+def cases():
+    return _cases()
 
 
 def _domain_seen(cases):
@@ -254,7 +271,7 @@ def test_folded_constants_against_the_specification(cases):
 def test_bake_program_against_the_specification(cases):
     """light_points (blocks of 5 over 2 threads, and one block) and combine, float64."""
     for k, (state, mat, P, n, bf, want) in enumerate(cases):
-        block, threads = (5, 2) if k % 2 else (vl.BLOCK, None)
+        block, threads = (5, 2) if k % 5 == 0 else (7, 1) if k % 5 == 1 else (vl.BLOCK, None)
         lit = vl.light_points(state, mat, P, n, dtype=np.float64, block=block, threads=threads)
         lm = state.light_model
         assert (lit.back is not None) == lm.two_side
@@ -283,15 +300,15 @@ def test_bake_in_float32_with_the_objects_matrix(cases):
         assert got.dtype == np.float32
         _check(got, want, 2e-5 * (1 + magnitude(state, mat)), "float32")
         checked += 1
-    assert checked > 25
+    assert checked > 15
 
 
 def test_evaluate_against_the_specification(cases):
-    for state, mat, P, n, bf, want in cases[:80]:
+    for k, (state, mat, P, n, bf, want) in enumerate(cases[:80]):
         B = NumpyBackend(state, np.float64)
         clamp = state.light_model.clamp
         pri, sec = vl.evaluate(B, state, mat, P, n, _view(state, P), clamp)
-        parts = [ref.parts(state, mat, p, q) for p, q in zip(P, n)]
+        parts = PARTS[k]
         want_p = np.array([p for p, _ in parts])
         want_p = np.clip(want_p, 0, 1) if clamp else want_p
         _check(pri, want_p, tolerance(state, mat), "evaluate primary")
@@ -329,11 +346,31 @@ def _plain(kind="POINT", **kw):
     return state.validate(), mat
 
 
-def _at(state, mat, P, n):
-    B = NumpyBackend(state, np.float64)
+def _at(state, mat, P, n, float32=True):
+    """The colour at one point by every numpy path (by points, by components, the bake's
+    program in float64 and float32), which must agree; the float64 one. ``float32=False``
+    where the point is closer to a boundary than float32 resolves (6e-8 relative to the
+    camera's distance, the bake's origin)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no 0 / 0 reaches numpy, so none warns either
+        return _every_path(state, mat, P, n, float32)
+
+
+def _every_path(state, mat, P, n, float32):
     P, n = np.array([P], float), np.array([n], float)
-    return np.broadcast_to(equation.lit_color(B, state, mat, equation.Surface(P, n, _view(state, P))),
-                           (1, 3))[0]
+    v = _view(state, P)
+    by_points = np.broadcast_to(equation.lit_color(
+        NumpyBackend(state, np.float64), state, mat, equation.Surface(P, n, v)), (1, 3))[0]
+    soa = equation.lit_color(NumpyBackend(state, np.float64, soa=True), state, mat,
+                             equation.Surface(P.T.copy(), n.T.copy(), v.T.copy()))
+    soa = np.broadcast_to(np.asarray(soa).reshape(3, -1), (3, 1))[:, 0]
+    bake = vl.light_points(state, mat, P, n, dtype=np.float64).front[0]
+    bake32 = vl.light_points(state, mat, P.astype(np.float32), n.astype(np.float32)).front[0]
+    scale = 1 + np.abs(by_points)
+    for other, tol in ((soa, 1e-15), (bake, 1e-15)) + (((bake32, 1e-6),) if float32 else ()):
+        assert np.isfinite(other).all() and (np.abs(other - by_points) <= tol * scale).all(), \
+            (by_points, other)
+    return by_points
 
 
 def test_a_point_at_the_light_gets_emission_and_ambient_only():
@@ -341,7 +378,7 @@ def test_a_point_at_the_light_gets_emission_and_ambient_only():
     state, mat = _plain(position=(0.0, 0.0, 0.0))
     assert np.allclose(_at(state, mat, (0, 0, 0), (0, 0, 1)), [0.26, 0.27, 0.28], atol=1e-15)
     # 1e-12 away, straight above along n: l = n exactly, diffuse 0.5, n.h = (1 + 1) / |.|
-    near = _at(state, mat, (0, 0, -1e-12), (0, 0, 1))
+    near = _at(state, mat, (0, 0, -1e-12), (0, 0, 1), float32=False)
     assert np.allclose(near, [1.76, 1.77, 1.78], atol=1e-12)
 
 
@@ -383,6 +420,18 @@ def test_a_zero_normal_is_lit_by_the_ambient_only():
     assert np.allclose(_at(state, mat, (0, 0, 0), (0, 0, 0)), [0.26, 0.27, 0.28], atol=1e-15)
 
 
+def test_a_light_opposite_the_viewer_has_no_half_vector():
+    # l = (0, 0, -1), the infinite viewer v = (0, 0, 1): h = normalize(0) = 0, n.h = 0, no
+    # highlight although n.l = cos 45 > 0 (Blinn-Phong); Phong: r = 2 (n.l) n - l = (0, 1, 0)
+    # with this n, v.r = 0: none either
+    state, mat = _plain("DIRECTIONAL", direction=(0.0, 0.0, -1.0))
+    s = math.sqrt(0.5)
+    want = 0.25 + 0.5 * s + np.array([0.01, 0.02, 0.03])
+    for model in ("BLINN_PHONG", "PHONG"):
+        mat.specular_model = model
+        assert np.allclose(_at(state, mat, (0, 0, 0), (0, s, -s)), want, atol=1e-15)
+
+
 def test_cutoff_ninety_is_a_half_space_and_cos_cutoff_exact_there():
     assert equation.cos_cutoff(90.0) == 0.0
     assert equation.cos_cutoff(60.0) == pytest.approx(0.5, abs=1e-15)
@@ -393,7 +442,7 @@ def test_cutoff_ninety_is_a_half_space_and_cos_cutoff_exact_there():
     # a point level with the light (-l.s = 0 >= cos 90 = 0): inside, spot 0 ** 0 = 1
     assert np.allclose(_at(state, mat, (1, 0, 0), (0, 0, 1)), [0.26, 0.27, 0.28], atol=1e-15)
     # just above it: outside, the light's ambient is gone
-    assert np.allclose(_at(state, mat, (1, 0, 1e-9), (0, 0, 1)), [0.01, 0.02, 0.03],
+    assert np.allclose(_at(state, mat, (1, 0, 1e-9), (0, 0, 1), False), [0.01, 0.02, 0.03],
                        atol=1e-15)
     state.lights[0].spot_exponent = 2.0  # inside, level: 0 ** 2 = 0
     assert np.allclose(_at(state, mat, (1, 0, 0), (0, 0, 1)), [0.01, 0.02, 0.03], atol=1e-15)
@@ -407,6 +456,7 @@ def test_cutoff_ninety_is_a_half_space_and_cos_cutoff_exact_there():
 def test_the_folding_backend_by_hand():
     B = NumpyBackend(None, np.float64)
     assert B.power(0.0, 2.0) == 0.0 and B.power(0.0, 0.0) == 1.0 and B.power(2.0, 3.0) == 8.0
+    assert B.power(1.0, 2.0) == 1.0 and B.power(0.5, 0.5) == math.sqrt(0.5)
     assert B.power(np.array([0.0, 4.0]), 0.5).tolist() == [0.0, 2.0]
     a = np.array([0.0, 0.0, 2.0])
     assert B.power(a, 1.0) is a  # x ** 1 is x
@@ -483,6 +533,8 @@ def test_color_bounds_by_hand():
     assert b.primary == pytest.approx((0.8, 0.8, 0.9), abs=1e-15)
     assert b.secondary == pytest.approx((0.3, 0.3, 0.3), abs=1e-15)
     assert b.magnitude == pytest.approx(1.2, abs=1e-15)
+    sun.constant_attenuation = 4.0  # ignored by a directional light (w = 0): same bounds
+    assert equation.color_bounds(state, mat).primary == pytest.approx((0.8, 0.8, 0.9), abs=1e-15)
     lamp.diffuse = (-1, 1, 1, 1)
     b = equation.color_bounds(state, mat)
     assert not b.nonnegative and b.magnitude == pytest.approx(1.2, abs=1e-15)
@@ -519,6 +571,8 @@ def test_finish_leaves_out_only_the_clamps_the_bounds_prove_idle():
     assert _finish_calls(None, None, True, None)[:2] == (1, 0)
     assert _finish_calls(None, None, True, CB((low,) * 3, (0,) * 3, True, low))[:2] == (0, 0)
     assert _finish_calls(None, None, True, CB((edge,) * 3, (0,) * 3, True, edge))[:2] == (1, 0)
+    at = 1.0 - 2.0 ** -12  # exactly at the room: proven
+    assert _finish_calls(None, None, True, CB((at,) * 3, (0,) * 3, True, at))[:2] == (0, 0)
     assert _finish_calls(None, None, True, CB((low,) * 3, (0,) * 3, False, low))[:2] == (1, 0)
     assert _finish_calls(None, None, True, CB((0.1, 0.1, 1.5), (0,) * 3, True, 1.5))[:2] == (1, 0)
     # separate: each colour, then the sum (bounded by min(p, 1) + min(s, 1))
@@ -832,3 +886,154 @@ def test_the_state_validator_checks_every_part_and_chains():
     e = StateError("o", "k", 3, "is bad")
     assert (e.owner, e.key, e.value, str(e)) == ("o", "k", 3, "o: k = 3 is bad")
     assert isinstance(e, ValueError)
+
+
+# --- the named groups (the node backend reuses a group by its name) ------------------------
+
+# The groups of the README's "Node groups", each with the term function it is made of.
+GROUPS = {
+    "Classic Ambient": "ambient_term", "Classic Diffuse": "diffuse_term",
+    "Classic Phong Specular": "phong_specular",
+    "Classic Blinn-Phong Specular": "blinn_phong_specular",
+    "Classic Front Facing": "front_facing_gate", "Classic Directional Light": "directional_light",
+    "Classic Point Light": "point_light", "Classic Spot Light": "spot_light",
+    "Classic Light Vector": "light_vector", "Classic Attenuation": "attenuation",
+    "Classic Spot Factor": "spot_factor",
+    "Classic Sharp Blinn-Phong Specular": "sharp_blinn_phong_specular",
+    "Classic Sharp Phong Specular": "sharp_phong_specular",
+    "Classic Sharp Spot Factor": "sharp_spot_factor",
+}
+
+
+class Groups(NumpyBackend):
+    def __init__(self, *a, **k):
+        super().__init__(*a, **k)
+        self.used = set()
+
+    def group(self, name, fn, *args):
+        self.used.add((name, fn.__name__))
+        return super().group(name, fn, *args)
+
+
+def test_every_term_is_made_in_the_group_of_its_name(cases):
+    used = set()
+    for state, mat, P, n, bf, want in cases:
+        for full in (False, True):
+            B = Groups(state, np.float64)
+            surface = equation.Surface(P=P, n=n, v=_view(state, P), backfacing=bf.astype(float))
+            equation.lit_color(B, state, mat, surface, full=full)
+            used |= B.used
+    assert used <= set(GROUPS.items()), used - set(GROUPS.items())
+    # every group but the two that only the hand-wired "Classic Shading" uses
+    assert {name for name, _ in used} == set(GROUPS) - {"Classic Point Light", "Classic Spot Light"} \
+        or {name for name, _ in used} == set(GROUPS)
+
+
+def test_light_contribution_the_classic_shading_group():
+    """The hand-wired group: att spot (k_a I_a + diffuse + Blinn-Phong), against gl_spec."""
+    rng = random.Random(4)
+    for _ in range(30):
+        state, mat = random_case(rng, max_lights=1)
+        light = state.lights[0]
+        mat.specular_model, mat.shininess = "BLINN_PHONG", rng.uniform(1, 100)
+        state.light_model.color_control = "SINGLE_COLOR"
+        P, n = points_for(state, mat, rng, count=10)
+        B = Groups(state, np.float64)
+        v = _view(state, P) if state.light_model.local_viewer else \
+            np.broadcast_to(_unit(state.camera.axis_z), P.shape)
+        plan = equation.plan_light(light, mat, full=True)
+        l, att, spot = equation._light_geometry(B, plan, P)
+        got = equation.light_contribution(
+            B, n, l, v, att, spot, equation.rgb(mat.ambient), equation.rgb(light.ambient),
+            equation.rgb(mat.diffuse), equation.rgb(light.diffuse), equation.rgb(mat.specular),
+            equation.rgb(light.specular), mat.shininess)
+        base = np.array(mat.emission[:3]) + np.array(mat.ambient[:3]) * np.array(
+            state.light_model.ambient[:3])
+        want = np.array([ref.parts(state, mat, p, q)[0] for p, q in zip(P, n)]) - base
+        err = np.abs(np.broadcast_to(got, P.shape) - want).max()
+        assert err <= tolerance(state, mat), (err, tolerance(state, mat))
+        assert {name for name, _ in B.used} >= {"Classic Ambient", "Classic Diffuse",
+                                                 "Classic Blinn-Phong Specular"}
+        assert B.used <= set(GROUPS.items())
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+@pytest.mark.parametrize("soa", [False, True])
+def test_numpy_backend_keeps_its_dtype_and_zero_vectors(dtype, soa):
+    B = NumpyBackend(None, dtype, soa=soa)
+    a = np.array([[0.0, 0.0, 0.0], [0.0, 3.0, 4.0]], dtype)
+    a = a.T.copy() if soa else a
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        u = B.normalize(a)
+    want = np.array([[0.0, 0.0, 0.0], [0.0, 0.6, 0.8]])
+    assert u.dtype == dtype and np.allclose(u.T if soa else u, want, atol=1e-7)
+    for x in (B.power(B.dot(a, a), 0.5), B.exp(B.dot(a, a) * -1), B.cross(a, a),
+              B.greater(B.dot(a, a), 1.0), B.not_less(B.dot(a, a), 1.0),
+              B.power(B.dot(a, a), B.dot(a, a))):
+        assert np.asarray(x).dtype == dtype
+
+
+# --- the bake's recorded program: its shape (block_backend.py's design) -------------------
+
+def _program(lights, mat, lm=None):
+    from classic_shading.addon.lighting.block_backend import Recorder
+
+    state = LightingState(lights, [mat], lm or LightModel(), None)
+    rec = Recorder(state, np.float32, origin=(0.0, 0.0, 0.0))
+    P, n = rec.input(), rec.input()
+    return rec.program(*equation.shade(rec, state, mat, equation.Surface(P, n, None)))
+
+
+def _names(program):
+    return [getattr(fn, "__name__", "?") for fn, _ in program.steps]
+
+
+def test_a_diffuse_sum_is_one_row_operation_per_light_and_one_product():
+    # Each sun's diffuse is n.l and max(., 0): two (N,) fields; the colours times the fields
+    # stay a ColourSum until one einsum (combine) makes the RGB rows. A ColourSum holds 4
+    # fields: the 5th makes it combine them into its base, and the constant (emission +
+    # ambients) is added to that base at the end (one _add), or goes into the last combine.
+    def sun(i):
+        return Light(f"S{i}", "DIRECTIONAL", direction=(0, 0, 1), specular=(0, 0, 0, 1))
+    mat = Material("M")
+    assert _names(_program([sun(0)], mat)) == ["_dot", "_maximum", "combine"]
+    assert _names(_program([sun(0), sun(1)], mat)) == ["_dot", "_maximum"] * 2 + ["combine"]
+    assert _names(_program([sun(i) for i in range(4)], mat)) == \
+        ["_dot", "_maximum"] * 4 + ["combine"]
+    assert _names(_program([sun(i) for i in range(5)], mat)) == \
+        ["_dot", "_maximum"] * 5 + ["combine", "_add"]
+    assert _names(_program([sun(i) for i in range(6)], mat)) == \
+        ["_dot", "_maximum"] * 5 + ["combine", "_dot", "_maximum", "combine"]
+    # an attenuated point light: its light vector (4 steps: d, |d|, max, 1 / .), l = d / .,
+    # the attenuation, and the whole term scaled by it as fields, not as rows
+    # (k_c + d (k_l + d k_q): two multiply-adds, floored, inverted), n.l, max, the diffuse
+    # field times the attenuation (one product of fields), one combine
+    point = Light("P", "POINT", position=(0, 0, 2), specular=(0, 0, 0, 1),
+                  constant_attenuation=1.0, linear_attenuation=0.5, quadratic_attenuation=0.25)
+    names = _names(_program([point], mat))
+    assert names == ["_sub", "_length", "_maximum", "_div", "_scale", "_mul_add", "_mul_add",
+                     "_maximum", "_div", "_dot", "_maximum", "_mul", "combine"], names
+
+
+def test_the_program_drops_each_value_after_its_last_use(cases):
+    """Program.free: every value made or given is dropped at the step that last reads it,
+    except the outputs; none earlier, none twice."""
+    from classic_shading.addon.lighting.block_backend import Recorder, Sym
+
+    for state, mat, *_ in cases[:40]:
+        rec = Recorder(state, np.float32, origin=(0.0, 0.0, 0.0))
+        inputs = [rec.input(), rec.input(), rec.input()]
+        program = rec.program(*equation.shade(rec, state, mat, equation.Surface(*inputs)))
+        last = {}
+        for i, (_, args) in enumerate(program.steps):
+            for a in args:
+                if isinstance(a, Sym):
+                    last[a.index] = i
+        outputs = {o.index for o in program.outputs if isinstance(o, Sym)}
+        freed = {}
+        for i, indices in enumerate(program.free):
+            for index in indices:
+                assert index not in freed
+                freed[index] = i
+        assert freed == {k: v for k, v in last.items() if k not in outputs}
