@@ -388,8 +388,22 @@ def test_a_zero_attenuation_is_floored_and_the_colour_kept_inside_the_limit():
     state, mat = _plain(constant_attenuation=0.0, position=(0.0, 0.0, 1.0))
     c = _at(state, mat, (0, 0, 0), (1, 0, 0))  # n.l = 0: the ambient only
     assert np.allclose(c, 0.25e30 + np.array([0.01, 0.02, 0.03]), rtol=1e-12)
-    state.lights[0].ambient = (2e7, 2e7, 2e7, 1)
-    assert np.allclose(_at(state, mat, (0, 0, 0), (1, 0, 0)), 1e37, rtol=1e-12)
+    state.lights[0].ambient = (2e7, -2e7, 2e7, 1)
+    assert np.allclose(_at(state, mat, (0, 0, 0), (1, 0, 0)), [1e37, -1e37, 1e37], rtol=1e-12)
+    P, n = np.zeros((1, 3)), np.array([[1.0, 0.0, 0.0]])
+    for dtype in (np.float64, np.float32):
+        pri, sec = vl.evaluate(NumpyBackend(state, dtype), state, mat, P, n, _view(state, P),
+                               False)
+        assert sec is None and pri.dtype == dtype
+        assert np.allclose(pri, [[1e37, -1e37, 1e37]], rtol=1e-6)
+        pri, _ = vl.evaluate(NumpyBackend(state, dtype), state, mat, P, n, _view(state, P),
+                             True)
+        assert pri.tolist() == [[1.0, 0.0, 1.0]]
+    # a colour that folds to a constant (no light reaches the material) keeps the dtype
+    state.lights = []
+    pri, _ = vl.evaluate(NumpyBackend(state, np.float32), state, mat, P, n, _view(state, P),
+                         False)
+    assert pri.dtype == np.float32 and pri.shape == (1, 3)
 
 
 def test_huge_coefficients_are_folded_inside_the_limit():
@@ -427,6 +441,21 @@ def test_a_light_opposite_the_viewer_has_no_half_vector():
     state, mat = _plain("DIRECTIONAL", direction=(0.0, 0.0, -1.0))
     s = math.sqrt(0.5)
     want = 0.25 + 0.5 * s + np.array([0.01, 0.02, 0.03])
+    for model in ("BLINN_PHONG", "PHONG"):
+        mat.specular_model = model
+        assert np.allclose(_at(state, mat, (0, 0, 0), (0, s, -s)), want, atol=1e-15)
+
+
+def test_a_point_light_opposite_the_local_viewer_has_no_half_vector():
+    # the same in every path, with l and v fields (not folded): the bake's normalize of 0
+    state, mat = _plain("POINT", position=(0.0, 0.0, -5.0))
+    state.light_model.local_viewer = True
+    s = math.sqrt(0.5)
+    want = 0.25 + 0.5 * s + np.array([0.01, 0.02, 0.03])
+    for model in ("BLINN_PHONG", "PHONG"):
+        mat.specular_model = model
+        assert np.allclose(_at(state, mat, (0, 0, 0), (0, s, -s)), want, atol=1e-15)
+    mat.shininess = 500.0  # the sharp lobes' gates
     for model in ("BLINN_PHONG", "PHONG"):
         mat.specular_model = model
         assert np.allclose(_at(state, mat, (0, 0, 0), (0, s, -s)), want, atol=1e-15)
@@ -581,12 +610,15 @@ def test_finish_leaves_out_only_the_clamps_the_bounds_prove_idle():
     assert _finish_calls(None, 1, True, CB((0.5,) * 3, (0.6,) * 3, True, 1.1))[:2] == (1, 0)
     assert _finish_calls(None, 1, True, CB((2.0,) * 3, (0.25,) * 3, True, 2.25))[:2] == (2, 0)
     assert _finish_calls(None, 1, True, CB((0.5,) * 3, (2.0,) * 3, True, 2.5))[:2] == (2, 0)
+    assert _finish_calls(None, 1, True, CB((0.25,) * 3, (1.5,) * 3, True, 1.75))[:2] == (2, 0)
     clamps, _, out = _finish_calls(None, 1, True, CB((0.5,) * 3, (0.25,) * 3, True, 0.75))
     assert out.tolist() == [[0.75, 0.75, 0.75]]
     # HDR: the limit, unless the magnitude is proven inside it
     assert _finish_calls(None, None, False, None)[:2] == (0, 1)
     assert _finish_calls(None, 1, False, CB((1e30,) * 3, (0,) * 3, True, 1e30))[:2] == (0, 0)
     assert _finish_calls(None, 1, False, CB((1e37,) * 3, (0,) * 3, True, 1e37))[:2] == (0, 1)
+    at = 1e37 * (1.0 - 2.0 ** -12)
+    assert _finish_calls(None, 1, False, CB((at,) * 3, (0,) * 3, True, at))[:2] == (0, 0)
     assert _finish_calls(None, 1, False, None)[2].tolist() == [[0.75, 0.75, 0.75]]
 
 
@@ -645,8 +677,9 @@ def test_light_flags_by_hand():
 
 def test_view_vectors_and_origin_by_hand():
     state, _ = _plain()  # camera at (0, 0, 5)
-    v = vl.view_vectors(state, np.array([[0.0, 0.0, 1.0], [0.0, 0.0, 5.0], [3.0, 0.0, 1.0]]))
-    assert v.tolist() == [[0.0, 0.0, 1.0], [0.0, 0.0, 0.0], [-0.6, 0.0, 0.8]]
+    v = vl.view_vectors(state, np.array([[0.0, 0.0, 1.0], [0.0, 0.0, 5.0], [3.0, 0.0, 1.0],
+                                         [0.0, 0.0, 4.5]]))
+    assert v.tolist() == [[0.0, 0.0, 1.0], [0.0, 0.0, 0.0], [-0.6, 0.0, 0.8], [0.0, 0.0, 1.0]]
     assert vl.origin_of(state, np.zeros((2, 3))).tolist() == [0.0, 0.0, 5.0]
     state.camera = None
     assert vl.origin_of(state, np.array([[0.0, 2.0, 4.0], [2.0, 0.0, 0.0]])).tolist() == \
@@ -664,6 +697,8 @@ def test_combine_by_hand():
     assert vl.combine(c, bf).tolist() == [[1.0, 1.0, 1.0], [0.5, 0.5, 0.5]]
     assert vl.combine(c, bf, clamp=False).tolist() == [[1.25, 1.25, 1.25], [0.5, 0.5, 0.5]]
     assert vl.combine(c).tolist() == [[1.0, 1.0, 1.0], [0.25, 0.25, 0.25]]
+    c = vl.PointColors(front, back, -spec, bspec)  # HDR colours given, clamped when asked
+    assert vl.combine(c, bf).tolist() == [[0.0, 0.0, 0.0], [0.5, 0.5, 0.5]]
     assert vl.combine(vl.PointColors(front * 3, back), bf).tolist() == \
         [[1.5, 1.5, 1.5], [0.0, 0.0, 0.0]]  # one colour: stored clamped already, not again
 
@@ -869,7 +904,7 @@ def test_the_state_validator_checks_every_part_and_chains():
                          Camera("C", CAM, (-1, 1, -1, 1)))
     assert good.validate() is good
     assert good.material("M") is good.materials[0]
-    with pytest.raises(KeyError):
+    with pytest.raises(KeyError, match="'N'"):
         good.material("N")
     for broken, message in [
         (LightingState([Light("A"), Light("A")]), "A: name = 'A' is used by two lights"),
@@ -961,12 +996,14 @@ def test_light_contribution_the_classic_shading_group():
 @pytest.mark.parametrize("soa", [False, True])
 def test_numpy_backend_keeps_its_dtype_and_zero_vectors(dtype, soa):
     B = NumpyBackend(None, dtype, soa=soa)
-    a = np.array([[0.0, 0.0, 0.0], [0.0, 3.0, 4.0]], dtype)
+    # a vector whose squared length underflows to 0 is "no direction", like 0
+    tiny = 1e-200 if dtype == np.float64 else 1e-30
+    a = np.array([[0.0, 0.0, 0.0], [0.0, 3.0, 4.0], [tiny, 0.0, 0.0]], dtype)
     a = a.T.copy() if soa else a
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         u = B.normalize(a)
-    want = np.array([[0.0, 0.0, 0.0], [0.0, 0.6, 0.8]])
+    want = np.array([[0.0, 0.0, 0.0], [0.0, 0.6, 0.8], [0.0, 0.0, 0.0]])
     assert u.dtype == dtype and np.allclose(u.T if soa else u, want, atol=1e-7)
     for x in (B.power(B.dot(a, a), 0.5), B.exp(B.dot(a, a) * -1), B.cross(a, a),
               B.greater(B.dot(a, a), 1.0), B.not_less(B.dot(a, a), 1.0),
@@ -1037,3 +1074,94 @@ def test_the_program_drops_each_value_after_its_last_use(cases):
                 assert index not in freed
                 freed[index] = i
         assert freed == {k: v for k, v in last.items() if k not in outputs}
+
+
+
+def test_newell_is_the_cross_product_for_any_triangle_and_twice_the_area_for_any_polygon():
+    rng = np.random.default_rng(5)
+    tri = rng.normal(size=(20, 3, 3))
+    mesh = mg.PolyMesh(tri.reshape(-1, 3), np.arange(0, 60, 3), np.full(20, 3), np.arange(60))
+    cross = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    assert np.allclose(mg.newell_vectors(mesh), cross, atol=1e-12)
+    assert np.allclose(mg.face_areas(mesh), 0.5 * np.linalg.norm(cross, axis=1), atol=1e-12)
+    assert np.allclose(mg.face_normals(mesh), cross / np.linalg.norm(cross, axis=1)[:, None],
+                       atol=1e-12)
+    assert np.allclose(mg.face_centers(mesh), tri.mean(axis=1), atol=1e-15)
+    # a planar pentagon in a turned plane: Newell = 2 area n (area by the shoelace formula)
+    R = _rotation(random.Random(2))
+    xy = np.array([[0, 0], [3, 0], [4, 2], [1, 3], [-1, 1]], float)
+    area = 0.5 * sum(xy[i, 0] * xy[(i + 1) % 5, 1] - xy[(i + 1) % 5, 0] * xy[i, 1]
+                     for i in range(5))
+    pts = np.c_[xy, np.zeros(5)] @ R.T + [1.0, -2.0, 0.5]
+    pent = mg.PolyMesh(pts, np.array([0]), np.array([5]), np.arange(5))
+    assert np.allclose(mg.newell_vectors(pent), [2 * area * R[:, 2]], atol=1e-12)
+
+
+def test_corner_angles_stay_finite_where_rounding_leaves_the_cosine_range():
+    # three collinear points: the unit edge vectors' dot product rounds beyond -1 at the
+    # middle one and beyond +1 at a spike (found by search): pi and 0, not NaN
+    straight = [[3.0149989463350653, 1.3195764964918137, -0.3018356951288538],
+                [1.801634869866125, 1.31510376473437, 0.357380410658956],
+                [0.9250973338773406, 1.3118726510481813, 0.8335999331067676]]
+    spike = [[-0.7546057912599311, 1.689107452443673, -0.2873877078086663],
+             [0.38392128684183535, 1.3761400902558891, -0.8192495222280098],
+             [2.329570633250838, 0.8413045510755172, -1.7281577173060065]]
+    for pts, corner, want in ((straight, 1, math.pi), (spike, 0, 0.0)):
+        mesh = mg.PolyMesh(np.array(pts), np.array([0]), np.array([3]), np.arange(3))
+        angles = mg.corner_angles(mesh)
+        assert np.isfinite(angles).all() and angles[corner] == pytest.approx(want, abs=1e-7)
+
+
+def test_geometry_is_float64_whatever_the_input():
+    # Blender hands float32 arrays; the reference geometry is float64
+    p32 = SQUARE.positions.astype(np.float32)
+    mesh32 = mg.PolyMesh(p32, SQUARE.loop_start, SQUARE.loop_total, SQUARE.corner_vert)
+    for method in ("AVERAGE", "AREA", "ANGLE"):
+        got = mg.vertex_normals(mesh32, method)
+        assert got.dtype == np.float64
+        assert np.allclose(got, mg.vertex_normals(SQUARE, method), atol=1e-7)
+    n32 = np.array([[0.0, 0.6, 0.8]] * 7, np.float32) * np.float32(3.3)
+    arrays = mg.MeshArrays("m", SQUARE, n32, np.zeros(2, int), np.zeros((0, 3), int),
+                           np.zeros(0, int), np.eye(4))
+    got = mg.corner_normals_by(arrays, "BLENDER")
+    assert got.dtype == np.float64
+    assert np.abs(np.linalg.norm(got, axis=1) - 1.0).max() < 1e-15
+    M32 = np.eye(4, dtype=np.float32) * np.float32(3.0)
+    M32[3, 3] = 1
+    q = mg.transform_points(M32, np.float32([[0.1, 0.2, 0.3]]))
+    assert q.dtype == np.float64
+    assert mg.transform_normals(M32, np.float32([[0.0, 0.0, 2.0]])).dtype == np.float64
+
+
+def test_a_polygon_of_one_corner_has_its_vertex_as_centre():
+    mesh = mg.PolyMesh(np.array([[1.0, 2.0, 3.0]]), np.array([0]), np.array([1]), np.array([0]))
+    assert mg.face_centers(mesh).tolist() == [[1.0, 2.0, 3.0]]
+
+
+def test_the_recorder_records_every_operation_the_backend_has():
+    """Each operation recorded and replayed equals the numpy backend's own, by components:
+    also those the bake's shade() never asks for (the clamps, minimum, negation)."""
+    from classic_shading.addon.lighting.block_backend import Recorder
+
+    rng = np.random.default_rng(3)
+    a = rng.normal(size=(3, 9))
+    b = rng.normal(size=(3, 9))
+    f = rng.normal(size=9)
+    g = rng.uniform(0.1, 2, size=9)
+    B = NumpyBackend(None, np.float64, soa=True)
+    ops = [
+        ("clamp01", (a,)), ("clamp01", (f,)), ("minimum", (a, b)), ("minimum", (f, 0.5)),
+        ("maximum", (a, b)), ("neg", (a,)), ("neg", (f,)), ("exp", (f,)), ("cross", (a, b)),
+        ("normalize", (a,)), ("length", (a,)), ("dot", (a, b)), ("power", (g, 2.5)),
+        ("power", (g, f)), ("greater", (f, 0.0)), ("not_less", (f, 0.0)), ("div", (f, g)),
+        ("sub", (a, b)), ("mul", (f, g)), ("add", (a, b)), ("mul_add", (f, g, f)),
+        ("scale", (a, f)),
+    ]
+    for name, args in ops:
+        rec = Recorder(None, np.float64, origin=(0.0, 0.0, 0.0))
+        syms = [rec.input(rows=np.ndim(x) == 2) if isinstance(x, np.ndarray) else x
+                for x in args]
+        out = getattr(rec, name)(*syms)
+        got = rec.program(out).run(*[x for x in args if isinstance(x, np.ndarray)])[0]
+        want = getattr(B, name)(*args)
+        assert np.allclose(got, want, atol=1e-15, equal_nan=False), name
