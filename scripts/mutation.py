@@ -175,9 +175,10 @@ def diff_of(mutant):
     here = _functions(os.path.join(ROOT, source)).get(key)
     if orig is None or new is None:
         return source, "(source not found)"
-    a, b = orig[1][1:], new[1][1:]  # the def lines differ by name only
+    a = [orig[1][0].replace(stem + "__mutmut_orig", stem)] + orig[1][1:]
+    b = [new[1][0].replace(function, stem)] + new[1][1:]  # the def lines: the same name
     first = next((i for i, (x, y) in enumerate(zip(a, b)) if x != y), min(len(a), len(b)))
-    where = f"{source}:{here[0] + 1 + first}" if here else source
+    where = f"{source}:{here[0] + first}" if here else source
     text = "\n".join(l for l in difflib.unified_diff(a, b, lineterm="", n=0)
                      if not l.startswith(("+++", "---", "@@")))
     return where, text

@@ -818,6 +818,8 @@ CAM = ((1, 0, 0, 0), (0, 1, 0, 0), (0, 0, 1, 0), (0, 0, 0, 1))
     (dict(position=(0, -2e18, 0)),
      "L: position[1] = -2e+18 is too far from the origin (more than 1e+18)"),
     (dict(direction=(0, 0, 0)), "L: direction = (0, 0, 0) is not a usable direction (zero length)"),
+    (dict(direction=(0, 1)), "L: direction = (0, 1) has 2 components, not 3"),
+    (dict(spot_direction=(0, "x", 1)), "L: spot_direction[1] = 'x' is not a number"),
     (dict(spot_direction=(0.0, 0.0, 0.0)),
      "L: spot_direction = (0.0, 0.0, 0.0) is not a usable direction (zero length)"),
     (dict(direction=(1.5e308, 1.5e308, 0)),  # its length overflows
@@ -1165,3 +1167,87 @@ def test_the_recorder_records_every_operation_the_backend_has():
         got = rec.program(out).run(*[x for x in args if isinstance(x, np.ndarray)])[0]
         want = getattr(B, name)(*args)
         assert np.allclose(got, want, atol=1e-15, equal_nan=False), name
+
+
+def test_colour_sums_of_random_expressions():
+    """The recorder's ColourSum algebra (constants, colours times fields, bases once more than
+    FIELDS fields were combined) against the same expression in plain numpy, by components:
+    sums of sums, constants on either side, scaling by numbers and by fields, and a sum read
+    by an ordinary operation (a clamp)."""
+    from classic_shading.addon.lighting.block_backend import Recorder
+
+    rng = random.Random(8)
+    data = [np.random.default_rng(i).uniform(0.5, 1.5, 7) for i in range(6)]
+    for trial in range(300):
+        rec = Recorder(None, np.float64, origin=(0.0, 0.0, 0.0))
+        fields = [rec.input(rows=False) for _ in data]
+
+        def colour():
+            return tuple(rng.uniform(-1, 1) for _ in range(3))
+
+        def term(depth):
+            kind = rng.random()
+            if depth > 3 or kind < 0.3:
+                c, i = colour(), rng.randrange(len(data))
+                return rec.scale(c, fields[i]), np.array(c)[:, None] * data[i]
+            if kind < 0.4:
+                c = colour()
+                return c, np.array(c)[:, None] * np.ones(7)
+            if kind < 0.7:
+                (x, xv), (y, yv) = term(depth + 1), term(depth + 1)
+                return rec.add(x, y), xv + yv
+            if kind < 0.8:
+                x, xv = term(depth + 1)
+                s = rng.uniform(-2, 2)
+                return rec.scale(x, s), xv * s
+            x, xv = term(depth + 1)
+            i = rng.randrange(len(data))
+            return rec.scale(x, fields[i]), xv * data[i]
+
+        value, want = term(0)
+        if rng.random() < 0.3:
+            value, want = rec.clamp01(value), np.clip(want, 0, 1)
+        got = rec.program(value).run(*data)[0]
+        got = np.broadcast_to(np.asarray(got).reshape(3, -1), (3, 7))
+        assert np.allclose(got, want, atol=1e-12), trial
+
+
+def test_a_float32_program_computes_in_float32_throughout(cases):
+    """Every step of the bake's program makes float32 (a float64 constant would turn the
+    rest of the program to float64: twice the memory per point, half the speed)."""
+    from classic_shading.addon.lighting.block_backend import Recorder
+
+    for state, mat, P, n, *_ in cases[:30]:
+        rec = Recorder(state, np.float32, origin=tuple(state.camera.location))
+        inputs = [rec.input(), rec.input(), rec.input()]
+        program = rec.program(*equation.shade(rec, state, mat, equation.Surface(*inputs)))
+        seen = []
+
+        def checked(fn):
+            def run(*args):
+                out = fn(*args)
+                seen.append(np.asarray(out).dtype)
+                return out
+            return run
+        program.steps = [(checked(fn), args) for fn, args in program.steps]
+        for fn, args in program.steps:
+            for a in args:
+                assert not isinstance(a, np.ndarray) or a.dtype == np.float32
+                assert not isinstance(a, np.generic) or a.dtype == np.float32
+        rel = (P - np.asarray(state.camera.location)).T.astype(np.float32)
+        v = _view(state, P).T.astype(np.float32)
+        outs = program.run(rel.copy(), n.T.astype(np.float32), v.copy())
+        assert set(seen) <= {np.dtype(np.float32)}, set(seen)
+        for o in outs:
+            assert o is None or isinstance(o, tuple) or o.dtype == np.float32
+
+
+def test_the_recorder_takes_inputs_only_before_the_first_step():
+    from classic_shading.addon.lighting.block_backend import Recorder
+
+    rec = Recorder(None, np.float32, origin=(0.0, 0.0, 0.0))
+    a = rec.input()
+    assert a.rows is True and rec.input(rows=False).rows is False
+    rec.dot(a, a)
+    with pytest.raises(AssertionError, match="^inputs come before the first step$"):
+        rec.input()
