@@ -1251,3 +1251,57 @@ def test_the_recorder_takes_inputs_only_before_the_first_step():
     rec.dot(a, a)
     with pytest.raises(AssertionError, match="^inputs come before the first step$"):
         rec.input()
+
+
+def test_constants_fold_in_float64_whatever_the_backends_dtype(cases):
+    """A point given as constants folds to the same tuple of Python floats in a float32
+    backend as in a float64 one (equation.py: constants are folded in float64)."""
+    for state, mat, P, n, bf, want in cases[:40]:
+        for i in range(0, len(P), 9):
+            v = tuple(float(x) for x in _view(state, P[i:i + 1])[0])
+            surface = equation.Surface(P=tuple(map(float, P[i])), n=tuple(map(float, n[i])),
+                                       v=v, backfacing=float(bf[i]))
+            got32 = equation.lit_color(NumpyBackend(state, np.float32), state, mat, surface)
+            got64 = equation.lit_color(NumpyBackend(state, np.float64), state, mat, surface)
+            assert got32 == got64 and all(type(c) is float for c in got32)
+
+
+def test_folding_mixes_numbers_and_vectors():
+    B = NumpyBackend(None, np.float32)
+    assert B.mul(2.0, (1.0, 2.0, 3.0)) == (2.0, 4.0, 6.0)
+    assert B.add(1.0, (1.0, 2.0, 3.0)) == (2.0, 3.0, 4.0)
+    assert B.sub((1.0, 2.0, 3.0), 1.0) == (0.0, 1.0, 2.0)
+    assert B.maximum(0.5, (0.0, 1.0, 2.0)) == (0.5, 1.0, 2.0)
+    x = np.zeros((2, 3), np.float32)
+    assert B.add(x, (1.0, 2.0, 3.0)).dtype == np.float32
+    assert B.mul(x[:, 0], 3.0).dtype == np.float32
+    A = NumpyBackend(None, np.float64)
+    # an array exponent (no backend of the equation makes one, but the backend takes it)
+    got = A.power(np.array([1.0, 0.0, 0.0, 4.0]), np.array([2.0, 0.5, 0.0, 0.5]))
+    assert got.tolist() == [1.0, 0.0, 1.0, 2.0]
+
+
+def test_the_bake_through_a_matrix_without_a_camera_far_from_the_origin():
+    # No camera: the origin is the first point brought to world space; a mesh 1e6 away keeps
+    # float32's digits near itself (an origin elsewhere would round positions to 0.06)
+    light = Light("P", "POINT", position=(1e6 + 1.0, 2.0, 3.0), specular=(0, 0, 0, 1),
+                  linear_attenuation=0.5)
+    mat = Material("M", ambient=(0.2, 0.2, 0.2, 1), diffuse=(0.8, 0.6, 0.4, 1))
+    state = LightingState([light], [mat], LightModel(), None).validate()
+    M = np.array([[0.0, -1.0, 0.0, 1e6], [1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0],
+                  [0.0, 0.0, 0.0, 1.0]])
+    rng = np.random.default_rng(9)
+    P = rng.uniform(-1, 1, (50, 3))
+    n = rng.normal(size=(50, 3))
+    n /= np.linalg.norm(n, axis=1, keepdims=True)
+    n[7] = 0.0  # no normal: the ambient only, not NaN
+    world_P = P @ M[:3, :3].T + M[:3, 3]
+    world_n = n @ np.linalg.inv(M[:3, :3])
+    # the reference needs an eye, which no term here uses (no specular)
+    seen = LightingState(state.lights, [mat], state.light_model, Camera("C", CAM, (-1, 1, -1, 1)))
+    want = np.array([ref.color(seen, mat, p, q) if np.any(q) else [0.0] * 3
+                     for p, q in zip(world_P, world_n)])
+    want[7] = 0.2 * 0.2  # the scene's ambient only (the light's ambient is 0)
+    got = vl.light_points(state, mat, P.astype(np.float32), n.astype(np.float32),
+                          matrix=M).front
+    assert np.abs(got - want).max() < 1e-5
