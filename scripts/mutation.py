@@ -241,6 +241,9 @@ def main(argv=None):
                         help="keep the last run's mutants and verdicts; copy the tests anew "
                              "and test again only the mutants that were not killed")
     parser.add_argument("--progress", action="store_true", help="show mutmut's own output")
+    parser.add_argument("--unexplained-json", metavar="FILE",
+                        help="write the unexplained survivors of the last run as entries for "
+                             "tests/mutation_equivalent.json (with an empty reason) to FILE")
     args = parser.parse_args(argv)
     try:
         import mutmut  # noqa: F401
@@ -281,6 +284,13 @@ def main(argv=None):
         with open(seconds_file, "w") as f:
             f.write(f"{seconds}\n")
     unexplained = report(results(), seconds, _load_equivalent())
+    if args.unexplained_json:
+        entries = []
+        for name in unexplained:
+            file, function, text = _key(name)
+            entries.append({"file": file, "function": function, "diff": text, "why": ""})
+        with open(args.unexplained_json, "w", encoding="utf-8") as f:
+            json.dump(entries, f, indent=1, ensure_ascii=False)
     return 1 if unexplained else 0
 
 

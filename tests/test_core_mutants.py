@@ -1187,9 +1187,13 @@ def test_colour_sums_of_random_expressions():
 
         def term(depth):
             kind = rng.random()
-            if depth > 3 or kind < 0.3:
+            if depth > 3 or kind < 0.3:  # a sum of 1..8 colours times fields (past 4: a base)
                 c, i = colour(), rng.randrange(len(data))
-                return rec.scale(c, fields[i]), np.array(c)[:, None] * data[i]
+                x, xv = rec.scale(c, fields[i]), np.array(c)[:, None] * data[i]
+                for _ in range(rng.choice([0, 0, 3, 4, 5, 7])):
+                    c, i = colour(), rng.randrange(len(data))
+                    x, xv = rec.add(x, rec.scale(c, fields[i])), xv + np.array(c)[:, None] * data[i]
+                return x, xv
             if kind < 0.4:
                 c = colour()
                 return c, np.array(c)[:, None] * np.ones(7)
