@@ -1309,3 +1309,55 @@ def test_the_bake_through_a_matrix_without_a_camera_far_from_the_origin():
     got = vl.light_points(state, mat, P.astype(np.float32), n.astype(np.float32),
                           matrix=M).front
     assert np.abs(got - want).max() < 1e-5
+
+
+def test_a_single_channel_term_is_not_pruned():
+    # a red light on a white material: the products (x, 0, 0) are not zero
+    mat = Material("M", emission=(0, 0, 0, 1), ambient=(1, 1, 1, 1), diffuse=(1, 1, 1, 1),
+                   specular=(0, 0, 0, 1))
+    for kw, want in ((dict(diffuse=(0.5, 0, 0, 1), ambient=(0, 0, 0, 1)), [0.5, 0.0, 0.0]),
+                     (dict(diffuse=(0, 0, 0, 1), ambient=(0.25, 0, 0, 1)), [0.25, 0.0, 0.0]),
+                     (dict(diffuse=(0, 0.5, 0, 1), ambient=(0, 0, 0, 1)), [0.0, 0.5, 0.0])):
+        sun = Light("S", "DIRECTIONAL", direction=(0, 0, 1), specular=(0, 0, 0, 1), **kw)
+        cam = Camera("C", ((1, 0, 0, 0), (0, 1, 0, 0), (0, 0, 1, 5), (0, 0, 0, 1)),
+                     (-1, 1, -1, 1))
+        state = LightingState([sun], [mat], LightModel(ambient=(0, 0, 0, 1)), cam)
+        assert equation.plan_light(sun, mat) is not None
+        assert np.allclose(_at(state, mat, (0, 0, 0), (0, 0, 1)), want, atol=1e-15)
+    assert equation.is_zero((0.0, 0.0, 0.0)) and not equation.is_zero((1e-300, 0.0, 0.0))
+    assert not equation.is_zero((0.0, 1.0, 0.0)) and not equation.is_zero((0.0, 0.0, 1.0))
+
+
+def test_factors_keep_the_coefficients_up_to_the_limit_itself():
+    assert equation.factors((1e37, 1.0, 1.0), (1.0, 2.0, 1.0)) == ((1e37, 1.0, 1.0),
+                                                                   (1.0, 2.0, 1.0))
+
+
+class Plans(NumpyBackend):
+    def __init__(self, *a, **k):
+        super().__init__(*a, **k)
+        self.plans, self.groups = [], []
+
+    def begin_light(self, plan):
+        self.plans.append(plan)
+
+    def group(self, name, fn, *args):
+        self.groups.append(name)
+        return super().group(name, fn, *args)
+
+
+def test_every_term_keeps_every_light_and_its_groups():
+    dark = Light("Dark", "POINT", ambient=(0, 0, 0, 1), diffuse=(0, 0, 0, 1),
+                 specular=(0, 0, 0, 1))
+    sun = Light("Sun", "DIRECTIONAL", direction=(0, 0, 1))
+    mat = Material("M", specular=(0.5, 0.5, 0.5, 1), shininess=8.0)
+    state = LightingState([dark, sun], [mat], LightModel(), Camera("C", CAM, (-1, 1, -1, 1)))
+    P, n = np.zeros((2, 3)), np.tile([0.0, 0.0, 1.0], (2, 1))
+    B = Plans(state, np.float64)
+    equation.shade(B, state, mat, equation.Surface(P, n, None), full=True)
+    assert [p.light.name for p in B.plans] == ["Dark", "Sun"]
+    assert all(p.diffuse and p.specular and p is not None for p in B.plans)
+    assert B.groups.count("Classic Ambient") == 3  # the scene's and each light's
+    B = Plans(state, np.float64)
+    equation.shade(B, state, mat, equation.Surface(P, n, None))
+    assert [p.light.name for p in B.plans] == ["Sun"] and "Classic Ambient" not in B.groups
