@@ -1309,6 +1309,9 @@ def test_the_bake_through_a_matrix_without_a_camera_far_from_the_origin():
     got = vl.light_points(state, mat, P.astype(np.float32), n.astype(np.float32),
                           matrix=M).front
     assert np.abs(got - want).max() < 1e-5
+    # and given in world space: the origin is the points' centre
+    got = vl.light_points(state, mat, world_P, world_n.astype(np.float32)).front
+    assert np.abs(got - want).max() < 1e-5
 
 
 def test_a_single_channel_term_is_not_pruned():
