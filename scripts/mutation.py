@@ -239,7 +239,9 @@ def main(argv=None):
                         help="summarize the last run again without running")
     parser.add_argument("--again", action="store_true",
                         help="keep the last run's mutants and verdicts; copy the tests anew "
-                             "and test again only the mutants that were not killed")
+                             "and test again only the mutants that were not killed (mutmut "
+                             "maps tests to functions by name in its first run: a test that "
+                             "was changed, not added, needs a fresh run)")
     parser.add_argument("--progress", action="store_true", help="show mutmut's own output")
     parser.add_argument("--unexplained-json", metavar="FILE",
                         help="write the unexplained survivors of the last run as entries for "
