@@ -41,7 +41,7 @@ MODULES = ("equation", "backend", "block_backend", "vertex_lighting", "mesh_geom
            "state")  # reference.py (the ray caster, 924 mutants): --modules ... reference
 # The fast tests: pure numpy, no bpy, no rendering (about 10 s together).
 TESTS = ("test_equation.py", "test_block_backend.py", "test_vertex_normals.py",
-         "test_core_mutants.py")
+         "test_nonfinite.py", "test_core_mutants.py")
 HELPERS = ("gl_spec.py", "core_reference.py")  # imported by the tests, not tests themselves
 
 # Survivors judged equivalent (no colour, error or result can tell them from the original),
@@ -226,7 +226,7 @@ def report(verdicts, seconds, equivalent):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(
-        prog="scripts/mutation.py",
+        prog="mutation.py",
         description="Mutation testing of addon/lighting/ (mutmut) with the fast pure tests; "
                     "writes out/mutation/report.md and exits 1 on an unexplained survivor.")
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1,

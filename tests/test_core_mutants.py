@@ -867,7 +867,7 @@ def test_the_light_validator_accepts_the_limits(kw):
     (dict(shininess=-1), "M: shininess = -1 is negative"),
     (dict(shininess=float("nan")), "M: shininess = nan is not finite"),
     (dict(specular_model="COOK"), "M: specular_model = 'COOK' is not PHONG or BLINN_PHONG"),
-    (dict(mode="wire"), "M: mode = 'wire' is not one of flat, gouraud, pixel"),
+    (dict(mode="wire"), "M: mode = 'wire' is not one of FLAT, GOURAUD, PIXEL"),
     (dict(flat_rule="FIRST"), "M: flat_rule = 'FIRST' is not one of CENTER, PROVOKING"),
     (dict(vertex_normals="NONE"),
      "M: vertex_normals = 'NONE' is not one of BLENDER, AVERAGE, AREA, ANGLE"),
@@ -880,7 +880,7 @@ def test_the_material_validator_accepts_the_limits():
     from classic_shading.addon.lighting import state as st
 
     st.validate_material(Material("M", shininess=0.0, specular=(1e30, 0, 0, 1)))
-    st.validate_material(Material("M", shininess=1e7, mode="flat", flat_rule="PROVOKING",
+    st.validate_material(Material("M", shininess=1e7, mode="FLAT", flat_rule="PROVOKING",
                                   vertex_normals="ANGLE", specular_model="PHONG"))
 
 
