@@ -224,3 +224,17 @@ def add_cylinder(name="Cylinder", location=(0.0, 0.0, 0.0), radius=1.0, depth=2.
     elif caps == "NGON":
         faces += [tuple(reversed(range(segments))), tuple(range(segments, 2 * segments))]
     return add_mesh(name, verts, faces, location, rotation, material, smooth)
+
+
+def animate_point_and_sun(frames=(1, 3)):
+    """Keyframes the farm tests share: the Point light moves and the Sun turns between the
+    first and the last of ``frames``."""
+    first, last = frames
+    point = bpy.data.objects["Point"]
+    for frame, loc in ((first, (2.0, -2.5, 1.5)), (last, (-2.0, -2.0, -1.0))):
+        point.location = loc
+        point.keyframe_insert("location", frame=frame)
+    sun = bpy.data.objects["Sun"]
+    for frame, rot in ((first, (0.7, -0.5, 0.0)), (last, (-0.4, 0.9, 0.2))):
+        sun.rotation_euler = rot
+        sun.keyframe_insert("rotation_euler", frame=frame)

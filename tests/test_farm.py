@@ -54,14 +54,7 @@ def run_frame(blend, frame, out, extension=False, autoexec=False):
 def animated_scene(bpy, mode):
     scene = scenes.coarse_sphere_scene(mode, flat_rule="PROVOKING")
     scene.frame_start, scene.frame_end = 1, 3
-    point = bpy.data.objects["Point"]
-    for frame, loc in ((1, (2.0, -2.5, 1.5)), (3, (-2.0, -2.0, -1.0))):
-        point.location = loc
-        point.keyframe_insert("location", frame=frame)
-    sun = bpy.data.objects["Sun"]
-    for frame, rot in ((1, (0.7, -0.5, 0.0)), (3, (-0.4, 0.9, 0.2))):
-        sun.rotation_euler = rot
-        sun.keyframe_insert("rotation_euler", frame=frame)
+    scenes.animate_point_and_sun((1, 3))
     bpy.ops.classic_shading.update_materials()
     render_setup.configure(scene, "cycles")
     return scene

@@ -48,14 +48,7 @@ def deformed_scene(bpy, mode, **material):
     for frame, angle in ((1, 0.0), (3, 0.6)):
         pose.rotation_euler = (angle, 0.0, 0.3 * angle)
         pose.keyframe_insert("rotation_euler", frame=frame)
-    point = bpy.data.objects["Point"]
-    for frame, loc in ((1, (2.0, -2.5, 1.5)), (3, (-2.0, -2.0, -1.0))):
-        point.location = loc
-        point.keyframe_insert("location", frame=frame)
-    sun = bpy.data.objects["Sun"]
-    for frame, rot in ((1, (0.7, -0.5, 0.0)), (3, (-0.4, 0.9, 0.2))):
-        sun.rotation_euler = rot
-        sun.keyframe_insert("rotation_euler", frame=frame)
+    scenes.animate_point_and_sun((1, 3))
     scene.frame_set(1)
     return scene, obj
 
