@@ -6,6 +6,7 @@ to the pure function, and the float32 overflow the equation's constant folding p
 (``equation.factors``, ``block_backend.limited``) let through by monkeypatching them.
 """
 
+import re
 import warnings
 
 import numpy as np
@@ -61,7 +62,9 @@ def test_a_nan_light_colour_is_counted_and_warned_not_stored_silently():
     with pytest.raises(StateError, match="Sun"):
         state.validate()
     P, n, lit = _points()
-    with pytest.warns(NonFiniteWarning, match=r"Paint: 48 NaN, 0 infinities made"):
+    with pytest.warns(NonFiniteWarning, match=re.escape(
+            "Paint: 48 NaN, 0 infinities made, stored as 0 (NaN) or the colour's bound "
+            "(infinity) by the bake")):
         out = vertex_lighting.light_points(state, mat, P, n)
     assert out.nonfinite == NonFinite(nan=3 * len(P), inf=0)
     assert np.isfinite(out.front).all()  # the guard still keeps them out of an attribute
