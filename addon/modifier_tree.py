@@ -36,10 +36,6 @@ from .material_builder import DrivenSources
 INLINE = False
 
 
-def _mode(mat) -> str:
-    return str(mat.classic_shading.mode).lower()  # the enum's identifiers may be upper case
-
-
 class GeometrySources(DrivenSources):
     """Live values inside the modifier: transforms from Object Info nodes, positions relative
     to the camera (the origin), the spot size from a driver (it is light data)."""
@@ -345,8 +341,8 @@ def build_tree(tree, obj, gathered, slots, gouraud_domain, normals_domain, versi
     state = gathered.state
     classic = [m for m in slots if m is not None and m.classic_shading.use]
     distinct = {m.name: m for m in classic}
-    gouraud = [m for m in distinct.values() if _mode(m) == "gouraud"]
-    flat = [m for m in distinct.values() if _mode(m) == "flat"]
+    gouraud = [m for m in distinct.values() if m.classic_shading.mode == "GOURAUD"]
+    flat = [m for m in distinct.values() if m.classic_shading.mode == "FLAT"]
     whole = len(distinct) == 1 and all(m is not None and m.name in distinct for m in slots)
 
     fields = {}  # name -> [(material or None, field)]
@@ -360,7 +356,7 @@ def build_tree(tree, obj, gathered, slots, gouraud_domain, normals_domain, versi
                                        mat.classic_shading.vertex_normals).items():
             flat_parts.setdefault(name, []).append((None if whole else mat, field))
     stores += [(name, "FLOAT_VECTOR", "FACE", parts) for name, parts in flat_parts.items()]
-    pixel = [m for m in distinct.values() if _mode(m) == "pixel"
+    pixel = [m for m in distinct.values() if m.classic_shading.mode == "PIXEL"
              and m.classic_shading.vertex_normals != "BLENDER"]
     if pixel:  # per-pixel with recomputed normals: the corner normals its tree interpolates
         stores.append((bake_mod.NORMAL, "FLOAT_VECTOR", "CORNER", [

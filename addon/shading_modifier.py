@@ -20,7 +20,7 @@ from . import bake as bake_mod
 from . import modifier_tree
 from .lighting.signature import structure_key
 from .lighting.state import SEPARATE_SPECULAR_COLOR, StateError
-from .modifier_tree import _mode, build_tree, corner_normals_in_nodes
+from .modifier_tree import build_tree, corner_normals_in_nodes
 
 MODIFIER = "Classic Shading"
 
@@ -48,7 +48,7 @@ class ModifierPlan:
         self.gouraud_domain, self.normals_domain = gouraud_domain, normals_domain
         h = hashlib.sha1(structure_key(gathered.state, extra=f"{version} modifier {VERSION} "
                                        f"inline={modifier_tree.INLINE}").encode())
-        h.update(repr([(m.name, _mode(m), m.classic_shading.flat_rule,
+        h.update(repr([(m.name, m.classic_shading.mode, m.classic_shading.flat_rule,
                         m.classic_shading.vertex_normals, m.classic_shading.use) if m else None
                        for m in slots]).encode())
         h.update(f"{gouraud_domain}:{normals_domain}:{gathered.camera_object is not None}"
@@ -155,10 +155,10 @@ def plan(obj, gathered, depsgraph, version):
     mesh = obj.evaluated_get(depsgraph).data
     normals_domain = mesh.normals_domain
     own_normals = [m for m in lit if m.classic_shading.vertex_normals == "BLENDER" and (
-        _mode(m) == "gouraud" or str(m.classic_shading.flat_rule).upper() == "PROVOKING")]
+        m.classic_shading.mode == "GOURAUD" or m.classic_shading.flat_rule == "PROVOKING")]
     if own_normals and normals_domain == "CORNER" and not _corner_normals():
         return None  # split or custom normals on 4.x: the numpy bake reads them
-    gouraud = [m for m in lit if _mode(m) == "gouraud"]
+    gouraud = [m for m in lit if m.classic_shading.mode == "GOURAUD"]
     domain = "CORNER"
     if len({m.name for m in gouraud}) == 1 and _covers_all(mats, gouraud[0], mesh) and (
             normals_domain == "POINT" or gouraud[0].classic_shading.vertex_normals != "BLENDER"):
@@ -190,13 +190,13 @@ def _names(state, lit):
     lm = state.light_model
     sep = lm.color_control == SEPARATE_SPECULAR_COLOR
     names = []
-    if any(_mode(m) == "gouraud" for m in lit):
+    if any(m.classic_shading.mode == "GOURAUD" for m in lit):
         names += [bake_mod.GOURAUD] + ([bake_mod.GOURAUD_SPECULAR] if sep else []) + \
             ([bake_mod.GOURAUD_BACK] if lm.two_side else []) + \
             ([bake_mod.GOURAUD_BACK_SPECULAR] if sep and lm.two_side else [])
-    if any(_mode(m) == "flat" for m in lit):
+    if any(m.classic_shading.mode == "FLAT" for m in lit):
         names += [bake_mod.FACE_POINT, bake_mod.FACE_NORMAL]
-    if any(_mode(m) == "pixel" and m.classic_shading.vertex_normals != "BLENDER" for m in lit):
+    if any(m.classic_shading.mode == "PIXEL" and m.classic_shading.vertex_normals != "BLENDER" for m in lit):
         names.append(bake_mod.NORMAL)
     return names
 
