@@ -12,8 +12,8 @@ from dataclasses import dataclass, field
 import bpy
 from mathutils import Vector
 
-from .lighting.state import (DIRECTIONAL, POINT, SPOT, Camera, Light, LightingState,
-                             LightModel, Material, StateError)
+from .lighting.state import (DIRECTIONAL, POINT, SPOT, Camera, ColorMaterial, Fog, Light,
+                             LightingState, LightModel, Material, StateError, Texture)
 
 LIGHT_TYPES = {"SUN": DIRECTIONAL, "POINT": POINT, "SPOT": SPOT, "AREA": SPOT}
 
@@ -86,13 +86,66 @@ def light_from_object(obj, camera_obj=None) -> Light:
     return light
 
 
+def texture_from_blender(mat):
+    """The material's texture as the state describes it (texels are read on demand, by
+    ``texels_of``: a refresh needs only the image's name and size)."""
+    t = mat.classic_shading.texture
+    if not t.use:
+        return None
+    if t.image is None:
+        raise StateError(mat.name, "texture.image", None, "is not set (choose an image)")
+    image = t.image
+    if tuple(image.size) == (0, 0) or image.size[0] * image.size[1] == 0:
+        where = f" ({image.filepath})" if image.filepath else ""
+        raise StateError(mat.name, f"texture image {image.name!r}", tuple(image.size),
+                         f"has no pixels: its file is missing or empty{where}")
+    return Texture(image=image.name, uv_map=t.uv_map, env_mode=t.env_mode,
+                   env_color=_floats(t.env_color), filter=t.filter, wrap=t.wrap,
+                   format=t.format)
+
+
+def texels_of(image):
+    """What OpenGL samples from ``image``: (height, width, 4) float32, row 0 at the bottom
+    (Blender's own pixel order), codes / 255 for a byte image."""
+    import numpy as np
+
+    w, h = image.size
+    channels = image.channels
+    flat = np.empty(w * h * channels, dtype=np.float32)
+    image.pixels.foreach_get(flat)
+    px = flat.reshape(h, w, channels)
+    if channels == 4:
+        return px
+    out = np.ones((h, w, 4), dtype=np.float32)
+    out[..., :min(channels, 3)] = px[..., :3]
+    if channels == 1:
+        out[..., 1] = out[..., 2] = px[..., 0]
+    return out
+
+
+def color_material_from_blender(mat):
+    cm = mat.classic_shading.color_material
+    if not cm.use:
+        return None
+    return ColorMaterial(attribute=cm.attribute, mode=cm.mode)
+
+
 def material_from_blender(mat) -> Material:
     cs = mat.classic_shading
     return Material(
         name=mat.name, emission=_floats(cs.emission), ambient=_floats(cs.ambient),
         diffuse=_floats(cs.diffuse), specular=_floats(cs.specular),
         shininess=float(cs.shininess), specular_model=cs.specular_model, mode=cs.mode,
-        flat_rule=cs.flat_rule, vertex_normals=cs.vertex_normals)
+        flat_rule=cs.flat_rule, vertex_normals=cs.vertex_normals,
+        texture=texture_from_blender(mat), color_material=color_material_from_blender(mat))
+
+
+def fog_from_scene(scene):
+    f = scene.classic_shading.fog
+    if not f.use:
+        return None
+    return Fog(mode=f.mode, density=float(f.density), start=float(f.start), end=float(f.end),
+               color=_floats(f.color), distance=f.distance)
 
 
 def light_model_from_scene(scene) -> LightModel:
@@ -138,7 +191,8 @@ def gather(scene, view_layer=None, materials=None) -> Gathered:
     if view_layer is None:
         view_layer = bpy.context.view_layer if bpy.context.scene == scene else scene.view_layers[0]
     camera_obj = scene.camera
-    result = Gathered(state=LightingState(light_model=light_model_from_scene(scene)))
+    result = Gathered(state=LightingState(light_model=light_model_from_scene(scene),
+                                          fog=fog_from_scene(scene)))
     for obj in sorted(scene.objects, key=lambda o: o.name):
         if obj.type != "LIGHT":
             continue

@@ -56,6 +56,62 @@ class ClassicLightSettings(bpy.types.PropertyGroup):
         description="GL_SPOT_EXPONENT: falloff towards the cone's edge (OpenGL accepts 0..128)")
 
 
+def _enum(name, default, items, description=""):
+    """An enum whose items are (id, label, description) in the order of their numbers."""
+    return EnumProperty(name=name, default=default, update=_changed, description=description,
+                        items=[(i, label, desc, n) for n, (i, label, desc) in enumerate(items)])
+
+
+class ClassicTextureSettings(bpy.types.PropertyGroup):
+    """glTexImage2D + glTexEnvi: an image combined with the lit colour per fragment."""
+
+    use: BoolProperty(name="Texture", default=False, update=_changed,
+                      description="GL_TEXTURE_2D: combine an image with the lit colour")
+    image: PointerProperty(type=bpy.types.Image, name="Image", update=_changed,
+                           description="The texture image (its 8-bit codes / 255, as OpenGL "
+                                       "samples a non-sRGB texture)")
+    uv_map: bpy.props.StringProperty(name="UV Map", default="", update=_changed,
+                                     description="The mesh's UV map (empty: the active render "
+                                                 "UV map)")
+    env_mode: _enum("Environment", "MODULATE", [
+        ("MODULATE", "Modulate", "GL_MODULATE: lit colour times texture"),
+        ("REPLACE", "Replace", "GL_REPLACE: the texture's colour"),
+        ("DECAL", "Decal", "GL_DECAL: the texture over the lit colour by its alpha"),
+        ("ADD", "Add", "GL_ADD: lit colour plus texture"),
+        ("BLEND", "Blend", "GL_BLEND: lit colour blended towards the environment colour "
+                           "by the texture")], "GL_TEXTURE_ENV_MODE")
+    env_color: _rgba("Environment Colour", (0.0, 0.0, 0.0, 0.0),
+                     "GL_TEXTURE_ENV_COLOR: the colour GL_BLEND blends towards")
+    filter: _enum("Filter", "LINEAR", [
+        ("NEAREST", "Nearest", "GL_NEAREST: the closest texel"),
+        ("LINEAR", "Linear", "GL_LINEAR: bilinear between the four closest texels")],
+        "GL_TEXTURE_MIN_FILTER and GL_TEXTURE_MAG_FILTER (no mipmaps)")
+    wrap: _enum("Wrap", "REPEAT", [
+        ("REPEAT", "Repeat", "GL_REPEAT"),
+        ("CLAMP_TO_EDGE", "Clamp to Edge", "GL_CLAMP_TO_EDGE")],
+        "GL_TEXTURE_WRAP_S and GL_TEXTURE_WRAP_T")
+    format: _enum("Format", "RGBA", [
+        ("RGB", "RGB", "GL_RGB: the texture's alpha is 1"),
+        ("RGBA", "RGBA", "GL_RGBA: the image's alpha is used")], "The texture's internal format")
+
+
+class ClassicColorMaterialSettings(bpy.types.PropertyGroup):
+    """glColorMaterial: a colour attribute of the mesh stands for one material colour."""
+
+    use: BoolProperty(name="Colour Material", default=False, update=_changed,
+                      description="GL_COLOR_MATERIAL: take a material colour from the mesh's "
+                                  "per-vertex colours")
+    attribute: bpy.props.StringProperty(
+        name="Attribute", default="", update=_changed,
+        description="The mesh's colour attribute used as glColor at each vertex")
+    mode: _enum("Mode", "AMBIENT_AND_DIFFUSE", [
+        ("AMBIENT_AND_DIFFUSE", "Ambient and Diffuse", "GL_AMBIENT_AND_DIFFUSE"),
+        ("AMBIENT", "Ambient", "GL_AMBIENT"),
+        ("DIFFUSE", "Diffuse", "GL_DIFFUSE"),
+        ("SPECULAR", "Specular", "GL_SPECULAR"),
+        ("EMISSION", "Emission", "GL_EMISSION")], "Which material colour the vertex colour replaces")
+
+
 class ClassicMaterialSettings(bpy.types.PropertyGroup):
     """glMaterialfv: the material's reflectances, and how it is shaded."""
 
@@ -96,6 +152,31 @@ class ClassicMaterialSettings(bpy.types.PropertyGroup):
                ("AVERAGE", "Average", "Plain average of the facet normals around a vertex", 1),
                ("AREA", "Area-Weighted", "Facet normals weighted by the facets' areas", 2),
                ("ANGLE", "Angle-Weighted", "Facet normals weighted by the corner angles", 3)])
+    texture: PointerProperty(type=ClassicTextureSettings)
+    color_material: PointerProperty(type=ClassicColorMaterialSettings)
+
+
+class ClassicFogSettings(bpy.types.PropertyGroup):
+    """glFog: each fragment blended towards the fog colour with its distance from the eye."""
+
+    use: BoolProperty(name="Fog", default=False, update=_changed,
+                      description="GL_FOG: blend fragments towards the fog colour with distance")
+    mode: _enum("Mode", "EXP", [
+        ("LINEAR", "Linear", "GL_LINEAR: f = (end - c) / (end - start)"),
+        ("EXP", "Exponential", "GL_EXP: f = exp(-density c)"),
+        ("EXP2", "Exponential Squared", "GL_EXP2: f = exp(-(density c)^2)")], "GL_FOG_MODE")
+    density: FloatProperty(name="Density", default=1.0, min=0.0, soft_max=10.0, update=_changed,
+                           description="GL_FOG_DENSITY (EXP and EXP2)")
+    start: FloatProperty(name="Start", default=0.0, update=_changed, unit="LENGTH",
+                         description="GL_FOG_START: the distance where linear fog begins")
+    end: FloatProperty(name="End", default=1.0, update=_changed, unit="LENGTH",
+                       description="GL_FOG_END: the distance where linear fog is complete")
+    color: _rgba("Colour", (0.0, 0.0, 0.0, 0.0), "GL_FOG_COLOR")
+    distance: _enum("Distance", "EYE_PLANE_ABSOLUTE", [
+        ("EYE_PLANE_ABSOLUTE", "Eye Plane", "c = |z_e|, the depth along the view axis "
+                                            "(OpenGL's usual)"),
+        ("EYE_RADIAL", "Radial", "c = the distance to the eye (NV_fog_distance)")],
+        "How the fog's distance c is measured")
 
 
 class ClassicSceneSettings(bpy.types.PropertyGroup):
@@ -125,13 +206,15 @@ class ClassicSceneSettings(bpy.types.PropertyGroup):
                     "exposure, no dither). EXR files stay scene-linear either way")
     saved_view: bpy.props.StringProperty(options={"HIDDEN"},
                                          description="The view settings before the look")
+    fog: PointerProperty(type=ClassicFogSettings)
     look_chosen: BoolProperty(
         options={"HIDDEN"}, default=False,
         description="The user switched the OpenGL Look on or off: it is not switched on "
                     "by itself any more (addon/look.py)")
 
 
-CLASSES = (ClassicLightSettings, ClassicMaterialSettings, ClassicSceneSettings)
+CLASSES = (ClassicLightSettings, ClassicTextureSettings, ClassicColorMaterialSettings,
+           ClassicMaterialSettings, ClassicFogSettings, ClassicSceneSettings)
 OWNERS = ((bpy.types.Light, ClassicLightSettings), (bpy.types.Material, ClassicMaterialSettings),
           (bpy.types.Scene, ClassicSceneSettings))
 

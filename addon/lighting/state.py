@@ -22,6 +22,14 @@ FLAT_RULES = ("CENTER", "PROVOKING")  # the polygon's centre and facet normal, o
 NORMAL_METHODS = ("BLENDER", "AVERAGE", "AREA", "ANGLE")
 SINGLE_COLOR, SEPARATE_SPECULAR_COLOR = "SINGLE_COLOR", "SEPARATE_SPECULAR_COLOR"
 COLOR_CONTROLS = (SINGLE_COLOR, SEPARATE_SPECULAR_COLOR)
+# Version 2 of the format (docs/gl-lighting-json.md): what a draw call sets besides the lights
+TEXTURE_ENV_MODES = ("MODULATE", "REPLACE", "DECAL", "ADD", "BLEND")  # glTexEnvi
+TEXTURE_FILTERS = ("NEAREST", "LINEAR")  # minification and magnification, no mipmaps
+TEXTURE_WRAPS = ("REPEAT", "CLAMP_TO_EDGE")
+TEXTURE_FORMATS = ("RGB", "RGBA")
+COLOR_MATERIAL_MODES = ("AMBIENT_AND_DIFFUSE", "AMBIENT", "DIFFUSE", "SPECULAR", "EMISSION")
+FOG_MODES = ("LINEAR", "EXP", "EXP2")
+FOG_DISTANCES = ("EYE_PLANE_ABSOLUTE", "EYE_RADIAL")
 
 
 class StateError(ValueError):
@@ -75,6 +83,57 @@ class Light:
 
 
 @dataclass
+class Texture:
+    """``glTexImage2D`` + ``glTexEnvi``: one image combined with the lit colour per fragment.
+
+    ``texels`` is what OpenGL samples: an (height, width, 4) float array of the image's
+    codes / 255 (no sRGB decoding), row 0 at the bottom (UV v = 0), as Blender stores pixels;
+    None where only the description is known (an imported file before its PNG is read).
+    """
+
+    image: str  # the Blender image's name; in a file, the PNG path relative to the JSON
+    uv_map: str = ""  # "" is the mesh's active render UV map
+    env_mode: str = "MODULATE"
+    env_color: tuple = (0.0, 0.0, 0.0, 0.0)  # GL_TEXTURE_ENV_COLOR, used by BLEND
+    filter: str = "LINEAR"
+    wrap: str = "REPEAT"
+    format: str = "RGBA"
+    texels: object = field(default=None, compare=False, repr=False)
+
+
+@dataclass
+class ColorMaterial:
+    """``glColorMaterial(GL_FRONT_AND_BACK, mode)``: a mesh colour attribute replaces one
+    material colour per vertex (linear values, as the lighting sees them)."""
+
+    attribute: str
+    mode: str = "AMBIENT_AND_DIFFUSE"
+
+
+@dataclass
+class Fog:
+    """``glFog``: blends each fragment towards ``color`` with the eye distance, after
+    texturing and the colour sum (OpenGL 2.1, section 3.10)."""
+
+    mode: str = "EXP"
+    density: float = 1.0
+    start: float = 0.0
+    end: float = 1.0
+    color: tuple = (0.0, 0.0, 0.0, 0.0)
+    distance: str = "EYE_PLANE_ABSOLUTE"
+
+
+@dataclass
+class ObjectLights:
+    """Which lights reach one object: OpenGL's per-draw-call ``glEnable(GL_LIGHTi)``, from
+    Blender's light linking. Only objects that some light does not reach are listed."""
+
+    name: str
+    lights: tuple = ()  # names of the state's lights that reach this object
+    materials: tuple = ()  # names of the classic materials the object is drawn with
+
+
+@dataclass
 class Material:
     """One material's classic coefficients (``glMaterialfv``) and shading choices."""
 
@@ -88,6 +147,8 @@ class Material:
     mode: str = PIXEL
     flat_rule: str = "CENTER"
     vertex_normals: str = "BLENDER"
+    texture: Texture | None = None
+    color_material: ColorMaterial | None = None
 
 
 @dataclass
@@ -134,6 +195,16 @@ class LightingState:
     materials: list = field(default_factory=list)
     light_model: LightModel = field(default_factory=LightModel)
     camera: Camera | None = None
+    fog: Fog | None = None
+    objects: list = field(default_factory=list)  # ObjectLights, where light linking restricts
+
+    def lights_reaching(self, object_name: str) -> list:
+        """The lights that reach ``object_name``: all of them unless light linking says less."""
+        for entry in self.objects:
+            if entry.name == object_name:
+                names = set(entry.lights)
+                return [light for light in self.lights if light.name in names]
+        return list(self.lights)
 
     def material(self, name: str) -> Material:
         for m in self.materials:
@@ -154,6 +225,12 @@ class LightingState:
             validate_material(material)
         if self.camera is not None:
             validate_camera(self.camera)
+        if self.fog is not None:
+            validate_fog(self.fog)
+        for entry in self.objects:
+            for light_name in entry.lights:
+                if light_name not in names:
+                    raise StateError(entry.name, "lights", light_name, "is not a light of the state")
         return self
 
 
@@ -252,6 +329,50 @@ def validate_material(m: Material) -> None:
     if m.vertex_normals not in NORMAL_METHODS:
         raise StateError(o, "vertex_normals", m.vertex_normals,
                          f"is not one of {', '.join(NORMAL_METHODS)}")
+    if m.texture is not None:
+        validate_texture(o, m.texture)
+    if m.color_material is not None:
+        cm = m.color_material
+        if not isinstance(cm.attribute, str) or not cm.attribute:
+            raise StateError(o, "color_material.attribute", cm.attribute,
+                             "must name a colour attribute of the mesh")
+        _one_of(o, "color_material.mode", cm.mode, COLOR_MATERIAL_MODES)
+
+
+def _one_of(owner, key, value, allowed):
+    if value not in allowed:
+        raise StateError(owner, key, value, f"is not one of {', '.join(allowed)}")
+
+
+def validate_texture(o: str, t: Texture) -> None:
+    if not isinstance(t.image, str) or not t.image:
+        raise StateError(o, "texture.image", t.image, "must name an image")
+    if not isinstance(t.uv_map, str):
+        raise StateError(o, "texture.uv_map", t.uv_map, "must be a UV map's name")
+    _one_of(o, "texture.env_mode", t.env_mode, TEXTURE_ENV_MODES)
+    _color(o, "texture.env_color", t.env_color)
+    _one_of(o, "texture.filter", t.filter, TEXTURE_FILTERS)
+    _one_of(o, "texture.wrap", t.wrap, TEXTURE_WRAPS)
+    _one_of(o, "texture.format", t.format, TEXTURE_FORMATS)
+    if t.texels is not None:
+        shape = getattr(t.texels, "shape", None)
+        if shape is None or len(shape) != 3 or shape[2] != 4:
+            raise StateError(o, "texture.texels", shape, "is not an (height, width, 4) array")
+        if shape[0] < 1 or shape[1] < 1:
+            raise StateError(o, f"texture {t.image!r}", f"{shape[1]}x{shape[0]}",
+                             "has no pixels")
+
+
+def validate_fog(f: Fog) -> None:
+    _one_of("fog", "mode", f.mode, FOG_MODES)
+    _one_of("fog", "distance", f.distance, FOG_DISTANCES)
+    for key in ("density", "start", "end"):
+        _finite("fog", key, getattr(f, key))
+    if f.density < 0:
+        raise StateError("fog", "density", f.density, "is negative")
+    if f.mode == "LINEAR" and f.end == f.start:
+        raise StateError("fog", "end", f.end, "equals start (LINEAR fog divides by end - start)")
+    _color("fog", "color", f.color)
 
 
 def validate_light_model(lm: LightModel) -> None:
