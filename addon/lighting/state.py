@@ -227,10 +227,20 @@ class LightingState:
             validate_camera(self.camera)
         if self.fog is not None:
             validate_fog(self.fog)
+        material_names = {m.name for m in self.materials}
+        object_names = set()
         for entry in self.objects:
+            if not isinstance(entry.name, str) or not entry.name or entry.name in object_names:
+                raise StateError(entry.name or "<object>", "name", entry.name,
+                                 "must be a non-empty name used by one object entry")
+            object_names.add(entry.name)
             for light_name in entry.lights:
                 if light_name not in names:
                     raise StateError(entry.name, "lights", light_name, "is not a light of the state")
+            for material_name in entry.materials:
+                if material_name not in material_names:
+                    raise StateError(entry.name, "materials", material_name,
+                                     "is not a material of the state")
         return self
 
 
