@@ -119,6 +119,80 @@ class CLASSIC_SHADING_PT_material(bpy.types.Panel):
         presets.draw_material_presets(self, context)
 
 
+def _mesh_of(context):
+    """The active object's mesh, where the UV map and colour attribute are chosen from."""
+    obj = getattr(context, "object", None)
+    data = getattr(obj, "data", None) if obj is not None else None
+    return data if isinstance(data, bpy.types.Mesh) else None
+
+
+class CLASSIC_SHADING_PT_material_texture(bpy.types.Panel):
+    """glTexImage2D + glTexEnvi: the texture combined with the lit colour per fragment."""
+
+    bl_label = "Texture"
+    bl_space_type = "PROPERTIES"
+    bl_region_type = "WINDOW"
+    bl_context = "material"
+    bl_parent_id = "CLASSIC_SHADING_PT_material"
+    bl_options = {"DEFAULT_CLOSED"}
+
+    @classmethod
+    def poll(cls, context):
+        return context.material is not None
+
+    def draw_header(self, context):
+        self.layout.prop(context.material.classic_shading.texture, "use", text="")
+
+    def draw(self, context):
+        cs = context.material.classic_shading
+        t = cs.texture
+        layout = self.layout
+        layout.use_property_split = True
+        layout.active = cs.use and t.use
+        layout.prop(t, "image")
+        mesh = _mesh_of(context)
+        if mesh is not None:
+            layout.prop_search(t, "uv_map", mesh, "uv_layers")
+        else:
+            layout.prop(t, "uv_map")
+        layout.prop(t, "env_mode")
+        if t.env_mode == "BLEND":
+            layout.prop(t, "env_color")
+        for key in ("filter", "wrap", "format"):
+            layout.prop(t, key)
+
+
+class CLASSIC_SHADING_PT_material_color(bpy.types.Panel):
+    """glColorMaterial: a colour attribute of the mesh as the per-vertex colour."""
+
+    bl_label = "Colour Material"
+    bl_space_type = "PROPERTIES"
+    bl_region_type = "WINDOW"
+    bl_context = "material"
+    bl_parent_id = "CLASSIC_SHADING_PT_material"
+    bl_options = {"DEFAULT_CLOSED"}
+
+    @classmethod
+    def poll(cls, context):
+        return context.material is not None
+
+    def draw_header(self, context):
+        self.layout.prop(context.material.classic_shading.color_material, "use", text="")
+
+    def draw(self, context):
+        cs = context.material.classic_shading
+        cm = cs.color_material
+        layout = self.layout
+        layout.use_property_split = True
+        layout.active = cs.use and cm.use
+        mesh = _mesh_of(context)
+        if mesh is not None:
+            layout.prop_search(cm, "attribute", mesh, "color_attributes")
+        else:
+            layout.prop(cm, "attribute")
+        layout.prop(cm, "mode")
+
+
 class CLASSIC_SHADING_PT_scene(bpy.types.Panel):
     bl_label = "Classic Shading"
     bl_space_type = "PROPERTIES"
@@ -143,6 +217,35 @@ class CLASSIC_SHADING_PT_scene(bpy.types.Panel):
         from . import presets  # conversion and headlight (addon/presets.py)
         presets.draw_scene_tools(self, context)
         draw_website(layout)
+
+
+class CLASSIC_SHADING_PT_scene_fog(bpy.types.Panel):
+    """glFog: the scene's fog, applied per fragment after texturing and the colour sum."""
+
+    bl_label = "Fog"
+    bl_space_type = "PROPERTIES"
+    bl_region_type = "WINDOW"
+    bl_context = "scene"
+    bl_parent_id = "CLASSIC_SHADING_PT_scene"
+    bl_options = {"DEFAULT_CLOSED"}
+
+    def draw_header(self, context):
+        self.layout.prop(context.scene.classic_shading.fog, "use", text="")
+
+    def draw(self, context):
+        f = context.scene.classic_shading.fog
+        layout = self.layout
+        layout.use_property_split = True
+        layout.active = f.use
+        layout.prop(f, "mode")
+        if f.mode == "LINEAR":
+            col = layout.column(align=True)
+            col.prop(f, "start")
+            col.prop(f, "end")
+        else:
+            layout.prop(f, "density")
+        layout.prop(f, "color")
+        layout.prop(f, "distance")
 
 
 def register():
@@ -236,5 +339,6 @@ class CLASSIC_SHADING_PT_sidebar(bpy.types.Panel):
 
 
 def classes():
-    return (CLASSIC_SHADING_PT_light, CLASSIC_SHADING_PT_material, CLASSIC_SHADING_PT_scene,
-            CLASSIC_SHADING_PT_sidebar)
+    return (CLASSIC_SHADING_PT_light, CLASSIC_SHADING_PT_material,
+            CLASSIC_SHADING_PT_material_texture, CLASSIC_SHADING_PT_material_color,
+            CLASSIC_SHADING_PT_scene, CLASSIC_SHADING_PT_scene_fog, CLASSIC_SHADING_PT_sidebar)

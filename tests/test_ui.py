@@ -19,9 +19,11 @@ class Layout:
 
     def __getattr__(self, name):
         def method(*args, **kwargs):
-            if name == "prop":
+            if name in ("prop", "prop_search"):
                 owner, key = args[0], args[1]
                 assert hasattr(owner, key), key  # a property that does not exist
+                if name == "prop_search":  # the collection searched exists too
+                    assert hasattr(args[2], args[3]), args[3]
                 self.log.append(("prop", key))
             elif name == "operator":
                 self.log.append(("operator", args[0]))
@@ -128,3 +130,26 @@ def test_the_website_of_the_manifest_is_a_button_in_the_panels(bpy_clean, tmp_pa
     assert ui.website(str(manifest)) == "https://example.org/classic"
     (tmp_path / "none.toml").write_text('id = "classic_shading"\n')
     assert ui.website(str(tmp_path / "none.toml")) is None
+
+
+def test_texture_colour_material_and_fog_panels(bpy_clean):
+    bpy = bpy_clean
+    scenes.coarse_sphere_scene("GOURAUD")
+    mat, obj = bpy.data.materials["Shiny"], bpy.data.objects["Sphere"]
+    ctx = dict(scene=bpy.context.scene, material=mat, object=obj)
+    props = [k for t, k in draw(ui.CLASSIC_SHADING_PT_material_texture, **ctx) if t == "prop"]
+    assert props == ["use", "image", "uv_map", "env_mode", "filter", "wrap", "format"]
+    mat.classic_shading.texture.env_mode = "BLEND"  # only BLEND reads the environment colour
+    props = [k for t, k in draw(ui.CLASSIC_SHADING_PT_material_texture, **ctx) if t == "prop"]
+    assert "env_color" in props
+    props = [k for t, k in draw(ui.CLASSIC_SHADING_PT_material_color, **ctx) if t == "prop"]
+    assert props == ["use", "attribute", "mode"]
+    no_mesh = dict(ctx, object=None)  # no active mesh: the names are typed in
+    assert [k for t, k in draw(ui.CLASSIC_SHADING_PT_material_color, **no_mesh)
+            if t == "prop"] == ["use", "attribute", "mode"]
+    fog = bpy.context.scene.classic_shading.fog
+    props = [k for t, k in draw(ui.CLASSIC_SHADING_PT_scene_fog, **ctx) if t == "prop"]
+    assert props == ["use", "mode", "density", "color", "distance"]
+    fog.mode = "LINEAR"
+    props = [k for t, k in draw(ui.CLASSIC_SHADING_PT_scene_fog, **ctx) if t == "prop"]
+    assert props == ["use", "mode", "start", "end", "color", "distance"]
