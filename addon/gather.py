@@ -250,6 +250,66 @@ def object_lights(scene, view_layer, light_objects, material_names):
     return entries
 
 
+COLOR_TYPES, COLOR_DOMAINS = ("FLOAT_COLOR", "BYTE_COLOR"), ("POINT", "CORNER")
+
+
+def _mesh_attribute_problem(mesh, cm):
+    """Why ``mesh`` cannot give colour material ``cm`` its per-vertex colour, or None."""
+    attr = mesh.attributes.get(cm.attribute)
+    if attr is None:
+        have = [a.name for a in mesh.color_attributes]
+        return cm.attribute, ("is not an attribute of the mesh (its colour attributes: "
+                              f"{', '.join(have) or 'none'})")
+    if attr.data_type not in COLOR_TYPES:
+        return cm.attribute, f"is a {attr.data_type} attribute, not a colour"
+    if attr.domain not in COLOR_DOMAINS:
+        return cm.attribute, (f"is on the {attr.domain} domain; a vertex colour is per point "
+                              "or per face corner")
+    return None
+
+
+def _mesh_uv_problem(mesh, texture):
+    if texture.uv_map:
+        if mesh.uv_layers.get(texture.uv_map) is None:
+            have = [uv.name for uv in mesh.uv_layers]
+            return texture.uv_map, f"is not a UV map of the mesh (its UV maps: " \
+                                   f"{', '.join(have) or 'none'})"
+    elif not len(mesh.uv_layers):
+        return "", "names the active UV map, but the mesh has no UV map"
+    return None
+
+
+def check_meshes(scene, view_layer, state):
+    """Every rendered mesh drawn with a textured or colour-material classic material has
+    the UV map and colour attribute it names (raises StateError naming the object, the
+    material and the value). The evaluated mesh counts: modifiers may add them."""
+    wanted = {m.name: m for m in state.materials
+              if m.texture is not None or m.color_material is not None}
+    if not wanted:
+        return
+    depsgraph = None
+    for obj in sorted(scene.objects, key=lambda o: o.name):
+        if obj.type != "MESH" or not renders(obj, view_layer):
+            continue
+        for slot in obj.material_slots:
+            m = wanted.get(slot.material.name) if slot.material is not None else None
+            if m is None:
+                continue
+            checks = []
+            if m.texture is not None:
+                checks.append(("texture.uv_map", _mesh_uv_problem, m.texture))
+            if m.color_material is not None:
+                checks.append(("color_material.attribute", _mesh_attribute_problem,
+                               m.color_material))
+            for key, check, setting in checks:
+                problem = check(obj.data, setting)
+                if problem is not None and obj.modifiers:
+                    depsgraph = depsgraph or bpy.context.evaluated_depsgraph_get()
+                    problem = check(obj.evaluated_get(depsgraph).data, setting)
+                if problem is not None:
+                    raise StateError(f"{obj.name} (material {m.name})", key, *problem)
+
+
 def gather(scene, view_layer=None, materials=None) -> Gathered:
     """The validated lighting state of ``scene`` (raises StateError naming the culprit)."""
     if view_layer is None:
@@ -281,4 +341,5 @@ def gather(scene, view_layer=None, materials=None) -> Gathered:
         result.state.camera = camera_from_object(camera_obj, scene)
         result.camera_object = camera_obj
     result.state.validate()
+    check_meshes(scene, view_layer, result.state)
     return result

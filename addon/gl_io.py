@@ -1,8 +1,10 @@
 """Exporting and importing the OpenGL lighting state: Blender's side of it.
 
-Export writes a file whole or not at all (written beside, then renamed). Import checks the
-whole file first (``lighting.gl_import.parse``) and only then creates or updates lights and
-the classic settings of the materials with the same names.
+Export writes its files whole or not at all (written beside, then renamed): the lighting
+file and, for version 2, each texture as a PNG beside it (the image's 8-bit codes exactly).
+Import checks the whole file first (``lighting.gl_import.parse``, then every PNG it names)
+and only then creates or updates lights, the classic settings of the materials with the
+same names (texture, colour material), the scene's fog and the lights' light linking.
 """
 
 from __future__ import annotations
@@ -15,8 +17,11 @@ import bpy
 from mathutils import Vector
 
 from . import gather as gather_mod
-from .lighting import gl_export, gl_import, gl_writers
+from .lighting import gl_export, gl_import, gl_writers, png_codes
 from .lighting.state import StateError
+
+MAX_PNG_BYTES = 256 * 1024 * 1024  # a 8192 x 8192 RGBA texture is 256 MiB uncompressed
+LINKS_TAG = "classic_shading_links"  # on the receiver collections the importer makes
 
 FORMS = ("json", "c", "glsl")
 EXTENSIONS = {"json": ".json", "c": ".c", "glsl": ".glsl"}
@@ -28,44 +33,106 @@ def generator() -> str:
     return f"classic_shading {VERSION}, Blender {bpy.app.version_string}"
 
 
-def export_text(scene, form="json", frame="world", axes="blender", keep_strongest=False,
-                view_layer=None):
-    """(text, document) of the scene's lighting state; raises StateError on bad values."""
+def _image_files(state, stem):
+    """Texture image name -> its PNG's path relative to the lighting file ("STEM.NAME.png"
+    beside it), unique per image."""
+    names = sorted({m.texture.image for m in state.materials if m.texture is not None})
+    out, taken = {}, set()
+    for name in names:
+        base = gl_export.texture_file_name(name)
+        path = f"{stem}.{base}" if stem else base
+        i = 1
+        while path.lower() in taken:
+            i += 1
+            root = base[:-4]
+            path = f"{stem}.{root}_{i}.png" if stem else f"{root}_{i}.png"
+        taken.add(path.lower())
+        out[name] = path
+    return out
+
+
+def _texture_codes(state, images, warnings):
+    """PNG path -> the (h, w, 4) uint8 codes of each texture image (bottom row first)."""
+    codes = {}
+    for name, path in images.items():
+        image = bpy.data.images.get(name)
+        if image is None:
+            raise StateError("export", "texture image", name, "is not an image of this file")
+        if image.is_float:
+            warnings.append(f"{name}: a float image; written as 8-bit codes (round(255 x), "
+                            "clipped to 0..1), as an 8-bit GL texture holds it")
+        try:
+            codes[path] = png_codes.codes_of(gather_mod.texels_of(image))
+        except png_codes.PNGError as exc:
+            raise StateError(f"texture image {name!r}", "pixels", image.filepath or name,
+                             str(exc)) from None
+    return codes
+
+
+def export_bundle(scene, form="json", frame="world", axes="blender", keep_strongest=False,
+                  view_layer=None, stem=""):
+    """(text, document, textures) of the scene's lighting state, textures being PNG path
+    (relative to the file, named after ``stem``) -> codes; raises StateError on bad
+    values."""
     if form not in FORMS:
         raise StateError("export", "form", form, f"is not one of {', '.join(FORMS)}")
     view_layer = view_layer or (bpy.context.view_layer if bpy.context.scene == scene
                                 else scene.view_layers[0])
     view_layer.update()
     g = gather_mod.gather(scene, view_layer)
-    doc = gl_export.document(g.state, frame, axes, generator(), g.excluded, g.warnings)
+    images = _image_files(g.state, stem)
+    warnings = list(g.warnings)
+    textures = _texture_codes(g.state, images, warnings)
+    doc = gl_export.document(g.state, frame, axes, generator(), g.excluded, warnings, images)
     if form == "c":
-        text = gl_writers.to_c(doc, keep_strongest)
+        text = gl_writers.to_c(doc, keep_strongest, textures)
     else:
         text = gl_writers.WRITERS[form](doc)
+    return text, doc, textures
+
+
+def export_text(scene, form="json", frame="world", axes="blender", keep_strongest=False,
+                view_layer=None):
+    """(text, document) of the scene's lighting state; raises StateError on bad values."""
+    text, doc, _ = export_bundle(scene, form, frame, axes, keep_strongest, view_layer)
     return text, doc
 
 
-def write_atomically(path, text):
-    """Write ``text`` to ``path`` whole or not at all: a temporary file beside it, renamed."""
-    folder = os.path.dirname(os.path.abspath(path)) or "."
-    if not os.path.isdir(folder):
-        raise StateError("export", "filepath", path, "is in a folder that does not exist")
-    fd, tmp = tempfile.mkstemp(prefix=".classic_shading_", suffix=".tmp", dir=folder)
+def write_atomically(path, text, extra=None):
+    """Write ``text`` to ``path`` whole or not at all: a temporary file beside it, renamed.
+    ``extra``: {path: bytes} written the same way first (the textures), so that a lighting
+    file never names a PNG that is not there; on any failure none is left half-written."""
+    files = dict(extra or {})
+    files[path] = text.encode("utf-8")
+    for target in files:
+        folder = os.path.dirname(os.path.abspath(target)) or "."
+        if not os.path.isdir(folder):
+            raise StateError("export", "filepath", target, "is in a folder that does not exist")
+    temps = []
     try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
+        for target, data in files.items():
+            folder = os.path.dirname(os.path.abspath(target)) or "."
+            fd, tmp = tempfile.mkstemp(prefix=".classic_shading_", suffix=".tmp", dir=folder)
+            temps.append((tmp, target))
+            with os.fdopen(fd, "wb") as f:
+                f.write(data)
+                f.flush()
+                os.fsync(f.fileno())
+        for tmp, target in temps:  # the lighting file last
+            os.replace(tmp, target)
     except BaseException:
-        if os.path.exists(tmp):
-            os.remove(tmp)
+        for tmp, _ in temps:
+            if os.path.exists(tmp):
+                os.remove(tmp)
         raise
 
 
 def export_file(scene, path, **options):
-    text, doc = export_text(scene, **options)
-    write_atomically(path, text)
+    stem = os.path.splitext(os.path.basename(path))[0]
+    text, doc, textures = export_bundle(scene, stem=stem, **options)
+    folder = os.path.dirname(os.path.abspath(path))
+    pngs = {os.path.join(folder, rel): png_codes.encode(codes) for rel, codes in textures.items()}
+    write_atomically(path, text, pngs)
     return doc
 
 
@@ -87,7 +154,36 @@ def read_file(path):
         text = data.decode("utf-8")
     except UnicodeDecodeError:
         raise gl_import.ImportError_("file", "encoding", path, "is not UTF-8 text") from None
-    return gl_import.parse(text)
+    doc = gl_import.parse(text)
+    read_textures(doc, os.path.dirname(os.path.abspath(path)))
+    return doc
+
+
+def read_textures(doc, folder):
+    """Read and check every PNG a document's materials name (relative to ``folder``):
+    ``doc["_textures"]`` maps each image path to its codes, ``doc["_texture_files"]`` to
+    the file. Raises ImportError_ naming the material, the path and what is wrong."""
+    doc["_textures"], doc["_texture_files"] = {}, {}
+    for i, e in enumerate(doc["materials"]):
+        t = e.get("texture")
+        if t is None or t["image"] in doc["_textures"]:
+            continue
+        key = f"materials[{i}] ({e['name']}).texture.image"
+        file = os.path.join(folder, t["image"])
+        try:
+            if os.path.getsize(file) > MAX_PNG_BYTES:
+                raise gl_import.ImportError_("file", key, t["image"],
+                                             f"is larger than {MAX_PNG_BYTES} bytes")
+            with open(file, "rb") as f:
+                data = f.read(MAX_PNG_BYTES + 1)
+        except OSError as exc:
+            raise gl_import.ImportError_("file", key, t["image"],
+                                         f"cannot be read: {exc.strerror}") from None
+        try:
+            doc["_textures"][t["image"]] = png_codes.decode(data)
+        except png_codes.PNGError as exc:
+            raise gl_import.ImportError_("file", key, t["image"], str(exc)) from None
+        doc["_texture_files"][t["image"]] = file
 
 
 LIGHT_TYPES = {"DIRECTIONAL": "SUN", "POINT": "POINT", "SPOT": "SPOT"}
@@ -103,9 +199,122 @@ def _orient(obj, axis_world, local_axis):
     obj.rotation_quaternion = quat
 
 
-def apply_document(scene, doc, replace_lights=False):
+def image_name(path, stem=""):
+    """The Blender image a texture PNG becomes: its file name less ".png" and less the
+    lighting file's "STEM." prefix, so that exporting again names the same PNG."""
+    base = os.path.basename(path.replace("\\", "/"))
+    if base.lower().endswith(".png"):
+        base = base[:-4]
+    if stem and base.startswith(stem + ".") and len(base) > len(stem) + 1:
+        base = base[len(stem) + 1:]
+    return base
+
+
+def _codes_of_image(image):
+    return png_codes.codes_of(gather_mod.texels_of(image))
+
+
+def _texture_images(doc, stem):
+    """Image path -> the Blender image of each texture the document's (local) materials
+    use: an image of that name with the same codes is reused, else the PNG is loaded (as
+    Non-Color data: its codes / 255 are the texels). On any failure the images loaded here
+    are removed again and StateError names the file."""
+    wanted = {}
+    for e in doc["materials"]:
+        mat = bpy.data.materials.get(e["name"])
+        t = e.get("texture")
+        if t is not None and mat is not None and mat.library is None:
+            wanted[t["image"]] = e["name"]
+    out, loaded = {}, []
+    try:
+        for path, material in wanted.items():
+            codes = doc["_textures"][path]
+            name = image_name(path, stem)
+            image = bpy.data.images.get(name)
+            if image is not None and image.size[0] * image.size[1] and \
+                    tuple(image.size) == (codes.shape[1], codes.shape[0]) and \
+                    (_codes_of_image(image) == codes).all():
+                out[path] = image
+                continue
+            image = bpy.data.images.load(doc["_texture_files"][path], check_existing=False)
+            loaded.append(image)
+            image.name = name
+            image.colorspace_settings.name = "Non-Color"
+            if tuple(image.size) != (codes.shape[1], codes.shape[0]) or \
+                    not (_codes_of_image(image) == codes).all():
+                raise StateError(material, "texture.image", path,
+                                 "reads differently in Blender than as an 8-bit PNG")
+            out[path] = image
+    except BaseException as exc:
+        for image in loaded:
+            bpy.data.images.remove(image)
+        if isinstance(exc, RuntimeError):  # Blender could not load it
+            raise StateError(material, "texture.image", path, f"cannot be loaded: {exc}") \
+                from None
+        raise
+    return out
+
+
+def _apply_links(scene, doc, warnings):
+    """The file's per-object lights as light linking: each of its lights gets a receiver
+    collection of the objects it does not reach, set to EXCLUDE (none: no collection, the
+    light reaches everything). A collection the importer made before is removed."""
+    entries = doc.get("objects") or []
+    for entry in entries:
+        if bpy.data.objects.get(entry["name"]) is None:
+            warnings.append(f"{entry['name']}: no object of this name in the scene; which "
+                            "lights reach it is left out")
+    for e in doc["lights"]:
+        obj = bpy.data.objects.get(e["name"])
+        links = obj.light_linking
+        old = links.receiver_collection
+        excluded = [bpy.data.objects[x["name"]] for x in entries
+                    if e["name"] not in x["lights"] and bpy.data.objects.get(x["name"])]
+        if old is not None and old.get(LINKS_TAG):
+            links.receiver_collection = None
+            if old.users == 0:
+                bpy.data.collections.remove(old)
+        elif old is not None:
+            warnings.append(f"{e['name']}: its receiver collection {old.name!r} is replaced "
+                            "by the file's light links")
+            links.receiver_collection = None
+        if not excluded:
+            continue
+        coll = bpy.data.collections.new(f"{e['name']} light links")
+        coll[LINKS_TAG] = True
+        for target in excluded:
+            coll.objects.link(target)
+        for link in coll.collection_objects:
+            link.light_linking.link_state = "EXCLUDE"
+        links.receiver_collection = coll
+
+
+def _apply_material_v2(mat, e, images):
+    t, cm = e.get("texture"), e.get("color_material")
+    tex = mat.classic_shading.texture
+    tex.use = t is not None
+    if t is not None:
+        tex.image = images[t["image"]]
+        tex.uv_map, tex.env_mode, tex.env_color = t["uv_map"], t["env_mode"], t["env_color"]
+        tex.filter, tex.wrap, tex.format = t["filter"], t["wrap"], t["format"]
+    c = mat.classic_shading.color_material
+    c.use = cm is not None
+    if cm is not None:
+        c.attribute, c.mode = cm["attribute"], cm["mode"]
+
+
+def _apply_fog(scene, doc):
+    fog, f = doc.get("fog"), scene.classic_shading.fog
+    f.use = fog is not None
+    if fog is not None:
+        f.mode, f.density, f.start, f.end = fog["mode"], fog["density"], fog["start"], fog["end"]
+        f.color, f.distance = fog["color"], fog["distance"]
+
+
+def apply_document(scene, doc, replace_lights=False, stem=""):
     """Create or update lights and classic settings from a validated document; returns a
-    list of warnings. Changes nothing when the document is invalid (parse() refused it)."""
+    list of warnings. Changes nothing when the document is invalid (parse() refused it).
+    ``stem``: the lighting file's name less its extension (its textures' names)."""
     warnings = []
     geometry = {g["name"]: g for g in gl_import.to_world(doc)}
     if replace_lights:
@@ -117,6 +326,10 @@ def apply_document(scene, doc, replace_lights=False):
         if obj is not None and (obj.type != "LIGHT" or obj.library is not None):
             raise StateError(e["name"], "object", obj.type,
                              "exists and is not a local light: rename it or the file's light")
+    if "_textures" not in doc:
+        doc = dict(doc)
+        read_textures(doc, os.getcwd())
+    images = _texture_images(doc, stem)  # before anything changes: it may refuse
     for e in doc["lights"]:
         obj = bpy.data.objects.get(e["name"])
         kind = LIGHT_TYPES[e["type"]]
@@ -170,9 +383,12 @@ def apply_document(scene, doc, replace_lights=False):
             e["shininess"], e["specular_model"], e["mode"].upper()  # "flat" -> FLAT
         if e.get("_mode_from_shade_model") and e["mode"] == "flat":
             cs.flat_rule = "PROVOKING"  # a GL program's FLAT: the provoking vertex
+        _apply_material_v2(mat, e, images)
     lm, cs = doc["light_model"], scene.classic_shading
     cs.ambient, cs.local_viewer, cs.two_side = lm["ambient"], lm["local_viewer"], lm["two_side"]
     cs.color_control = lm["color_control"]
+    _apply_fog(scene, doc)
+    _apply_links(scene, doc, warnings)
     return warnings
 
 
@@ -181,7 +397,8 @@ def import_file(scene, path, replace_lights=False):
     from . import live, update
 
     doc = read_file(path)
+    stem = os.path.splitext(os.path.basename(path))[0]
     with live.suspended():
-        warnings = apply_document(scene, doc, replace_lights)
+        warnings = apply_document(scene, doc, replace_lights, stem)
     update.update_materials(scene)
     return warnings

@@ -1,14 +1,17 @@
-"""The OpenGL lighting state of a ``LightingState``, in the exchange format (version 1).
+"""The OpenGL lighting state of a ``LightingState``, in the exchange format (versions 1, 2).
 
-``document`` builds the JSON document (``docs/gl-lighting-json.md``); ``gl_calls``
-turns a document into the fixed-function calls a program makes (``glLightfv``, ...), which
-the C writer prints and the OpenGL replay executes, so both issue exactly the same calls.
-Pure Python and numpy: no bpy.
+``document`` builds the JSON document (``docs/gl-lighting-json.md``): version 1, or 2 where
+a texture, colour material, fog or per-object lights are set. ``lighting_calls``,
+``material_calls`` and the version-2 ``texture_upload_calls``, ``draw_state_calls``,
+``fog_calls`` and ``object_light_calls`` turn a document into the fixed-function calls a
+program makes (``glLightfv``, ``glTexEnvi``, ...), which the C writer prints and the OpenGL
+replay executes, so both issue exactly the same calls. Pure Python and numpy: no bpy.
 """
 
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 
@@ -16,6 +19,9 @@ from .equation import plan_light
 from .state import DIRECTIONAL, SPOT, LightingState, StateError
 
 SCHEMA, VERSION = "classic-shading.gl-lighting", 1
+VERSION_2 = 2
+V2_TOP_KEYS = ("fog", "objects")  # a document with any of these, or a material with
+V2_MATERIAL_KEYS = ("texture", "color_material")  # any of these, is version 2
 MAX_GL_LIGHTS = 8
 GL_MAX_EXPONENT = 128.0
 # (x, y, z) Blender (Z up) -> (x, z, -y) OpenGL (Y up)
@@ -70,10 +76,28 @@ def _unit(v):
     return v / n if n > 0 else v
 
 
+def texture_file_name(image_name: str) -> str:
+    """The PNG a texture image is written to (relative to the lighting file), when the
+    caller names none: the image's name made a safe file name."""
+    base = re.sub(r"[^0-9A-Za-z_.-]", "_", image_name).strip(".") or "texture"
+    return base if base.lower().endswith(".png") else base + ".png"
+
+
+def document_version(doc) -> int:
+    """2 when a version-2 key is present (and not null), else 1: the format's rule."""
+    if any(doc.get(k) is not None for k in V2_TOP_KEYS):
+        return VERSION_2
+    if any(m.get(k) is not None for m in doc.get("materials", []) for k in V2_MATERIAL_KEYS):
+        return VERSION_2
+    return VERSION
+
+
 def document(state: LightingState, frame="world", axes="blender", generator="classic_shading",
-             excluded=(), extra_warnings=()):
-    """The version-1 document of ``state``. ``excluded``: (light name, reason) of lights
-    that do not take part in the render, listed in ``warnings``."""
+             excluded=(), extra_warnings=(), images=None):
+    """The document of ``state`` (version 1, or 2 with a version-2 key). ``excluded``:
+    (light name, reason) of lights that do not take part in the render, listed in
+    ``warnings``. ``images``: texture image name -> the PNG path written in the file
+    (default ``texture_file_name``)."""
     if frame not in ("eye", "world"):
         raise ExportError("export", "frame", frame, "is not 'eye' or 'world'")
     if axes not in ("blender", "gl"):
@@ -132,11 +156,45 @@ def document(state: LightingState, frame="world", axes="blender", generator="cla
             "color_control": lm.color_control,
         },
         "lights": lights,
-        "materials": [_material_entry(m, warnings) for m in state.materials],
-        "warnings": warnings,
+        "materials": [_material_entry(m, warnings, images or {}) for m in state.materials],
     }
+    if state.fog is not None:
+        doc["fog"] = _fog_entry(state.fog, lm, warnings)
+    objects = _object_entries(state, [e["name"] for e in lights])
+    if objects:
+        doc["objects"] = objects
+    doc["warnings"] = warnings
+    doc["version"] = document_version(doc)
     check_finite(doc)
     return doc
+
+
+def _fog_entry(fog, lm, warnings):
+    if not lm.clamp:
+        warnings.append("fog: OpenGL fogs clamped colours; Blender's HDR (unclamped) colours "
+                        "are fogged as they are")
+    if fog.distance == "EYE_RADIAL":
+        warnings.append("fog: the radial distance is NV_fog_distance's GL_EYE_RADIAL_NV (Mesa "
+                        "and most drivers have it); core OpenGL measures the eye-plane depth")
+    return {
+        "mode": fog.mode,
+        "density": _f(fog.density),
+        "start": _f(fog.start),
+        "end": _f(fog.end),
+        "color": _floats(fog.color),
+        "distance": fog.distance,
+    }
+
+
+def _object_entries(state, exported):
+    """Per object that some exported light does not reach: the lights (names) that do."""
+    out = []
+    for entry in state.objects:
+        lights = [name for name in exported if name in set(entry.lights)]
+        if len(lights) == len(exported):
+            continue
+        out.append({"name": entry.name, "materials": list(entry.materials), "lights": lights})
+    return out
 
 
 def _light_entry(light, place, V, camera, warnings):
@@ -187,7 +245,7 @@ def _light_entry(light, place, V, camera, warnings):
     }
 
 
-def _material_entry(m, warnings):
+def _material_entry(m, warnings, images):
     if m.shininess > GL_MAX_EXPONENT:
         warnings.append(f"{m.name}: shininess {m.shininess:g} is beyond OpenGL's 0..128 "
                         "(glMaterialf refuses it); the C form writes 128")
@@ -206,7 +264,7 @@ def _material_entry(m, warnings):
     if m.vertex_normals != "BLENDER":
         warnings.append(f"{m.name}: vertex normals are recomputed ({m.vertex_normals.lower()} "
                         "of facet normals); a program must send the same normals")
-    return {
+    entry = {
         "name": m.name,
         "ambient": _floats(m.ambient),
         "diffuse": _floats(m.diffuse),
@@ -217,6 +275,24 @@ def _material_entry(m, warnings):
         "specular_model": m.specular_model,
         "mode": m.mode.lower(),  # the format's names: "flat", "gouraud", "pixel"
     }
+    cm = m.color_material
+    if cm is not None:
+        entry["color_material"] = {"mode": cm.mode, "attribute": cm.attribute}
+        if m.mode == "FLAT" and m.flat_rule == "CENTER":
+            warnings.append(f"{m.name}: flat polygons take the mean of their corners' colours "
+                            "in Blender; OpenGL's FLAT takes the last vertex's colour")
+    t = m.texture
+    if t is not None:
+        entry["texture"] = {
+            "image": images.get(t.image) or texture_file_name(t.image),
+            "uv_map": t.uv_map,
+            "env_mode": t.env_mode,
+            "env_color": _floats(t.env_color),
+            "filter": t.filter,
+            "wrap": t.wrap,
+            "format": t.format,
+        }
+    return entry
 
 
 def check_finite(doc, path="document"):
@@ -251,6 +327,9 @@ def strongest(doc, keep=MAX_GL_LIGHTS):
     out["lights"] = [e for e in out["lights"] if id(e) in kept]
     for i, entry in enumerate(out["lights"]):
         entry["gl_light"] = i
+    names = {e["name"] for e in out["lights"]}
+    for entry in out.get("objects") or []:
+        entry["lights"] = [name for name in entry["lights"] if name in names]
     if dropped:
         out["warnings"] = out["warnings"] + [
             f"{name}: not among the {keep} strongest lights; left out of the C form"
@@ -322,3 +401,99 @@ def clamp_calls(clamp=True):
     value = "GL_TRUE" if clamp else "GL_FALSE"
     return [("glClampColor", ("GL_CLAMP_VERTEX_COLOR", value)),
             ("glClampColor", ("GL_CLAMP_FRAGMENT_COLOR", value))]
+
+
+# --- version 2: textures, colour material, fog, per-object lights --------------------------
+
+TEXTURE_ID = "classic_shading_textures[{}]"  # a texture object's name in the C form
+TEXELS = "classic_shading_texels_{}"  # the C array of texture i's codes
+
+
+def textured_materials(doc) -> dict:
+    """Material name -> its texture's index (the C form's and the replay's texture objects,
+    one per textured material, in material order)."""
+    names = [m["name"] for m in doc["materials"] if m.get("texture") is not None]
+    return {name: i for i, name in enumerate(names)}
+
+
+def texture_upload_calls(doc, sizes):
+    """glTexImage2D of each textured material's image; ``sizes``: image path -> (w, h).
+    The arguments ``TEXTURE_ID`` and ``TEXELS`` stand for the texture object and its codes
+    (bottom row first, RGBA bytes); the C writer declares them, the replay fills them in."""
+    index = textured_materials(doc)
+    calls = [("glPixelStorei", ("GL_UNPACK_ALIGNMENT", 1))]
+    for entry in doc["materials"]:
+        if entry["name"] not in index:
+            continue
+        i, t = index[entry["name"]], entry["texture"]
+        w, h = sizes[t["image"]]
+        calls += [
+            ("glBindTexture", ("GL_TEXTURE_2D", TEXTURE_ID.format(i))),
+            ("glTexImage2D", ("GL_TEXTURE_2D", 0, "GL_" + t["format"], int(w), int(h), 0,
+                              "GL_RGBA", "GL_UNSIGNED_BYTE", TEXELS.format(i))),
+        ]
+    calls.append(("glBindTexture", ("GL_TEXTURE_2D", 0)))
+    return calls
+
+
+def draw_state_calls(entry, texture_index=None):
+    """A version-2 material: the calls around ``material_calls(entry)``, as (before, after):
+    colour material off before glMaterial (so that it sets every colour), then
+    glColorMaterial + GL_COLOR_MATERIAL, and the texture bound with its filter, wrap and
+    environment (or texturing off)."""
+    before = [("glDisable", ("GL_COLOR_MATERIAL",))]
+    after = []
+    cm = entry.get("color_material")
+    if cm is not None:
+        after += [("glColorMaterial", ("GL_FRONT_AND_BACK", "GL_" + cm["mode"])),
+                  ("glEnable", ("GL_COLOR_MATERIAL",))]
+    t = entry.get("texture")
+    if t is None:
+        after.append(("glDisable", ("GL_TEXTURE_2D",)))
+        return before, after
+    target, filt, wrap = "GL_TEXTURE_2D", "GL_" + t["filter"], "GL_" + t["wrap"]
+    after += [
+        ("glEnable", (target,)),
+        ("glBindTexture", (target, TEXTURE_ID.format(texture_index))),
+        ("glTexParameteri", (target, "GL_TEXTURE_MIN_FILTER", filt)),
+        ("glTexParameteri", (target, "GL_TEXTURE_MAG_FILTER", filt)),
+        ("glTexParameteri", (target, "GL_TEXTURE_WRAP_S", wrap)),
+        ("glTexParameteri", (target, "GL_TEXTURE_WRAP_T", wrap)),
+        ("glTexEnvi", ("GL_TEXTURE_ENV", "GL_TEXTURE_ENV_MODE", "GL_" + t["env_mode"])),
+        ("glTexEnvfv", ("GL_TEXTURE_ENV", "GL_TEXTURE_ENV_COLOR", tuple(t["env_color"]))),
+    ]
+    return before, after
+
+
+def fog_calls(doc):
+    """glFog* and GL_FOG (the radial distance through NV_fog_distance), or fog off."""
+    fog = doc.get("fog")
+    if fog is None:
+        return [("glDisable", ("GL_FOG",))]
+    calls = [
+        ("glFogi", ("GL_FOG_MODE", "GL_" + fog["mode"])),
+        ("glFogf", ("GL_FOG_DENSITY", float(fog["density"]))),
+        ("glFogf", ("GL_FOG_START", float(fog["start"]))),
+        ("glFogf", ("GL_FOG_END", float(fog["end"]))),
+        ("glFogfv", ("GL_FOG_COLOR", tuple(fog["color"]))),
+    ]
+    if fog["distance"] == "EYE_RADIAL":
+        calls.append(("glFogi", ("GL_FOG_DISTANCE_MODE_NV", "GL_EYE_RADIAL_NV")))
+    calls.append(("glEnable", ("GL_FOG",)))
+    return calls
+
+
+def lights_reaching(doc, object_name):
+    """Names of the document's lights that reach ``object_name`` (all, unless listed)."""
+    for entry in doc.get("objects") or []:
+        if entry["name"] == object_name:
+            return set(entry["lights"])
+    return {e["name"] for e in doc["lights"]}
+
+
+def object_light_calls(doc, object_name):
+    """glEnable/glDisable(GL_LIGHTi) before drawing ``object_name``: OpenGL's per-draw-call
+    light switches, from the document's ``objects``."""
+    reach = lights_reaching(doc, object_name)
+    return [("glEnable" if e["name"] in reach else "glDisable", (f"GL_LIGHT{e['gl_light']}",))
+            for e in doc["lights"] if e.get("gl_light") is not None]

@@ -1,4 +1,5 @@
-"""Reading a version-1 lighting file (ours or hand-written): strict, whole or not at all.
+"""Reading a version-1 or version-2 lighting file (ours or hand-written): strict, whole or
+not at all.
 
 ``parse`` checks everything (schema, keys, types, ranges, NaN) and raises ``ImportError_``
 naming the key and the value; ``to_world`` turns the file's lights into Blender world space
@@ -12,12 +13,14 @@ import math
 
 import numpy as np
 
-from .gl_export import SCHEMA, TO_GL, VERSION
-from .state import MAX_COLOR, MAX_COORDINATE, StateError
+from .gl_export import SCHEMA, TO_GL, V2_MATERIAL_KEYS, V2_TOP_KEYS, VERSION, VERSION_2
+from .state import (COLOR_MATERIAL_MODES, FOG_DISTANCES, FOG_MODES, MAX_COLOR, MAX_COORDINATE,
+                    TEXTURE_ENV_MODES, TEXTURE_FILTERS, TEXTURE_FORMATS, TEXTURE_WRAPS,
+                    StateError)
 
 MAX_BYTES = 16 * 1024 * 1024  # a lighting state is kilobytes; refuse anything absurd
 TOP_REQUIRED = ("schema", "version", "frame", "axes", "light_model", "lights", "materials")
-TOP_OPTIONAL = ("generator", "camera", "warnings")
+TOP_OPTIONAL = ("generator", "camera", "warnings") + V2_TOP_KEYS
 LIGHT_KEYS = ("name", "type", "ambient", "diffuse", "specular", "position")
 LIGHT_OPTIONAL = {"gl_light": None, "spot_direction": None, "spot_exponent": 0.0,
                   "spot_cutoff": 180.0, "constant_attenuation": 1.0, "linear_attenuation": 0.0,
@@ -26,7 +29,14 @@ MATERIAL_KEYS = ("name",)
 MATERIAL_OPTIONAL = {"ambient": [0.2, 0.2, 0.2, 1.0], "diffuse": [0.8, 0.8, 0.8, 1.0],
                      "specular": [0.0, 0.0, 0.0, 1.0], "emission": [0.0, 0.0, 0.0, 1.0],
                      "shininess": 0.0, "shade_model": "SMOOTH", "specular_model": "BLINN_PHONG",
-                     "mode": None}
+                     "mode": None, "texture": None, "color_material": None}
+TEXTURE_OPTIONAL = {"uv_map": "", "env_mode": "MODULATE", "env_color": [0.0, 0.0, 0.0, 0.0],
+                    "filter": "LINEAR", "wrap": "REPEAT", "format": "RGBA"}
+COLOR_MATERIAL_OPTIONAL = {"mode": "AMBIENT_AND_DIFFUSE"}
+FOG_OPTIONAL = {"mode": "EXP", "density": 1.0, "start": 0.0, "end": 1.0,
+                "color": [0.0, 0.0, 0.0, 0.0], "distance": "EYE_PLANE_ABSOLUTE"}
+OBJECT_KEYS = ("name", "lights")
+OBJECT_OPTIONAL = {"materials": []}
 MODEL_OPTIONAL = {"ambient": [0.2, 0.2, 0.2, 1.0], "local_viewer": False, "two_side": False,
                   "color_control": "SINGLE_COLOR"}
 
@@ -112,8 +122,9 @@ def parse(text, max_bytes=MAX_BYTES):
     _keys(doc, "", TOP_REQUIRED, TOP_OPTIONAL)
     if doc["schema"] != SCHEMA:
         _fail("schema", doc["schema"], f"is not {SCHEMA!r}")
-    if doc["version"] != VERSION or isinstance(doc["version"], bool):
-        _fail("version", doc["version"], f"is not {VERSION} (the only version this reads)")
+    if doc["version"] not in (VERSION, VERSION_2) or isinstance(doc["version"], bool):
+        _fail("version", doc["version"], f"is not {VERSION} or {VERSION_2} (the versions this "
+                                        "reads)")
     _choice(doc["frame"], "frame", ("eye", "world"))
     _choice(doc["axes"], "axes", ("blender", "gl"))
     camera = doc.get("camera")
@@ -154,6 +165,19 @@ def parse(text, max_bytes=MAX_BYTES):
     mnames = set()
     for i, e in enumerate(doc["materials"]):
         _material(e, f"materials[{i}]", mnames)
+    if doc.get("fog") is not None:
+        doc["fog"] = _fog(doc["fog"])
+    if doc.get("objects") is not None:
+        _objects(doc["objects"], names, mnames)
+    if doc["version"] == VERSION:
+        for key in V2_TOP_KEYS:
+            if doc.get(key) is not None:
+                _fail(key, doc[key], "is a version-2 key in a version-1 file (write version 2)")
+        for i, e in enumerate(doc["materials"]):
+            for key in V2_MATERIAL_KEYS:
+                if e.get(key) is not None:
+                    _fail(f"materials[{i}] ({e['name']}).{key}", e[key],
+                          "is a version-2 key in a version-1 file (write version 2)")
     warnings = doc.get("warnings", [])
     if not isinstance(warnings, list) or not all(isinstance(w, str) for w in warnings):
         _fail("warnings", warnings, "is not a list of strings")
@@ -228,6 +252,86 @@ def _material(e, p, names):
         e["mode"] = "flat" if e["shade_model"] == "FLAT" else "gouraud"
         e["_mode_from_shade_model"] = True
     _choice(e["mode"], f"{p}.mode", ("flat", "gouraud", "pixel"))
+    if e["texture"] is not None:
+        e["texture"] = _texture(e["texture"], f"{p}.texture")
+    if e["color_material"] is not None:
+        cm = e["color_material"]
+        _keys(cm, f"{p}.color_material", ("attribute",), COLOR_MATERIAL_OPTIONAL)
+        for k, v in COLOR_MATERIAL_OPTIONAL.items():
+            cm.setdefault(k, v)
+        _name(cm["attribute"], f"{p}.color_material.attribute")
+        _choice(cm["mode"], f"{p}.color_material.mode", COLOR_MATERIAL_MODES)
+
+
+def _image_path(value, key):
+    """A PNG path relative to the lighting file, inside its folder (no absolute path, no
+    '..'): a file names its own textures, never some other file of the machine."""
+    if not isinstance(value, str) or not value.strip() or len(value) > 255:
+        _fail(key, value, "is not a PNG path (a non-empty string of at most 255 characters)")
+    parts = value.replace("\\", "/").split("/")
+    if value.startswith(("/", "\\")) or (len(value) > 1 and value[1] == ":") or \
+            ".." in parts or "\0" in value:
+        _fail(key, value, "is not a path relative to the lighting file, inside its folder")
+    if not value.lower().endswith(".png"):
+        _fail(key, value, "is not a .png file")
+    return value
+
+
+def _texture(t, p):
+    _keys(t, p, ("image",), TEXTURE_OPTIONAL)
+    for k, v in TEXTURE_OPTIONAL.items():
+        t.setdefault(k, v)
+    _image_path(t["image"], f"{p}.image")
+    if not isinstance(t["uv_map"], str) or len(t["uv_map"]) > 255:
+        _fail(f"{p}.uv_map", t["uv_map"], "is not a UV map's name (\"\": the active one)")
+    _choice(t["env_mode"], f"{p}.env_mode", TEXTURE_ENV_MODES)
+    t["env_color"] = _vector(t["env_color"], f"{p}.env_color", 4, -MAX_COLOR, MAX_COLOR)
+    _choice(t["filter"], f"{p}.filter", TEXTURE_FILTERS)
+    _choice(t["wrap"], f"{p}.wrap", TEXTURE_WRAPS)
+    _choice(t["format"], f"{p}.format", TEXTURE_FORMATS)
+    return t
+
+
+def _fog(f):
+    _keys(f, "fog", (), FOG_OPTIONAL)
+    for k, v in FOG_OPTIONAL.items():
+        f.setdefault(k, v)
+    _choice(f["mode"], "fog.mode", FOG_MODES)
+    f["density"] = _number(f["density"], "fog.density", 0.0, 3.4e38)
+    f["start"] = _number(f["start"], "fog.start", -3.4e38, 3.4e38)
+    f["end"] = _number(f["end"], "fog.end", -3.4e38, 3.4e38)
+    if f["mode"] == "LINEAR" and f["end"] == f["start"]:
+        _fail("fog.end", f["end"], "equals fog.start (LINEAR fog divides by end - start)")
+    f["color"] = _vector(f["color"], "fog.color", 4, -MAX_COLOR, MAX_COLOR)
+    _choice(f["distance"], "fog.distance", FOG_DISTANCES)
+    return f
+
+
+def _objects(objects, light_names, material_names):
+    """Per object, the lights that reach it (names of the file's lights)."""
+    if not isinstance(objects, list):
+        _fail("objects", objects, "is not a list")
+    seen = set()
+    for i, e in enumerate(objects):
+        p = f"objects[{i}]"
+        _keys(e, p, OBJECT_KEYS, OBJECT_OPTIONAL)
+        for k, v in OBJECT_OPTIONAL.items():
+            e.setdefault(k, list(v))
+        _name(e["name"], f"{p}.name")
+        if e["name"] in seen:
+            _fail(f"{p}.name", e["name"], "is listed twice")
+        seen.add(e["name"])
+        p = f"{p} ({e['name']})"
+        for key, known in (("lights", light_names), ("materials", material_names)):
+            values = e[key]
+            if not isinstance(values, list):
+                _fail(f"{p}.{key}", values, "is not a list of names")
+            for j, name in enumerate(values):
+                _name(name, f"{p}.{key}[{j}]")
+                if name not in known:
+                    _fail(f"{p}.{key}[{j}]", name, f"is not one of the file's {key}")
+            if len(set(values)) != len(values):
+                _fail(f"{p}.{key}", values, "names one twice")
 
 
 def to_world(doc):

@@ -70,8 +70,20 @@ def _c_string(s: str) -> str:
     return '"' + s.replace("\\", "\\\\").replace('"', '\\"') + '"'
 
 
-def to_c(doc, keep_strongest=False) -> str:
-    """A compilable C file of fixed-function calls (GL 1.x, with glClampColor from 3.0)."""
+def _c_texels(name, codes) -> list:
+    """A C array of a texture's RGBA codes, bottom row first (glTexImage2D's order)."""
+    flat = [str(int(x)) for x in codes.reshape(-1)]
+    lines = [f"static const unsigned char {name}[{len(flat)}] = {{"]
+    for i in range(0, len(flat), 32):
+        lines.append("    " + ", ".join(flat[i:i + 32]) + ",")
+    lines.append("};")
+    return lines
+
+
+def to_c(doc, keep_strongest=False, textures=None) -> str:
+    """A compilable C file of fixed-function calls (GL 1.x, with glClampColor from 3.0).
+    ``textures``: image path -> (h, w, 4) uint8 codes, bottom row first, for a document
+    with textures (the C form carries them, so it needs no image loader)."""
     if len(doc["lights"]) > gl_export.MAX_GL_LIGHTS:
         if not keep_strongest:
             raise gl_export.ExportError(
@@ -79,6 +91,13 @@ def to_c(doc, keep_strongest=False) -> str:
                 "is more than OpenGL's 8 lights: the C form needs at most 8 (keep the 8 "
                 "strongest, or export JSON)")
         doc = gl_export.strongest(doc)
+    v2 = gl_export.document_version(doc) == gl_export.VERSION_2
+    tex_index = gl_export.textured_materials(doc)
+    textured = [m for m in doc["materials"] if m["name"] in tex_index]
+    for m in textured:
+        if textures is None or m["texture"]["image"] not in textures:
+            raise gl_export.ExportError(m["name"], "texture.image", m["texture"]["image"],
+                                        "has no texels to write into the C form")
     lines = [
         "/* OpenGL fixed-function lighting state, written by Classic Shading.",
         f" * {doc['generator']}; frame: {doc['frame']}; axes: {doc['axes']}.",
@@ -89,6 +108,9 @@ def to_c(doc, keep_strongest=False) -> str:
         " * classic_shading_front_face(model) (a mirroring model matrix turns front faces",
         " * clockwise), classic_shading_material(\"name\"), draw (normals as given; GL_NORMALIZE",
         " * is on), pop.",
+        " * Each object: classic_shading_object(\"name\") first switches on the lights that reach",
+        " * it (light linking). Colour-material materials take glColor per vertex (linear",
+        " * values), textured ones the texture coordinates of their UV map.",
     ]
     lines += [f" * warning: {w}".replace("*/", "* /") for w in doc["warnings"]]
     lines += [
@@ -108,11 +130,29 @@ def to_c(doc, keep_strongest=False) -> str:
         lines.append(f"const int classic_shading_resolution[2] = "
                      f"{{{cam['resolution'][0]}, {cam['resolution'][1]}}};")
         lines.append("")
+    for m in textured:
+        i = tex_index[m["name"]]
+        lines.append(f"/* texture {i}: {m['texture']['image']} */".replace("*/ */", "* / */"))
+        lines += _c_texels(gl_export.TEXELS.format(i), textures[m["texture"]["image"]])
+    if textured:
+        lines.append(f"static GLuint classic_shading_textures[{len(textured)}];")
+        lines.append("")
     lines.append("void classic_shading_lighting(void)\n{")
     for name, args in gl_export.clamp_calls(True):
         lines.append(f"    {name}({_c_args(args)});")
     for name, args in gl_export.lighting_calls(doc):
         lines.append(f"    {name}({_c_args(args)});")
+    if v2:
+        for name, args in gl_export.fog_calls(doc):
+            lines.append(f"    {name}({_c_args(args)});")
+    if textured:
+        sizes = {m["texture"]["image"]: textures[m["texture"]["image"]].shape[1::-1]
+                 for m in textured}
+        lines.append("    if (!classic_shading_textures[0]) {  /* once per context */")
+        lines.append(f"        glGenTextures({len(textured)}, classic_shading_textures);")
+        for name, args in gl_export.texture_upload_calls(doc, sizes):
+            lines.append(f"        {name}({_c_args(args)});")
+        lines.append("    }")
     lines.append("}\n")
     lines += [
         "void classic_shading_front_face(const GLfloat model[16])",
@@ -131,7 +171,11 @@ def to_c(doc, keep_strongest=False) -> str:
         idents.append((entry["name"], ident))
         lines.append(f"/* material {entry['name']} */".replace("*/ */", "* / */"))
         lines.append(f"void classic_shading_material_{ident}(void)\n{{")
-        for name, args in gl_export.material_calls(entry):
+        calls = gl_export.material_calls(entry)
+        if v2:
+            before, after = gl_export.draw_state_calls(entry, tex_index.get(entry["name"]))
+            calls = before + calls + after
+        for name, args in calls:
             lines.append(f"    {name}({_c_args(args)});")
         lines.append("}\n")
     lines.append("/* Select a material by its Blender name; returns 0 if there is none. */")
@@ -139,6 +183,21 @@ def to_c(doc, keep_strongest=False) -> str:
     for name, ident in idents:
         lines.append(f"    if (strcmp(name, {_c_string(name)}) == 0) "
                      f"{{ classic_shading_material_{ident}(); return 1; }}")
+    lines.append("    return 0;\n}")
+    lines.append("")
+    lines.append("/* Switch on the lights that reach an object (by its Blender name), off the others;")
+    lines.append(" * returns 0 for an object the file does not list (all lights reach it). */")
+    lines.append("int classic_shading_object(const char *name)\n{")
+    if not doc.get("objects"):
+        lines.append("    (void)name;  /* every light reaches every object */")
+    for entry in doc.get("objects") or []:
+        calls = gl_export.object_light_calls(doc, entry["name"])
+        body = " ".join(f"{n}({_c_args(a)});" for n, a in calls)
+        lines.append(f"    if (strcmp(name, {_c_string(entry['name'])}) == 0) "
+                     f"{{ {body} return 1; }}")
+    body = " ".join(f"{n}({_c_args(a)});" for n, a in gl_export.object_light_calls(doc, None))
+    if body:
+        lines.append(f"    {body}")
     lines.append("    return 0;\n}")
     return "\n".join(lines) + "\n"
 
@@ -154,8 +213,9 @@ def _glsl_float(x) -> str:
 
 GLSL_EMULATION = """
 // OpenGL 2.1 section 2.14.1, per fragment or per vertex, in eye space.
-// P: the point, n: its unit normal (eye space); returns the lit RGBA (clamped).
-vec4 classic_shading_lighting(vec3 P, vec3 n, ClassicMaterial m)
+// P: the point, n: its unit normal (eye space). The primary colour (RGBA, alpha from the
+// diffuse colour) and the secondary one, clamped, as the texture environment receives them.
+void classic_shading_colors(vec3 P, vec3 n, ClassicMaterial m, out vec4 pri, out vec3 sec)
 {
     vec3 v = classic_local_viewer ? normalize(-P) : vec3(0.0, 0.0, 1.0);
     vec3 primary = m.emission.rgb + m.ambient.rgb * classic_light_model_ambient.rgb;
@@ -187,11 +247,104 @@ vec4 classic_shading_lighting(vec3 P, vec3 n, ClassicMaterial m)
                                  + nl * m.diffuse.rgb * classic_light_diffuse[i].rgb);
         secondary += att * spot * f * s * m.specular.rgb * classic_light_specular[i].rgb;
     }
-    vec3 c = classic_separate_specular
-        ? clamp(primary, 0.0, 1.0) + clamp(secondary, 0.0, 1.0) : primary + secondary;
-    return vec4(clamp(c, 0.0, 1.0), m.diffuse.a);
+    if (classic_separate_specular) {
+        pri = vec4(clamp(primary, 0.0, 1.0), clamp(m.diffuse.a, 0.0, 1.0));
+        sec = clamp(secondary, 0.0, 1.0);
+    } else {
+        pri = vec4(clamp(primary + secondary, 0.0, 1.0), clamp(m.diffuse.a, 0.0, 1.0));
+        sec = vec3(0.0);
+    }
+}
+
+// The lit RGBA (clamped): the primary and secondary colours summed (no texture, no fog).
+vec4 classic_shading_lighting(vec3 P, vec3 n, ClassicMaterial m)
+{
+    vec4 pri;
+    vec3 sec;
+    classic_shading_colors(P, n, m, pri, sec);
+    return vec4(clamp(pri.rgb + sec, 0.0, 1.0), pri.a);
 }
 """
+
+GLSL_EMULATION_V2 = """
+// Texture environments (OpenGL 2.1 table 3.22) on the primary colour cf, texel t, format
+// RGB (no alpha of its own) or RGBA, GL_TEXTURE_ENV_COLOR cc. Modes: CLASSIC_MODULATE ...
+vec4 classic_shading_texture_env(vec4 cf, vec4 t, int mode, bool rgb, vec4 cc)
+{
+    if (rgb) t.a = 1.0;
+    vec4 c;
+    if (mode == CLASSIC_REPLACE) c = vec4(t.rgb, rgb ? cf.a : t.a);
+    else if (mode == CLASSIC_DECAL) c = vec4(mix(cf.rgb, t.rgb, t.a), cf.a);
+    else if (mode == CLASSIC_ADD) c = vec4(cf.rgb + t.rgb, cf.a * t.a);
+    else if (mode == CLASSIC_BLEND) c = vec4(mix(cf.rgb, clamp(cc.rgb, 0.0, 1.0), t.rgb),
+                                             cf.a * t.a);
+    else c = cf * t;  // CLASSIC_MODULATE
+    return clamp(c, 0.0, 1.0);
+}
+
+// Colour sum then fog (OpenGL 2.1 sections 3.9, 3.10), P_eye the fragment's eye position.
+vec4 classic_shading_fragment(vec4 textured, vec3 sec, vec3 P_eye)
+{
+    vec3 c = clamp(textured.rgb + sec, 0.0, 1.0);
+    if (classic_fog) {
+        float d = classic_fog_radial ? length(P_eye) : abs(P_eye.z);
+        float f = classic_fog_mode == CLASSIC_LINEAR
+            ? (classic_fog_end - d) / (classic_fog_end - classic_fog_start)
+            : classic_fog_mode == CLASSIC_EXP ? exp(-classic_fog_density * d)
+            : exp(-(classic_fog_density * d) * (classic_fog_density * d));
+        c = mix(clamp(classic_fog_color.rgb, 0.0, 1.0), c, clamp(f, 0.0, 1.0));
+    }
+    return vec4(c, textured.a);
+}
+"""
+GLSL_ENUMS = {"MODULATE": 0, "REPLACE": 1, "DECAL": 2, "ADD": 3, "BLEND": 4,
+              "LINEAR": 0, "EXP": 1, "EXP2": 2,
+              "AMBIENT_AND_DIFFUSE": 0, "AMBIENT": 1, "DIFFUSE": 2, "SPECULAR": 3,
+              "EMISSION": 4}
+
+
+def _glsl_v2(doc, out):
+    """Version 2's constants: fog, each material's texture and colour material, and which
+    lights reach each listed object (a mask over the light arrays)."""
+    out.append("#define CLASSIC_MODULATE 0\n#define CLASSIC_REPLACE 1\n#define CLASSIC_DECAL 2"
+               "\n#define CLASSIC_ADD 3\n#define CLASSIC_BLEND 4")
+    out.append("#define CLASSIC_LINEAR 0\n#define CLASSIC_EXP 1\n#define CLASSIC_EXP2 2")
+    fog = doc.get("fog")
+    out.append(f"const bool classic_fog = {str(fog is not None).lower()};")
+    fog = fog or {"mode": "EXP", "density": 1.0, "start": 0.0, "end": 1.0,
+                  "color": [0.0] * 4, "distance": "EYE_PLANE_ABSOLUTE"}
+    out.append(f"const int classic_fog_mode = CLASSIC_{fog['mode']};")
+    for key in ("density", "start", "end"):
+        out.append(f"const float classic_fog_{key} = {_glsl_float(fog[key])};")
+    out.append(f"const vec4 classic_fog_color = {_glsl_vec(fog['color'])};")
+    out.append(f"const bool classic_fog_radial = {str(fog['distance'] == 'EYE_RADIAL').lower()};")
+    taken = set()
+    for e in doc["materials"]:
+        ident = c_identifier(e["name"], taken)
+        t, cm = e.get("texture"), e.get("color_material")
+        if t is not None:
+            out.append(f"// material {e['name']}: texture {t['image']} (UV map "
+                       f"{t['uv_map'] or 'the active one'}), {t['filter']}, {t['wrap']}: "
+                       f"sample it with uniform sampler2D classic_texture_{ident}")
+            out.append(f"const int classic_material_{ident}_env_mode = CLASSIC_{t['env_mode']};")
+            out.append(f"const bool classic_material_{ident}_rgb = "
+                       f"{str(t['format'] == 'RGB').lower()};")
+            out.append(f"const vec4 classic_material_{ident}_env_color = "
+                       f"{_glsl_vec(t['env_color'])};")
+        if cm is not None:
+            out.append(f"// material {e['name']}: glColorMaterial({cm['mode']}) from the colour "
+                       f"attribute {cm['attribute']} (0 ambient and diffuse, 1 ambient, "
+                       "2 diffuse, 3 specular, 4 emission)")
+            out.append(f"const int classic_material_{ident}_color_material = "
+                       f"{GLSL_ENUMS[cm['mode']]};")
+    lights = [e["name"] for e in doc["lights"]]
+    taken = set()
+    for entry in doc.get("objects") or []:
+        ident = c_identifier(entry["name"], taken)
+        mask = ", ".join(str(name in entry["lights"]).lower() for name in lights) or "false"
+        n = max(len(lights), 1)
+        out.append(f"// object {entry['name']}: the lights that reach it")
+        out.append(f"const bool classic_object_{ident}_lights[{n}] = bool[{n}]({mask});")
 
 
 def to_glsl(doc) -> str:
@@ -252,6 +405,9 @@ def to_glsl(doc) -> str:
                    f"{_glsl_vec(e['ambient'])}, {_glsl_vec(e['diffuse'])}, "
                    f"{_glsl_vec(e['specular'])}, {_glsl_vec(e['emission'])}, "
                    f"{_glsl_float(min(e['shininess'], gl_export.GL_MAX_EXPONENT))});")
+    if gl_export.document_version(doc) == gl_export.VERSION_2:
+        _glsl_v2(doc, out)
+        return "\n".join(out) + "\n" + GLSL_EMULATION + GLSL_EMULATION_V2
     return "\n".join(out) + "\n" + GLSL_EMULATION
 
 
