@@ -10,6 +10,11 @@ Smooth (Gouraud) materials are drawn as Blender's own triangles; flat ones as ea
 fan around its last vertex, so that OpenGL's provoking vertex (the last of each triangle) is
 the polygon's last vertex. An .exr holds the float framebuffer (clamped, as fixed-function
 OpenGL clamps), a .png the same numbers in 8 bits, with no colour management.
+
+A version-2 file adds, per draw call: its texture (the PNG beside the file, the material's UV
+map as texture coordinates per corner, the filter, wrap, format and environment), its colour
+material (the mesh's colour attribute as glColor per corner, GL_COLOR_MATERIAL), the fog, and
+glEnable/glDisable(GL_LIGHTi) per object (the file's ``objects``) -- the C form's calls.
 """
 
 import os
@@ -53,9 +58,68 @@ def fan_triangles(arrays):
     return np.concatenate(tris), np.concatenate(polys)
 
 
+class Group:
+    """One draw call: a material's triangles (3 rows each) with, per vertex, the position
+    and normal (object space) and, where the material needs them, the texture coordinates
+    (its UV map) and the colour (its colour attribute, linear RGBA)."""
+
+    def __init__(self, entry, positions, normals, uvs=None, colors=None):
+        self.entry, self.positions, self.normals = entry, positions, normals
+        self.uvs, self.colors = uvs, colors
+
+
+class ObjectDraw:
+    """An object: its name (per-object lights), model matrix (the file's axes), groups."""
+
+    def __init__(self, name, model, groups):
+        self.name, self.model, self.groups = name, model, groups
+
+
+def _corner_extras(obj, depsgraph, entry):
+    """(uv (C, 2), colour (C, 4)) per corner of the evaluated mesh, None where the material
+    needs none; a missing UV map or colour attribute stops with a message naming both."""
+    import numpy as np
+
+    t, cm = entry.get("texture"), entry.get("color_material")
+    if t is None and cm is None:
+        return None, None
+    evaluated = obj.evaluated_get(depsgraph)
+    mesh = evaluated.to_mesh()
+    try:
+        uv = color = None
+        if t is not None:
+            layer = mesh.uv_layers.get(t["uv_map"]) if t["uv_map"] else next(
+                (u for u in mesh.uv_layers if u.active_render), None)
+            if layer is None:
+                raise SystemExit(f"gl_replay.py: error: {obj.name}: material {entry['name']}'s "
+                                 f"UV map {t['uv_map'] or '(active)'!r} is not on the mesh")
+            uv = np.empty(len(mesh.loops) * 2, np.float32)
+            layer.uv.foreach_get("vector", uv)
+            uv = uv.reshape(-1, 2)
+        if cm is not None:
+            attr = mesh.attributes.get(cm["attribute"])
+            if attr is None or attr.data_type not in ("FLOAT_COLOR", "BYTE_COLOR") or \
+                    attr.domain not in ("POINT", "CORNER"):
+                raise SystemExit(f"gl_replay.py: error: {obj.name}: material {entry['name']}'s "
+                                 f"colour attribute {cm['attribute']!r} is not a point or "
+                                 "corner colour of the mesh")
+            values = np.empty(len(attr.data) * 4, np.float32)
+            attr.data.foreach_get("color", values)  # linear, as the lighting sees it
+            values = values.reshape(-1, 4)
+            if attr.domain == "POINT":
+                corner_vert = np.empty(len(mesh.loops), np.int64)
+                mesh.loops.foreach_get("vertex_index", corner_vert)
+                values = values[corner_vert]
+            color = values
+        return uv, color
+    finally:
+        evaluated.to_mesh_clear()
+
+
 def scene_draws(scene, doc):
-    """Per object: its model matrix (in the file's axes) and, per material, the triangles'
-    positions and normals in object space."""
+    """Per object (ObjectDraw): its model matrix (in the file's axes) and, per material, a
+    Group of the triangles' positions and normals in object space (and texture coordinates
+    and colours for a version-2 material that needs them)."""
     import bpy
     import numpy as np
 
@@ -86,18 +150,107 @@ def scene_draws(scene, doc):
                 else np.ones(len(tri), bool)
             corners = tri[sel].reshape(-1)
             positions = arrays.poly.positions[arrays.poly.corner_vert[corners]]
-            groups.append((entry, positions, normals[corners]))
+            uv, color = _corner_extras(obj, depsgraph, entry)
+            groups.append(Group(entry, positions, normals[corners],
+                                None if uv is None else uv[corners],
+                                None if color is None else color[corners]))
         if groups:
-            draws.append((C @ arrays.matrix_world, groups))
+            draws.append(ObjectDraw(obj.name, C @ arrays.matrix_world, groups))
     return draws
 
 
-def replay(doc, draws, width, height, info=None):
+NV_FOG_DISTANCE = {"GL_FOG_DISTANCE_MODE_NV": 0x855A, "GL_EYE_RADIAL_NV": 0x855B,
+                   "GL_EYE_PLANE_ABSOLUTE_NV": 0x855C}  # NV_fog_distance's enums
+
+
+def _resolve(gl, calls, names):
+    """The calls with the C form's symbolic arguments (texture objects, texel arrays, the
+    NV_fog_distance enums PyOpenGL may lack) replaced by their values."""
+    out = []
+    for name, args in calls:
+        values = []
+        for a in args:
+            if isinstance(a, str) and a in names:
+                a = names[a]
+            elif isinstance(a, str) and a in NV_FOG_DISTANCE and not hasattr(gl.GL, a):
+                a = NV_FOG_DISTANCE[a]
+            values.append(a)
+        out.append((name, tuple(values)))
+    return out
+
+
+def _upload_textures(gl, doc, textures):
+    """One GL texture object per textured material (the C form's), its codes uploaded;
+    returns the symbolic names -> values for ``_resolve``."""
+    from classic_shading.addon.lighting import gl_export
+
+    index = gl_export.textured_materials(doc)
+    if not index:
+        return {}
+    ids = [int(x) for x in __import__("numpy").atleast_1d(gl.GL.glGenTextures(len(index)))]
+    names = {gl_export.TEXTURE_ID.format(i): ids[i] for i in range(len(index))}
+    sizes = {}
+    for m in doc["materials"]:
+        if m["name"] in index:
+            path = m["texture"]["image"]
+            if path not in textures:
+                raise SystemExit(f"gl_replay.py: error: {m['name']}: its texture {path!r} "
+                                 "was not read")
+            codes = textures[path]
+            sizes[path] = (codes.shape[1], codes.shape[0])
+            names[gl_export.TEXELS.format(index[m["name"]])] = codes.tobytes()
+    gl.run(_resolve(gl, gl_export.texture_upload_calls(doc, sizes), names))
+    return names
+
+
+def draw_group(gl, group):
+    """glDrawArrays of a Group with client arrays: vertices, normals, and texture
+    coordinates and colours where it has them (the last vertex of each triangle provokes)."""
+    import numpy as np
+
+    GL = gl.GL
+    arrays = [(GL.GL_VERTEX_ARRAY, group.positions, 3), (GL.GL_NORMAL_ARRAY, group.normals, 3),
+              (GL.GL_TEXTURE_COORD_ARRAY, group.uvs, 2), (GL.GL_COLOR_ARRAY, group.colors, 4)]
+    n = len(group.positions)
+    if not n:
+        return
+    kept = []
+    GL.glBindBuffer(GL.GL_ARRAY_BUFFER, 0)
+    try:
+        for kind, data, width in arrays:
+            if data is None:
+                continue
+            a = np.ascontiguousarray(np.asarray(data, np.float32).reshape(-1, width))
+            if len(a) != n:
+                raise ValueError(f"{len(a)} values for {n} vertices")
+            kept.append(a)  # alive until glDrawArrays has read it
+            GL.glEnableClientState(kind)
+            if kind == GL.GL_VERTEX_ARRAY:
+                GL.glVertexPointer(3, GL.GL_FLOAT, 0, a)
+            elif kind == GL.GL_NORMAL_ARRAY:
+                GL.glNormalPointer(GL.GL_FLOAT, 0, a)
+            elif kind == GL.GL_TEXTURE_COORD_ARRAY:
+                GL.glTexCoordPointer(2, GL.GL_FLOAT, 0, a)
+            else:
+                GL.glColorPointer(4, GL.GL_FLOAT, 0, a)
+        GL.glDrawArrays(GL.GL_TRIANGLES, 0, n)
+    finally:
+        for kind, _, _ in arrays:
+            GL.glDisableClientState(kind)
+    gl.run([])  # raises on any GL error
+
+
+def replay(doc, draws, width, height, info=None, textures=None):
     """The framebuffer (H, W, 4) float32, top row first, of ``draws`` lit by ``doc``;
-    ``info`` (a dict) receives the GL implementation's strings."""
+    ``info`` (a dict) receives the GL implementation's strings. ``textures``: image path ->
+    codes (default: what gl_io.read_file read beside the file, ``doc["_textures"]``)."""
     import numpy as np
 
     from classic_shading.addon.lighting import gl_export
+
+    v2 = gl_export.document_version(doc) == gl_export.VERSION_2
+    textures = doc.get("_textures", {}) if textures is None else textures
+    index = gl_export.textured_materials(doc)
 
     if doc["camera"] is None:
         raise SystemExit("gl_replay.py: error: the lighting file has no camera to draw with "
@@ -110,16 +263,30 @@ def replay(doc, draws, width, height, info=None):
         gl.call("glMatrixMode", "GL_PROJECTION")
         gl.call("glLoadMatrixf", gl_export.column_major(cam["projection_matrix"]))
         gl.run(gl_export.lighting_calls(doc))
+        names = {}
+        if v2:
+            gl.run(_resolve(gl, gl_export.fog_calls(doc), names))
+            names = _upload_textures(gl, doc, textures)
         if doc["frame"] == "eye":  # lights were placed under the identity; geometry needs V
             gl.call("glLoadMatrixf", gl_export.column_major(cam["view_matrix"]))
-        for model, groups in draws:
+        for draw in draws:
             gl.call("glPushMatrix")
-            gl.call("glMultMatrixf", gl_export.column_major(model))
-            det = np.linalg.det(np.asarray(model)[:3, :3])
+            gl.call("glMultMatrixf", gl_export.column_major(draw.model))
+            det = np.linalg.det(np.asarray(draw.model)[:3, :3])
             gl.call("glFrontFace", "GL_CW" if det < 0 else "GL_CCW")
-            for entry, positions, normals in groups:
-                gl.run(gl_export.material_calls(entry))
-                gl.draw_triangles(positions, normals)
+            if v2:
+                gl.run(gl_export.object_light_calls(doc, draw.name))
+            for group in draw.groups:
+                calls = gl_export.material_calls(group.entry)
+                if v2:
+                    before, after = gl_export.draw_state_calls(
+                        group.entry, index.get(group.entry["name"]))
+                    calls = _resolve(gl, before + calls + after, names)
+                gl.run(calls)
+                if v2:
+                    draw_group(gl, group)
+                else:
+                    gl.draw_triangles(group.positions, group.normals)
             gl.call("glPopMatrix")
         return gl.read()
 

@@ -108,15 +108,15 @@ def test_eye_frame_and_gl_axes_replay_the_same(bpy_clean):
 def _geometry_file(path, doc, draws):
     with open(path, "wb") as f:
         f.write(struct.pack("<i", len(draws)))
-        for model, groups in draws:
-            f.write(np.asarray(model, np.float32).T.tobytes())
-            f.write(struct.pack("<i", len(groups)))
-            for entry, positions, normals in groups:
-                name = entry["name"].encode()
+        for draw in draws:
+            f.write(np.asarray(draw.model, np.float32).T.tobytes())
+            f.write(struct.pack("<i", len(draw.groups)))
+            for group in draw.groups:
+                name = group.entry["name"].encode()
                 f.write(struct.pack("<i", len(name)) + name)
-                f.write(struct.pack("<i", len(positions)))
-                f.write(np.asarray(positions, np.float32).tobytes())
-                f.write(np.asarray(normals, np.float32).tobytes())
+                f.write(struct.pack("<i", len(group.positions)))
+                f.write(np.asarray(group.positions, np.float32).tobytes())
+                f.write(np.asarray(group.normals, np.float32).tobytes())
 
 
 @pytest.mark.parametrize("frame", ["world", "eye"])

@@ -1,0 +1,261 @@
+"""The replay of version-2 files (textures, colour material, fog, per-object lights) in real
+OpenGL (Mesa) against tests/gl_spec.py's transcription of the specification.
+
+The reference casts a ray through each pixel centre into the file's triangles (in eye space,
+so the barycentric weights are OpenGL's perspective-correct ones), lights each vertex with
+gl_spec (its colour material applied), interpolates the clamped colours (Gouraud) or takes the
+last vertex's (flat), samples the texture, applies the environment, the colour sum and fog,
+all with gl_spec. Pixels are compared where five rays (the centre and +-0.6 px) hit the same
+triangle and, textured, the same texel (NEAREST) or 2x2 texel cell (LINEAR): off triangle edges
+and off texel boundaries. Where fog is on and the colour sum (or ADD) passes 1, Mesa fogs the
+unclamped sum (the reference text's last paragraph): those pixels are masked and counted.
+"""
+
+import numpy as np
+import pytest
+
+import gl_offscreen  # noqa: F401  (first: it picks PyOpenGL's platform)
+import gl_replay
+import gl_spec
+import needs
+import _v2_scenes as v2
+from classic_shading.addon import gl_io
+
+OK, WHY = gl_offscreen.available()
+pytestmark = needs.mark(OK, needs.MESA, WHY)
+TOL = 2.0 / 255.0  # the issue's target
+REACH = {"Far": {"Sky"}, "Board": {"Key", "Sky"}}  # as _v2_scenes links them
+OFFSETS = [(0.0, 0.0), (0.6, 0.0), (-0.6, 0.0), (0.0, 0.6), (0.0, -0.6)]
+
+
+def _rays(doc, offset):
+    """Unit-free eye-space ray directions through every pixel (+ offset), (H, W, 3)."""
+    cam = doc["camera"]
+    w, h = cam["resolution"]
+    inv = np.linalg.inv(np.asarray(cam["projection_matrix"], np.float64))
+    xs = (np.arange(w) + 0.5 + offset[0]) / w * 2 - 1
+    ys = 1 - (np.arange(h) + 0.5 + offset[1]) / h * 2  # row 0 at the top
+    X, Y = np.meshgrid(xs, ys)
+    near = np.einsum("ij,hwj->hwi", inv, np.stack([X, Y, -np.ones_like(X), np.ones_like(X)], -1))
+    return near[..., :3] / near[..., 3:4]
+
+
+def _hits(tris, dirs):
+    """Nearest triangle index (-1: none) and barycentrics (b1, b2) of rays from the eye."""
+    d = dirs.reshape(-1, 3)
+    best_t = np.full(len(d), np.inf)
+    best = np.full(len(d), -1)
+    bary = np.zeros((len(d), 2))
+    for k, (a, b, c) in enumerate(tris):
+        e1, e2 = b - a, c - a
+        p = np.cross(d, e2)
+        det = p @ e1
+        ok = np.abs(det) > 1e-14
+        inv = np.where(ok, 1.0 / np.where(ok, det, 1.0), 0.0)
+        s = -a
+        u = (p @ s) * inv
+        q = np.cross(s, e1)
+        v = (d @ q) * inv
+        t = (q @ e2) * inv
+        hit = ok & (u >= 0) & (v >= 0) & (u + v <= 1) & (t > 0) & (t < best_t)
+        best_t[hit], best[hit] = t[hit], k
+        bary[hit] = np.stack([u[hit], v[hit]], 1)
+    return best.reshape(dirs.shape[:2]), bary.reshape(dirs.shape[:2] + (2,))
+
+
+def _eye_lights(doc, names):
+    V = np.asarray(doc["camera"]["view_matrix"], np.float64)
+    out = []
+    for e in doc["lights"]:
+        if e["name"] not in names:
+            continue
+        out.append(dict(position=list(V @ np.asarray(e["position"], np.float64)),
+                        ambient=e["ambient"], diffuse=e["diffuse"], specular=e["specular"],
+                        spot_direction=list(V[:3, :3] @ np.asarray(e["spot_direction"])),
+                        spot_exponent=e["spot_exponent"], spot_cutoff=e["spot_cutoff"],
+                        k0=e["constant_attenuation"], k1=e["linear_attenuation"],
+                        k2=e["quadratic_attenuation"]))
+    return out
+
+
+def _texel_cell(t, s, tt):
+    """Which texel (NEAREST) or 2x2 cell (LINEAR) a coordinate samples: its boundary."""
+    codes = t["_codes"]
+    h, w = codes.shape[:2]
+    shift = 0.0 if t["filter"] == "NEAREST" else 0.5
+    if t["wrap"] == "REPEAT":
+        s, tt = s - np.floor(s), tt - np.floor(tt)
+    else:
+        s, tt = np.clip(s, 0.5 / w, 1 - 0.5 / w), np.clip(tt, 0.5 / h, 1 - 0.5 / h)
+    return np.floor(s * w - shift), np.floor(tt * h - shift)
+
+
+def reference(doc, draws):
+    """(image (H, W, 4), usable mask, fog-masked count) from gl_spec alone."""
+    cam = doc["camera"]
+    w, h = cam["resolution"]
+    V = np.asarray(cam["view_matrix"], np.float64)
+    lm = doc["light_model"]
+    model = dict(ambient=lm["ambient"], local_viewer=lm["local_viewer"])
+    fog = doc.get("fog")
+    tris, verts = [], []  # eye-space corners; per triangle: per-vertex data
+    for draw in draws:
+        MV = V @ np.asarray(draw.model, np.float64)
+        NM = np.linalg.inv(MV[:3, :3]).T
+        lights = _eye_lights(doc, REACH[draw.name])
+        for g in draw.groups:
+            e = g.entry
+            mat = {k: e[k] for k in ("emission", "ambient", "diffuse", "specular",
+                                     "shininess")}
+            t = e.get("texture")
+            if t is not None:
+                t = dict(t, _codes=doc["_textures"][t["image"]])
+            P = (MV[:3, :3] @ np.asarray(g.positions, np.float64).T).T + MV[:3, 3]
+            N = (NM @ np.asarray(g.normals, np.float64).T).T
+            N /= np.linalg.norm(N, axis=1, keepdims=True)  # GL_NORMALIZE
+            lit = []
+            for i in range(len(P)):
+                m = mat
+                if e.get("color_material") is not None:
+                    m = gl_spec.color_material(mat, list(g.colors[i]), e["color_material"]["mode"])
+                pri, sec = gl_spec.gl_color(list(P[i]), list(N[i]), [0, 0, 0], [0, 0, 1],
+                                            lights, m, model)
+                cf, cs = gl_spec.clamp_colors(pri, sec, lm["color_control"])
+                lit.append((cf, cs, gl_spec.lit_alpha(m)))
+            for k in range(0, len(P), 3):
+                tris.append(P[k:k + 3])
+                colours = lit[k:k + 3]
+                if e["shade_model"] == "FLAT":  # the last vertex provokes
+                    colours = [lit[k + 2]] * 3
+                uv = None if g.uvs is None else np.asarray(g.uvs[k:k + 3], np.float64)
+                verts.append((colours, uv, t))
+    hits = [_hits(tris, _rays(doc, o)) for o in OFFSETS]
+    tri, bary = hits[0]
+    usable = tri >= 0
+    for other, _ in hits[1:]:
+        usable &= other == tri
+    image = np.zeros((h, w, 4))
+    fog_masked = 0
+    for y, x in zip(*np.nonzero(tri >= 0)):
+        colours, uv, t = verts[tri[y, x]]
+        b1, b2 = bary[y, x]
+        wts = (1 - b1 - b2, b1, b2)
+        cf = [sum(wts[v] * colours[v][0][c] for v in range(3)) for c in range(3)]
+        cs = [sum(wts[v] * colours[v][1][c] for v in range(3)) for c in range(3)]
+        a = sum(wts[v] * colours[v][2] for v in range(3))
+        unclamped = [cf[c] + cs[c] for c in range(3)]
+        if t is not None:
+            s, tt = (sum(wts[v] * uv[v][j] for v in range(3)) for j in (0, 1))
+            cells = [_texel_cell(t, *_uv_at(hits[i], verts, y, x)) for i in range(len(OFFSETS))
+                     if hits[i][0][y, x] == tri[y, x]]
+            if len({(float(cx), float(cy)) for cx, cy in cells}) > 1:
+                usable[y, x] = False
+            tau = gl_spec.sample(t["_codes"] / 255.0, s, tt, t["filter"], t["wrap"])
+            if t["env_mode"] == "ADD":
+                unclamped = [cf[c] + tau[c] + cs[c] for c in range(3)]
+            cf, a = gl_spec.texture_env(cf, a, tau, t["env_mode"], t["format"], t["env_color"])
+            if t["env_mode"] != "ADD":
+                unclamped = [cf[c] + cs[c] for c in range(3)]
+        c = gl_spec.color_sum(cf, cs)
+        if fog is not None:
+            P = sum(wts[v] * tris[tri[y, x]][v] for v in range(3))
+            f = gl_spec.fog_factor(fog["mode"], fog["density"], fog["start"], fog["end"],
+                                   gl_spec.fog_distance(list(P), fog["distance"]))
+            c = gl_spec.fog(c, f, fog["color"])
+            if max(unclamped) > 1.0 - 1e-6 and usable[y, x]:
+                usable[y, x] = False
+                fog_masked += 1
+        image[y, x] = [c[0], c[1], c[2], a]
+    return image, usable, fog_masked
+
+
+def _uv_at(hit, verts, y, x):
+    tri, bary = hit
+    _, uv, _ = verts[tri[y, x]]
+    b1, b2 = bary[y, x]
+    wts = (1 - b1 - b2, b1, b2)
+    return (sum(wts[v] * uv[v][j] for v in range(3)) for j in (0, 1))
+
+
+def compare(tmp_path, label, min_pixels=1500, **scene_options):
+    import bpy
+
+    scene = v2.textured_scene(**dict({"resolution": (128, 128)}, **scene_options))
+    path = tmp_path / "v2.json"
+    gl_io.export_file(scene, str(path))
+    doc = gl_io.read_file(str(path))  # the file as a GL program reads it, PNG included
+    draws = gl_replay.scene_draws(scene, doc)
+    w, h = doc["camera"]["resolution"]
+    info = {}
+    gl_image = gl_replay.replay(doc, draws, w, h, info)
+    want, usable, fog_masked = reference(doc, draws)
+    sel = usable & (gl_image[..., 3] > 0)
+    assert sel.sum() >= min_pixels, (label, int(sel.sum()))
+    d = np.abs(gl_image - want)[sel]
+    print(f"\n{label} (bpy {bpy.app.version_string}, {info['GL_RENDERER']}): max "
+          f"{d.max():.3g} = {d.max() * 255:.3f}/255 over {int(sel.sum())} px"
+          + (f"; {fog_masked} px masked (fog of a sum past 1)" if fog_masked else ""))
+    assert np.isfinite(gl_image).all()
+    assert d.max() <= TOL, (label, float(d.max()) * 255)
+    return gl_image, want, sel, doc, fog_masked
+
+
+ENVS = [(env, fmt) for env in ("MODULATE", "REPLACE", "DECAL", "ADD", "BLEND")
+        for fmt in ("RGBA", "RGB")]
+
+
+@pytest.mark.parametrize("env, fmt", ENVS)
+def test_texture_environments(bpy_clean, tmp_path, env, fmt):
+    compare(tmp_path, f"texture {env} {fmt}, Gouraud, nearest, repeat", env_mode=env, fmt=fmt)
+
+
+@pytest.mark.parametrize("filt, wrap, mode", [("LINEAR", "REPEAT", "GOURAUD"),
+                                              ("LINEAR", "CLAMP_TO_EDGE", "FLAT"),
+                                              ("NEAREST", "CLAMP_TO_EDGE", "FLAT")])
+def test_filters_and_wraps(bpy_clean, tmp_path, filt, wrap, mode):
+    # a UV scale of 1.6: the texture repeats, or its edge texels are stretched (clamp)
+    compare(tmp_path, f"texture MODULATE, {mode}, {filt}, {wrap}", filter=filt, wrap=wrap,
+            mode=mode, uv_scale=1.6)
+
+
+@pytest.mark.parametrize("mode", ["GOURAUD", "FLAT"])
+@pytest.mark.parametrize("cm", ["AMBIENT_AND_DIFFUSE", "AMBIENT", "DIFFUSE", "SPECULAR",
+                                "EMISSION"])
+def test_color_material(bpy_clean, tmp_path, cm, mode):
+    compare(tmp_path, f"colour material {cm}, {mode} (provoking vertex)", color_material=cm,
+            mode=mode)
+
+
+@pytest.mark.parametrize("distance", ["EYE_PLANE_ABSOLUTE", "EYE_RADIAL"])
+@pytest.mark.parametrize("fog", [{"mode": "LINEAR", "start": 4.0, "end": 9.0},
+                                 {"mode": "EXP", "density": 0.12},
+                                 {"mode": "EXP2", "density": 0.15}],
+                         ids=["LINEAR", "EXP", "EXP2"])
+def test_fog(bpy_clean, tmp_path, fog, distance):
+    fog = dict(fog, color=(0.6, 0.65, 0.8, 1.0), distance=distance)
+    compare(tmp_path, f"fog {fog['mode']} {distance}, texture MODULATE, Gouraud", fog=fog)
+
+
+def test_per_object_lights(bpy_clean, tmp_path):
+    """"Far" is drawn with GL_LIGHT0 (Key) off: the replay matches the reference that
+    leaves it out, and differs from one where Key reaches it."""
+    gl_image, want, sel, doc, _ = compare(tmp_path, "per-object lights (Far without Key)")
+    far = np.zeros_like(sel)
+    draws = gl_replay.scene_draws(__import__("bpy").context.scene, doc)
+    REACH["Far"] = {"Key", "Sky"}
+    try:
+        lit_by_all, _, _ = reference(doc, draws)
+    finally:
+        REACH["Far"] = {"Sky"}
+    far = sel & (np.abs(lit_by_all - want).max(axis=2) > 0.02)  # where Key would show
+    assert far.sum() > 50, int(far.sum())
+    assert np.abs(gl_image - lit_by_all)[far].max() > 0.02
+
+
+def test_fog_of_a_sum_past_one_is_masked(bpy_clean, tmp_path):
+    """ADD pushes the sum past 1: Mesa fogs it unclamped (the reference text's quirk); the
+    comparison masks those pixels, counts them, and still holds everywhere else."""
+    fog = {"mode": "LINEAR", "start": 4.0, "end": 9.0, "color": (0.6, 0.65, 0.8, 1.0)}
+    *_, masked = compare(tmp_path, "fog LINEAR, texture ADD (sums past 1 masked)",
+                         min_pixels=150, env_mode="ADD", fog=fog)
+    assert masked > 100, masked
