@@ -3,9 +3,11 @@
  *
  *   cc harness.c state.c -lEGL -lGL -o harness && ./harness geometry.bin out.raw W H
  *
- * geometry.bin: int32 objects; per object: float32 model[16] (column-major), int32 groups;
- * per group: int32 name length, name bytes, int32 vertices, float32 positions[3n],
- * float32 normals[3n]. out.raw: H rows (top first) of W RGBA float32 pixels.
+ * geometry.bin: int32 objects; per object: int32 name length, name bytes, float32 model[16]
+ * (column-major), int32 groups; per group: int32 name length, name bytes, int32 vertices,
+ * float32 positions[3n], float32 normals[3n], int32 flags (1: texture coordinates follow,
+ * float32 uv[2n]; 2: colours follow, float32 rgba[4n]). out.raw: H rows (top first) of W
+ * RGBA float32 pixels.
  */
 #define GL_GLEXT_PROTOTYPES 1
 #include <EGL/egl.h>
@@ -19,12 +21,27 @@
 void classic_shading_lighting(void);
 void classic_shading_front_face(const GLfloat model[16]);
 int classic_shading_material(const char *name);
+int classic_shading_object(const char *name);
 extern const GLfloat classic_shading_projection_matrix[16];
 extern const GLfloat classic_shading_view_matrix[16];
 
 static void die(const char *what) { fprintf(stderr, "harness: %s\n", what); exit(1); }
 
 static int read_i32(FILE *f) { int v; if (fread(&v, 4, 1, f) != 1) die("short file"); return v; }
+
+static void read_name(FILE *f, char name[256])
+{
+    int len = read_i32(f);
+    if (len < 0 || len > 255 || fread(name, 1, (size_t)len, f) != (size_t)len) die("name");
+    name[len] = 0;
+}
+
+static float *read_floats(FILE *f, size_t n, const char *what)
+{
+    float *v = malloc(sizeof(float) * (n ? n : 1));
+    if (!v || fread(v, 4, n, f) != n) die(what);
+    return v;
+}
 
 int main(int argc, char **argv)
 {
@@ -75,23 +92,30 @@ int main(int argc, char **argv)
     glEnableClientState(GL_VERTEX_ARRAY); glEnableClientState(GL_NORMAL_ARRAY);
     for (int o = 0; o < objects; ++o) {
         GLfloat model[16];
+        char object[256];
+        read_name(f, object);
         if (fread(model, 4, 16, f) != 16) die("short model");
         glPushMatrix(); glMultMatrixf(model); classic_shading_front_face(model);
+        classic_shading_object(object);  /* the lights that reach it */
         int groups = read_i32(f);
         for (int g = 0; g < groups; ++g) {
-            int len = read_i32(f);
             char name[256];
-            if (len < 0 || len > 255 || fread(name, 1, (size_t)len, f) != (size_t)len) die("name");
-            name[len] = 0;
+            read_name(f, name);
             int nv = read_i32(f);
-            float *pos = malloc(sizeof(float) * 3 * (size_t)nv);
-            float *nrm = malloc(sizeof(float) * 3 * (size_t)nv);
-            if (fread(pos, 4, 3 * (size_t)nv, f) != 3 * (size_t)nv) die("positions");
-            if (fread(nrm, 4, 3 * (size_t)nv, f) != 3 * (size_t)nv) die("normals");
+            if (nv < 0) die("vertices");
+            float *pos = read_floats(f, 3 * (size_t)nv, "positions");
+            float *nrm = read_floats(f, 3 * (size_t)nv, "normals");
+            int flags = read_i32(f);
+            float *uv = (flags & 1) ? read_floats(f, 2 * (size_t)nv, "uv") : NULL;
+            float *rgba = (flags & 2) ? read_floats(f, 4 * (size_t)nv, "colours") : NULL;
             if (!classic_shading_material(name)) die("unknown material");
             glVertexPointer(3, GL_FLOAT, 0, pos); glNormalPointer(GL_FLOAT, 0, nrm);
+            if (uv) { glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+                      glTexCoordPointer(2, GL_FLOAT, 0, uv); }
+            if (rgba) { glEnableClientState(GL_COLOR_ARRAY); glColorPointer(4, GL_FLOAT, 0, rgba); }
             glDrawArrays(GL_TRIANGLES, 0, nv);
-            free(pos); free(nrm);
+            glDisableClientState(GL_TEXTURE_COORD_ARRAY); glDisableClientState(GL_COLOR_ARRAY);
+            free(pos); free(nrm); free(uv); free(rgba);
         }
         glPopMatrix();
     }

@@ -105,10 +105,18 @@ def test_eye_frame_and_gl_axes_replay_the_same(bpy_clean):
     assert np.abs(world - eye).max() <= 1e-5
 
 
+def _export_beside(scene, folder, frame):
+    path = folder / "state.json"
+    gl_io.export_file(scene, str(path), frame=frame)
+    return path
+
+
 def _geometry_file(path, doc, draws):
     with open(path, "wb") as f:
         f.write(struct.pack("<i", len(draws)))
         for draw in draws:
+            name = draw.name.encode()
+            f.write(struct.pack("<i", len(name)) + name)
             f.write(np.asarray(draw.model, np.float32).T.tobytes())
             f.write(struct.pack("<i", len(draw.groups)))
             for group in draw.groups:
@@ -117,14 +125,33 @@ def _geometry_file(path, doc, draws):
                 f.write(struct.pack("<i", len(group.positions)))
                 f.write(np.asarray(group.positions, np.float32).tobytes())
                 f.write(np.asarray(group.normals, np.float32).tobytes())
+                flags = (1 if group.uvs is not None else 0) | (2 if group.colors is not None
+                                                                else 0)
+                f.write(struct.pack("<i", flags))
+                for extra in (group.uvs, group.colors):
+                    if extra is not None:
+                        f.write(np.asarray(extra, np.float32).tobytes())
 
 
-@pytest.mark.parametrize("frame", ["world", "eye"])
-def test_c_form_draws_what_gl_replay_draws(bpy_clean, tmp_path, frame):
+def _v2_scene():
+    """Texture, colour material, fog and a light that skips an object (format version 2)."""
+    import _v2_scenes as v2
+
+    return v2.textured_scene(env_mode="DECAL", color_material="AMBIENT_AND_DIFFUSE",
+                             fog={"mode": "EXP2", "density": 0.15, "color": (0.6, 0.6, 0.7, 1),
+                                  "distance": "EYE_RADIAL"}, resolution=(96, 96))
+
+
+@pytest.mark.parametrize("frame, version", [("world", 1), ("eye", 1), ("world", 2),
+                                            ("eye", 2)])
+def test_c_form_draws_what_gl_replay_draws(bpy_clean, tmp_path, frame, version):
     needs.check(needs.has_c_compiler(), needs.C_COMPILER)
     needs.check(needs.has_gl_headers(), needs.GL_HEADERS)
-    scene = lit_scene("GOURAUD", two_side=True)
-    bpy_clean.ops.classic_shading.update_materials()
+    if version == 1:
+        scene = lit_scene("GOURAUD", two_side=True)
+        bpy_clean.ops.classic_shading.update_materials()
+    else:
+        scene = _v2_scene()
     text, _ = gl_io.export_text(scene, form="c", frame=frame)
     (tmp_path / "state.c").write_text(text)
     harness = str(__import__("pathlib").Path(__file__).with_name("gl_c_harness.c"))
@@ -132,8 +159,10 @@ def test_c_form_draws_what_gl_replay_draws(bpy_clean, tmp_path, frame):
     build = subprocess.run(["cc", "-std=c99", "-O1", harness, str(tmp_path / "state.c"),
                             "-lEGL", "-lGL", "-o", str(exe)], capture_output=True, text=True)
     assert build.returncode == 0, build.stderr
-    image, doc, _ = replayed(scene, frame)
+    doc = gl_io.read_file(str(_export_beside(scene, tmp_path, frame)))
+    assert doc["version"] == version
     w, h = doc["camera"]["resolution"]
+    image = gl_replay.replay(doc, gl_replay.scene_draws(scene, doc), w, h)
     _geometry_file(tmp_path / "geometry.bin", doc, gl_replay.scene_draws(scene, doc))
     run = subprocess.run([str(exe), str(tmp_path / "geometry.bin"), str(tmp_path / "out.raw"),
                           str(w), str(h)], capture_output=True, text=True, timeout=120)
