@@ -16,8 +16,10 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from classic_shading.addon.lighting import gl_export, gl_import, gl_writers
-from classic_shading.addon.lighting.state import (Camera, Light, LightingState, LightModel,
-                                                  Material, StateError)
+from classic_shading.addon.lighting import state as st_
+from classic_shading.addon.lighting.state import (Camera, ColorMaterial, Fog, Light,
+                                                  LightingState, LightModel, Material,
+                                                  ObjectLights, StateError, Texture)
 
 COUNTS = {}
 FAST = settings(max_examples=1500, deadline=None,
@@ -254,3 +256,127 @@ def test_hostile_files_through_the_import_operator_change_nothing(bpy_clean, tmp
             before_lights
     for lt in bpy.data.lights:
         assert all(np.isfinite(lt.classic_shading.diffuse))
+
+
+# --- version 2 -------------------------------------------------------------------------
+
+def _valid_doc_v2():
+    doc = _valid_doc()
+    doc["version"] = 2
+    doc["materials"][0]["texture"] = {"image": "tex/M.png", "uv_map": "UVMap",
+                                      "env_mode": "BLEND", "env_color": [0.1, 0.2, 0.3, 1],
+                                      "filter": "NEAREST", "wrap": "CLAMP_TO_EDGE",
+                                      "format": "RGB"}
+    doc["materials"][0]["color_material"] = {"mode": "SPECULAR", "attribute": "Col"}
+    doc["fog"] = {"mode": "LINEAR", "density": 0.5, "start": 1, "end": 7,
+                  "color": [0.5, 0.5, 0.6, 1], "distance": "EYE_RADIAL"}
+    doc["objects"] = [{"name": "Cube", "materials": ["M"], "lights": []}]
+    return doc
+
+
+ALL_PATHS_V2 = list(_paths(_valid_doc_v2()))
+
+
+@tried("importer: mutated version-2 files", 1500)
+@FAST
+@given(path=st.sampled_from(ALL_PATHS_V2),
+       action=st.sampled_from(["replace", "delete", "add"]), value=json_value)
+def test_importer_refuses_mutated_v2_files_by_key(path, action, value):
+    _count("importer: mutated version-2 files")
+    doc = _valid_doc_v2()
+    parent = doc
+    for p in path[:-1]:
+        parent = parent[p]
+    last = path[-1]
+    if action == "replace":
+        parent[last] = value
+    elif action == "delete":
+        if isinstance(parent, list):
+            parent.pop(last)
+        else:
+            del parent[last]
+    else:
+        target = parent[last]
+        if isinstance(target, dict):
+            target["extra_key"] = value
+        elif isinstance(target, list):
+            target.append(value)
+    text = json.dumps(doc)
+    try:
+        parsed = gl_import.parse(text)
+    except gl_import.ImportError_ as exc:
+        assert exc.key, str(exc)
+        return
+    except Exception as exc:
+        pytest.fail(f"{type(exc).__name__}: {exc}\n{text}")
+    gl_export.check_finite(parsed)
+    for m in parsed["materials"]:  # an accepted texture path stays inside the file's folder
+        if m.get("texture"):
+            assert not m["texture"]["image"].startswith("/") and \
+                ".." not in m["texture"]["image"].replace("\\", "/").split("/")
+
+
+name = st.text(st.characters(codec="utf-8", exclude_categories=("Cs",)), min_size=1,
+               max_size=12).filter(lambda s: s.strip())
+
+
+@st.composite
+def states_v2(draw):
+    state = draw(states())
+    for m in state.materials:
+        if draw(st.booleans()):
+            m.texture = Texture(draw(name), uv_map=draw(st.one_of(st.just(""), name)),
+                                env_mode=draw(st.sampled_from(st_.TEXTURE_ENV_MODES)),
+                                env_color=draw(good_rgba),
+                                filter=draw(st.sampled_from(st_.TEXTURE_FILTERS)),
+                                wrap=draw(st.sampled_from(st_.TEXTURE_WRAPS)),
+                                format=draw(st.sampled_from(st_.TEXTURE_FORMATS)))
+        if draw(st.booleans()):
+            m.color_material = ColorMaterial(draw(name), draw(st.sampled_from(
+                st_.COLOR_MATERIAL_MODES)))
+    if draw(st.booleans()):
+        mode = draw(st.sampled_from(st_.FOG_MODES))
+        start = draw(st.floats(-1e6, 1e6))
+        end = draw(st.floats(-1e6, 1e6).filter(  # distinct as OpenGL receives them
+            lambda e: np.float32(e) != np.float32(start)))
+        state.fog = Fog(mode, draw(st.floats(0, 1e6)), start, end, draw(good_rgba),
+                        draw(st.sampled_from(st_.FOG_DISTANCES)))
+    names = [light.name for light in state.lights]
+    for i in range(draw(st.integers(0, 3))):
+        lights = draw(st.lists(st.sampled_from(names), unique=True)) if names else []
+        mats = [m.name for m in state.materials]
+        state.objects.append(ObjectLights(f"O{i}", tuple(lights), tuple(draw(
+            st.lists(st.sampled_from(mats), unique=True)) if mats else ())))
+    return state
+
+
+def _without_defaults(doc):
+    """A parsed document as it was written: the keys parse() adds as null removed."""
+    out = copy.deepcopy(doc)
+    for m in out["materials"]:
+        for key in ("texture", "color_material"):
+            if m.get(key) is None:
+                m.pop(key, None)
+    return out
+
+
+@tried("export: random valid version-2 states", 400)
+@settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(state=states_v2(), frame=st.sampled_from(["eye", "world"]),
+       axes=st.sampled_from(["blender", "gl"]))
+def test_v2_export_reimports_exactly(state, frame, axes):
+    """Whatever valid state is written reads back to the same document, and writing what was
+    read gives the same text: the file's round trip is exact."""
+    _count("export: random valid version-2 states")
+    images = {m.texture.image: f"t{i}.png" for i, m in enumerate(state.materials)
+              if m.texture is not None}
+    doc = gl_export.document(state, frame, axes, images=images)
+    has_v2 = any(m.texture or m.color_material for m in state.materials) or state.fog or \
+        doc.get("objects")
+    assert doc["version"] == (2 if has_v2 else 1)
+    text = gl_writers.to_json(doc)
+    again = _without_defaults(gl_import.parse(text))
+    assert again == doc
+    assert gl_writers.to_json(again) == text
+    glsl = gl_writers.to_glsl(copy.deepcopy(doc))
+    assert "nan" not in glsl.lower() and "inf" not in glsl.lower().replace("info", "")

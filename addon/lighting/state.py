@@ -380,9 +380,17 @@ def validate_fog(f: Fog) -> None:
         _finite("fog", key, getattr(f, key))
     if f.density < 0:
         raise StateError("fog", "density", f.density, "is negative")
-    if f.mode == "LINEAR" and f.end == f.start:
+    if f.mode == "LINEAR" and _float32(f.end) == _float32(f.start):
+        # compared as OpenGL receives them (glFogf): float32
         raise StateError("fog", "end", f.end, "equals start (LINEAR fog divides by end - start)")
     _color("fog", "color", f.color)
+
+
+def _float32(x) -> float:
+    try:
+        return struct.unpack("f", struct.pack("f", float(x)))[0]
+    except OverflowError:  # beyond float32: OpenGL would get an infinity
+        return math.copysign(math.inf, float(x))
 
 
 def validate_light_model(lm: LightModel) -> None:
