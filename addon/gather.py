@@ -257,7 +257,8 @@ def _mesh_attribute_problem(mesh, cm):
     """Why ``mesh`` cannot give colour material ``cm`` its per-vertex colour, or None."""
     attr = mesh.attributes.get(cm.attribute)
     if attr is None:
-        have = [a.name for a in mesh.color_attributes]
+        have = [a.name for a in mesh.color_attributes  # the extension's own bakes aside
+                if not a.name.startswith("classic_shading")]
         return cm.attribute, ("is not an attribute of the mesh (its colour attributes: "
                               f"{', '.join(have) or 'none'})")
     if attr.data_type not in COLOR_TYPES:
