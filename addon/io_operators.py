@@ -22,7 +22,8 @@ class EXPORT_SCENE_OT_classic_gl_lighting(bpy.types.Operator, ExportHelper):
     # Blender's identifiers are upper case; the export takes the file format's lower-case
     # names (form "json", frame "world", axes "gl"), as scripts/export_gl.py's options do.
     form: EnumProperty(name="Form", default="JSON", items=[
-        ("JSON", "JSON", "The reference form (classic-shading.gl-lighting, version 1)", 0),
+        ("JSON", "JSON", "The reference form (classic-shading.gl-lighting, version 1, or 2 "
+                         "with textures, colour material, fog or light links)", 0),
         ("C", "C", "A compilable C function of glLight/glMaterial/glLightModel calls", 1),
         ("GLSL", "GLSL", "GLSL constants of the same numbers and an emulation function", 2)])
     frame: EnumProperty(name="Frame", default="WORLD", items=[
@@ -57,14 +58,18 @@ class EXPORT_SCENE_OT_classic_gl_lighting(bpy.types.Operator, ExportHelper):
             return {"CANCELLED"}
         for w in doc["warnings"]:
             self.report({"WARNING"}, w)
+        textures = sum(1 for m in doc["materials"] if m.get("texture"))
         self.report({"INFO"}, f"Exported {len(doc['lights'])} light(s), "
-                              f"{len(doc['materials'])} material(s) to {self.filepath}")
+                              f"{len(doc['materials'])} material(s)"
+                              + (f", {textures} texture(s) as PNG beside it" if textures else "")
+                              + f" to {self.filepath}")
         return {"FINISHED"}
 
 
 class IMPORT_SCENE_OT_classic_gl_lighting(bpy.types.Operator, ImportHelper):
-    """Import OpenGL lighting state (version-1 JSON): create or update lights and the
-    classic settings of materials with the same names. Also what a .json dropped on the 3D
+    """Import OpenGL lighting state (version-1 or version-2 JSON): create or update lights,
+    the classic settings of materials with the same names (textures from the PNGs beside
+    the file, colour material), the fog and light links. Also what a .json dropped on the 3D
     viewport runs"""
 
     bl_idname = "import_scene.classic_gl_lighting"

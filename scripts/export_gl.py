@@ -4,8 +4,8 @@
         [--frame eye|world] [--axes blender|gl] [--keep-strongest]
     blender -b SCENE.blend --python scripts/export_gl.py -- --output FILE [options]
 
-The file is written whole or not at all; warnings (what was approximated or left out) go to
-stderr. Exits non-zero with a one-line message naming the object and value on bad input.
+The file is written whole or not at all (with each texture as OUTPUT-STEM.IMAGE.png beside
+it, for the format's version 2); warnings (what was approximated or left out) go to stderr. Exits non-zero with a one-line message naming the object and value on bad input.
 """
 
 import os
