@@ -259,3 +259,32 @@ def test_fog_of_a_sum_past_one_is_masked(bpy_clean, tmp_path):
     *_, masked = compare(tmp_path, "fog LINEAR, texture ADD (sums past 1 masked)",
                          min_pixels=150, env_mode="ADD", fog=fog)
     assert masked > 100, masked
+
+
+def test_gl_replay_script_reads_the_png_beside_the_file(bpy_clean, tmp_path):
+    """scripts/gl_replay.py on a saved scene and its version-2 file draws what the replay
+    in this process draws (the texture read from the PNG beside the JSON)."""
+    import pathlib
+    import subprocess
+    import sys
+
+    from classic_shading.addon import measure
+
+    scene = v2.textured_scene(env_mode="DECAL", color_material="DIFFUSE",
+                              fog={"mode": "EXP", "density": 0.1, "color": (0.5, 0.5, 0.6, 1)})
+    blend, state = tmp_path / "s.blend", tmp_path / "s.json"
+    bpy_clean.ops.wm.save_as_mainfile(filepath=str(blend))
+    gl_io.export_file(scene, str(state))
+    assert (tmp_path / "s.Checker.png").exists()
+    root = pathlib.Path(__file__).parents[1]
+    out = tmp_path / "gl.exr"
+    r = subprocess.run([sys.executable, str(root / "scripts" / "gl_replay.py"), str(blend),
+                        str(state), "--output", str(out)], capture_output=True, text=True,
+                       timeout=300)
+    assert r.returncode == 0, r.stderr[-2000:]
+    doc = gl_io.read_file(str(state))
+    w, h = doc["camera"]["resolution"]
+    here = gl_replay.replay(doc, gl_replay.scene_draws(scene, doc), w, h)
+    there = measure.read_exr(out)
+    assert (here[..., 3] > 0).sum() > 1000
+    assert np.abs(there - here).max() <= 1e-6
