@@ -189,3 +189,35 @@ def test_texture_float_image_is_written_as_codes_with_a_warning(bpy_clean, tmp_p
     assert any("Float: a float image; written as 8-bit codes" in w for w in doc["warnings"])
     codes = png_codes.decode((tmp_path / "f.Float.png").read_bytes())
     assert (codes == [128, 255, 0, 255]).all()
+
+
+GLSL_MAIN = """
+uniform sampler2D classic_texture_Painted;
+varying vec3 P; varying vec3 N; varying vec2 uv;
+void main() {
+    vec4 pri; vec3 sec;
+    classic_shading_colors(P, normalize(N), classic_material_Painted, pri, sec);
+    vec4 t = classic_shading_texture_env(pri, texture2D(classic_texture_Painted, uv),
+        classic_material_Painted_env_mode, classic_material_Painted_rgb,
+        classic_material_Painted_env_color);
+    gl_FragColor = classic_shading_fragment(t, sec, P) + vec4(0.0 * classic_fog_density);
+}
+"""
+
+
+def test_glsl_form_compiles_in_mesa(bpy_clean):
+    """The GLSL form, with a fragment shader that uses its version-2 functions, compiles as
+    GLSL 1.20 in Mesa (compiled, not run: the replay is what runs the state)."""
+    import gl_offscreen
+
+    ok, why = gl_offscreen.available()
+    needs.check(ok, needs.MESA, why)
+    text, _ = gl_io.export_text(_scene(), form="glsl")
+    with gl_offscreen.Offscreen(4, 4) as gl:
+        GL = gl.GL
+        shader = GL.glCreateShader(GL.GL_FRAGMENT_SHADER)
+        GL.glShaderSource(shader, "#version 120\n" + text + GLSL_MAIN)
+        GL.glCompileShader(shader)
+        log = GL.glGetShaderInfoLog(shader)
+        assert GL.glGetShaderiv(shader, GL.GL_COMPILE_STATUS) == 1, log
+        GL.glDeleteShader(shader)
