@@ -326,9 +326,12 @@ def apply_document(scene, doc, replace_lights=False, stem=""):
         if obj is not None and (obj.type != "LIGHT" or obj.library is not None):
             raise StateError(e["name"], "object", obj.type,
                              "exists and is not a local light: rename it or the file's light")
-    if "_textures" not in doc:
-        doc = dict(doc)
-        read_textures(doc, os.getcwd())
+    if "_textures" not in doc:  # a document parsed without its folder (gl_import.parse)
+        textured = [e["name"] for e in doc["materials"] if e.get("texture") is not None]
+        if textured:
+            raise StateError(textured[0], "texture", None, "was not read: read the file with "
+                             "gl_io.read_file, which reads the PNGs beside it")
+        doc = dict(doc, _textures={}, _texture_files={})
     images = _texture_images(doc, stem)  # before anything changes: it may refuse
     for e in doc["lights"]:
         obj = bpy.data.objects.get(e["name"])
