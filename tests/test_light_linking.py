@@ -102,3 +102,16 @@ def test_no_linking_lists_no_objects(bpy_clean):
     g = gather.gather(bpy_clean.context.scene)
     assert g.state.objects == []
     assert [light.name for light in g.state.lights_reaching("P")] == ["L"]
+
+
+def test_the_trees_fingerprint_sees_fog_and_light_links():
+    """A change of fog or of which lights reach an object must regenerate the trees."""
+    from classic_shading.addon.lighting.signature import structure_key
+    from classic_shading.addon.lighting.state import Fog, LightingState, ObjectLights
+
+    base = LightingState()
+    fogged = LightingState(fog=Fog(density=0.5))
+    linked = LightingState(objects=[ObjectLights("Cube", ())])
+    keys = {structure_key(base), structure_key(fogged), structure_key(linked),
+            structure_key(LightingState(fog=Fog(density=0.25)))}
+    assert len(keys) == 4

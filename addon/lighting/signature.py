@@ -25,5 +25,7 @@ def structure_key(state, extra="") -> str:
         repr([sorted(asdict(m).items()) for m in state.materials]),
         repr(sorted(asdict(state.light_model).items())),
         repr(state.camera.name if state.camera else None),
+        repr(state.fog),  # version 2: fog and which lights reach which object
+        repr(state.objects),
     ]
     return hashlib.sha1("\n".join(parts).encode()).hexdigest()
