@@ -221,3 +221,29 @@ def test_glsl_form_compiles_in_mesa(bpy_clean):
         log = GL.glGetShaderInfoLog(shader)
         assert GL.glGetShaderiv(shader, GL.GL_COMPILE_STATUS) == 1, log
         GL.glDeleteShader(shader)
+
+
+def test_import_of_light_links_replaces_its_own_collection_and_names_a_users(bpy_clean,
+                                                                            tmp_path):
+    scene = _scene()
+    path = tmp_path / "links.json"
+    gl_io.export_file(scene, str(path))
+    key = bpy_clean.data.objects["Key"]
+    user = key.light_linking.receiver_collection  # the scene's own "Key receivers"
+    warnings = gl_io.import_file(scene, str(path))
+    assert any("Key: its receiver collection 'Key receivers' is replaced" in w for w in warnings)
+    made = key.light_linking.receiver_collection
+    assert made is not user and made.name == "Key light links"
+    assert [o.name for o in made.objects] == ["Far"]
+    assert [link.light_linking.link_state for link in made.collection_objects] == ["EXCLUDE"]
+    assert bpy_clean.data.objects["Sky"].light_linking.receiver_collection is None
+    count = len(bpy_clean.data.collections)
+    warnings = gl_io.import_file(scene, str(path))  # again: its own collection, replaced
+    assert not any("replaced" in w for w in warnings)
+    assert len(bpy_clean.data.collections) == count
+    doc = json.loads(path.read_text())
+    doc["objects"][0]["name"] = "Nowhere"
+    path.write_text(json.dumps(doc))
+    warnings = gl_io.import_file(scene, str(path))
+    assert any("Nowhere: no object of this name in the scene" in w for w in warnings)
+    assert key.light_linking.receiver_collection is None  # the file: Key reaches every object
