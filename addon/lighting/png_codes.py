@@ -15,6 +15,7 @@ import numpy as np
 
 SIGNATURE = b"\x89PNG\r\n\x1a\n"
 MAX_SIDE = 16384  # GL_MAX_TEXTURE_SIZE of current hardware; a texture past it is refused
+MAX_PIXELS = 8192 * 8192  # 256 MiB of RGBA codes: the most a texture may unpack to
 _CHANNELS = {0: 1, 2: 3, 4: 2, 6: 4}  # colour type -> samples per pixel (8 bits each)
 
 
@@ -41,38 +42,42 @@ def encode(codes) -> bytes:
 
 
 def _unfilter(data, h, w, bpp):
+    """The PNG rows (top first) with their filters (0 None, 1 Sub, 2 Up, 3 Average,
+    4 Paeth) undone: (h, w * bpp) uint8."""
     stride = w * bpp
     if len(data) != h * (stride + 1):
         raise PNGError(f"the image data holds {len(data)} bytes, not {h * (stride + 1)} "
                        f"for {w}x{h}")
     out = np.zeros((h, stride), dtype=np.uint8)
-    prev = np.zeros(stride, dtype=np.int32)
+    prev = np.zeros(stride, dtype=np.uint8)
     for y in range(h):
         kind = data[y * (stride + 1)]
-        line = np.frombuffer(data, np.uint8, stride, y * (stride + 1) + 1).astype(np.int32)
+        line = np.frombuffer(data, np.uint8, stride, y * (stride + 1) + 1)
         if kind == 0:
-            cur = line
+            cur = line.copy()
+        elif kind == 1:  # each byte plus the decoded one bpp to its left: a running sum
+            cur = (np.cumsum(line.reshape(w, bpp), axis=0, dtype=np.int64) % 256) \
+                .astype(np.uint8).reshape(-1)
         elif kind == 2:
-            cur = (line + prev) & 0xFF
-        elif kind in (1, 3, 4):
-            cur = np.zeros(stride, dtype=np.int32)
-            for x in range(stride):  # left neighbours make these sequential
-                a = cur[x - bpp] if x >= bpp else 0
-                b = prev[x]
-                if kind == 1:
-                    pred = a
-                elif kind == 3:
+            cur = line + prev  # uint8 arithmetic wraps modulo 256, as PNG wants
+        elif kind in (3, 4):  # the left neighbour enters non-linearly: byte by byte
+            raw, up, cur_b = line.tobytes(), prev.tobytes(), bytearray(stride)
+            for x in range(stride):
+                a = cur_b[x - bpp] if x >= bpp else 0
+                b = up[x]
+                if kind == 3:
                     pred = (a + b) >> 1
                 else:
-                    c = prev[x - bpp] if x >= bpp else 0
+                    c = up[x - bpp] if x >= bpp else 0
                     p = a + b - c
                     pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
                     pred = a if pa <= pb and pa <= pc else (b if pb <= pc else c)
-                cur[x] = (line[x] + pred) & 0xFF
+                cur_b[x] = (raw[x] + pred) & 0xFF
+            cur = np.frombuffer(bytes(cur_b), np.uint8)
         else:
             raise PNGError(f"row {y} has filter type {kind} (PNG knows 0..4)")
         out[y] = cur
-        prev = cur
+        prev = out[y]
     return out
 
 
@@ -109,11 +114,17 @@ def decode(data: bytes):
         raise PNGError("is interlaced (Adam7): save it non-interlaced")
     if not (1 <= w <= MAX_SIDE and 1 <= h <= MAX_SIDE):
         raise PNGError(f"is {w}x{h} pixels: a texture has 1..{MAX_SIDE} per side")
-    try:
-        raw = zlib.decompress(b"".join(idat))
+    n = _CHANNELS[color_type]
+    if w * h > MAX_PIXELS:
+        raise PNGError(f"is {w}x{h} pixels: a texture here has at most {MAX_PIXELS} pixels")
+    expected = h * (w * n + 1)
+    try:  # never more than the header promises: a small file cannot unpack to gigabytes
+        z = zlib.decompressobj()
+        raw = z.decompress(b"".join(idat), expected + 1)
     except zlib.error as exc:
         raise PNGError(f"has corrupt image data ({exc})") from None
-    n = _CHANNELS[color_type]
+    if len(raw) > expected:
+        raise PNGError(f"holds more image data than its {w}x{h} header says")
     px = _unfilter(raw, h, w, n).reshape(h, w, n)
     out = np.full((h, w, 4), 255, dtype=np.uint8)
     if n in (1, 2):
