@@ -130,15 +130,20 @@ class DrivenSources:
 
 
 def remove_generated(tree):
-    """Remove the extension's nodes and their drivers; the user's nodes stay."""
+    """Remove the extension's nodes and their drivers; the user's nodes stay. A tree of only
+    the extension's nodes is cleared at once (each removal re-checks the whole tree)."""
     anim = tree.animation_data
     if anim is not None:
         for fcurve in list(anim.drivers):
             if f'nodes["{PREFIX}' in fcurve.data_path:
                 anim.drivers.remove(fcurve)
-    for node in list(tree.nodes):
-        if node.name.startswith(PREFIX):
-            tree.nodes.remove(node)
+    nodes = tree.nodes
+    ours = [node for node in nodes if node.name.startswith(PREFIX)]
+    if len(ours) == len(nodes):
+        nodes.clear()
+        return
+    for node in ours:
+        nodes.remove(node)
 
 
 def _geometry_surface(B, two_side):
@@ -247,15 +252,21 @@ def _gouraud_color(B, state):
     return B.clamp01(color) if lm.clamp else color
 
 
-def build_material_tree(mat, gathered, version, full=False):
-    """(Re)generate ``mat``'s classic tree for the gathered state; returns the node count."""
+def build_material_tree(mat, gathered, version, full=False, groups=None):
+    """(Re)generate ``mat``'s classic tree for the gathered state; returns the node count.
+
+    Each light's share and the camera come from node groups the materials share
+    (``light_groups.py``; ``groups``: the registry of this update, made when None)."""
+    from . import light_groups
+
     if mat.node_tree is None:
         mat.use_nodes = True
     tree = mat.node_tree
     remove_generated(tree)
     state = gathered.state
     material = state.material(mat.name)
-    sources = DrivenSources(gathered)
+    groups = groups or light_groups.SharedGroups(gathered, version)
+    sources = light_groups.MaterialSources(groups)
     B = NodeBackend(tree, sources=sources, full=full, version=version)
     two_side = state.light_model.two_side
     if material.mode == "GOURAUD":

@@ -11,7 +11,8 @@ from . import gather as gather_mod
 from . import live
 from . import shading_modifier
 from .gather import renders  # noqa: F401  (operators select objects with it)
-from .lighting.signature import structure_key
+from . import light_groups
+from .lighting.signature import material_key, structure_key
 from .material_builder import SIGNATURE_KEY, build_material_tree
 
 VERSION = "0.1.0"
@@ -44,8 +45,30 @@ def _context_view_layer():
     return bpy.context.view_layer
 
 
-def tree_key(gathered, full=False) -> str:
-    return structure_key(gathered.state, extra=f"{VERSION} full={full}")
+_keys = {}  # (state's structure key, material, full) -> tree key: light moves reuse them
+
+
+def tree_key(gathered, name, full=False, structure=None) -> str:
+    """What material ``name``'s tree is built from (``signature.material_key``): a change to
+    another material, or to a light's colours, leaves it as it is. ``structure``: the
+    state's ``structure_key``, when the caller has it (the keys are kept by it)."""
+    state = gathered.state
+    structure = structure or structure_key(state)
+    cache = (structure, name, full)
+    key = _keys.get(cache)
+    if key is None:
+        material = state.material(name)
+        extra = f"{VERSION} {light_groups.code_key()} full={full}"
+        if material.mode == "GOURAUD":  # colours from the modifier: no light in the tree
+            key = structure_key(type(state)(lights=[], materials=[material],
+                                            light_model=state.light_model,
+                                            camera=state.camera), extra=extra + " gouraud")
+        else:
+            key = material_key(state, material, full, extra=extra)
+        if len(_keys) > 4096:
+            _keys.clear()
+        _keys[cache] = key
+    return key
 
 
 def update_materials(scene, targets=None, view_layer=None, warnings=None):
@@ -86,10 +109,14 @@ def update_materials(scene, targets=None, view_layer=None, warnings=None):
                 mat.classic_shading.use = False
                 mat.classic_shading.mode = before[mat.name]
             raise
+        groups = light_groups.SharedGroups(gathered, VERSION)
+        structure = structure_key(gathered.state)
         for mat in targets:
             full = mat.classic_shading.full_tree
-            build_material_tree(mat, gathered, VERSION, full=full)
-            mat.node_tree[SIGNATURE_KEY] = tree_key(gathered, full)
+            build_material_tree(mat, gathered, VERSION, full=full, groups=groups)
+            mat.node_tree[SIGNATURE_KEY] = tree_key(gathered, mat.name, full, structure)
+        # the lights' shared groups that other materials use: current too; unused: removed
+        light_groups.sync(gathered, mats, VERSION, groups)
         write_bakes(bakes)
         if targets:  # the scene is classic now: show it as OpenGL would, unless the user chose
             from . import look
@@ -183,6 +210,9 @@ def refresh(scene, view_layer=None):
         update_materials(scene, stale, view_layer)
     gathered = gather_mod.gather(scene, view_layer)
     with live.suspended():
+        if not stale:  # a light's colours: its shared groups, not the trees
+            light_groups.sync(gathered, gather_mod.classic_materials(scene, view_layer),
+                              VERSION)
         write_bakes(plan_bakes(scene, gathered, view_layer))
 
 
@@ -192,6 +222,7 @@ def stale_materials(scene, view_layer=None):
     if not mats:
         return []
     gathered = gather_mod.gather(scene, view_layer, materials=mats)
+    structure = structure_key(gathered.state)
     return [m for m in mats if m.library is None and (
-        m.node_tree is None
-        or m.node_tree.get(SIGNATURE_KEY) != tree_key(gathered, m.classic_shading.full_tree))]
+        m.node_tree is None or m.node_tree.get(SIGNATURE_KEY) != tree_key(
+            gathered, m.name, m.classic_shading.full_tree, structure))]

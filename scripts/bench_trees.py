@@ -13,6 +13,11 @@ the export of a big scene. Prints figures; asserts nothing.
    would otherwise pick; Cycles defaults for them), Cycles CPU, same resolution and
    samples, on a lone sphere and on a sphere and a torus on a floor.
 3. Exporting a scene of 1,000 lights and 1,000 materials.
+
+``--scaling`` runs the scaling benchmark alone (``_scaling.py``): scenes of 10, 20, 40, 80
+materials x 8, 16, 32, 64 lights (``--materials``, ``--lights``), 4 objects a material; the
+update, one material's and one light's change, a light moved, Cycles' render; a table in
+``out/bench/scaling.md``, a log-log plot ``out/bench/scaling.png`` and the fitted exponents.
 """
 
 import os
@@ -34,9 +39,35 @@ def parse(argv):
     p.add_argument("--repeat", type=int, default=3)
     p.add_argument("--eevee-repeat", type=int, default=5,
                    help="fresh EEVEE processes per tree (medians)")
-    p.add_argument("--out", default=os.path.join(classic_loader.ROOT, "out", "bench",
-                                                 "trees.md"))
-    return p.parse_args(argv)
+    p.add_argument("--out", default=None,
+                   help="the report (default out/bench/trees.md, or scaling.md)")
+    p.add_argument("--scaling", action="store_true",
+                   help="only the scaling benchmark of many materials and lights")
+    p.add_argument("--materials", default="10,20,40,80",
+                   help="--scaling: material counts, comma-separated")
+    p.add_argument("--lights", default="8,16,32,64",
+                   help="--scaling: light counts, comma-separated")
+    p.add_argument("--cells", default=None,
+                   help="--scaling: only these MxL scenes (e.g. 10x8,40x32), not the grid")
+    p.add_argument("--no-render", action="store_true", help="--scaling: no renders")
+    p.add_argument("--eevee", action="store_true", help="--scaling: EEVEE renders too")
+    p.add_argument("--renders", default=None,
+                   help="--scaling: keep the renders (EXR) in this folder")
+    args = p.parse_args(argv)
+    try:
+        grid = [(int(m), int(l)) for m in args.materials.split(",")
+                for l in args.lights.split(",")]
+        if args.cells:
+            grid = [tuple(int(x) for x in c.split("x")) for c in args.cells.split(",")]
+    except ValueError:
+        p.error(f"--materials, --lights, --cells: not counts: {args.cells or args.materials}")
+    if any(m < 1 or l < 1 for m, l in grid) or any(len(c) != 2 for c in grid):
+        p.error("--materials, --lights, --cells: counts are at least 1 (cells: MxL)")
+    args.grid = grid
+    if args.out is None:
+        args.out = os.path.join(classic_loader.ROOT, "out", "bench",
+                                "scaling.md" if args.scaling else "trees.md")
+    return args
 
 
 def machine():
@@ -392,6 +423,8 @@ def main(argv=None):
     args = parse(classic_loader.script_args(argv))
     out_path = classic_loader.check_output(args.out, "bench_trees.py")  # before any work
     classic_loader.ensure_registered()
+    if args.scaling:
+        return scaling(args, out_path)
     import bpy
 
     from classic_shading.addon import gl_io, live, measure, render_setup
@@ -544,6 +577,43 @@ def main(argv=None):
               f"`gl_io.export_file` (gather, validate, document, JSON, atomic write): "
               f"**{export:.2f} s** (median of {repeat}), {size / 1e6:.1f} MB.", ""]
 
+    text = "\n".join(lines)
+    print(text)
+    with classic_loader.atomic_output(out_path) as partial:
+        with open(partial, "w") as f:
+            f.write(text + "\n")
+
+
+def scaling(args, out_path):
+    """The scaling benchmark (``_scaling.py``): every scene of the grid, the table, the plot
+    beside the report, the fitted exponents."""
+    import _scaling
+
+    rows = []
+    if args.renders:
+        os.makedirs(args.renders, exist_ok=True)
+    for m, l in args.grid:
+        t = time.perf_counter()
+        row = _scaling.measure_cell(m, l, render=not args.no_render, eevee=args.eevee,
+                                    renders_dir=args.renders, moves=1 if args.quick else 5)
+        rows.append(row)
+        print(f"{m} materials x {l} lights: update {row['update']:.2f} s "
+              f"(scene {time.perf_counter() - t:.0f} s)", file=sys.stderr, flush=True)
+    png = os.path.splitext(out_path)[0] + ".png"
+    _scaling.plot(rows, png)
+    lines = ["# Classic Shading: scaling with materials and lights", "",
+             f"Machine: {machine()}. Checkout: {classic_loader.ROOT}.", "",
+             "Scenes of `_scaling.build`: 4 small UV spheres (12x6) a material, per-pixel "
+             "classic materials with specular, lights cycling point / spot / sun. update = "
+             "`classic_shading.update_materials(scope='ALL')` on the fresh scene; a change = "
+             "setting the property (background mode refreshes at once); light moved = "
+             "`view_layer.update()` after moving one light, evaluated alone (the refresh "
+             "held back) and with the automatic refresh; medians of the moves. Cycles: 96x96, "
+             "1 sample, the first render (scene sync, shader compile) and a second.", ""]
+    lines += _scaling.table(rows)
+    lines += ["", "Fitted exponents (least squares on log t):", ""] + _scaling.exponents(rows)
+    lines += ["", f"Plot: `{os.path.basename(png)}`, log-log, time against materials x "
+              f"lights; {_scaling.legend()}.", ""]
     text = "\n".join(lines)
     print(text)
     with classic_loader.atomic_output(out_path) as partial:

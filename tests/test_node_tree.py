@@ -30,8 +30,12 @@ def test_one_frame_per_light_labelled_with_type_and_terms(bpy_clean):
                       'Spot "Spot": spot (diffuse + specular)'], frames
     groups = [n for n in tree.nodes if n.bl_idname == "ShaderNodeGroup"]
     assert groups and all(n.parent is not None for n in groups)
-    assert {n.node_tree.name for n in groups} >= {"Classic Diffuse", "Classic Point Light",
-                                                  "Classic Blinn-Phong Specular"}
+    # each light's frame holds its shared part (one group the materials share), built of the
+    # term groups
+    inside = {g.node_tree.name for n in groups for g in n.node_tree.nodes
+              if g.bl_idname == "ShaderNodeGroup"}
+    assert inside >= {"Classic Diffuse", "Classic Point Light", "Classic Blinn-Phong Specular"}
+    assert {n.node_tree.name for n in groups} == {f"Classic {label}" for label in frames}
 
 
 def test_sockets_are_the_equations_symbols_with_descriptions(bpy_clean):

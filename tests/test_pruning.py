@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import _scenes as scenes
-from classic_shading.addon import measure
+from classic_shading.addon import light_groups, measure
 from classic_shading.addon.lighting import equation
 from classic_shading.addon.lighting.backend import NumpyBackend
 from classic_shading.addon.lighting.state import (Camera, Light, LightingState, LightModel,
@@ -189,7 +189,27 @@ def _one_sun(bpy, diffuse=(0.7, 0.5, 0.3, 1.0), light_diffuse=(1.0, 1.0, 1.0, 1.
 
 
 def _generated(tree):
-    return [n for n in tree.nodes if n.name.startswith("Classic:")]
+    """The extension's nodes of ``tree``, with the groups that materials share (each light's
+    part and live values, the camera: ``light_groups.py``) opened in place: what the tree
+    computes, as one list."""
+    out = []
+    for n in tree.nodes:
+        if not n.name.startswith("Classic:"):
+            continue
+        if n.bl_idname == "ShaderNodeGroup" and n.node_tree.get(light_groups.OWNER_KEY):
+            out += _generated(n.node_tree)
+        else:
+            out.append(n)
+    return out
+
+
+def _drivers(tree):
+    """The drivers of ``tree`` and of the shared groups it uses."""
+    found = list(tree.animation_data.drivers) if tree.animation_data else []
+    for n in tree.nodes:
+        if n.bl_idname == "ShaderNodeGroup" and n.node_tree.get(light_groups.OWNER_KEY):
+            found += _drivers(n.node_tree)
+    return found
 
 
 def test_one_sun_diffuse_tree_holds_only_what_it_needs_and_renders_as_the_full_one(bpy_clean):
@@ -205,7 +225,7 @@ def test_one_sun_diffuse_tree_holds_only_what_it_needs_and_renders_as_the_full_o
     assert sorted(n.node_tree.name for n in nodes if n.bl_idname == "ShaderNodeGroup") == \
         ["Classic Diffuse", "Classic Directional Light"]
     # the sun's direction: its world matrix's Z column, which Cycles folds to a constant
-    paths = sorted(v.targets[0].data_path for fc in mat.node_tree.animation_data.drivers
+    paths = sorted(v.targets[0].data_path for fc in _drivers(mat.node_tree)
                    for v in fc.driver.variables)
     assert paths == ["matrix_world[2][0]", "matrix_world[2][1]", "matrix_world[2][2]"]
     pruned = measure.render_exr(scene)

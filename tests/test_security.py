@@ -44,8 +44,9 @@ def test_generated_drivers_are_sum_drivers_without_expressions(bpy_clean):
     scenes.three_lights_scene()
     bpy_clean.context.scene.classic_shading.local_viewer = False  # the camera's axis too
     bpy_clean.ops.classic_shading.update_materials()
-    drivers = [d for m in bpy_clean.data.materials if m.node_tree and m.node_tree.animation_data
-               for d in m.node_tree.animation_data.drivers]
+    trees = [m.node_tree for m in bpy_clean.data.materials if m.node_tree] + \
+        list(bpy_clean.data.node_groups)  # the lights' and the camera's shared groups
+    drivers = [d for t in trees if t.animation_data for d in t.animation_data.drivers]
     assert len(drivers) >= 10
     for fcurve in drivers:
         driver = fcurve.driver

@@ -141,7 +141,7 @@ def test_drivers_pass_tiny_values_exactly(bpy_clean):
     bpy.context.view_layer.update()
     bpy.ops.classic_shading.update_materials()
     bpy.context.view_layer.update()
-    tree = bpy.data.materials["Stiff"].node_tree
+    tree = bpy.data.node_groups["Classic Light Lamp"]  # its live values, shared (driven once)
     node = tree.nodes["Classic:Lamp position"]
     got = [s.default_value for s in node.inputs[:3]]
     want = list(bpy.data.objects["Lamp"].matrix_world.translation)

@@ -175,6 +175,11 @@ class FoldingBackend:
         """A named term: a plain call here; the node backend makes a node group of it."""
         return fn(self, *args)
 
+    def light_part(self, fn, *args):
+        """One light's share of a material (``equation.light_part``): a plain call here; the
+        node backend builds it once per light as a group that materials share."""
+        return fn(self, *args)
+
     def begin_light(self, plan):
         """The values made from here on belong to ``plan``'s light (the node backend frames
         them); nothing to do for arrays."""

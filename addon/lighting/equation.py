@@ -289,29 +289,48 @@ def shade(B, state: LightingState, material: Material, surface: Surface, full: b
     for plan in plan_material(state, material, full):
         light = plan.light
         B.begin_light(plan)  # the node backend frames each light's nodes
-        l, att, spot = _light_geometry(B, plan, surface.P)
-        weight = B.mul(att, spot)
-
-        terms = (0.0, 0.0, 0.0)
-        if full:
-            terms = B.group("Classic Ambient", ambient_term, *factors(k_a, rgb(light.ambient)))
-        elif not is_zero(plan.ambient):
-            terms = plan.ambient
-        if plan.diffuse:
-            terms = B.add(terms, B.group("Classic Diffuse", diffuse_term, n, l,
-                                         *factors(k_d, rgb(light.diffuse))))
-        if plan.specular:
-            spec = _specular(B, material, n, l, view, *factors(k_s, rgb(light.specular)))
-            if separate:
-                secondary = B.add(secondary, B.scale(spec, weight))
-            else:
-                terms = B.add(terms, spec)
-        primary = B.add(primary, B.scale(terms, weight))
+        I_a = rgb(light.ambient)
+        part, spec = B.light_part(
+            light_part, plan, material, separate, full, surface.P, n, view,
+            *(factors(k_a, I_a) if full else (k_a, I_a)), *factors(k_d, rgb(light.diffuse)),
+            *factors(k_s, rgb(light.specular)), float(material.shininess))
+        if spec is not None:
+            secondary = B.add(secondary, spec)
+        primary = B.add(primary, part)
 
     B.end_light()
     if not separate:
         return primary, None
     return primary, secondary
+
+
+def light_part(B, plan: LightPlan, material: Material, separate: bool, full: bool, P, n,
+               view, k_a, I_a, k_d, I_d, k_s, I_s, n_shiny):
+    """One light's share of a material's colour: (att spot (k_a I_a + diffuse + specular),
+    None), or under SEPARATE_SPECULAR_COLOR (att spot (k_a I_a + diffuse), att spot specular).
+
+    What is made is decided by ``plan`` and ``material`` (which terms, which lobe); the
+    values (P, n, ``view()``, the colours, n_shiny) may be constants or a backend's own, so
+    that the node backend can build this once per light as a node group that many materials
+    share, their colours fed in (``FoldingBackend.light_part``)."""
+    l, att, spot = _light_geometry(B, plan, P)
+    weight = B.mul(att, spot)
+
+    terms = (0.0, 0.0, 0.0)
+    if full:
+        terms = B.group("Classic Ambient", ambient_term, k_a, I_a)
+    elif not is_zero(plan.ambient):
+        terms = B.mul(k_a, I_a)
+    if plan.diffuse:
+        terms = B.add(terms, B.group("Classic Diffuse", diffuse_term, n, l, k_d, I_d))
+    spec = None
+    if plan.specular:
+        spec = _specular(B, material, n, l, view, k_s, I_s, n_shiny)
+        if separate:
+            spec = B.scale(spec, weight)
+        else:
+            terms, spec = B.add(terms, spec), None
+    return B.scale(terms, weight), spec
 
 
 def _view(B, surface: Surface, local_viewer: bool):
@@ -350,24 +369,26 @@ def _light_geometry(B, plan: LightPlan, P):
     return l, 1.0, 1.0
 
 
-def _specular(B, material: Material, n, l, view, k_s, I_s):
-    """The specular term; ``view()`` gives v (the gate of shininess 0 needs none)."""
+def _specular(B, material: Material, n, l, view, k_s, I_s, n_shiny):
+    """The specular term; ``view()`` gives v (the gate of shininess 0 needs none). The lobe is
+    chosen by ``material``; ``n_shiny`` is its shininess as a value (a constant, or a node
+    group's input)."""
     if material.shininess == 0.0:
         # x ** 0 is 1 (OpenGL), evaluated without a power so that no backend sees pow(0, 0).
-        return B.scale(cmul(k_s, I_s), B.group("Classic Front Facing", front_facing_gate, n, l))
+        return B.scale(B.mul(k_s, I_s), B.group("Classic Front Facing", front_facing_gate, n, l))
     v = view()
     sharp = material.shininess > SHARP_EXPONENT
     if material.specular_model == BLINN_PHONG:
         if sharp:
             return B.group("Classic Sharp Blinn-Phong Specular", sharp_blinn_phong_specular,
-                           n, l, v, k_s, I_s, float(material.shininess))
+                           n, l, v, k_s, I_s, n_shiny)
         return B.group("Classic Blinn-Phong Specular", blinn_phong_specular, n, l, v, k_s, I_s,
-                       float(material.shininess))
+                       n_shiny)
     if sharp:
         return B.group("Classic Sharp Phong Specular", sharp_phong_specular, n, l, v, k_s, I_s,
-                       float(material.shininess))
+                       n_shiny)
     return B.group("Classic Phong Specular", phong_specular, n, l, v, k_s, I_s,
-                   float(material.shininess))
+                   n_shiny)
 
 
 # Room left below a proven bound of 1 (or of CONST_LIMIT) for float32 rounding: a dot product

@@ -1,13 +1,23 @@
-"""A fingerprint of everything in a state that is a constant of the generated trees.
+"""Fingerprints of what the generated trees are built from.
 
 Positions, directions and the spot cone reach the trees live (drivers), so they are left
-out: moving a light never regenerates anything. Any other change gives a new fingerprint.
+out: moving a light never regenerates anything. ``structure_key``: the whole state (any other
+change gives a new one). ``material_key``: one material's tree, which holds a group node per
+light of that light's shared part (``addon/light_groups.py``), so it changes only with the
+material, the light model, the camera, and which part of each light (``variant``) it uses:
+a light's colour changed rebuilds that light's part, not the trees.
 """
 
 from __future__ import annotations
 
 import hashlib
 from dataclasses import asdict
+
+from .backend import FoldingBackend
+from .equation import SHARP_EXPONENT, Surface, factors, lit_color, rgb
+from .state import DIRECTIONAL
+
+VECTOR, FLOAT, COLOR = "NodeSocketVector", "NodeSocketFloat", "NodeSocketColor"
 
 LIVE_LIGHT_KEYS = ("position", "direction", "spot_direction", "spot_cutoff")
 
@@ -26,4 +36,110 @@ def structure_key(state, extra="") -> str:
         repr(sorted(asdict(state.light_model).items())),
         repr(state.camera.name if state.camera else None),
     ]
+    return hashlib.sha1("\n".join(parts).encode()).hexdigest()
+
+
+def variant(plan, material, separate, full, I_a, I_d, I_s) -> tuple:
+    """What a light's shared group must compute for a material: everything that decides its
+    nodes (the plan's terms and factors, the specular lobe) and its constants (the light's
+    colours, or 1 where a colour product was folded into the material's side)."""
+    light = plan.light
+    lobe = None
+    if plan.specular:
+        lobe = "gate" if material.shininess == 0.0 else material.specular_model + (
+            " sharp" if material.shininess > SHARP_EXPONENT else "")
+    folded = tuple(I != rgb(c) for I, c in ((I_a, light.ambient), (I_d, light.diffuse),
+                                            (I_s, light.specular)))
+    return (full or not all(c == 0.0 for c in plan.ambient), plan.diffuse, lobe,
+            plan.attenuated, plan.cone, separate, full, folded)
+
+
+def inputs_of(light, var) -> list:
+    """The group's inputs for ``var``: only what its terms read."""
+    ambient, diffuse, lobe = var[0], var[1], var[2]
+    wanted = [("P", VECTOR, light.type != DIRECTIONAL), ("n", VECTOR, diffuse or lobe),
+              ("v", VECTOR, lobe not in (None, "gate")), ("k_a", COLOR, ambient),
+              ("k_d", COLOR, diffuse), ("k_s", COLOR, lobe is not None),
+              ("n_shiny", FLOAT, lobe not in (None, "gate"))]
+    return [(name, kind) for name, kind, on in wanted if on]
+
+
+def outputs_of(var) -> list:
+    separate, lobe = var[5], var[2]
+    return [("color", COLOR)] + ([("specular", COLOR)] if separate and lobe else [])
+
+
+def identity(light, var) -> str:
+    return f"light part|{light.name}|{var!r}"
+
+
+class _Probe(FoldingBackend):
+    """Runs the equation on symbols: the expression (as text) is the material tree's
+    structure, and each light's part is asked of ``on_part``."""
+
+    def __init__(self, on_part):
+        self.on_part = on_part
+
+    def __getattr__(self, name):
+        if name.startswith("_") and not name.startswith("__"):
+            op = name[1:]
+            return lambda *args: _Symbol(f"{op}({', '.join(map(repr, args))})")
+        raise AttributeError(name)
+
+    def group(self, name, fn, *args):
+        return _Symbol(f"{name}({', '.join(map(repr, args))})")
+
+    def eye_axis(self):
+        return _Symbol("eye")
+
+    def camera_position(self):
+        return _Symbol("camera")
+
+    def light_part(self, fn, plan, material, separate, full, P, n, view, k_a, I_a, k_d, I_d,
+                   k_s, I_s, n_shiny):
+        return self.on_part(plan, material, separate, full, P, n, view, k_a, I_a, k_d, I_d,
+                            k_s, I_s, n_shiny)
+
+
+class _Symbol:
+    __slots__ = ("text",)
+
+    def __init__(self, text):
+        self.text = text
+
+    def __repr__(self):
+        return self.text
+
+
+def trace(state, material, full, on_part=None):
+    """The material tree's structure as text (the equation run on symbols), and the shared
+    parts it uses as (plan, variant) pairs, in order. ``on_part(plan, var, I's)`` is called
+    for each (to ensure its group)."""
+    parts = []
+
+    def part(plan, mat, separate, full, P, n, view, k_a, I_a, k_d, I_d, k_s, I_s, n_shiny):
+        if not full:
+            k_a, I_a = factors(k_a, I_a)
+        var = variant(plan, mat, separate, full, I_a, I_d, I_s)
+        parts.append((plan, var))
+        if on_part is not None:
+            on_part(plan, mat, var, I_a, I_d, I_s)
+        fed = repr((k_a, k_d, k_s, n_shiny) if any(
+            name in ("P", "n") for name, _ in inputs_of(plan.light, var)) else (k_a, I_a))
+        sym = _Symbol(f"{identity(plan.light, var)}{fed}")
+        return sym, (_Symbol(f"specular of {sym.text}") if len(outputs_of(var)) > 1 else None)
+
+    surface = Surface(P=_Symbol("P"), n=_Symbol("n"), v=lambda: _Symbol("v"),
+                      backfacing=_Symbol("backfacing"))
+    text = repr(lit_color(_Probe(part), state, material, surface, full=full))
+    return text, parts
+
+
+def material_key(state, material, full=False, extra="") -> str:
+    """A fingerprint of ``material``'s tree (pixel or flat): the material, the light model,
+    the camera and the structure of its equation with each light's shared part named."""
+    text, _ = trace(state, material, full)
+    parts = [extra, repr(sorted(asdict(material).items())),
+             repr(sorted(asdict(state.light_model).items())),
+             repr(state.camera.name if state.camera else None), text]
     return hashlib.sha1("\n".join(parts).encode()).hexdigest()

@@ -1,0 +1,341 @@
+"""The node groups that classic materials share, so that a scene's cost grows with its lights
+plus its materials, not with their product.
+
+- ``Classic Light <name>``: a light's live values (world position, +Z axis, the spot's
+  direction and cos cutoff), driven once per light (Sum drivers of Transform and Single
+  Property variables, on nodes inside the group: a saved file follows a moving light with the
+  extension absent and auto-exec off).
+- ``Classic Camera``: the camera's position and axis, driven once.
+- ``Classic <type> "<name>": <terms>``: one light's share of a material's colour,
+  ``equation.light_part`` built once per light and kind of material (which terms it needs,
+  which specular lobe, whether "show every term"): its inputs are the material's colours and
+  shininess and the shaded point, the light's colours and attenuation are its constants.
+  Each material's tree holds one group node of it per light, framed and labelled as before.
+
+Blender's node editing costs grow with a tree's size (every socket value, link or location
+written re-checks the whole tree), so small trees are what makes updating fast. Each group
+records what it was built from (``BUILD_KEY``); it is rebuilt only when that changes, in
+place, so materials that use it keep their links. Groups nothing uses any more are removed.
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+from dataclasses import asdict
+
+from ..node_groups.node_backend import (GROUP_KEY, NodeBackend, NodeValue, _interface_sockets,
+                                        light_label, socket_by_id)
+from .lighting.equation import factors, light_part
+from .lighting.signature import (COLOR, FLOAT, LIVE_LIGHT_KEYS, VECTOR, identity, inputs_of,
+                                 outputs_of, trace, variant)
+from .lighting.state import DIRECTIONAL
+from .material_builder import DrivenSources
+
+OWNER_KEY = "classic_shading_shared"  # what the group is for (its identity)
+BUILD_KEY = "classic_shading_build"  # a fingerprint of what it was built from
+
+DESCRIPTIONS = {
+    "P": "Shaded point, world space",
+    "n": "Unit surface normal (front face)",
+    "v": "Unit vector from the point towards the viewer",
+    "k_a": "Material ambient reflectance",
+    "k_d": "Material diffuse reflectance",
+    "k_s": "Material specular reflectance",
+    "n_shiny": "Shininess: the specular exponent",
+    "color": "att spot (ambient + diffuse + specular) of this light",
+    "specular": "att spot specular of this light (separate specular colour)",
+    "light_position": "The light's world position (driven)",
+    "direction": "Towards a directional light: its world +Z axis (driven)",
+    "spot_direction": "Unit direction the spot shines in: its world -Z axis (driven)",
+    "cos_cutoff": "cos of the spot cutoff, half Blender's Spot Size (driven)",
+    "camera_position": "The camera's world position (driven)",
+}
+
+
+@functools.lru_cache(maxsize=None)
+def code_key() -> str:
+    """A hash of the code the shared groups and the trees are built by: a group or tree made
+    by other code is rebuilt, even under the same version number."""
+    import inspect
+
+    from ..node_groups import node_backend
+    from . import material_builder
+    from .lighting import equation
+
+    import sys
+
+    text = "".join(inspect.getsource(m) for m in (equation, node_backend, material_builder,
+                                                   sys.modules[__name__]))
+    return hashlib.sha1(text.encode()).hexdigest()[:12]
+
+
+def _light_fields(light) -> str:
+    d = asdict(light)
+    for key in LIVE_LIGHT_KEYS:
+        d.pop(key, None)
+    return repr(sorted(d.items()))
+
+
+@functools.lru_cache(maxsize=4096)
+def _hash(*parts) -> str:
+    return hashlib.sha1("\n".join(parts).encode()).hexdigest()
+
+
+def group_name(plan, var) -> str:
+    lobe = var[2]
+    name = f"Classic {light_label(plan)}"
+    if lobe and lobe != "gate" and lobe != "BLINN_PHONG":
+        name += f" [{lobe.replace('_', '-').lower()}]"
+    if var[6]:
+        name += " [every term]"
+    return name
+
+
+# --- the registry: the groups of one update -------------------------------------------------
+
+class SharedGroups:
+    """The shared groups of one update (or refresh): each ensured once, by identity."""
+
+    def __init__(self, gathered, version):
+        import bpy
+
+        self.gathered = gathered
+        self.version = version
+        self.index = {}
+        for tree in bpy.data.node_groups:
+            owner = tree.get(OWNER_KEY)
+            if owner and tree.bl_idname == "ShaderNodeTree" and tree.library is None:
+                self.index.setdefault(owner, tree)
+        self.ensured = {}
+        self.built = []  # identities (re)built by this registry, for tests and benchmarks
+
+    def _ensure(self, ident, name, build_key, inputs, outputs, fill, description):
+        import bpy
+
+        tree = self.ensured.get(ident)
+        if tree is not None:
+            return tree
+        tree = self.index.get(ident)
+        if tree is None or tree.get(BUILD_KEY) != build_key:
+            if tree is None:
+                tree = bpy.data.node_groups.new(name, "ShaderNodeTree")
+                tree[OWNER_KEY] = ident
+                tree[GROUP_KEY] = ident
+                self.index[ident] = tree
+            else:  # in place: the materials that use it keep their group nodes and links
+                if tree.animation_data is not None:
+                    tree.animation_data_clear()
+                tree.nodes.clear()
+            _interface(tree, inputs, outputs, description)
+            fill(tree)
+            tree[BUILD_KEY] = build_key
+            self.built.append(ident)
+        self.ensured[ident] = tree
+        return tree
+
+    def source(self, light):
+        """``Classic Light <name>``: the light's live values, driven once."""
+        obj = self.gathered.light_objects[light.name]
+        outs = source_outputs(light)
+        ident = f"light|{light.name}|{[o for o, _ in outs]!r}"
+        key = _hash(self.version, code_key(), ident, obj.name, light.type, light.source_type)
+
+        def fill(tree):
+            B = NodeBackend(tree, sources=DrivenSources(self.gathered), version=self.version)
+            values = {"light_position": lambda: B.light_position(light),
+                      "direction": lambda: B.light_direction(light),
+                      "spot_direction": lambda: B.spot_direction(light),
+                      "cos_cutoff": lambda: B.spot_cos_cutoff(light)}
+            _finish(B, tree, [values[o]() for o, _ in outs])
+
+        return self._ensure(ident, f"Classic Light {light.name}", key, [], outs, fill,
+                            f"The live values of light '{light.name}', driven (Classic "
+                            "Shading)")
+
+    def camera(self):
+        """``Classic Camera``: the camera's position and unit axis, driven once."""
+        cam = self.gathered.camera_object
+        ident = "camera"
+        key = _hash(self.version, code_key(), ident, cam.name)
+
+        def fill(tree):
+            B = NodeBackend(tree, sources=DrivenSources(self.gathered), version=self.version)
+            _finish(B, tree, [B.sources.camera_position(B), B.sources.eye_axis(B)])
+
+        return self._ensure(ident, "Classic Camera", key, [],
+                            [("camera_position", VECTOR), ("v", VECTOR)], fill,
+                            "The camera's position and axis (the infinite viewer's v), "
+                            "driven (Classic Shading)")
+
+    def part(self, plan, material, var, I_a, I_d, I_s):
+        """The light's share of a material (``equation.light_part``) as a group."""
+        light = plan.light
+        self.source(light)  # current too, whatever the part
+        ident = identity(light, var)
+        key = _hash(self.version, code_key(), ident, _light_fields(light))
+        ins, outs = inputs_of(light, var), outputs_of(var)
+
+        def fill(tree):
+            B = NodeBackend(tree, sources=LightSources(self, light), full=var[6],
+                            version=self.version)
+            gin = tree.nodes.new("NodeGroupInput")
+            B.depth[gin.name] = 0
+            got = {item.name: NodeValue(socket_by_id(gin.outputs, item.identifier),
+                                        "S" if item.socket_type == FLOAT else "V")
+                   for item in _interface_sockets(tree, "INPUT")}
+            unused = (0.0, 0.0, 0.0)
+            part, spec = light_part(
+                B, plan, material, var[5], var[6], got.get("P"), got.get("n"),
+                lambda: got["v"], got.get("k_a", unused), I_a, got.get("k_d", unused), I_d,
+                got.get("k_s", unused), I_s, got.get("n_shiny", 0.0))
+            _finish(B, tree, [part] + ([spec] if len(outs) > 1 else []), gin=gin)
+
+        return self._ensure(ident, group_name(plan, var), key, ins, outs, fill,
+                            f"What light '{light.name}' gives a material: att spot (ambient "
+                            "+ diffuse + specular), the material's colours as inputs "
+                            "(Classic Shading)")
+
+    def prune(self):
+        """Remove the shared groups that nothing uses (parts first: they use the others)."""
+        import bpy
+
+        for first in (True, False):
+            for ident, tree in list(self.index.items()):
+                if ident.startswith("light part|") != first:
+                    continue
+                if tree.users == 0 and not tree.use_fake_user and ident not in self.ensured:
+                    del self.index[ident]
+                    bpy.data.node_groups.remove(tree)
+
+
+def source_outputs(light) -> list:
+    if light.type == DIRECTIONAL:
+        return [("direction", VECTOR)]
+    outs = [("light_position", VECTOR)]
+    if light.has_cone:
+        outs.append(("spot_direction", VECTOR))
+        if light.source_type != "AREA":  # an area light's cutoff is 90: a constant
+            outs.append(("cos_cutoff", FLOAT))
+    return outs
+
+
+def _interface(tree, inputs, outputs, description):
+    want = [(n, t, "INPUT") for n, t in inputs] + [(n, t, "OUTPUT") for n, t in outputs]
+    have = [(i.name, i.socket_type, i.in_out) for i in tree.interface.items_tree
+            if i.item_type == "SOCKET"]
+    tree.description = description
+    if have == want:
+        return
+    tree.interface.clear()
+    for name, kind, in_out in want:
+        item = tree.interface.new_socket(name, in_out=in_out, socket_type=kind)
+        item.description = DESCRIPTIONS.get(name, name)
+
+
+def _finish(B, tree, values, gin=None):
+    """Wire ``values`` to the group's outputs and lay the group out left to right."""
+    gout = tree.nodes.new("NodeGroupOutput")
+    for item, value in zip(_interface_sockets(tree, "OUTPUT"), values):
+        B.feed(socket_by_id(gout.inputs, item.identifier), value)
+    B.layout(x0=220.0 if gin is not None else 0.0)
+    if gin is not None:
+        gin.location = (0.0, 0.0)
+    gout.location = (220.0 + (max(B.depth.values(), default=0) + 1) * 220.0, 0.0)
+
+
+class LightSources:
+    """Inside a light's part: its live values from its ``Classic Light`` group (one node)."""
+
+    def __init__(self, groups, light):
+        self.groups, self.light = groups, light
+        self.values = None
+
+    def _value(self, B, name):
+        if self.values is None:
+            tree = self.groups.source(self.light)
+            node = B.node("ShaderNodeGroup", label=f"Classic Light {self.light.name}")
+            node.node_tree = tree
+            B.depth[node.name] = 0
+            self.values = {item.name: NodeValue(socket_by_id(node.outputs, item.identifier),
+                                                "S" if item.socket_type == FLOAT else "V")
+                           for item in _interface_sockets(tree, "OUTPUT")}
+        return self.values[name]
+
+    def light_position(self, B, light):
+        return self._value(B, "light_position")
+
+    def light_direction(self, B, light):
+        return self._value(B, "direction")
+
+    def spot_direction(self, B, light):
+        return self._value(B, "spot_direction")
+
+    def spot_cos_cutoff(self, B, light):
+        if light.source_type == "AREA":
+            return 0.0  # cutoff 90: a half-space
+        return self._value(B, "cos_cutoff")
+
+
+class MaterialSources:
+    """A material tree's sources: the camera from ``Classic Camera`` (one node), each
+    light's share from its shared part group (``shared_light_part``)."""
+
+    def __init__(self, groups):
+        self.groups = groups
+        self.gathered = groups.gathered
+        self.camera_values = None
+
+    def _camera(self, B, name):
+        if self.camera_values is None:
+            node = B.node("ShaderNodeGroup", label="Classic Camera")
+            node.node_tree = self.groups.camera()
+            B.depth[node.name] = 0
+            self.camera_values = {o.name: NodeValue(o, "V") for o in node.outputs}
+        return self.camera_values[name]
+
+    def camera_position(self, B):
+        return self._camera(B, "camera_position")
+
+    def eye_axis(self, B):
+        if self.gathered.camera_object is None:
+            return (0.0, 0.0, 1.0)
+        return self._camera(B, "v")
+
+    def shared_light_part(self, B, fn, plan, material, separate, full, P, n, view, k_a, I_a,
+                          k_d, I_d, k_s, I_s, n_shiny):
+        if not full:
+            k_a, I_a = factors(k_a, I_a)  # a float32 input: never an infinity
+        var = variant(plan, material, separate, full, I_a, I_d, I_s)
+        ins = inputs_of(plan.light, var)
+        if not any(name in ("P", "n") for name, _ in ins):
+            # nothing varies over the surface (a sun's ambient): constants, folded here
+            return fn(B, plan, material, separate, full, P, n, view, k_a, I_a, k_d, I_d, k_s,
+                      I_s, n_shiny)
+        tree = self.groups.part(plan, material, var, I_a, I_d, I_s)
+        node = B.node("ShaderNodeGroup", label=tree.name)
+        node.node_tree = tree
+        given = {"P": P, "n": n, "k_a": k_a, "k_d": k_d, "k_s": k_s, "n_shiny": n_shiny}
+        pairs = []
+        for item in _interface_sockets(tree, "INPUT"):
+            value = view() if item.name == "v" else given[item.name]
+            pairs.append((socket_by_id(node.inputs, item.identifier), value))
+        B._wire(node, pairs)
+        outs = [NodeValue(socket_by_id(node.outputs, item.identifier), "V")
+                for item in _interface_sockets(tree, "OUTPUT")]
+        return outs[0], (outs[1] if len(outs) > 1 else None)
+
+
+def sync(gathered, materials, version, groups=None):
+    """Bring every shared group that ``materials`` (classic bpy materials; Gouraud ones use
+    none) use up to date, and remove those nothing uses. Returns the registry (``built``
+    lists what was rebuilt)."""
+    groups = groups or SharedGroups(gathered, version)
+    state = gathered.state
+    for mat in materials:
+        m = state.material(mat.name)
+        if m.mode == "GOURAUD":
+            continue
+        trace(state, m, mat.classic_shading.full_tree, on_part=groups.part)
+    groups.prune()
+    return groups
