@@ -26,7 +26,7 @@ from dataclasses import asdict
 
 from ..node_groups.node_backend import (GROUP_KEY, NodeBackend, NodeValue, _interface_sockets,
                                         light_label, socket_by_id)
-from .lighting.equation import factors, light_part
+from .lighting.equation import factors, light_part, rgb
 from .lighting.signature import (COLOR, FLOAT, LIVE_LIGHT_KEYS, VECTOR, identity, inputs_of,
                                  outputs_of, trace, variant)
 from .lighting.state import DIRECTIONAL
@@ -108,7 +108,9 @@ class SharedGroups:
             if owner and tree.bl_idname == "ShaderNodeTree" and tree.library is None:
                 self.index.setdefault(owner, tree)
         self.ensured = {}
-        self.built = []  # identities (re)built by this registry, for tests and benchmarks
+        self.fields = {}  # light name -> its fields that are constants of its groups
+        self.built = []
+        self.renamed = {}  # identity -> the name it wanted (given it once the name is free)  # identities (re)built by this registry, for tests and benchmarks
 
     def _ensure(self, ident, name, build_key, inputs, outputs, fill, description):
         import bpy
@@ -120,6 +122,8 @@ class SharedGroups:
         if tree is None or tree.get(BUILD_KEY) != build_key:
             if tree is None:
                 tree = bpy.data.node_groups.new(name, "ShaderNodeTree")
+                if tree.name != name:  # taken, perhaps by a group about to be pruned
+                    self.renamed[ident] = name
                 tree[OWNER_KEY] = ident
                 tree[GROUP_KEY] = ident
                 self.index[ident] = tree
@@ -139,6 +143,8 @@ class SharedGroups:
         obj = self.gathered.light_objects[light.name]
         outs = source_outputs(light)
         ident = f"light|{light.name}|{[o for o, _ in outs]!r}"
+        if ident in self.ensured:
+            return self.ensured[ident]
         key = _hash(self.version, code_key(), ident, obj.name, light.type, light.source_type)
 
         def fill(tree):
@@ -171,9 +177,14 @@ class SharedGroups:
     def part(self, plan, material, var, I_a, I_d, I_s):
         """The light's share of a material (``equation.light_part``) as a group."""
         light = plan.light
-        self.source(light)  # current too, whatever the part
         ident = identity(light, var)
-        key = _hash(self.version, code_key(), ident, _light_fields(light))
+        if ident in self.ensured:
+            return self.ensured[ident]
+        self.source(light)  # current too, whatever the part
+        fields = self.fields.get(light.name)
+        if fields is None:
+            fields = self.fields[light.name] = _light_fields(light)
+        key = _hash(self.version, code_key(), ident, fields)
         ins, outs = inputs_of(light, var), outputs_of(var)
 
         def fill(tree):
@@ -181,9 +192,7 @@ class SharedGroups:
                             version=self.version)
             gin = tree.nodes.new("NodeGroupInput")
             B.depth[gin.name] = 0
-            got = {item.name: NodeValue(socket_by_id(gin.outputs, item.identifier),
-                                        "S" if item.socket_type == FLOAT else "V")
-                   for item in _interface_sockets(tree, "INPUT")}
+            got = _inputs(tree, gin)
             unused = (0.0, 0.0, 0.0)
             part, spec = light_part(
                 B, plan, material, var[5], var[6], got.get("P"), got.get("n"),
@@ -196,17 +205,58 @@ class SharedGroups:
                             "+ diffuse + specular), the material's colours as inputs "
                             "(Classic Shading)")
 
+    def lights(self, plans, material, separate, full, variants, color_in=True):
+        """``Classic Lights: ...``: every light's part added to a material's colour
+        (``equation.light_sum``), shared by the materials that need the same of each light."""
+        idents = [identity(plan.light, var) for plan, var in zip(plans, variants)]
+        ident = "lights|" + _hash(repr((idents, separate, full, color_in)))
+        if ident in self.ensured:
+            return self.ensured[ident]
+        key = _hash(self.version, code_key(), ident)
+        needed = [name for plan, var in zip(plans, variants)
+                  for name, _ in inputs_of(plan.light, var)]
+        order = [("P", VECTOR), ("n", VECTOR), ("v", VECTOR), ("color", COLOR), ("k_a", COLOR),
+                 ("k_d", COLOR), ("k_s", COLOR), ("n_shiny", FLOAT)]
+        ins = [(name, kind) for name, kind in order
+               if name in needed or (name == "color" and color_in)]
+        outs = [("color", COLOR)] + ([("specular", COLOR)] if separate else [])
+
+        def fill(tree):
+            from .lighting.equation import light_sum
+
+            B = NodeBackend(tree, sources=PartSources(self), full=full, version=self.version)
+            gin = tree.nodes.new("NodeGroupInput")
+            B.depth[gin.name] = 0
+            got = _inputs(tree, gin)
+            unused = (0.0, 0.0, 0.0)
+            primary, secondary = light_sum(
+                B, plans, material, separate, full, got.get("P"), got.get("n"),
+                lambda: got["v"], got.get("color", unused), unused, got.get("k_a", unused),
+                got.get("k_d", unused), got.get("k_s", unused), got.get("n_shiny", 0.0))
+            _finish(B, tree, [primary] + ([secondary] if separate else []), gin=gin)
+
+        names = ", ".join(plan.light.name for plan in plans)
+        return self._ensure(ident, f"Classic Lights: {names}", key, ins, outs, fill,
+                            f"Every light's part added to a material's colour ({names}); "
+                            "each light framed inside (Classic Shading)")
+
     def prune(self):
-        """Remove the shared groups that nothing uses (parts first: they use the others)."""
+        """Remove the shared groups that nothing uses (users first: sums use parts, parts
+        use the lights' live values)."""
         import bpy
 
-        for first in (True, False):
+        for level in ("lights|", "light part|", ""):
             for ident, tree in list(self.index.items()):
-                if ident.startswith("light part|") != first:
+                if level and not ident.startswith(level):
                     continue
                 if tree.users == 0 and not tree.use_fake_user and ident not in self.ensured:
                     del self.index[ident]
                     bpy.data.node_groups.remove(tree)
+        for ident, name in self.renamed.items():
+            tree = self.index.get(ident)
+            if tree is not None and name not in bpy.data.node_groups:
+                tree.name = name
+        self.renamed.clear()
 
 
 def source_outputs(light) -> list:
@@ -225,12 +275,19 @@ def _interface(tree, inputs, outputs, description):
     have = [(i.name, i.socket_type, i.in_out) for i in tree.interface.items_tree
             if i.item_type == "SOCKET"]
     tree.description = description
-    if have == want:
+    # the same sockets (Blender lists outputs first): kept, and with them every link to them
+    if sorted(have, key=lambda s: s[2]) == sorted(want, key=lambda s: s[2]):
         return
     tree.interface.clear()
     for name, kind, in_out in want:
         item = tree.interface.new_socket(name, in_out=in_out, socket_type=kind)
         item.description = DESCRIPTIONS.get(name, name)
+
+
+def _inputs(tree, gin):
+    return {item.name: NodeValue(socket_by_id(gin.outputs, item.identifier),
+                                 "S" if item.socket_type == FLOAT else "V")
+            for item in _interface_sockets(tree, "INPUT")}
 
 
 def _finish(B, tree, values, gin=None):
@@ -277,13 +334,49 @@ class LightSources:
         return self._value(B, "cos_cutoff")
 
 
-class MaterialSources:
-    """A material tree's sources: the camera from ``Classic Camera`` (one node), each
-    light's share from its shared part group (``shared_light_part``)."""
+class PartSources:
+    """Where a light's part is built: as its shared group (one group node)."""
 
     def __init__(self, groups):
         self.groups = groups
         self.gathered = groups.gathered
+
+    def shared_light_part(self, B, fn, plan, material, separate, full, P, n, view, k_a, I_a,
+                          k_d, I_d, k_s, I_s, n_shiny):
+        if not full and isinstance(k_a, tuple):
+            k_a, I_a = factors(k_a, I_a)  # a float32 input: never an infinity
+        var = variant(plan, material, separate, full, I_a, I_d, I_s)
+        ins = inputs_of(plan.light, var)
+        if not any(name in ("P", "n") for name, _ in ins):
+            # nothing varies over the surface (a sun's ambient): constants, folded here
+            return fn(B, plan, material, separate, full, P, n, view, k_a, I_a, k_d, I_d, k_s,
+                      I_s, n_shiny)
+        tree = self.groups.part(plan, material, var, I_a, I_d, I_s)
+        given = {"P": P, "n": n, "k_a": k_a, "k_d": k_d, "k_s": k_s, "n_shiny": n_shiny}
+        outs = _group_node(B, tree, given, view)
+        return outs[0], (outs[1] if len(outs) > 1 else None)
+
+
+def _group_node(B, tree, given, view):
+    """A group node of ``tree`` fed from ``given`` (and ``view()`` for v); its outputs."""
+    node = B.node("ShaderNodeGroup", label=tree.name)
+    node.node_tree = tree
+    pairs = []
+    for item in _interface_sockets(tree, "INPUT"):
+        value = view() if item.name == "v" else given[item.name]
+        pairs.append((socket_by_id(node.inputs, item.identifier), value))
+    B._wire(node, pairs)
+    return [NodeValue(socket_by_id(node.outputs, item.identifier), "V")
+            for item in _interface_sockets(tree, "OUTPUT")]
+
+
+class MaterialSources(PartSources):
+    """A material tree's sources: the camera from ``Classic Camera`` (one node), every
+    light's part from a ``Classic Lights`` group (one node) shared by the materials that need
+    the same of each light."""
+
+    def __init__(self, groups):
+        super().__init__(groups)
         self.camera_values = None
 
     def _camera(self, B, name):
@@ -302,40 +395,53 @@ class MaterialSources:
             return (0.0, 0.0, 1.0)
         return self._camera(B, "v")
 
-    def shared_light_part(self, B, fn, plan, material, separate, full, P, n, view, k_a, I_a,
-                          k_d, I_d, k_s, I_s, n_shiny):
-        if not full:
-            k_a, I_a = factors(k_a, I_a)  # a float32 input: never an infinity
-        var = variant(plan, material, separate, full, I_a, I_d, I_s)
-        ins = inputs_of(plan.light, var)
-        if not any(name in ("P", "n") for name, _ in ins):
-            # nothing varies over the surface (a sun's ambient): constants, folded here
-            return fn(B, plan, material, separate, full, P, n, view, k_a, I_a, k_d, I_d, k_s,
-                      I_s, n_shiny)
-        tree = self.groups.part(plan, material, var, I_a, I_d, I_s)
-        node = B.node("ShaderNodeGroup", label=tree.name)
-        node.node_tree = tree
-        given = {"P": P, "n": n, "k_a": k_a, "k_d": k_d, "k_s": k_s, "n_shiny": n_shiny}
-        pairs = []
-        for item in _interface_sockets(tree, "INPUT"):
-            value = view() if item.name == "v" else given[item.name]
-            pairs.append((socket_by_id(node.inputs, item.identifier), value))
-        B._wire(node, pairs)
-        outs = [NodeValue(socket_by_id(node.outputs, item.identifier), "V")
-                for item in _interface_sockets(tree, "OUTPUT")]
-        return outs[0], (outs[1] if len(outs) > 1 else None)
+    def shared_light_sum(self, B, fn, plans, material, separate, full, P, n, view, primary,
+                         secondary, k_a, k_d, k_s, n_shiny):
+        args = (plans, material, separate, full, P, n, view, primary, secondary, k_a, k_d, k_s,
+                n_shiny)
+        variants = []
+        for plan in plans:
+            light = plan.light
+            pairs = [(k, rgb(c)) for k, c in ((k_a, light.ambient), (k_d, light.diffuse),
+                                               (k_s, light.specular))]
+            if any(factors(k, I) != (k, I) for k, I in pairs):
+                return fn(B, *args)  # a product folded: this material's own parts, each shared
+            variants.append(variant(plan, material, separate, full, *(I for _, I in pairs)))
+        if not plans or secondary != (0.0, 0.0, 0.0):
+            return fn(B, *args)
+        # the colour so far is an input only if it can be other than 0 (as a constant 0 the
+        # equation adds nothing for it)
+        zero = isinstance(primary, tuple) and all(c == 0.0 for c in primary)
+        tree = self.groups.lights(plans, material, separate, full, variants, not zero)
+        given = {"P": P, "n": n, "color": primary, "k_a": k_a, "k_d": k_d, "k_s": k_s,
+                 "n_shiny": n_shiny}
+        outs = _group_node(B, tree, given, view)
+        return outs[0], (outs[1] if separate else secondary)
 
 
 def sync(gathered, materials, version, groups=None):
     """Bring every shared group that ``materials`` (classic bpy materials; Gouraud ones use
     none) use up to date, and remove those nothing uses. Returns the registry (``built``
     lists what was rebuilt)."""
+    from .lighting.signature import structure_key
+
     groups = groups or SharedGroups(gathered, version)
     state = gathered.state
+    # nothing changed since the last sync (a light moved: drivers carry it): nothing to do
+    stamp = (structure_key(state), tuple((m.name, m.classic_shading.full_tree)
+                                         for m in materials),
+             tuple(sorted((i, t.get(BUILD_KEY, "")) for i, t in groups.index.items())))
+    if _last_sync.get("stamp") == stamp and not groups.ensured:
+        return groups
     for mat in materials:
         m = state.material(mat.name)
         if m.mode == "GOURAUD":
             continue
         trace(state, m, mat.classic_shading.full_tree, on_part=groups.part)
     groups.prune()
+    _last_sync["stamp"] = (stamp[0], stamp[1], tuple(sorted(
+        (i, t.get(BUILD_KEY, "")) for i, t in groups.index.items())))
     return groups
+
+
+_last_sync = {}

@@ -225,6 +225,14 @@ class NodeBackend(FoldingBackend):
     def eye_axis(self):
         return self.sources.eye_axis(self)
 
+    def light_sum(self, fn, *args):
+        """Every light's part: one node group shared between materials of the same needs
+        where the sources can (``addon/light_groups.py``), else built here."""
+        shared = getattr(self.sources, "shared_light_sum", None)
+        if shared is None:
+            return fn(self, *args)
+        return shared(self, fn, *args)
+
     def light_part(self, fn, *args):
         """One light's share of a material: shared between materials as a node group where
         the sources can (``addon/light_groups.py``), else built here."""

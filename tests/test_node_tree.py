@@ -23,15 +23,20 @@ def test_one_frame_per_light_labelled_with_type_and_terms(bpy_clean):
     scenes.three_lights_scene()
     bpy_clean.data.lights["Sun"].classic_shading.specular = (0, 0, 0, 1)
     bpy_clean.ops.classic_shading.update_materials()
-    tree = bpy_clean.data.materials["Shiny"].node_tree
+    material_tree = bpy_clean.data.materials["Shiny"].node_tree
+    # the lights' parts are one group node of the material's tree, shared by the materials
+    # that need the same of each light (light_groups.py); inside it, a frame per light
+    (tree,) = [n.node_tree for n in material_tree.nodes if n.bl_idname == "ShaderNodeGroup"
+               and n.node_tree.name.startswith("Classic Lights")]
+    assert tree.name == "Classic Lights: Point, Spot, Sun"
     frames = sorted(n.label for n in tree.nodes if n.bl_idname == "NodeFrame")
     assert frames == ['Directional "Sun": (diffuse)',
                       'Point "Point": att (ambient + diffuse + specular)',
                       'Spot "Spot": spot (diffuse + specular)'], frames
     groups = [n for n in tree.nodes if n.bl_idname == "ShaderNodeGroup"]
     assert groups and all(n.parent is not None for n in groups)
-    # each light's frame holds its shared part (one group the materials share), built of the
-    # term groups
+    # each light's frame holds its part (a group of its own, shared too), built of the term
+    # groups
     inside = {g.node_tree.name for n in groups for g in n.node_tree.nodes
               if g.bl_idname == "ShaderNodeGroup"}
     assert inside >= {"Classic Diffuse", "Classic Point Light", "Classic Blinn-Phong Specular"}

@@ -175,6 +175,11 @@ class FoldingBackend:
         """A named term: a plain call here; the node backend makes a node group of it."""
         return fn(self, *args)
 
+    def light_sum(self, fn, *args):
+        """Every light's part added to a material's colour (``equation.light_sum``): a plain
+        call here; the node backend shares it between materials of the same needs."""
+        return fn(self, *args)
+
     def light_part(self, fn, *args):
         """One light's share of a material (``equation.light_part``): a plain call here; the
         node backend builds it once per light as a group that materials share."""

@@ -286,22 +286,39 @@ def shade(B, state: LightingState, material: Material, surface: Surface, full: b
     primary = B.add(rgb(material.emission), scene_term)
     secondary = (0.0, 0.0, 0.0)
 
-    for plan in plan_material(state, material, full):
+    primary, secondary = B.light_sum(light_sum, plan_material(state, material, full), material,
+                                     separate, full, surface.P, n, view, primary, secondary,
+                                     k_a, k_d, k_s, float(material.shininess))
+    if not separate:
+        return primary, None
+    return primary, secondary
+
+
+def light_sum(B, plans, material: Material, separate: bool, full: bool, P, n, view, primary,
+              secondary, k_a, k_d, k_s, n_shiny):
+    """``primary`` and ``secondary`` with each planned light's part (``light_part``) added, in
+    order. The material's coefficients may be a backend's values (the inputs of a node group
+    that materials of the same needs share, ``FoldingBackend.light_sum``); a product that
+    must be folded (``factors``) needs constants, and such a material shares nothing."""
+    for plan in plans:
         light = plan.light
         B.begin_light(plan)  # the node backend frames each light's nodes
         I_a = rgb(light.ambient)
         part, spec = B.light_part(
-            light_part, plan, material, separate, full, surface.P, n, view,
-            *(factors(k_a, I_a) if full else (k_a, I_a)), *factors(k_d, rgb(light.diffuse)),
-            *factors(k_s, rgb(light.specular)), float(material.shininess))
+            light_part, plan, material, separate, full, P, n, view,
+            *(_coefficients(k_a, I_a) if full else (k_a, I_a)),
+            *_coefficients(k_d, rgb(light.diffuse)), *_coefficients(k_s, rgb(light.specular)),
+            n_shiny)
         if spec is not None:
             secondary = B.add(secondary, spec)
         primary = B.add(primary, part)
-
     B.end_light()
-    if not separate:
-        return primary, None
     return primary, secondary
+
+
+def _coefficients(k, I):
+    """``factors(k, I)`` for a constant ``k``; a backend's value is used as it is."""
+    return factors(k, I) if isinstance(k, tuple) else (k, I)
 
 
 def light_part(B, plan: LightPlan, material: Material, separate: bool, full: bool, P, n,
