@@ -212,6 +212,10 @@ class SharedGroups:
         ident = "lights|" + _hash(repr((idents, separate, full, color_in)))
         if ident in self.ensured:
             return self.ensured[ident]
+        for plan, var in zip(plans, variants):  # its parts current, even where it is
+            light = plan.light
+            self.part(plan, material, var, rgb(light.ambient), rgb(light.diffuse),
+                      rgb(light.specular))
         key = _hash(self.version, code_key(), ident)
         needed = [name for plan, var in zip(plans, variants)
                   for name, _ in inputs_of(plan.light, var)]
@@ -419,10 +423,11 @@ class MaterialSources(PartSources):
         return outs[0], (outs[1] if separate else secondary)
 
 
-def sync(gathered, materials, version, groups=None):
+def sync(gathered, materials, version, groups=None, built=()):
     """Bring every shared group that ``materials`` (classic bpy materials; Gouraud ones use
     none) use up to date, and remove those nothing uses. Returns the registry (``built``
-    lists what was rebuilt)."""
+    lists what was rebuilt). ``built``: materials whose trees ``groups`` has just built (their
+    groups are current already)."""
     from .lighting.signature import structure_key
 
     groups = groups or SharedGroups(gathered, version)
@@ -433,7 +438,10 @@ def sync(gathered, materials, version, groups=None):
              tuple(sorted((i, t.get(BUILD_KEY, "")) for i, t in groups.index.items())))
     if _last_sync.get("stamp") == stamp and not groups.ensured:
         return groups
+    done = {mat.name for mat in built}
     for mat in materials:
+        if mat.name in done:
+            continue
         m = state.material(mat.name)
         if m.mode == "GOURAUD":
             continue

@@ -116,7 +116,7 @@ def update_materials(scene, targets=None, view_layer=None, warnings=None):
             build_material_tree(mat, gathered, VERSION, full=full, groups=groups)
             mat.node_tree[SIGNATURE_KEY] = tree_key(gathered, mat.name, full, structure)
         # the lights' shared groups that other materials use: current too; unused: removed
-        light_groups.sync(gathered, mats, VERSION, groups)
+        light_groups.sync(gathered, mats, VERSION, groups, built=targets)
         write_bakes(bakes)
         if targets:  # the scene is classic now: show it as OpenGL would, unless the user chose
             from . import look
