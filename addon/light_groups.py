@@ -22,13 +22,11 @@ from __future__ import annotations
 
 import functools
 import hashlib
-from dataclasses import asdict
-
 from ..node_groups.node_backend import (GROUP_KEY, NodeBackend, NodeValue, _interface_sockets,
                                         light_label, socket_by_id)
 from .lighting.equation import factors, light_part, rgb
-from .lighting.signature import (COLOR, FLOAT, LIVE_LIGHT_KEYS, VECTOR, identity, inputs_of,
-                                 outputs_of, trace, variant)
+from .lighting.signature import (COLOR, FLOAT, LIVE_LIGHT_KEYS, VECTOR, fields_of, identity,
+                                 inputs_of, outputs_of, trace, variant)
 from .lighting.state import DIRECTIONAL
 from .material_builder import DrivenSources
 
@@ -71,10 +69,7 @@ def code_key() -> str:
 
 
 def _light_fields(light) -> str:
-    d = asdict(light)
-    for key in LIVE_LIGHT_KEYS:
-        d.pop(key, None)
-    return repr(sorted(d.items()))
+    return repr(fields_of(light, LIVE_LIGHT_KEYS))
 
 
 @functools.lru_cache(maxsize=4096)

@@ -63,8 +63,11 @@ class ModifierPlan:
             self.obj.modifiers[-1] == mod and mod.show_render and mod.show_viewport
 
     def write(self):
-        tree = _tree_for(self.obj)
-        if tree.get(BUILD_KEY) != self.key:
+        # objects of the same plan (the same materials, modes and domains under the same
+        # state) share one tree: it reads its object through Self Object
+        tree = _built(self.key)
+        if tree is None:
+            tree = _tree_for(self.obj)
             build_tree(tree, self.obj, self.gathered, self.slots, self.gouraud_domain,
                        self.normals_domain, self.version)
             tree[BUILD_KEY] = self.key
@@ -72,7 +75,12 @@ class ModifierPlan:
         if mod is None:
             mod = self.obj.modifiers.new(MODIFIER, "NODES")
         if mod.node_group != tree:
+            old = mod.node_group
             mod.node_group = tree
+            if old is not None and old.get(TREE_KEY) is not None and old.users == 0:
+                import bpy
+
+                bpy.data.node_groups.remove(old)
         mod.show_viewport = mod.show_render = True
         index = list(self.obj.modifiers).index(mod)
         if index != len(self.obj.modifiers) - 1:
@@ -92,14 +100,27 @@ class RemovePlan:
         remove(self.obj)
 
 
-def _tree_for(obj):
+def _built(key):
+    """Our modifier tree already built for ``key`` (by another object of the same plan)."""
     import bpy
 
     for tree in bpy.data.node_groups:
+        if tree.get(BUILD_KEY) == key and tree.get(TREE_KEY) is not None and \
+                tree.bl_idname == "GeometryNodeTree" and tree.library is None:
+            return tree
+    return None
+
+
+def _tree_for(obj):
+    """The tree to (re)build for ``obj``: its own, unless other objects share it."""
+    import bpy
+
+    mod = obj.modifiers.get(MODIFIER)
+    for tree in bpy.data.node_groups:
         if tree.get(TREE_KEY) == obj.name and tree.bl_idname == "GeometryNodeTree" and \
                 tree.library is None:
-            mod = obj.modifiers.get(MODIFIER)
-            if mod is None or mod.node_group in (None, tree):
+            mine = mod is not None and mod.node_group == tree
+            if (mod is None or mod.node_group in (None, tree)) and tree.users <= int(mine):
                 return tree
     tree = bpy.data.node_groups.new(f"{MODIFIER}: {obj.name}", "GeometryNodeTree")
     tree[TREE_KEY] = obj.name

@@ -11,7 +11,7 @@ a light's colour changed rebuilds that light's part, not the trees.
 from __future__ import annotations
 
 import hashlib
-from dataclasses import asdict
+from dataclasses import fields
 
 from .backend import FoldingBackend
 from .equation import SHARP_EXPONENT, Surface, factors, lit_color, rgb
@@ -22,18 +22,19 @@ VECTOR, FLOAT, COLOR = "NodeSocketVector", "NodeSocketFloat", "NodeSocketColor"
 LIVE_LIGHT_KEYS = ("position", "direction", "spot_direction", "spot_cutoff")
 
 
+def fields_of(obj, leave_out=()) -> list:
+    """A flat dataclass's fields, sorted by name (what ``sorted(asdict(obj).items())`` gives,
+    without its deep copy: this runs at every refresh, for every light and material)."""
+    return sorted((f.name, getattr(obj, f.name)) for f in fields(obj)
+                  if f.name not in leave_out)
+
+
 def structure_key(state, extra="") -> str:
-    lights = []
-    for light in state.lights:
-        d = asdict(light)
-        for key in LIVE_LIGHT_KEYS:
-            d.pop(key, None)
-        lights.append(sorted(d.items()))
     parts = [
         extra,
-        repr(lights),
-        repr([sorted(asdict(m).items()) for m in state.materials]),
-        repr(sorted(asdict(state.light_model).items())),
+        repr([fields_of(light, LIVE_LIGHT_KEYS) for light in state.lights]),
+        repr([fields_of(m) for m in state.materials]),
+        repr(fields_of(state.light_model)),
         repr(state.camera.name if state.camera else None),
     ]
     return hashlib.sha1("\n".join(parts).encode()).hexdigest()
@@ -139,7 +140,6 @@ def material_key(state, material, full=False, extra="") -> str:
     """A fingerprint of ``material``'s tree (pixel or flat): the material, the light model,
     the camera and the structure of its equation with each light's shared part named."""
     text, _ = trace(state, material, full)
-    parts = [extra, repr(sorted(asdict(material).items())),
-             repr(sorted(asdict(state.light_model).items())),
+    parts = [extra, repr(fields_of(material)), repr(fields_of(state.light_model)),
              repr(state.camera.name if state.camera else None), text]
     return hashlib.sha1("\n".join(parts).encode()).hexdigest()
