@@ -104,8 +104,8 @@ class SharedGroups:
                 self.index.setdefault(owner, tree)
         self.ensured = {}
         self.fields = {}  # light name -> its fields that are constants of its groups
-        self.built = []
-        self.renamed = {}  # identity -> the name it wanted (given it once the name is free)  # identities (re)built by this registry, for tests and benchmarks
+        self.built = []  # identities (re)built by this registry, for tests and benchmarks
+        self.renamed = {}  # identity -> the name it wanted (given it once the name is free)
 
     def _ensure(self, ident, name, build_key, inputs, outputs, fill, description):
         import bpy
