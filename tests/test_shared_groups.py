@@ -22,7 +22,7 @@ def shared_scene(materials=3, spheres=6):
     """Spheres in a row under a sun, a point and two spots, shiny materials (the infinite
     viewer: the camera's axis is used) and, last, a matte one (diffuse only: other needs)."""
     scenes.clear()
-    scenes.add_camera(location=(0.0, -9.0, 0.0), resolution=(96, 48), lens=35.0)
+    scenes.add_camera(location=(0.0, -9.0, 0.0), resolution=(192, 96), lens=35.0)
     mats = []
     for i in range(materials):
         shiny = i < materials - 1
