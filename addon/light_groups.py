@@ -22,8 +22,8 @@ from __future__ import annotations
 
 import functools
 import hashlib
-from ..node_groups.node_backend import (GROUP_KEY, NodeBackend, NodeValue, _interface_sockets,
-                                        light_label, socket_by_id)
+from ..node_groups.node_backend import (NodeBackend, NodeValue, _interface_sockets, light_label,
+                                        socket_by_id)
 from .lighting.equation import factors, light_part, rgb
 from .lighting.signature import (COLOR, FLOAT, LIVE_LIGHT_KEYS, VECTOR, fields_of, identity,
                                  inputs_of, outputs_of, trace, variant)
@@ -120,7 +120,6 @@ class SharedGroups:
                 if tree.name != name:  # taken, perhaps by a group about to be pruned
                     self.renamed[ident] = name
                 tree[OWNER_KEY] = ident
-                tree[GROUP_KEY] = ident
                 self.index[ident] = tree
             else:  # in place: the materials that use it keep their group nodes and links
                 if tree.animation_data is not None:

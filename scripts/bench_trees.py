@@ -61,7 +61,7 @@ def parse(argv):
             grid = [tuple(int(x) for x in c.split("x")) for c in args.cells.split(",")]
     except ValueError:
         p.error(f"--materials, --lights, --cells: not counts: {args.cells or args.materials}")
-    if any(m < 1 or l < 1 for m, l in grid) or any(len(c) != 2 for c in grid):
+    if any(len(c) != 2 for c in grid) or any(m < 1 or l < 1 for m, l in grid):
         p.error("--materials, --lights, --cells: counts are at least 1 (cells: MxL)")
     args.grid = grid
     if args.out is None:
