@@ -49,6 +49,9 @@ DESCRIPTIONS = {
     "cos_cutoff": "cos of the spot cutoff, half Blender's Spot Size (driven)",
     "camera_position": "The camera's world position (driven)",
 }
+SUM_DESCRIPTIONS = dict(
+    DESCRIPTIONS, color="The material's colour: in, so far (emission + scene ambient); out, "
+    "with every light's part added", specular="The separate specular colour: every light's")
 
 
 @functools.lru_cache(maxsize=None)
@@ -56,15 +59,14 @@ def code_key() -> str:
     """A hash of the code the shared groups and the trees are built by: a group or tree made
     by other code is rebuilt, even under the same version number."""
     import inspect
+    import sys
 
     from ..node_groups import node_backend
     from . import material_builder
-    from .lighting import equation
+    from .lighting import equation, signature
 
-    import sys
-
-    text = "".join(inspect.getsource(m) for m in (equation, node_backend, material_builder,
-                                                   sys.modules[__name__]))
+    text = "".join(inspect.getsource(m) for m in (equation, signature, node_backend,
+                                                   material_builder, sys.modules[__name__]))
     return hashlib.sha1(text.encode()).hexdigest()[:12]
 
 
@@ -107,7 +109,8 @@ class SharedGroups:
         self.built = []  # identities (re)built by this registry, for tests and benchmarks
         self.renamed = {}  # identity -> the name it wanted (given it once the name is free)
 
-    def _ensure(self, ident, name, build_key, inputs, outputs, fill, description):
+    def _ensure(self, ident, name, build_key, inputs, outputs, fill, description,
+                descriptions=DESCRIPTIONS):
         import bpy
 
         tree = self.ensured.get(ident)
@@ -125,7 +128,7 @@ class SharedGroups:
                 if tree.animation_data is not None:
                     tree.animation_data_clear()
                 tree.nodes.clear()
-            _interface(tree, inputs, outputs, description)
+            _interface(tree, inputs, outputs, description, descriptions)
             fill(tree)
             tree[BUILD_KEY] = build_key
             self.built.append(ident)
@@ -236,7 +239,7 @@ class SharedGroups:
         names = ", ".join(plan.light.name for plan in plans)
         return self._ensure(ident, f"Classic Lights: {names}", key, ins, outs, fill,
                             f"Every light's part added to a material's colour ({names}); "
-                            "each light framed inside (Classic Shading)")
+                            "each light framed inside (Classic Shading)", SUM_DESCRIPTIONS)
 
     def prune(self):
         """Remove the shared groups that nothing uses (users first: sums use parts, parts
@@ -268,7 +271,7 @@ def source_outputs(light) -> list:
     return outs
 
 
-def _interface(tree, inputs, outputs, description):
+def _interface(tree, inputs, outputs, description, descriptions=DESCRIPTIONS):
     want = [(n, t, "INPUT") for n, t in inputs] + [(n, t, "OUTPUT") for n, t in outputs]
     have = [(i.name, i.socket_type, i.in_out) for i in tree.interface.items_tree
             if i.item_type == "SOCKET"]
@@ -279,7 +282,7 @@ def _interface(tree, inputs, outputs, description):
     tree.interface.clear()
     for name, kind, in_out in want:
         item = tree.interface.new_socket(name, in_out=in_out, socket_type=kind)
-        item.description = DESCRIPTIONS.get(name, name)
+        item.description = descriptions.get(name, name)
 
 
 def _inputs(tree, gin):
