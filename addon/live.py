@@ -39,7 +39,6 @@ def suspended():
 
 def refresh_now(scenes=None):
     """Regenerate every stale classic tree; errors are kept, printed once, never raised."""
-    global last_error
     from . import update
     from .lighting.state import StateError
 
@@ -50,16 +49,30 @@ def refresh_now(scenes=None):
             request_rebuild()  # never while a render reads the meshes: try again later
             return
         try:
-            update.refresh(scene)
-            last_error = ""
+            notes = update.refresh(scene)
         except StateError as exc:
-            message = f"Classic Shading: not updated: {exc}"
-            if message != last_error:
-                print(message, file=sys.stderr)
-                from . import notify
+            _report(f"Classic Shading: not updated: {exc}", "ERROR")
+            continue
+        if notes:  # objects refused one by one (the others were updated): listed, a warning
+            _report("\n".join(notes), "WARNING")
+        else:
+            _clear()
 
-                notify.to_interface(message)  # the status bar and the Info log
-            last_error = message
+
+def _clear():
+    global last_error
+    last_error = ""
+
+
+def _report(message, level):
+    """Print and show ``message`` once (the refresh runs on every depsgraph update)."""
+    global last_error
+    if message != last_error:
+        print(message, file=sys.stderr)
+        from . import notify
+
+        notify.to_interface(message, level)  # the status bar and the Info log
+    last_error = message
 
 
 def _on_timer():

@@ -34,16 +34,26 @@ class CLASSIC_SHADING_OT_update_materials(bpy.types.Operator):
             targets = update.scene_materials(scene, context.view_layer,
                                              selected_only=self.scope == "SELECTED",
                                              context=context)
-        warnings = []
+        warnings, refused = [], []
         try:
-            done = update.update_materials(scene, targets, context.view_layer, warnings)
+            done = update.update_materials(scene, targets, context.view_layer, warnings,
+                                           refused)
         except StateError as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
-        for w in warnings:
-            self.report({"WARNING"}, w)
+        if refused and not done:  # nothing could be updated: an error, naming each object
+            self.report({"ERROR"}, "\n".join(warnings))
+            return {"CANCELLED"}
+        _report_warnings(self, warnings)
         self.report({"INFO"}, f"Classic Shading: {len(done)} material(s) updated")
         return {"FINISHED"}
+
+
+def _report_warnings(op, warnings):
+    """Each warning (an object refused, a curve skipped) as a WARNING report: the status bar
+    shows the last, the Info log lists them all."""
+    for w in warnings:
+        op.report({"WARNING"}, w)
 
 
 class CLASSIC_SHADING_OT_bake_gouraud(bpy.types.Operator):
@@ -78,15 +88,17 @@ class CLASSIC_SHADING_OT_bake_gouraud(bpy.types.Operator):
         return wanted
 
     def execute(self, context):
-        warnings = []
+        warnings, refused = [], []
         try:
             done = update.bake_objects(context.scene, context.view_layer,
-                                       self._objects(context), warnings)
+                                       self._objects(context), warnings, refused)
         except StateError as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
-        for w in warnings:
-            self.report({"WARNING"}, w)
+        if refused and not done:  # nothing could be baked: an error, naming each object
+            self.report({"ERROR"}, "\n".join(warnings))
+            return {"CANCELLED"}
+        _report_warnings(self, warnings)
         self.report({"INFO"}, f"Classic Shading: baked {len(done)} object(s)")
         return {"FINISHED"}
 
@@ -113,12 +125,15 @@ class CLASSIC_SHADING_OT_bake_gouraud(bpy.types.Operator):
         if event.type != "TIMER":
             return {"PASS_THROUGH"}
         obj = self._queue.pop(0)
+        warnings = []
         try:
-            self._done += update.bake_objects(context.scene, context.view_layer, [obj])
+            self._done += update.bake_objects(context.scene, context.view_layer, [obj],
+                                              warnings)
         except StateError as exc:
             self._finish(context)
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
+        _report_warnings(self, warnings)  # a refused object: the next one is baked
         wm.progress_update(self._count - len(self._queue))
         context.workspace.status_text_set(
             f"Classic Shading: baked {len(self._done)} of {self._count} (Esc to cancel)")

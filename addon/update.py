@@ -6,6 +6,8 @@ the command-line scripts, so that all three do exactly the same thing.
 
 from __future__ import annotations
 
+import sys
+
 from . import bake as bake_mod
 from . import gather as gather_mod
 from . import live
@@ -48,12 +50,19 @@ def tree_key(gathered, full=False) -> str:
     return structure_key(gathered.state, extra=f"{VERSION} full={full}")
 
 
-def update_materials(scene, targets=None, view_layer=None, warnings=None):
+def update_materials(scene, targets=None, view_layer=None, warnings=None, refused=None):
     """Make ``targets`` classic (all classic materials when None) and regenerate the trees.
 
-    Raises StateError (naming the object and value) before changing anything. A scene made
-    classic gets the OpenGL look unless the user has chosen their view (``look.adopt``).
-    Returns the list of materials updated; ``warnings`` (a list) receives what was skipped.
+    Raises StateError (naming the light, material and value) before changing anything when
+    the lighting state is invalid: lights and materials are shared, so a bad value in one
+    would half-update every object that uses it. An object whose own data cannot be lit
+    (``plan_bakes``: a linked or shared mesh, a user attribute with one of the extension's
+    names, ...) is refused alone: the others are updated, it keeps everything it had (its
+    attributes, modifiers, and the materials no updated object uses), and its one-line
+    message goes to ``warnings`` (or stderr when None; ``refusal_message``), and (object,
+    error) to ``refused``. A linked material is skipped the same way (it cannot be changed).
+    A scene made classic gets the OpenGL look unless the user has chosen their view
+    (``look.adopt``). Returns the list of materials updated.
     """
     if view_layer is None:
         view_layer = scene.view_layers[0] if scene != _context_scene() else _context_view_layer()
@@ -61,10 +70,12 @@ def update_materials(scene, targets=None, view_layer=None, warnings=None):
         view_layer.update()  # matrix_world of objects moved since the last evaluation
     current = gather_mod.classic_materials(scene, view_layer)
     targets = list(current) if targets is None else list(targets)
-    linked = [m for m in targets if m.library is not None]
-    if linked:
-        raise gather_mod.StateError(linked[0].name, "library", linked[0].library.filepath,
-                                    "is linked from another file and cannot be changed")
+    refused = [] if refused is None else refused
+    for mat in [m for m in targets if m.library is not None]:
+        refused.append((mat, gather_mod.StateError(
+            mat.name, "library", mat.library.filepath,
+            "is linked from another file and cannot be changed")))
+    targets = [m for m in targets if m.library is None]
     wanted = {m.name: m for m in current}
     wanted.update({m.name: m for m in targets})
     mats = [wanted[k] for k in sorted(wanted)]
@@ -72,6 +83,12 @@ def update_materials(scene, targets=None, view_layer=None, warnings=None):
 
     changed = [m for m in targets if not m.classic_shading.use]
     before = {m.name: m.classic_shading.mode for m in changed}
+
+    def restore(materials):
+        for mat in materials:  # refused: leave the materials as they were
+            mat.classic_shading.use = False
+            mat.classic_shading.mode = before[mat.name]
+
     with live.suspended():
         for mat in changed:  # made classic now: in the preferred mode, unless one was chosen
             mat.classic_shading.use = True
@@ -80,12 +97,15 @@ def update_materials(scene, targets=None, view_layer=None, warnings=None):
         try:
             gathered = gather_mod.gather(scene, view_layer, materials=mats)  # validates
             # an object whose bake is current (same fingerprint) is not baked again
-            bakes = plan_bakes(scene, gathered, view_layer, warnings=warnings)
+            bakes = plan_bakes(scene, gathered, view_layer, warnings=warnings, refused=refused)
         except Exception:
-            for mat in changed:  # refused: leave the materials as they were
-                mat.classic_shading.use = False
-                mat.classic_shading.mode = before[mat.name]
+            restore(changed)
             raise
+        if refused:  # their own materials stay as they were, trees included
+            alone = _materials_only_on(scene, view_layer, {
+                o.name for o, _ in refused if hasattr(o, "material_slots")})
+            restore([m for m in changed if m.name in alone])
+            targets = [m for m in targets if m.name not in alone]
         for mat in targets:
             full = mat.classic_shading.full_tree
             build_material_tree(mat, gathered, VERSION, full=full)
@@ -95,25 +115,55 @@ def update_materials(scene, targets=None, view_layer=None, warnings=None):
             from . import look
 
             look.adopt(scene)
+    _tell([refusal_message(exc) for _, exc in refused], warnings)
     return targets
 
 
-def bake_objects(scene, view_layer=None, objects=None, warnings=None):
+def refusal_message(exc) -> str:
+    """The one line that says an object (or linked material) was left out, and why."""
+    return f"Classic Shading: skipped, left as it was: {exc}"
+
+
+def _tell(notes, warnings):
+    if warnings is not None:
+        warnings.extend(notes)
+    else:
+        for note in notes:  # never silent: a caller without a list reads stderr
+            print(note, file=sys.stderr)
+
+
+def _materials_only_on(scene, view_layer, names):
+    """Names of the materials that only the objects ``names`` use (of the rendered ones)."""
+    on_refused, elsewhere = set(), set()
+    for obj in scene.objects:
+        if not gather_mod.renders(obj, view_layer):
+            continue
+        for slot in getattr(obj, "material_slots", ()):
+            if slot.material is not None:
+                (on_refused if obj.name in names else elsewhere).add(slot.material.name)
+    return on_refused - elsewhere
+
+
+def bake_objects(scene, view_layer=None, objects=None, warnings=None, refused=None):
     """Bake the flat and Gouraud lighting of ``objects`` (every object that needs it when
-    None); all are computed before any is written. Returns the objects baked."""
+    None); all are computed before any is written. An object that cannot hold a bake is
+    left as it was and reported (``refused`` receives (object, StateError); its message goes
+    to ``warnings``, or stderr). Returns the objects baked."""
     view_layer = view_layer or _context_view_layer()
     with live.suspended():
         view_layer.update()
     gathered = gather_mod.gather(scene, view_layer)
+    refused = [] if refused is None else refused
     with live.suspended():
         bakes = plan_bakes(scene, gathered, view_layer, objects=objects, force=True,
-                           warnings=warnings, use_modifier=False)
+                           warnings=warnings, use_modifier=False, refused=refused)
         write_bakes(bakes)
+    _tell([refusal_message(exc) for _, exc in refused], warnings)
     return [b.obj for b, _ in bakes]
 
 
 def plan_bakes(scene, gathered, view_layer, objects=None, force=False, warnings=None,
-               use_modifier=True):
+               use_modifier=True, refused=None):
     """(bake, key) for every object whose bake is out of date (all of them when ``force``).
 
     With ``use_modifier``, Gouraud and flat objects get the Classic Shading modifier
@@ -121,8 +171,11 @@ def plan_bakes(scene, gathered, view_layer, objects=None, force=False, warnings=
     and an object whose modifier has no job left loses it; without, everything is baked in
     numpy onto the mesh (``classic_shading.bake_gouraud``: a permanent attribute).
 
-    Raises StateError naming the object for a mesh that cannot be baked; an object that is
-    not a mesh (curves, text) is skipped with a warning: it renders black in those modes."""
+    An object whose own data cannot be lit (StateError naming it: linked, shared, a user
+    attribute or modifier with the extension's name, a topology the numpy bake cannot
+    store) is planned nothing: it goes to ``refused`` as (object, error), or is raised when
+    ``refused`` is None. An object that is not a mesh (curves, text) is skipped with a
+    warning: it renders black in those modes."""
     depsgraph = view_layer.depsgraph
     if depsgraph is None:  # just after a file is loaded (load_post, background mode)
         with live.suspended():
@@ -132,37 +185,48 @@ def plan_bakes(scene, gathered, view_layer, objects=None, force=False, warnings=
     candidates = objects if objects is not None else [
         o for o in scene.objects if gather_mod.renders(o, view_layer)]
     for obj in sorted(candidates, key=lambda o: o.name):
-        modifier = shading_modifier.plan(obj, gathered, depsgraph, VERSION) \
-            if obj.type == "MESH" else None
-        if use_modifier:
-            if modifier is not None:
-                if force or not modifier.current() or obj.get(bake_mod.KEY) != modifier.key:
-                    out.append((modifier, modifier.key))
-                continue
-            if shading_modifier.ours(obj):
-                out.append((shading_modifier.RemovePlan(obj), None))
-        elif modifier is not None and modifier.current():
-            bake_mod.check_bakeable(obj)  # shared or linked meshes hold no bake
-            copied = shading_modifier.copy_bake(obj, gathered, depsgraph)
-            if copied is not None:  # already lit by the modifier: copied, not lit again
-                out.append((copied, obj.get(bake_mod.KEY)))
-                continue
-        if not bake_mod.wants_bake(obj):
+        try:
+            planned = _plan_object(obj, gathered, depsgraph, force, warnings, use_modifier)
+        except gather_mod.StateError as exc:
+            if refused is None:
+                raise
+            refused.append((obj, exc))
             continue
-        if obj.type != "MESH":
-            if warnings is not None:
-                warnings.append(
-                    f"{obj.name}: a {obj.type.lower()} object cannot hold flat or Gouraud "
-                    "lighting (it renders black); convert it to a mesh or use per-pixel mode")
-            continue
-        prepared = bake_mod.prepare(obj, gathered, depsgraph)
-        key = prepared.key()
-        if not force and obj.get(bake_mod.KEY) == key:
-            continue
-        b = prepared.plan()
-        if b is not None:
-            out.append((b, key))
+        if planned is not None:
+            out.append(planned)
     return out
+
+
+def _plan_object(obj, gathered, depsgraph, force, warnings, use_modifier):
+    """``plan_bakes``' (bake, key) for one object, or None: nothing to do."""
+    modifier = shading_modifier.plan(obj, gathered, depsgraph, VERSION) \
+        if obj.type == "MESH" else None
+    if use_modifier:
+        if modifier is not None:
+            if force or not modifier.current() or obj.get(bake_mod.KEY) != modifier.key:
+                return modifier, modifier.key
+            return None
+        if shading_modifier.ours(obj):
+            return shading_modifier.RemovePlan(obj), None
+    elif modifier is not None and modifier.current():
+        bake_mod.check_bakeable(obj)  # shared or linked meshes hold no bake
+        copied = shading_modifier.copy_bake(obj, gathered, depsgraph)
+        if copied is not None:  # already lit by the modifier: copied, not lit again
+            return copied, obj.get(bake_mod.KEY)
+    if not bake_mod.wants_bake(obj):
+        return None
+    if obj.type != "MESH":
+        if warnings is not None:
+            warnings.append(
+                f"{obj.name}: a {obj.type.lower()} object cannot hold flat or Gouraud "
+                "lighting (it renders black); convert it to a mesh or use per-pixel mode")
+        return None
+    prepared = bake_mod.prepare(obj, gathered, depsgraph)
+    key = prepared.key()
+    if not force and obj.get(bake_mod.KEY) == key:
+        return None
+    b = prepared.plan()
+    return None if b is None else (b, key)
 
 
 def write_bakes(bakes):
@@ -173,17 +237,24 @@ def write_bakes(bakes):
 
 
 def refresh(scene, view_layer=None):
-    """Regenerate stale trees and re-bake stale objects (the automatic refresh)."""
+    """Regenerate stale trees and re-bake stale objects (the automatic refresh). Returns
+    the messages of the objects refused (each left as it was; ``plan_bakes``)."""
     view_layer = view_layer or (scene.view_layers[0] if scene != _context_scene()
                                 else _context_view_layer())
     with live.suspended():  # evaluated now: a file opened first thing has no depsgraph yet
         view_layer.update()
+    notes = []
     stale = stale_materials(scene, view_layer)
     if stale:
-        update_materials(scene, stale, view_layer)
+        update_materials(scene, stale, view_layer, warnings=notes)
     gathered = gather_mod.gather(scene, view_layer)
+    refused = []
     with live.suspended():
-        write_bakes(plan_bakes(scene, gathered, view_layer))
+        write_bakes(plan_bakes(scene, gathered, view_layer, refused=refused))
+    for message in [refusal_message(exc) for _, exc in refused]:
+        if message not in notes:
+            notes.append(message)
+    return notes
 
 
 def stale_materials(scene, view_layer=None):

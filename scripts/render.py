@@ -71,7 +71,10 @@ def main(argv=None):
             for mat in bpy.data.materials:
                 if mat.classic_shading.use and mat.library is None:
                     mat.classic_shading.mode = args.mode.upper()  # pixel -> PIXEL
-        done = update.update_materials(scene)
+        notes = []
+        done = update.update_materials(scene, warnings=notes)
+        for note in notes:  # an object refused alone: the others render classic
+            print(f"render.py: warning: {note}", file=sys.stderr)
     except StateError as exc:
         raise SystemExit(f"render.py: error: {exc}") from None
     if not done:

@@ -114,7 +114,7 @@ def test_deforming_modifier_is_lit_as_it_renders(bpy_clean):
     assert m.interior.sum() > 300 and err <= 3e-4, err
 
 
-def test_linked_read_only_data_is_refused(bpy_clean, tmp_path):
+def test_linked_read_only_data_is_refused(bpy_clean, tmp_path, capsys):
     bpy = bpy_clean
     gouraud_scene(bpy)
     library = tmp_path / "library.blend"
@@ -125,8 +125,20 @@ def test_linked_read_only_data_is_refused(bpy_clean, tmp_path):
         dst.objects = ["Sphere"]
     linked = dst.objects[0]
     bpy.context.scene.collection.objects.link(linked)
-    with pytest.raises(RuntimeError, match="is linked from another file"):
-        bpy.ops.classic_shading.update_materials()
+    local = scenes.add_sphere("Local", location=(1.5, 0.0, 0.0), radius=0.4,
+                              material=bpy.data.materials.new("Local"))
+    local.material_slots[0].material.classic_shading.mode = "GOURAUD"
+    before = snapshot(linked.data), [m.name for m in linked.modifiers]
+    capsys.readouterr()
+    # refused alone, by name (objects and their linked material); the local sphere is lit
+    assert bpy.ops.classic_shading.update_materials() == {"FINISHED"}
+    out = capsys.readouterr().out
+    assert "Sphere: object = 'Sphere' is linked from another file (read-only)" in out, out
+    assert "Shiny: library = " in out and "is linked from another file and cannot be " \
+        "changed" in out, out
+    assert (snapshot(linked.data), [m.name for m in linked.modifiers]) == before
+    evaluated = local.evaluated_get(bpy.context.evaluated_depsgraph_get()).data
+    assert bake.GOURAUD in evaluated.attributes
 
 
 def test_bake_operator_selected_or_all(bpy_clean):
