@@ -33,16 +33,23 @@ from .material_builder import DrivenSources
 # Term node groups (False) build 3-10x faster than every node inline (True), which evaluates
 # 6-12% faster (bench.py section 4): a tree rebuilt on every change of a classic setting
 # while a slider is dragged matters more than 10 ms an evaluation.
-INLINE = False
+INLINE = True
+
+# True: the tree evaluates as few per-point passes as the equation allows (one node per
+# distinct operation, colour terms summed as scalar fields, the position in one Transform
+# Point, no same-domain Evaluate on Domain, no clamp below 0 of a colour proven >= 0); False:
+# the operations as emitted, for bench.py's "before" row. Results agree to float32 rounding.
+LEAN = True
 
 
 class GeometrySources(DrivenSources):
     """Live values inside the modifier: transforms from Object Info nodes, positions relative
     to the camera (the origin), the spot size from a driver (it is light data)."""
 
-    def __init__(self, gathered, normals_domain):
+    def __init__(self, gathered, normals_domain, gouraud_domain=None):
         super().__init__(gathered)
         self.normals_domain = normals_domain
+        self.gouraud_domain = gouraud_domain  # where surface() is evaluated (Gouraud's store)
 
     def _info(self, B, obj, label, key):
         def make():
@@ -85,11 +92,29 @@ class GeometrySources(DrivenSources):
             pos = B.node("GeometryNodeInputPosition", label="Position")
             B.depth[pos.name] = 0
             info = self.self_info(B)
+            P = NodeValue(socket_by_name(pos.outputs, "Position"), "V")
+            if LEAN:  # R p + (t - origin), R p as below
+                return B.add(self.linear(B, self._matrix(info), P, "position"),
+                             B.sub(self._location(B, info), self.origin(B)))
             shift = B.sub(self._location(B, info), self.origin(B))
-            return B.add(self.transform_direction(
-                B, self._matrix(info), NodeValue(socket_by_name(pos.outputs, "Position"), "V"),
-                "rotate, scale"), shift)
+            return B.add(self.transform_direction(B, self._matrix(info), P, "rotate, scale"),
+                         shift)
         return self._once(("P",), make)
+
+    def linear(self, B, matrix, field, label):
+        """``matrix``'s 3x3 part times a vector field, as x c0 + y c1 + z c2: the columns
+        are single values (computed once, not per point), and the sum costs three Scale and
+        two Add passes; a Transform Direction of a field costs about six times that
+        (bpy 4.2: 28 ms per million points, against 4.5 ms)."""
+        sep = B.node("ShaderNodeSeparateXYZ", label=f"{label} x, y, z")
+        B._wire(sep, [(sep.inputs[0], field)])
+        total = None
+        for i, axis in enumerate("XYZ"):
+            column = self.transform_direction(B, matrix, tuple(float(i == k) for k in range(3)),
+                                              f"{label} column {axis}")
+            term = B.scale(column, NodeValue(sep.outputs[i], "S"))
+            total = term if total is None else B.add(total, term)
+        return total
 
     def normal_matrix(self, B):
         def make():
@@ -108,10 +133,19 @@ class GeometrySources(DrivenSources):
                           lambda: vertex_normal_field(B, method, self.normals_domain))
 
     def surface(self, B, method="BLENDER"):
-        """P (world, relative to the origin) and the unit world normal n by ``method``."""
+        """P (world, relative to the origin) and the unit world normal n by ``method``,
+        evaluated on the Gouraud colours' domain."""
         def make():
-            n = B.normalize(self.transform_direction(
-                B, self.normal_matrix(B), self.object_normal(B, method), "normal to world"))
+            if LEAN and method == "BLENDER" and self.gouraud_domain == self.normals_domain:
+                normal = self._once(("own normal",), lambda: normal_field(
+                    B, self.normals_domain, on=self.gouraud_domain))
+            else:
+                normal = self.object_normal(B, method)
+            if LEAN:
+                n = B.normalize(self.linear(B, self.normal_matrix(B), normal, "normal"))
+            else:
+                n = B.normalize(self.transform_direction(
+                    B, self.normal_matrix(B), normal, "normal to world"))
             return self.position(B), n
         return self._once(("surface", method), make)
 
@@ -152,14 +186,16 @@ def corner_normals_in_nodes() -> bool:
         bpy.data.node_groups.remove(tree)
 
 
-def normal_field(B, normals_domain):
+def normal_field(B, normals_domain, on=None):
     """The mesh's own normals as a field that means the same on every domain: vertex normals
     (a smooth mesh), facet normals (a flat one) or corner normals (split or custom; only
-    where ``corner_normals_in_nodes``), the numpy bake's ``corner_normals``."""
+    where ``corner_normals_in_nodes``), the numpy bake's ``corner_normals``. ``on``: the
+    one domain it will be evaluated on, where that is known; on its own domain the Normal
+    input is those normals already (no Evaluate on Domain: a pass over the mesh less)."""
     nor = B.node("GeometryNodeInputNormal", label="Normal")
     B.depth[nor.name] = 0
     value = NodeValue(socket_by_name(nor.outputs, "Normal"), "V")
-    if normals_domain == "CORNER":
+    if normals_domain == "CORNER" or on == normals_domain:
         return value
     node = B.node("GeometryNodeFieldOnDomain", label=f"{normals_domain.lower()} normal",
                   data_type="FLOAT_VECTOR", domain=normals_domain)
@@ -236,7 +272,11 @@ def _stored(B, color, bound, bounds, clamp):
     if color is None:
         return None
     if clamp:
-        return color if bounds.nonnegative and _below(bound, 1.0) else B.clamp01(color)
+        if bounds.nonnegative and _below(bound, 1.0):
+            return color
+        if bounds.nonnegative and LEAN:  # every term >= 0: only the top can be passed
+            return B.minimum(color, (1.0, 1.0, 1.0))
+        return B.clamp01(color)
     return color if bounds.magnitude <= CONST_LIMIT * (1.0 - BOUND_ROOM) else \
         hdr_limit(B, color)
 
@@ -331,9 +371,9 @@ def build_tree(tree, obj, gathered, slots, gouraud_domain, normals_domain, versi
     tree.description = ("Classic Shading: Gouraud colours and flat lighting points, lit by "
                         "OpenGL's fixed-function equation (made by the extension; rebuilt "
                         "when a classic setting changes)")
-    B = GeometryNodeBackend(tree, sources=GeometrySources(gathered, normals_domain),
-                            version=version,
-                            inline=INLINE)
+    B = GeometryNodeBackend(tree, sources=GeometrySources(gathered, normals_domain,
+                                                          gouraud_domain),
+                            version=version, inline=INLINE, lean=LEAN)
     sources = B.sources
     gin = B.node("NodeGroupInput", label="Group Input")
     B.depth[gin.name] = 0

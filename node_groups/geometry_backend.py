@@ -5,12 +5,49 @@ operations, float32), so the equation's operations are emitted exactly as for a 
 only the named term groups differ in kind: ``GeometryNodeTree`` groups instanced by
 ``GeometryNodeGroup`` nodes, built from the same term functions of ``equation.py``. With
 ``inline=True`` no group is made: every term's nodes go straight into the tree (the
-modifier's default: see ``addon/shading_modifier.py`` for the measured difference).
+modifier's default: see ``addon/modifier_tree.py``).
+
+A Geometry Nodes tree is evaluated over every point, one node at a time, so each node costs
+a pass over the mesh (a vector node three times a scalar one). Two rewrites of the emitted
+operations, both exact up to float32 rounding order, keep the passes few (the numpy bake's
+``block_backend.py`` does the same):
+
+- the same operation on the same operands is one node (n.l feeds the diffuse term and the
+  specular gate);
+- a colour term, a constant colour times a scalar field (every term of the equation), stays a
+  ``ColourSum`` until a vector is needed: attenuation scales its fields (scalar nodes, not
+  vector ones), fields of equal colours (the same light colours, lights alike) are added as
+  scalars, and each distinct colour costs one vector Multiply Add at the end.
 """
 
 from __future__ import annotations
 
-from .node_backend import NodeBackend
+from .node_backend import NodeBackend, NodeValue, socket_by_id
+
+
+class ColourSum:
+    """``const + base + sum_k colour_k * field_k``: a constant RGB 3-tuple, (colour, scalar
+    NodeValue) terms, and ``base`` a vector NodeValue or None."""
+
+    kind = "V"
+    __slots__ = ("const", "terms", "base")
+
+    def __init__(self, const, terms, base=None):
+        self.const, self.terms, self.base = const, terms, base
+
+
+def _tadd(a, b):
+    return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
+
+
+def _is_field(x) -> bool:
+    return isinstance(x, NodeValue) and x.kind == "S"
+
+
+def _key(x):
+    if isinstance(x, NodeValue):
+        return ("node", x.socket.node.name, x.socket.identifier)
+    return ("const", x)
 
 
 class GeometryNodeBackend(NodeBackend):
@@ -18,11 +55,108 @@ class GeometryNodeBackend(NodeBackend):
     GROUP_NODE = "GeometryNodeGroup"
     GROUP_SUFFIX = " (Geometry Nodes)"
 
-    def __init__(self, tree, sources=None, full=False, version="", inline=False):
+    def __init__(self, tree, sources=None, full=False, version="", inline=False, lean=True):
         super().__init__(tree, sources=sources, full=full, version=version)
-        self.inline = inline
+        self.inline, self.lean = inline, lean
+        self._memo = {}  # (node type, operation, operands) -> the NodeValue made for them
+        self.colour_nodes = 0  # vector Multiply Adds made from ColourSums (bench.py prints it)
 
     def group(self, name, fn, *args):
         if self.inline:
             return fn(self, *args)
         return super().group(name, fn, *args)
+
+    # --- one node per distinct operation ----------------------------------------------------
+    def _vmath(self, op, a, b=None, s=None, out="Vector"):
+        if not self.lean:
+            return super()._vmath(op, a, b, s, out)
+        a, b, s = (self.materialize(x) for x in (a, b, s))
+        key = ("V", op, _key(a), _key(b), _key(s), out)
+        if key not in self._memo:
+            self._memo[key] = super()._vmath(op, a, b, s, out)
+        return self._memo[key]
+
+    def _math(self, op, a, b=None, clamp=False, c=None):
+        if not self.lean:
+            return super()._math(op, a, b, clamp, c)
+        key = ("S", op, _key(a), _key(b), clamp, _key(c))
+        if key not in self._memo:
+            self._memo[key] = super()._math(op, a, b, clamp, c)
+        return self._memo[key]
+
+    def _wire(self, node, pairs):
+        super()._wire(node, [(sock, self.materialize(v)) for sock, v in pairs])
+
+    def feed(self, sock, value):
+        super().feed(sock, self.materialize(value))
+
+    def _normalize(self, a):
+        """a / |a| as one reciprocal and a Scale (0 at 0: Divide is safe), as the bake's
+        ``BlockOps._normalize``; Normalize itself costs 1.6x as much (bpy 4.2)."""
+        if not self.lean:
+            return super()._normalize(a)
+        return self._scale(a, self._math("DIVIDE", 1.0, self._length(a)))
+
+    # --- colour terms kept as sums of constant colours times fields -------------------------
+    def materialize(self, x):
+        """A ``ColourSum`` as nodes (a vector NodeValue, or a constant); anything else as it
+        is. Fields of one colour are summed first; then one Multiply Add per colour."""
+        if not isinstance(x, ColourSum):
+            return x
+        by_colour = {}
+        for colour, field in x.terms:
+            by_colour.setdefault(colour, []).append(field)
+        acc = x.base
+        if any(x.const):
+            acc = x.const if acc is None else self._vmath("ADD", acc, x.const)
+        for colour, fields in by_colour.items():
+            total = fields[0]
+            for f in fields[1:]:
+                total = self._math("ADD", total, f)
+            if acc is None:
+                acc = self._vmath("SCALE", colour, s=total)
+                continue
+            node = self.node("ShaderNodeVectorMath", operation="MULTIPLY_ADD")
+            node.label = "colour x field +"
+            self.colour_nodes += 1
+            self._wire(node, [(socket_by_id(node.inputs, "Vector"), colour),
+                              (socket_by_id(node.inputs, "Vector_001"), total),
+                              (socket_by_id(node.inputs, "Vector_002"), acc)])
+            acc = NodeValue(socket_by_id(node.outputs, "Vector"), "V")
+        return (0.0, 0.0, 0.0) if acc is None else acc
+
+    def _add(self, a, b):
+        ca, cb = isinstance(a, ColourSum), isinstance(b, ColourSum)
+        if not (ca or cb):  # (never a ColourSum without ``lean``: see _scale)
+            return super()._add(a, b)
+        if not ca:
+            a, b = b, a
+        if isinstance(b, ColourSum):
+            base = a.base if b.base is None else (
+                b.base if a.base is None else self._vmath("ADD", a.base, b.base))
+            return ColourSum(_tadd(a.const, b.const), a.terms + b.terms, base)
+        if isinstance(b, tuple):
+            return ColourSum(_tadd(a.const, b), a.terms, a.base)
+        if isinstance(b, NodeValue) and b.kind == "V":
+            base = b if a.base is None else self._vmath("ADD", a.base, b)
+            return ColourSum(a.const, a.terms, base)
+        return super()._add(self.materialize(a), b)
+
+    def _scale(self, v, s):
+        if not self.lean:
+            return super()._scale(v, s)
+        if isinstance(v, tuple) and _is_field(s):
+            return ColourSum((0.0, 0.0, 0.0), [(v, s)])
+        if isinstance(v, ColourSum):
+            if isinstance(s, (float, int)):
+                base = None if v.base is None else super()._scale(v.base, s)
+                return ColourSum(tuple(c * s for c in v.const),
+                                 [(tuple(c * s for c in k), f) for k, f in v.terms], base)
+            if _is_field(s):
+                terms = [(k, self._math("MULTIPLY", f, s)) for k, f in v.terms]
+                if any(v.const):
+                    terms.append((v.const, s))
+                base = None if v.base is None else super()._scale(v.base, s)
+                return ColourSum((0.0, 0.0, 0.0), terms, base)
+            v = self.materialize(v)
+        return super()._scale(v, s)

@@ -28,8 +28,9 @@ class NodeValue:
 
 
 def kind_of(x) -> str:
-    if isinstance(x, NodeValue):
-        return x.kind
+    kind = getattr(x, "kind", None)  # a NodeValue, or a backend's symbolic value
+    if kind is not None:
+        return kind
     return "V" if isinstance(x, tuple) else "S"
 
 
@@ -111,7 +112,8 @@ class NodeBackend(FoldingBackend):
         return NodeValue(socket_by_id(node.outputs, out), "V" if out == "Vector" else "S")
 
     def _math(self, op, a, b=None, clamp=False, c=None):
-        node = self.node("ShaderNodeMath", operation=op, use_clamp=clamp)
+        node = self.node("ShaderNodeMath", operation=op, **({"use_clamp": True} if clamp else {}))
+        # (a property set re-runs the tree's update: only what differs from the default)
         node.label = MATH_LABELS.get(op, "")
         pairs = [(socket_by_id(node.inputs, "Value"), a)]
         if b is not None:

@@ -69,7 +69,9 @@ def three_objects(bpy):
     own = scenes.add_material("Odd Material", mode="GOURAUD", diffuse=(0.9, 0.9, 0.1, 1.0))
     odd = scenes.add_sphere("Odd", location=(-1.6, 0.5, -0.4), radius=0.5, segments=24,
                             rings=12, material=own)
-    own.use_nodes = True  # a tree of the user's own, to be kept as it is
+    if bpy.app.version < (5, 0, 0):  # 5.x: every material has its tree
+        own.use_nodes = True  # a tree of the user's own, to be kept as it is
+    assert own.node_tree is not None and len(own.node_tree.nodes) >= 2
     odd.modifiers.new("Wave", "WAVE")
     user = odd.data.attributes.new(bake.GOURAUD, "FLOAT_COLOR", "POINT")
     user.data.foreach_set("color", np.tile([0.25, 0.5, 0.75, 1.0],
