@@ -4,7 +4,11 @@ A change of a classic setting (an RNA update) or of anything else the trees are 
 (a light added, removed or retyped; a new camera) marks the trees stale: each tree stores a
 fingerprint of the state it was built for. In the interface the refresh waits for a short
 timer, so a slider drag regenerates once; in background mode (scripts, farms) it runs at
-once. Light and camera transforms are not among these: drivers carry them.
+once. Light and camera transforms are not among these: drivers carry them, and the Classic
+Shading modifier lights Gouraud and flat meshes from every evaluation. At a frame change
+(and before each frame of a background render) only ``frame_jobs`` needs Python: meshes the
+modifier cannot express on this Blender (split or custom normals on 4.x) and animated classic
+settings; a scene without either runs no Python per frame.
 
 Whether a refresh is pending is asked of Blender (``bpy.app.timers.is_registered``), never
 kept in a flag: opening a file drops non-persistent timers, and a flag left set then would
@@ -114,10 +118,40 @@ def _on_load(*_args):
     request_rebuild()
 
 
+def frame_jobs(scene, view_layer=None):
+    """What a frame change still needs Python for in ``scene``: names of the objects lit by
+    the numpy bake (meshes the Classic Shading modifier cannot express on this Blender:
+    Blender's split or custom normals on 4.x, ``shading_modifier.plan``), and of the classic
+    materials and lights whose data is animated (an animated classic setting rebuilds
+    trees). Everything else follows a frame by itself: transforms through drivers and the
+    modifier, evaluated by Blender. Empty: the frame handlers do nothing."""
+    from . import bake, gather, shading_modifier
+
+    jobs = []
+    for obj in scene.objects:
+        if obj.type == "MESH" and gather.renders(obj, view_layer) and bake.wants_bake(obj) \
+                and not shading_modifier.ours(obj):
+            jobs.append(obj.name)
+    for obj in scene.objects:
+        if obj.type == "LIGHT" and obj.data is not None and obj.data.animation_data \
+                is not None and obj.data.classic_shading.use:
+            jobs.append(obj.data.name)
+        for slot in getattr(obj, "material_slots", ()):
+            m = slot.material
+            if m is not None and m.classic_shading.use and m.animation_data is not None:
+                jobs.append(m.name)
+    if scene.animation_data is not None:
+        jobs.append(scene.name)
+    return sorted(set(jobs))
+
+
 @persistent
 def _on_frame_change(scene, depsgraph=None):
-    """Animations: lights and objects move between frames; Gouraud colours must follow.
-    In background mode (``blender -b -a``, farms) this runs before each frame renders."""
+    """Animations of what only Python can follow (``frame_jobs``: meshes left to the numpy
+    bake, animated classic settings). In background mode (``blender -b -a``, farms) this
+    runs before each frame renders; with no such job it does nothing."""
+    if _suspend or not frame_jobs(scene):
+        return
     if bpy.app.background:
         refresh_now([scene])
     else:
@@ -126,10 +160,10 @@ def _on_frame_change(scene, depsgraph=None):
 
 @persistent
 def _on_render_pre(scene, *_args):
-    """Background renders (scripts, farms): bring everything up to date first. In the
-    interface a render runs in a job thread, where data must not change; there the
-    depsgraph handler has already refreshed."""
-    if bpy.app.background:
+    """Background renders (scripts, farms) of a scene with a ``frame_jobs`` job: bring it up
+    to date first. In the interface a render runs in a job thread, where data must not
+    change; there the depsgraph handler has already refreshed."""
+    if bpy.app.background and not _suspend and frame_jobs(scene):
         # An animation render evaluates its own depsgraph: bring the scene's objects to this
         # frame first (matrix_world and all), or the bake would light the previous frame.
         with suspended():

@@ -14,7 +14,9 @@
 4. The Classic Shading modifier (Geometry Nodes) on the same mesh: from "light moved" to
    "evaluated mesh holds the new colours" (the depsgraph's evaluation), beside the numpy
    bake of the same change; the tree built inline and from node groups; how far the
-   modifier's colours are from the bake's (``--modifier-only``: this section alone).
+   modifier's colours are from the bake's (``--modifier-only``: this section alone); and
+   the peak memory beside the mesh of the modifier, the numpy bake and Cycles' bake, each
+   measured in a fresh process of its own (``--no-memory`` leaves it out).
 
 Figures only (medians of repeated runs): nothing is asserted. The tables are printed and
 written to out/bench/bench.md; progress goes to stderr. On two busy cores (load 5) the
@@ -22,13 +24,16 @@ default run took about four minutes and --quick about 80 s, a third to a half of
 bake; --no-cycles leaves that out.
 """
 
+import argparse
 import contextlib
+import json
 import functools
 import gc
 import math
 import os
 import platform
 import statistics
+import subprocess
 import sys
 import time
 import tracemalloc
@@ -42,6 +47,7 @@ MAIN_SIZE, MAIN_LIGHTS = "1M", 8
 WARMUP_SIDE = 30  # the little object Cycles' first bake (its fixed cost) is spent on
 CYCLES_ATTRIBUTE = "bench_cycles"
 OWN_BYTES = 24  # per vertex: V x 3 float32 positions + V x 3 float32 normals
+MEMORY_BACKENDS = ("modifier", "numpy", "cycles")
 
 _T0 = time.perf_counter()
 
@@ -64,6 +70,9 @@ def parse(argv):
                    help="leave out section 4 (the Geometry Nodes modifier)")
     p.add_argument("--modifier-only", action="store_true",
                    help="section 4 alone (the modifier against the numpy bake)")
+    p.add_argument("--no-memory", action="store_true",
+                   help="leave out section 4's memory table (three fresh processes)")
+    p.add_argument("--memory-child", choices=MEMORY_BACKENDS, help=argparse.SUPPRESS)
     p.add_argument("--sizes", nargs="+", choices=tuple(SIZES), metavar="SIZE",
                    help=f"rows of the scaling table, of {', '.join(SIZES)} (default: all; "
                         "no 4M with --quick)")
@@ -347,13 +356,6 @@ def use_lights(lights, count):
         light.data.classic_shading.use = k < count
 
 
-def max_rss():
-    """The process's peak resident memory so far, bytes (Linux reports KiB)."""
-    import resource
-
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
-
-
 def overhead_tree(light):
     """A Nodes modifier's tree that stores Position + the light's location as a colour: what
     any modifier that depends on the light costs, without the equation."""
@@ -375,6 +377,93 @@ def overhead_tree(light):
     tree.links.new(add.outputs[0], store.inputs["Value"])
     tree.links.new(store.outputs[0], gout.inputs[0])
     return tree
+
+
+def proc_status():
+    """{field: bytes} of VmRSS (resident now) and VmHWM (the peak since the last reset)."""
+    out = {}
+    with open("/proc/self/status") as fh:
+        for line in fh:
+            key, _, value = line.partition(":")
+            if key in ("VmRSS", "VmHWM"):
+                out[key] = int(value.split()[0]) * 1024
+    return out
+
+
+def reset_peak():
+    """Linux: the peak resident memory (VmHWM) set back to what is resident now."""
+    with open("/proc/self/clear_refs", "w") as fh:
+        fh.write("5")
+
+
+def memory_child(backend):
+    """In a fresh process: the 1M grid built, its trees made and the scene evaluated once in
+    per-pixel mode (nothing lit per vertex); the peak reset there; then ``backend`` lights
+    the mesh (Gouraud) and a light move is lit again. Prints one JSON line: the resident
+    memory at the reset and the peak above it, Blender's own allocations included (the
+    evaluated mesh, attribute storage, field buffers, Cycles' scene and kernels)."""
+    import bpy
+
+    from classic_shading.addon import live, shading_modifier, update
+
+    with live.suspended():
+        shading_modifier.ENABLED = backend == "modifier"
+        scene, obj, mat, lights = build_scene(SIZES[MAIN_SIZE])
+        mat.classic_shading.mode = "PIXEL"
+        bpy.ops.classic_shading.update_materials()
+        view_layer = bpy.context.view_layer
+        view_layer.update()
+        if backend == "cycles":
+            from classic_shading.addon import render_setup
+
+            render_setup.configure(scene, "cycles", None, 1, exr=True)
+            scene.render.bake.target = "VERTEX_COLORS"
+            attr = obj.data.color_attributes.new(CYCLES_ATTRIBUTE, "FLOAT_COLOR", "POINT")
+            obj.data.color_attributes.active_color = attr
+            obj.select_set(True)
+            view_layer.objects.active = obj
+        gc.collect()
+        reset_peak()
+        base = proc_status()
+        for step in range(1 if backend == "cycles" else 2):  # lit; again after a light moved
+            lights[0].location.x += 1e-3 * step
+            if backend == "cycles":
+                with classic_loader.quiet_stdout():
+                    bpy.ops.object.bake(type="EMIT", target="VERTEX_COLORS")
+            elif step == 0:
+                mat.classic_shading.mode = "GOURAUD"
+                bpy.ops.classic_shading.update_materials()  # the modifier, or the numpy bake
+            elif backend == "numpy":
+                update.bake_objects(scene, view_layer, objects=[obj])
+            view_layer.update()
+        done = proc_status()
+        modifier = obj.modifiers.get(shading_modifier.MODIFIER) is not None
+    if modifier != (backend == "modifier"):
+        raise SystemExit(f"bench.py: error: the {backend} child found modifier={modifier}")
+    print(json.dumps({"backend": backend, "rss": base["VmRSS"],
+                      "peak": done["VmHWM"] - base["VmRSS"],
+                      "after": done["VmRSS"] - base["VmRSS"]}))
+
+
+def measure_memory(backends):
+    """{backend: memory_child's figures}, each from a fresh process of this script."""
+    import bpy
+
+    here = os.path.abspath(__file__)
+    out = {}
+    for backend in backends:
+        log(f"section 4: peak memory of the {backend} in a fresh process")
+        cmd = [sys.executable, here, "--memory-child", backend]
+        if bpy.app.binary_path and "python" not in os.path.basename(bpy.app.binary_path):
+            cmd = [bpy.app.binary_path, "-b", "--factory-startup", "--python", here, "--",
+                   "--memory-child", backend]
+        r = subprocess.run(cmd, capture_output=True, text=True)
+        lines = [ln for ln in r.stdout.splitlines() if ln.startswith("{")]
+        if r.returncode != 0 or not lines:
+            raise SystemExit(f"bench.py: error: the {backend} memory run failed: "
+                             f"{(r.stderr.strip().splitlines() or ['no output'])[-1]}")
+        out[backend] = json.loads(lines[-1])
+    return out
 
 
 def read_colors(mesh, name):
@@ -462,9 +551,7 @@ class Bench:
         R = self.R
         light = self.lights[0]
         use_lights(self.lights, MAIN_LIGHTS)
-        rss0 = max_rss()
         mod = self.use_modifier(True)  # built and evaluated once
-        rss1 = max_rss()
         assert mod is not None, "the Classic Shading modifier was not added"
         V = len(self.obj.data.vertices)
         step = [0]
@@ -544,12 +631,35 @@ class Bench:
                 f"term node groups: {builds[False][0]:.3f} s, {builds[False][1]} nodes "
                 "(built once per change of the classic settings). Modifier against numpy "
                 f"bake, per vertex ({domain} domain): max |difference| {diff:.2g}; all "
-                f"finite: {finite}. The process's peak resident memory grew by "
-                f"{(rss1 - rss0) / 2**20:.1f} MB when the modifier was added and first "
-                "evaluated (Blender's evaluated copy of the mesh and the fields' buffers; "
-                "tracemalloc does not see them; a lower bound: the earlier peak of the "
-                "sections before is the floor).", ""]
+                f"finite: {finite}.", ""]
+        if not self.args.no_memory:
+            out += self.memory_table()
         return out
+
+    def memory_table(self):
+        backends = [b for b in MEMORY_BACKENDS if not (b == "cycles" and self.args.no_cycles)]
+        mem = measure_memory(backends)
+        V, own = SIZES[MAIN_SIZE] ** 2, OWN_BYTES * SIZES[MAIN_SIZE] ** 2
+        names = {"modifier": "the Classic Shading modifier (added, built, evaluated; then a "
+                             "light moved, evaluated again)",
+                 "numpy": "the numpy bake (`update_materials`, then `bake_objects` after a "
+                          "light moved)",
+                 "cycles": "Cycles' bake (`object.bake` EMIT to a colour attribute, once: "
+                           "its first in the process)"}
+        rows = [(names[b], fmt_mb(m["peak"]), f"{m['peak'] / V:.0f}",
+                 f"{m['peak'] / own:.1f}x", fmt_mb(m["after"]), fmt_mb(m["rss"]))
+                for b, m in mem.items()]
+        return ["Peak memory beside the mesh: each backend in a fresh process of its own "
+                f"(`bench.py --memory-child`): the {V:,}-vertex grid built, its trees made "
+                "and the scene evaluated once in per-pixel mode, then the peak resident "
+                "memory reset (Linux `/proc/self/clear_refs`); the figure is the peak "
+                "(`VmHWM`) above what was resident then, everything the process allocated "
+                "included (Blender's evaluated meshes, attributes, field buffers; Cycles' "
+                "scene, BVH and kernels).", ""] + table(
+            ("backend", "peak beside the mesh, MB", "B/vertex", "x position+normal",
+             "resident after, above before, MB", "resident before, MB"), rows) + [
+                "", "(Resident after: what the process still holds, freed memory the "
+                "allocator keeps included.)", ""]
 
     # --- 1. our bake, split ---------------------------------------------------------------
     def section_bake(self):
@@ -819,6 +929,9 @@ class Bench:
 
 def main(argv=None):
     args = parse(classic_loader.script_args(argv))
+    if args.memory_child:
+        classic_loader.ensure_registered()
+        return memory_child(args.memory_child)
     out = classic_loader.check_output(args.out, "bench.py")  # before any work
     classic_loader.ensure_registered()
     from classic_shading.addon import live

@@ -1,0 +1,111 @@
+"""At a frame change Python runs only for what Blender cannot follow by itself
+(``live.frame_jobs``): meshes the Classic Shading modifier cannot express on this Blender
+(Blender's split normals on 4.x, where Geometry Nodes' Normal gives the face's normal on the
+face-corner domain) and animated classic settings. A scene lit by the modifier alone runs no
+refresh per frame, and is still lit from each frame.
+
+Colours are checked against the float64 transcription of the specification
+(tests/core_reference.py) at the evaluated mesh's corners, with Blender's corner normals;
+TOL32 as in test_geometry_nodes.py.
+"""
+
+import numpy as np
+
+import _scenes as scenes
+import core_reference
+from classic_shading.addon import bake, gather, live, shading_modifier, update
+from test_refused_per_object import TOL32, reference_colours
+
+
+def corner_reference(bpy, obj):
+    dg = bpy.context.evaluated_depsgraph_get()
+    state = gather.gather(bpy.context.scene).state
+    mesh = obj.evaluated_get(dg).data
+    co = np.empty(len(mesh.vertices) * 3, np.float32)
+    mesh.vertices.foreach_get("co", co)
+    corner_vert = np.empty(len(mesh.loops), np.int32)
+    mesh.loops.foreach_get("vertex_index", corner_vert)
+    cn = np.empty(len(mesh.loops) * 3, np.float32)
+    mesh.corner_normals.foreach_get("vector", cn)
+    M = np.array(obj.matrix_world, dtype=np.float64)
+    P = co.reshape(-1, 3).astype(np.float64)[corner_vert] @ M[:3, :3].T + M[:3, 3]
+    n = cn.reshape(-1, 3).astype(np.float64) @ np.linalg.inv(M[:3, :3])
+    n /= np.linalg.norm(n, axis=1)[:, None]
+    mat = state.material(obj.material_slots[0].material.name)
+    return np.array([core_reference.color(state, mat, p, q) for p, q in zip(P, n)])
+
+
+def stored(bpy, obj):
+    mesh = obj.evaluated_get(bpy.context.evaluated_depsgraph_get()).data
+    attr = mesh.attributes[bake.GOURAUD]
+    out = np.empty(len(attr.data) * 4, np.float32)
+    attr.data.foreach_get("color", out)
+    return attr.domain, out.reshape(-1, 4)[:, :3]
+
+
+def faceted_scene(bpy):
+    """The coarse Gouraud sphere (smooth: the modifier's) beside a copy whose every third
+    edge is sharp (split normals), under a Point light animated from frame 1 to 5."""
+    scene = scenes.coarse_sphere_scene("GOURAUD")
+    sphere = bpy.data.objects["Sphere"]
+    faceted = bpy.data.objects.new("Faceted", sphere.data.copy())
+    scene.collection.objects.link(faceted)
+    faceted.location = (1.4, 0.5, 0.0)
+    sharp = faceted.data.attributes.new("sharp_edge", "BOOLEAN", "EDGE")
+    sharp.data.foreach_set("value", [i % 3 == 0 for i in range(len(faceted.data.edges))])
+    faceted.data.update()
+    point = bpy.data.objects["Point"]
+    point.keyframe_insert("location", frame=1)
+    point.location.x -= 3.0
+    point.keyframe_insert("location", frame=5)
+    scene.frame_set(1)
+    bpy.ops.classic_shading.update_materials()
+    return scene, sphere, faceted
+
+
+def test_frames_run_python_only_for_meshes_the_modifier_cannot_light(bpy_clean, monkeypatch):
+    bpy = bpy_clean
+    scene, sphere, faceted = faceted_scene(bpy)
+    numpy_lit = not shading_modifier.ours(faceted)
+    assert numpy_lit == (not shading_modifier._corner_normals())  # 4.x: True; 5.x: False
+    assert shading_modifier.ours(sphere)
+    assert live.frame_jobs(scene) == (["Faceted"] if numpy_lit else [])
+    calls = []
+    original = update.refresh
+    monkeypatch.setattr(update, "refresh", lambda *a, **k: calls.append(1) or original(*a, **k))
+    before = stored(bpy, faceted)[1].copy()
+    scene.frame_set(5)
+    assert len(calls) == (1 if numpy_lit else 0), calls
+    domain, got = stored(bpy, faceted)
+    assert domain == "CORNER" and np.abs(got - before).max() > 0.01  # followed the light
+    err = float(np.abs(got - corner_reference(bpy, faceted)).max())
+    print(f"\nsplit normals at frame 5 ({'numpy bake' if numpy_lit else 'modifier'}): "
+          f"{err:.2g} from the float64 reference")
+    assert err <= TOL32
+
+    bpy.data.objects.remove(faceted)  # the modifier's alone: no Python per frame
+    calls.clear()
+    assert live.frame_jobs(scene) == []
+    scene.frame_set(3)
+    assert calls == []
+    domain, got = stored(bpy, sphere)  # lit from frame 3 by Blender alone
+    assert domain == "POINT"
+    assert float(np.abs(got - reference_colours(bpy, sphere)).max()) <= TOL32
+
+
+def test_an_animated_classic_setting_is_followed(bpy_clean):
+    bpy = bpy_clean
+    scene = scenes.coarse_sphere_scene("GOURAUD")
+    shiny = bpy.data.materials["Shiny"]
+    shiny.keyframe_insert("classic_shading.shininess", frame=1)
+    shiny.classic_shading.shininess = 8.0
+    shiny.keyframe_insert("classic_shading.shininess", frame=5)
+    scene.frame_set(1)
+    bpy.ops.classic_shading.update_materials()
+    assert live.frame_jobs(scene) == ["Shiny"]
+    scene.frame_set(5)
+    assert shiny.classic_shading.shininess == 8.0
+    sphere = bpy.data.objects["Sphere"]
+    domain, got = stored(bpy, sphere)
+    assert domain == "POINT"
+    assert float(np.abs(got - reference_colours(bpy, sphere)).max()) <= TOL32
