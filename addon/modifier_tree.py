@@ -30,9 +30,11 @@ from .lighting.equation import (BOUND_ROOM, CONST_LIMIT, Surface, _below, color_
 from .lighting.state import SEPARATE_SPECULAR_COLOR
 from .material_builder import DrivenSources
 
-# Term node groups (False) build 3-10x faster than every node inline (True), which evaluates
-# 6-12% faster (bench.py section 4): a tree rebuilt on every change of a classic setting
-# while a slider is dragged matters more than 10 ms an evaluation.
+# Every node inline (True, the default) evaluates 25-30% faster than term node groups
+# (False): the LEAN rewrites (shared operations, colour terms as scalar fields) cannot cross a
+# group's boundary; groups build about 5x faster (0.1 s against 0.5 s for 8 lights). The
+# tree is built once per change of a classic setting, evaluated at every depsgraph update
+# (bench.py section 4).
 INLINE = True
 
 # True: the tree evaluates as few per-point passes as the equation allows (one node per

@@ -568,9 +568,14 @@ class Bench:
         builds = {}
         from classic_shading.addon import modifier_tree
 
-        default = modifier_tree.INLINE
-        for inline in (True, False):
-            modifier_tree.INLINE = inline
+        default = modifier_tree.INLINE, modifier_tree.LEAN
+        variants = (
+            ((True, True), "**modifier** (the default: inline nodes, `LEAN` rewrites)"),
+            ((False, True), "modifier, term node groups, `LEAN` rewrites"),
+            ((True, False), "modifier, inline nodes, the operations as emitted (`LEAN` off)"),
+            ((False, False), "modifier, term node groups, as emitted (the previous default)"))
+        for (inline, lean), label in variants:
+            modifier_tree.INLINE, modifier_tree.LEAN = inline, lean
             gathered = self.gather_mod.gather(self.scene, self.view_layer)
             plan = shading_modifier.plan(self.obj, gathered, self.view_layer.depsgraph,
                                          self.update.VERSION)
@@ -579,21 +584,20 @@ class Bench:
                 del tree[shading_modifier.BUILD_KEY]  # build it now, timed
             t0 = time.perf_counter()
             plan.write()
-            builds[inline] = (time.perf_counter() - t0, len(mod.node_group.nodes))
+            builds[inline, lean] = (time.perf_counter() - t0, len(mod.node_group.nodes))
             self.view_layer.update()  # first evaluation (compiles the tree)
             med, times, cpu = timed(evaluate, R)
-            rows.append((f"modifier, {'inline nodes' if inline else 'term node groups'}",
-                         fmt_s(med), fmt_s(cpu), fmt_runs(times)))
+            rows.append((label, fmt_s(med), fmt_s(min(times)), fmt_s(cpu), fmt_runs(times)))
         ours = mod.node_group
         mod.node_group = overhead_tree(light)
         self.view_layer.update()
         med, times, cpu = timed(evaluate, R)
         rows.append(("a Nodes modifier storing one colour field that reads the light "
-                     "(the cost around the equation)", fmt_s(med), fmt_s(cpu),
-                     fmt_runs(times)))
+                     "(the cost around the equation)", fmt_s(med), fmt_s(min(times)),
+                     fmt_s(cpu), fmt_runs(times)))
         self.bpy.data.node_groups.remove(mod.node_group)
         mod.node_group = ours
-        modifier_tree.INLINE = default
+        modifier_tree.INLINE, modifier_tree.LEAN = default
         gathered = self.gather_mod.gather(self.scene, self.view_layer)
         shading_modifier.plan(self.obj, gathered, self.view_layer.depsgraph,
                               self.update.VERSION).write()
@@ -611,8 +615,8 @@ class Bench:
             self.bake()
         log(f"section 4: numpy bake of the same change x {R}")
         med, times, cpu = timed(numpy_bake, R)
-        rows.append(("numpy bake (`bake_objects`, no modifier)", fmt_s(med), fmt_s(cpu),
-                     fmt_runs(times)))
+        rows.append(("numpy bake (`bake_objects`, no modifier)", fmt_s(med),
+                     fmt_s(min(times)), fmt_s(cpu), fmt_runs(times)))
         light.location = where  # where the modifier lit it
         self.bake()
         baked, _ = read_colors(self.obj.data, self.bake_mod.GOURAUD)
@@ -626,10 +630,10 @@ class Bench:
                f"the same change. Median of {R}; CPU time is the process's, all threads "
                "(on a busy machine the wall clock waits for other processes: compare CPU "
                "seconds there).", ""]
-        out += table(("what", "wall s", "CPU s", "runs (s)"), rows) + [""]
-        out += [f"Tree built inline: {builds[True][0]:.3f} s, {builds[True][1]} nodes; from "
-                f"term node groups: {builds[False][0]:.3f} s, {builds[False][1]} nodes "
-                "(built once per change of the classic settings). Modifier against numpy "
+        out += table(("what", "median wall s", "best wall s", "CPU s", "runs (s)"), rows)
+        out += ["", "Trees (built once per change of the classic settings): " + "; ".join(
+            f"{'inline' if i else 'groups'}{'' if lean else ', as emitted'}: {t:.3f} s, "
+            f"{n} nodes" for (i, lean), (t, n) in builds.items()) + ". Modifier against numpy "
                 f"bake, per vertex ({domain} domain): max |difference| {diff:.2g}; all "
                 f"finite: {finite}.", ""]
         if not self.args.no_memory:
