@@ -37,10 +37,12 @@ from .material_builder import DrivenSources
 # (bench.py section 4).
 INLINE = True
 
-# True: the tree evaluates as few per-point passes as the equation allows (one node per
-# distinct operation, colour terms summed as scalar fields, the position in one Transform
-# Point, no same-domain Evaluate on Domain, no clamp below 0 of a colour proven >= 0); False:
-# the operations as emitted, for bench.py's "before" row. Results agree to float32 rounding.
+# True: the tree makes as few and as cheap passes over the mesh as the equation allows (one
+# node per distinct operation, colour terms summed as scalar fields, whole powers by
+# squaring, normalize as a reciprocal and a Scale: geometry_backend.py; positions and normals
+# as sums of the matrix's columns, not Transform Point/Direction of a field; no same-domain
+# Evaluate on Domain; no clamp below 0 of a colour proven >= 0); False: the operations as
+# emitted, for bench.py's "before" rows. The two agree to float32 rounding (tests).
 LEAN = True
 
 

@@ -47,7 +47,7 @@ class ModifierPlan:
         self.obj, self.gathered, self.slots = obj, gathered, slots
         self.gouraud_domain, self.normals_domain = gouraud_domain, normals_domain
         h = hashlib.sha1(structure_key(gathered.state, extra=f"{version} modifier {VERSION} "
-                                       f"inline={modifier_tree.INLINE}").encode())
+                                       f"inline={modifier_tree.INLINE} lean={modifier_tree.LEAN}").encode())
         h.update(repr([(m.name, m.classic_shading.mode, m.classic_shading.flat_rule,
                         m.classic_shading.vertex_normals, m.classic_shading.use) if m else None
                        for m in slots]).encode())
