@@ -21,7 +21,8 @@
 Figures only (medians of repeated runs): nothing is asserted. The tables are printed and
 written to out/bench/bench.md; progress goes to stderr. On two busy cores (load 5) the
 default run took about four minutes and --quick about 80 s, a third to a half of it Cycles'
-bake; --no-cycles leaves that out.
+bake; --no-cycles leaves that out. Section 4's memory table adds three fresh processes
+(about 30 s, and Cycles' bake of the 1M mesh in the third; --no-memory leaves them out).
 """
 
 import argparse
