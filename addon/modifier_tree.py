@@ -41,8 +41,8 @@ INLINE = True
 # node per distinct operation, colour terms summed as scalar fields, whole powers by
 # squaring, normalize as a reciprocal and a Scale: geometry_backend.py; positions and normals
 # as sums of the matrix's columns, not Transform Point/Direction of a field; no same-domain
-# Evaluate on Domain; no clamp below 0 of a colour proven >= 0); False: the operations as
-# emitted, for bench.py's "before" rows. The two agree to float32 rounding (tests).
+# Evaluate on Domain); False: the operations as emitted, for bench.py's "before" rows. The
+# two agree to float32 rounding (tests).
 LEAN = True
 
 
@@ -106,10 +106,10 @@ class GeometrySources(DrivenSources):
         return self._once(("P",), make)
 
     def linear(self, B, matrix, field, label):
-        """``matrix``'s 3x3 part times a vector field, as x c0 + y c1 + z c2: the columns
-        are single values (computed once, not per point), and the sum costs three Scale and
-        two Add passes; a Transform Direction of a field costs about six times that
-        (bpy 4.2: 28 ms per million points, against 4.5 ms)."""
+        """``matrix``'s 3x3 part times a vector field, as x c0 + y c1 + z c2 (the order of
+        Blender's own product): the columns are single values, computed once, not per
+        point. Per million points on bpy 4.2 this costs about 7 ms (Separate XYZ, three
+        Scales, two Adds), a Transform Direction of the field 28 ms, a Transform Point 17."""
         sep = B.node("ShaderNodeSeparateXYZ", label=f"{label} x, y, z")
         B._wire(sep, [(sep.inputs[0], field)])
         total = None
@@ -276,11 +276,9 @@ def _stored(B, color, bound, bounds, clamp):
     if color is None:
         return None
     if clamp:
-        if bounds.nonnegative and _below(bound, 1.0):
-            return color
-        if bounds.nonnegative and LEAN:  # every term >= 0: only the top can be passed
-            return B.minimum(color, (1.0, 1.0, 1.0))
-        return B.clamp01(color)
+        # (both sides even where every term is >= 0: the clamp stores a NaN as 0, as the
+        # bake does; one vector pass, under 1% of the tree)
+        return color if bounds.nonnegative and _below(bound, 1.0) else B.clamp01(color)
     return color if bounds.magnitude <= CONST_LIMIT * (1.0 - BOUND_ROOM) else \
         hdr_limit(B, color)
 
