@@ -453,7 +453,7 @@ def measure_memory(backends):
     here = os.path.abspath(__file__)
     out = {}
     for backend in backends:
-        log(f"section 4: peak memory of the {backend} in a fresh process")
+        log(f"section 4: peak memory of {backend} (a fresh process)")
         cmd = [sys.executable, here, "--memory-child", backend]
         if bpy.app.binary_path and "python" not in os.path.basename(bpy.app.binary_path):
             cmd = [bpy.app.binary_path, "-b", "--factory-startup", "--python", here, "--",
