@@ -23,18 +23,19 @@ saved file opened without the extension and with auto-exec off.
 from __future__ import annotations
 
 from ..node_groups.geometry_backend import GeometryNodeBackend
-from ..node_groups.node_backend import PREFIX, NodeValue, socket_by_name
+from ..node_groups.node_backend import NodeValue, socket_by_name
 from . import bake as bake_mod
 from .lighting.equation import (BOUND_ROOM, CONST_LIMIT, Surface, _below, color_bounds,
                                 hdr_limit, shade)
 from .lighting.state import SEPARATE_SPECULAR_COLOR
 from .material_builder import DrivenSources
 
-# Every node inline (True, the default) evaluates 25-30% faster than term node groups
-# (False): the LEAN rewrites (shared operations, colour terms as scalar fields) cannot cross a
-# group's boundary; groups build about 5x faster (0.1 s against 0.5 s for 8 lights). The
-# tree is built once per change of a classic setting, evaluated at every depsgraph update
-# (bench.py section 4).
+# Every node inline (True, the default) evaluates about twice as fast as term node groups
+# (False; 0.099 s against 0.201 s, 8 lights, 1M points, bpy 4.2): the LEAN rewrites (shared
+# operations, colour terms as scalar fields) cannot cross a group's boundary. Groups build
+# about 6x faster (0.11-0.18 s against 0.72-1.15 s, 304 nodes): every node edit re-runs the
+# tree's update, so a build grows with the square of the nodes. The tree is built once per
+# change of a classic setting and evaluated at every depsgraph update (bench.py section 4).
 INLINE = True
 
 # True: the tree makes as few and as cheap passes over the mesh as the equation allows (one
@@ -416,7 +417,4 @@ def build_tree(tree, obj, gathered, slots, gouraud_domain, normals_domain, versi
     gout = B.node("NodeGroupOutput", label="Group Output")
     B._wire(gout, [(gout.inputs[0], geometry)])
     B.layout()
-    for node in tree.nodes:
-        if not node.name.startswith(PREFIX):
-            node.name = PREFIX + node.name
     return len(B.made)

@@ -55,6 +55,7 @@ class GeometryNodeBackend(NodeBackend):
     TREE_TYPE = "GeometryNodeTree"
     GROUP_NODE = "GeometryNodeGroup"
     GROUP_SUFFIX = " (Geometry Nodes)"
+    NAMED = False  # the tree is all ours (it is cleared whole): a name set is a tree update
 
     def __init__(self, tree, sources=None, full=False, version="", inline=False, lean=True):
         super().__init__(tree, sources=sources, full=full, version=version)

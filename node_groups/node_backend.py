@@ -60,6 +60,7 @@ class NodeBackend(FoldingBackend):
     TREE_TYPE = "ShaderNodeTree"
     GROUP_NODE = "ShaderNodeGroup"
     GROUP_SUFFIX = ""  # added to a group's datablock name (both kinds live in node_groups)
+    NAMED = True  # nodes named "Classic:...": the user's nodes in the same tree are kept
 
     def __init__(self, tree, sources=None, full=False, version=""):
         self.tree = tree
@@ -74,7 +75,8 @@ class NodeBackend(FoldingBackend):
     # --- making nodes -----------------------------------------------------------------------
     def node(self, bl_idname, label="", inputs=(), **props):
         node = self.tree.nodes.new(bl_idname)
-        node.name = f"{PREFIX}{label or bl_idname}"
+        if self.NAMED:
+            node.name = f"{PREFIX}{label or bl_idname}"
         if label:
             node.label = label
         for key, value in props.items():
