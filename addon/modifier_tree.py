@@ -33,7 +33,7 @@ from .material_builder import DrivenSources
 # Every node inline (True, the default) evaluates about twice as fast as term node groups
 # (False; 0.099 s against 0.201 s, 8 lights, 1M points, bpy 4.2): the LEAN rewrites (shared
 # operations, colour terms as scalar fields) cannot cross a group's boundary. Groups build
-# about 6x faster (0.11-0.18 s against 0.72-1.15 s, 304 nodes): every node edit re-runs the
+# about 6x faster (0.11 s against 0.60 s, 304 nodes, bpy 4.2): every node edit re-runs the
 # tree's update, so a build grows with the square of the nodes. The tree is built once per
 # change of a classic setting and evaluated at every depsgraph update (bench.py section 4).
 INLINE = True
