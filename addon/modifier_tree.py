@@ -23,26 +23,38 @@ saved file opened without the extension and with auto-exec off.
 from __future__ import annotations
 
 from ..node_groups.geometry_backend import GeometryNodeBackend
-from ..node_groups.node_backend import PREFIX, NodeValue, socket_by_name
+from ..node_groups.node_backend import NodeValue, socket_by_name
 from . import bake as bake_mod
 from .lighting.equation import (BOUND_ROOM, CONST_LIMIT, Surface, _below, color_bounds,
                                 hdr_limit, shade)
 from .lighting.state import SEPARATE_SPECULAR_COLOR
 from .material_builder import DrivenSources
 
-# Term node groups (False) build 3-10x faster than every node inline (True), which evaluates
-# 6-12% faster (bench.py section 4): a tree rebuilt on every change of a classic setting
-# while a slider is dragged matters more than 10 ms an evaluation.
-INLINE = False
+# Every node inline (True, the default) evaluates about twice as fast as term node groups
+# (False; 0.099 s against 0.201 s, 8 lights, 1M points, bpy 4.2): the LEAN rewrites (shared
+# operations, colour terms as scalar fields) cannot cross a group's boundary. Groups build
+# about 6x faster (0.11 s against 0.60 s, 304 nodes, bpy 4.2): every node edit re-runs the
+# tree's update, so a build grows with the square of the nodes. The tree is built once per
+# change of a classic setting and evaluated at every depsgraph update (bench.py section 4).
+INLINE = True
+
+# True: the tree makes as few and as cheap passes over the mesh as the equation allows (one
+# node per distinct operation, colour terms summed as scalar fields, whole powers by
+# squaring, normalize as a reciprocal and a Scale: geometry_backend.py; positions and normals
+# as sums of the matrix's columns, not Transform Point/Direction of a field; no same-domain
+# Evaluate on Domain); False: the operations as emitted, for bench.py's "before" rows. The
+# two agree to float32 rounding (tests).
+LEAN = True
 
 
 class GeometrySources(DrivenSources):
     """Live values inside the modifier: transforms from Object Info nodes, positions relative
     to the camera (the origin), the spot size from a driver (it is light data)."""
 
-    def __init__(self, gathered, normals_domain):
+    def __init__(self, gathered, normals_domain, gouraud_domain=None):
         super().__init__(gathered)
         self.normals_domain = normals_domain
+        self.gouraud_domain = gouraud_domain  # where surface() is evaluated (Gouraud's store)
 
     def _info(self, B, obj, label, key):
         def make():
@@ -85,11 +97,29 @@ class GeometrySources(DrivenSources):
             pos = B.node("GeometryNodeInputPosition", label="Position")
             B.depth[pos.name] = 0
             info = self.self_info(B)
+            P = NodeValue(socket_by_name(pos.outputs, "Position"), "V")
+            if LEAN:  # R p + (t - origin), R p as below
+                return B.add(self.linear(B, self._matrix(info), P, "position"),
+                             B.sub(self._location(B, info), self.origin(B)))
             shift = B.sub(self._location(B, info), self.origin(B))
-            return B.add(self.transform_direction(
-                B, self._matrix(info), NodeValue(socket_by_name(pos.outputs, "Position"), "V"),
-                "rotate, scale"), shift)
+            return B.add(self.transform_direction(B, self._matrix(info), P, "rotate, scale"),
+                         shift)
         return self._once(("P",), make)
+
+    def linear(self, B, matrix, field, label):
+        """``matrix``'s 3x3 part times a vector field, as x c0 + y c1 + z c2 (the order of
+        Blender's own product): the columns are single values, computed once, not per
+        point. Per million points on bpy 4.2 this costs about 7 ms (Separate XYZ, three
+        Scales, two Adds), a Transform Direction of the field 28 ms, a Transform Point 17."""
+        sep = B.node("ShaderNodeSeparateXYZ", label=f"{label} x, y, z")
+        B._wire(sep, [(sep.inputs[0], field)])
+        total = None
+        for i, axis in enumerate("XYZ"):
+            column = self.transform_direction(B, matrix, tuple(float(i == k) for k in range(3)),
+                                              f"{label} column {axis}")
+            term = B.scale(column, NodeValue(sep.outputs[i], "S"))
+            total = term if total is None else B.add(total, term)
+        return total
 
     def normal_matrix(self, B):
         def make():
@@ -108,10 +138,19 @@ class GeometrySources(DrivenSources):
                           lambda: vertex_normal_field(B, method, self.normals_domain))
 
     def surface(self, B, method="BLENDER"):
-        """P (world, relative to the origin) and the unit world normal n by ``method``."""
+        """P (world, relative to the origin) and the unit world normal n by ``method``,
+        evaluated on the Gouraud colours' domain."""
         def make():
-            n = B.normalize(self.transform_direction(
-                B, self.normal_matrix(B), self.object_normal(B, method), "normal to world"))
+            if LEAN and method == "BLENDER" and self.gouraud_domain == self.normals_domain:
+                normal = self._once(("own normal",), lambda: normal_field(
+                    B, self.normals_domain, on=self.gouraud_domain))
+            else:
+                normal = self.object_normal(B, method)
+            if LEAN:
+                n = B.normalize(self.linear(B, self.normal_matrix(B), normal, "normal"))
+            else:
+                n = B.normalize(self.transform_direction(
+                    B, self.normal_matrix(B), normal, "normal to world"))
             return self.position(B), n
         return self._once(("surface", method), make)
 
@@ -152,14 +191,16 @@ def corner_normals_in_nodes() -> bool:
         bpy.data.node_groups.remove(tree)
 
 
-def normal_field(B, normals_domain):
+def normal_field(B, normals_domain, on=None):
     """The mesh's own normals as a field that means the same on every domain: vertex normals
     (a smooth mesh), facet normals (a flat one) or corner normals (split or custom; only
-    where ``corner_normals_in_nodes``), the numpy bake's ``corner_normals``."""
+    where ``corner_normals_in_nodes``), the numpy bake's ``corner_normals``. ``on``: the
+    one domain it will be evaluated on, where that is known; on its own domain the Normal
+    input is those normals already (no Evaluate on Domain: a pass over the mesh less)."""
     nor = B.node("GeometryNodeInputNormal", label="Normal")
     B.depth[nor.name] = 0
     value = NodeValue(socket_by_name(nor.outputs, "Normal"), "V")
-    if normals_domain == "CORNER":
+    if normals_domain == "CORNER" or on == normals_domain:
         return value
     node = B.node("GeometryNodeFieldOnDomain", label=f"{normals_domain.lower()} normal",
                   data_type="FLOAT_VECTOR", domain=normals_domain)
@@ -236,6 +277,8 @@ def _stored(B, color, bound, bounds, clamp):
     if color is None:
         return None
     if clamp:
+        # (both sides even where every term is >= 0: the clamp stores a NaN as 0, as the
+        # bake does; one vector pass, under 1% of the tree)
         return color if bounds.nonnegative and _below(bound, 1.0) else B.clamp01(color)
     return color if bounds.magnitude <= CONST_LIMIT * (1.0 - BOUND_ROOM) else \
         hdr_limit(B, color)
@@ -331,9 +374,9 @@ def build_tree(tree, obj, gathered, slots, gouraud_domain, normals_domain, versi
     tree.description = ("Classic Shading: Gouraud colours and flat lighting points, lit by "
                         "OpenGL's fixed-function equation (made by the extension; rebuilt "
                         "when a classic setting changes)")
-    B = GeometryNodeBackend(tree, sources=GeometrySources(gathered, normals_domain),
-                            version=version,
-                            inline=INLINE)
+    B = GeometryNodeBackend(tree, sources=GeometrySources(gathered, normals_domain,
+                                                          gouraud_domain),
+                            version=version, inline=INLINE, lean=LEAN)
     sources = B.sources
     gin = B.node("NodeGroupInput", label="Group Input")
     B.depth[gin.name] = 0
@@ -374,7 +417,4 @@ def build_tree(tree, obj, gathered, slots, gouraud_domain, normals_domain, versi
     gout = B.node("NodeGroupOutput", label="Group Output")
     B._wire(gout, [(gout.inputs[0], geometry)])
     B.layout()
-    for node in tree.nodes:
-        if not node.name.startswith(PREFIX):
-            node.name = PREFIX + node.name
     return len(B.made)

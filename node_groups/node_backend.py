@@ -28,8 +28,9 @@ class NodeValue:
 
 
 def kind_of(x) -> str:
-    if isinstance(x, NodeValue):
-        return x.kind
+    kind = getattr(x, "kind", None)  # a NodeValue, or a backend's symbolic value
+    if kind is not None:
+        return kind
     return "V" if isinstance(x, tuple) else "S"
 
 
@@ -59,6 +60,7 @@ class NodeBackend(FoldingBackend):
     TREE_TYPE = "ShaderNodeTree"
     GROUP_NODE = "ShaderNodeGroup"
     GROUP_SUFFIX = ""  # added to a group's datablock name (both kinds live in node_groups)
+    NAMED = True  # nodes named "Classic:...": the user's nodes in the same tree are kept
 
     def __init__(self, tree, sources=None, full=False, version=""):
         self.tree = tree
@@ -73,7 +75,8 @@ class NodeBackend(FoldingBackend):
     # --- making nodes -----------------------------------------------------------------------
     def node(self, bl_idname, label="", inputs=(), **props):
         node = self.tree.nodes.new(bl_idname)
-        node.name = f"{PREFIX}{label or bl_idname}"
+        if self.NAMED:
+            node.name = f"{PREFIX}{label or bl_idname}"
         if label:
             node.label = label
         for key, value in props.items():
@@ -111,7 +114,8 @@ class NodeBackend(FoldingBackend):
         return NodeValue(socket_by_id(node.outputs, out), "V" if out == "Vector" else "S")
 
     def _math(self, op, a, b=None, clamp=False, c=None):
-        node = self.node("ShaderNodeMath", operation=op, use_clamp=clamp)
+        node = self.node("ShaderNodeMath", operation=op, **({"use_clamp": True} if clamp else {}))
+        # (a property set re-runs the tree's update: only what differs from the default)
         node.label = MATH_LABELS.get(op, "")
         pairs = [(socket_by_id(node.inputs, "Value"), a)]
         if b is not None:
