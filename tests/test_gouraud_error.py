@@ -1,0 +1,254 @@
+"""The per-face Gouraud error (addon/lighting/gouraud_error.py) against a dense float64
+evaluation written here, on triangles whose highlight peak lies inside, on an edge and at a
+vertex, and on whole spheres.
+
+The dense evaluation is this file's own: a barycentric grid of 1/600 (180,901 points a
+triangle) and then a 1/60,000 grid around its best point, each point lit by the float64
+numpy model straight through (``equation.shade``, no blocks, no search) and Gouraud's
+colour interpolated here from corners lit the same way. The estimate must come within
+``RATIO`` of that maximum on every face, and never above it by more than the dense grid's
+own shortfall; at the point the estimate names, the error is recomputed from
+tests/core_reference.py (gl_spec, no extension code) and must agree to 1e-9: the estimate
+is the error at a point of the face, so it cannot overstate the face's maximum.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+import core_reference
+from classic_shading.addon.lighting import gouraud_error as ge
+from classic_shading.addon.lighting.backend import NumpyBackend
+from classic_shading.addon.lighting.equation import Surface, finish, shade
+from classic_shading.addon.lighting.state import (Camera, Light, LightingState, LightModel,
+                                                  Material)
+
+RATIO = 0.999  # the estimate against the dense maximum, per face (measured: printed)
+SPHERE_RATIO = 0.998  # on the sphere's faces, some of whose maxima lie on a clamp's ridge
+# The dense maximum is a grid's, itself a lower bound: at a smooth maximum it falls short by
+# at most (curvature / 2) x (grid spacing)^2, about 1e-10 for spacings of 1/60,000 and
+# curvatures below 1e3, so the estimate may pass it by that much and no more. That the
+# estimate never overstates the true maximum is shown by recomputing it with gl_spec at the
+# point it names, a point of the face.
+GRID_SHORTFALL = 1e-8
+
+
+def camera_at(eye):
+    """A camera at ``eye`` looking at the origin (+Z of the world up where possible)."""
+    eye = np.asarray(eye, float)
+    back = eye / np.linalg.norm(eye)  # camera +Z
+    up = np.array([0.0, 0.0, 1.0]) if abs(back[2]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    x = np.cross(up, back)
+    x /= np.linalg.norm(x)
+    y = np.cross(back, x)
+    M = tuple(tuple(float(c) for c in row) for row in
+              ((x[0], y[0], back[0], eye[0]), (x[1], y[1], back[1], eye[1]),
+               (x[2], y[2], back[2], eye[2]), (0.0, 0.0, 0.0, 1.0)))
+    return Camera("Camera", M, (-0.4, 0.4, -0.4, 0.4))
+
+
+def unit(v):
+    v = np.asarray(v, float)
+    return v / np.linalg.norm(v)
+
+
+def sphere_triangle(spread=0.35):
+    """A triangle with its corners on the unit sphere around +Z, normals = positions."""
+    a = [unit((math.sin(spread) * math.cos(t), math.sin(spread) * math.sin(t),
+               math.cos(spread))) for t in (0.3, 0.3 + 2 * math.pi / 3, 0.3 + 4 * math.pi / 3)]
+    P = np.array(a)
+    return P[None], P[None].copy()
+
+
+def peak_state(normals, b_peak, shininess=60.0, local=False, clamp=True):
+    """A sun whose Blinn-Phong half vector is the interpolated normal at ``b_peak``: the
+    highlight's peak sits there (inside, on an edge, at a vertex)."""
+    cam = camera_at((0.3, -0.4, 6.0))
+    v = unit(cam.axis_z)
+    h = unit(np.asarray(b_peak) @ normals)
+    l = unit(2 * (v @ h) * h - v)
+    sun = Light("Sun", "DIRECTIONAL", direction=tuple(l), diffuse=(0.5, 0.4, 0.3, 1),
+                specular=(1.0, 0.9, 0.8, 1))
+    mat = Material("Shiny", diffuse=(0.6, 0.3, 0.2, 1), specular=(0.9, 0.9, 0.9, 1),
+                   shininess=shininess, mode="GOURAUD")
+    return LightingState([sun], [mat], LightModel(local_viewer=local, clamp=clamp), cam), mat
+
+
+def _color(state, mat, P, n, back):
+    """The rendered colour at points P with unit normals n (the float64 model, straight)."""
+    B = NumpyBackend(state, np.float64)
+    v = unit_rows(np.asarray(state.camera.location) - P)
+    primary, secondary = shade(B, state, mat, Surface(P=P, n=n, v=v, backfacing=back))
+    c = finish(B, primary, secondary, state.light_model.clamp)
+    return np.broadcast_to(np.asarray(c, float), P.shape)
+
+
+def unit_rows(v):
+    return v / np.linalg.norm(v, axis=1, keepdims=True)
+
+
+def dense_error(state, mat, P3, N3, b):
+    """Error at barycentric points ``b`` (K, 3) of one triangle, written without the module:
+    per-pixel at the interpolated point and normal against the corners' colours
+    interpolated."""
+    ng = np.cross(P3[1] - P3[0], P3[2] - P3[0])
+    back = float(ng @ (P3[0] - np.asarray(state.camera.location)) > 0)
+    lm = state.light_model
+    sep = lm.color_control == "SEPARATE_SPECULAR_COLOR"
+    B = NumpyBackend(state, np.float64)
+    n_c = N3 * (-1.0 if (lm.two_side and back) else 1.0)
+    v_c = unit_rows(np.asarray(state.camera.location) - P3)
+    pri, sec = shade(B, state, mat, Surface(P=P3, n=n_c, v=v_c))
+    pri = np.broadcast_to(np.asarray(pri, float), (3, 3))
+    clip = (lambda c: np.clip(c, 0, 1)) if lm.clamp else (lambda c: c)
+    corner = clip(pri)
+    if sep:
+        corner_s = clip(np.broadcast_to(np.asarray(sec, float), (3, 3)))
+        g = b @ corner + b @ corner_s
+        g = clip(g)
+    else:
+        g = b @ corner
+    pix = _color(state, mat, b @ P3, unit_rows(b @ N3), np.full(len(b), back))
+    return np.abs(pix - g).max(axis=1)
+
+
+def dense_max(state, mat, P3, N3, m=600, fine=60000):
+    """The largest error on the triangle: a 1/m grid, then a 1/fine grid around its best."""
+    b = ge.barycentric_grid(m)
+    e = dense_error(state, mat, P3, N3, b)
+    best = b[e.argmax()]
+    r = int(2 * fine / m)
+    i, j = np.meshgrid(np.arange(-r, r + 1), np.arange(-r, r + 1), indexing="ij")
+    local = best[None, :] + (i.reshape(-1, 1) * np.array([-1, 1, 0])
+                             + j.reshape(-1, 1) * np.array([-1, 0, 1])) / fine
+    local = local[(local >= 0).all(axis=1)]
+    return max(float(e.max()), float(dense_error(state, mat, P3, N3, local).max()))
+
+
+def spec_error(state, mat, P3, N3, b):
+    """The error at one barycentric point from tests/core_reference.py (gl_spec) alone."""
+    ng = np.cross(P3[1] - P3[0], P3[2] - P3[0])
+    back = bool(ng @ (P3[0] - np.asarray(state.camera.location)) > 0)
+    P = b @ P3
+    n = unit(b @ N3)
+    pix = core_reference.color(state, mat, P, n, back)
+    lm = state.light_model
+    clamp = (lambda c: np.clip(c, 0, 1)) if lm.clamp else (lambda c: c)
+    front, spec = [], []
+    for k in range(3):
+        nk = -N3[k] if (lm.two_side and back) else N3[k]
+        pri, sec = core_reference.parts(state, mat, P3[k], nk)
+        front.append(clamp(np.array(pri)))
+        spec.append(clamp(np.array(sec)) if sec is not None else np.zeros(3))
+    g = b @ np.array(front) + b @ np.array(spec)
+    if sec is not None:
+        g = clamp(g)
+    return float(np.abs(np.array(pix) - g).max())
+
+
+CASES = {
+    "peak inside": (1 / 3, 1 / 3, 1 / 3),
+    "peak inside, off centre": (0.6, 0.25, 0.15),
+    "peak on an edge": (0.5, 0.5, 0.0),
+    "peak at a vertex": (1.0, 0.0, 0.0),
+}
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+@pytest.mark.parametrize("shininess, local, clamp", [(60.0, False, True), (20.0, True, False),
+                                                     (128.0, False, True)])
+def test_estimate_against_dense_float64(case, shininess, local, clamp):
+    P, N = sphere_triangle()
+    state, mat = peak_state(N[0], CASES[case], shininess, local, clamp)
+    r = ge.triangle_errors(state, mat, P, N)
+    est, b = float(r.error[0]), r.bary[0]
+    true = dense_max(state, mat, P[0], N[0])
+    at = spec_error(state, mat, P[0], N[0], b)
+    print(f"\n{case}, shininess {shininess}, local viewer {local}, clamp {clamp}: estimate "
+          f"{est:.9g}, dense {true:.9g}, ratio {est / true:.7f}, at b={np.round(b, 4)}; "
+          f"gl_spec there {at:.9g}")
+    assert true > 0.05  # a highlight Gouraud gets wrong
+    assert (b >= 0).all() and abs(b.sum() - 1) < 1e-12
+    assert abs(at - est) <= 1e-9  # the value is the error at a real point of the face
+    assert est <= true + GRID_SHORTFALL
+    assert est >= RATIO * true
+
+
+def sphere_mesh(segments, rings):
+    """A UV sphere as triangles (corners counter-clockwise from outside), normals =
+    positions, each quad split along one diagonal."""
+    tris = []
+    def p(i, j):
+        th, ph = math.pi * j / rings, 2 * math.pi * i / segments
+        return (math.sin(th) * math.cos(ph), math.sin(th) * math.sin(ph), math.cos(th))
+    for j in range(rings):
+        for i in range(segments):
+            a, b, c, d = p(i, j), p(i, j + 1), p(i + 1, j + 1), p(i + 1, j)
+            if j > 0:
+                tris.append((a, b, d))
+            if j < rings - 1:
+                tris.append((b, c, d))
+    P = np.array(tris, float)
+    return P, P.copy()
+
+
+def test_sphere_every_face_against_dense():
+    """A coarse sphere under a point light and a sun, local viewer: per triangle, the
+    estimate against the dense maximum (a 1/200 grid here, 80 triangles)."""
+    P, N = sphere_mesh(10, 5)
+    cam = camera_at((1.0, -5.0, 2.0))
+    lights = [Light("Sun", "DIRECTIONAL", direction=tuple(unit((0.5, -0.8, 0.6))),
+                    specular=(1, 1, 1, 1)),
+              Light("Point", "POINT", position=(2.0, -2.5, 1.5), diffuse=(0.6, 0.6, 0.5, 1),
+                    specular=(0.8, 0.8, 0.8, 1), linear_attenuation=0.05)]
+    mat = Material("Shiny", diffuse=(0.7, 0.3, 0.2, 1), specular=(0.9, 0.9, 0.9, 1),
+                   shininess=40.0)
+    state = LightingState(lights, [mat], LightModel(local_viewer=True), cam)
+    r = ge.triangle_errors(state, mat, P, N)
+    ratios, excess = [], []
+    for t in range(len(P)):
+        true = dense_max(state, mat, P[t], N[t], m=200, fine=20000)
+        # the estimate is the error at a point of the face (gl_spec agrees): never an
+        # overstatement; where it passes the dense value, the 1/200 grid missed a peak
+        assert abs(spec_error(state, mat, P[t], N[t], r.bary[t]) - r.error[t]) <= 1e-9, t
+        excess.append(r.error[t] - true)
+        if true > 1e-3:
+            ratios.append(r.error[t] / true)
+    ratios, excess = np.array(ratios), np.array(excess)
+    print(f"\nsphere 10x5, {len(P)} triangles, {len(ratios)} with an error above 1e-3: ratio "
+          f"to the dense maximum min {ratios.min():.6f}, median {np.median(ratios):.6f}, max "
+          f"{ratios.max():.6f}; the estimate above the dense grid's on {(excess > 0).sum()} "
+          f"triangles, by at most {excess.max():.3g}; worst error {r.error.max():.4g}")
+    assert ratios.min() >= SPHERE_RATIO
+    assert np.median(ratios) >= 0.9999
+
+
+def test_two_sided_separate_specular_and_back_faces():
+    """Back faces seen by the camera under two-sided lighting, separate specular colour:
+    the module's value at its point is gl_spec's."""
+    P, N = sphere_mesh(8, 4)
+    cam = camera_at((0.0, -0.3, 0.2))  # inside the sphere: it sees the backs
+    sun = Light("Sun", "DIRECTIONAL", direction=(0.0, 1.0, 0.2), specular=(1, 1, 1, 1))
+    mat = Material("M", specular=(0.8, 0.8, 0.8, 1), shininess=30.0)
+    state = LightingState([sun], [mat], LightModel(two_side=True, local_viewer=True,
+                                                   color_control="SEPARATE_SPECULAR_COLOR"),
+                          cam)
+    r = ge.triangle_errors(state, mat, P, N)
+    assert ge.backfacing(state, P).all()
+    for t in np.argsort(-r.error)[:6]:
+        assert abs(spec_error(state, mat, P[t], N[t], r.bary[t]) - r.error[t]) <= 1e-9
+
+
+def test_flat_triangle_with_equal_normals_has_no_error():
+    """Diffuse light from a sun on a flat triangle: both shadings are the same constant."""
+    P = np.array([[[0, 0, 0], [1, 0, 0], [0, 1, 0]]], float)
+    N = np.tile([0.0, 0.0, 1.0], (1, 3, 1))
+    sun = Light("Sun", "DIRECTIONAL", direction=(0.2, 0.1, 1.0))
+    mat = Material("M")
+    state = LightingState([sun], [mat], LightModel(), camera_at((0.2, 0.3, 5.0)))
+    assert ge.triangle_errors(state, mat, P, N).error[0] <= 1e-15
+
+
+def test_face_errors_take_the_worst_triangle():
+    assert ge.face_errors([0.1, 0.3, 0.2], [0, 0, 1], 3).tolist() == [0.3, 0.2, 0.0]
