@@ -9,8 +9,10 @@ Only nodes named ``Classic:...`` are the extension's: regenerating keeps the use
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from ..node_groups.node_backend import PREFIX, NodeBackend, NodeValue, socket_by_name
-from . import bake
+from . import bake, heatmap_tree
 from .lighting.equation import Surface, lit_color
 
 SIGNATURE_KEY = "classic_shading_signature"
@@ -247,6 +249,18 @@ def _gouraud_color(B, state):
     return B.clamp01(color) if lm.clamp else color
 
 
+def pixel_color(B, sources, state, material, full=False):
+    """The colour lit in the tree (per-pixel and flat): the material's surface, lit."""
+    two_side = state.light_model.two_side
+    if material.mode == "FLAT":
+        surface = _flat_surface(B, sources, two_side, state.light_model.local_viewer)
+    elif material.vertex_normals != "BLENDER":
+        surface = _attribute_normal_surface(B, two_side)
+    else:
+        surface = _geometry_surface(B, two_side)
+    return lit_color(B, state, material, surface, full=full)
+
+
 def build_material_tree(mat, gathered, version, full=False):
     """(Re)generate ``mat``'s classic tree for the gathered state; returns the node count."""
     if mat.node_tree is None:
@@ -257,22 +271,19 @@ def build_material_tree(mat, gathered, version, full=False):
     material = state.material(mat.name)
     sources = DrivenSources(gathered)
     B = NodeBackend(tree, sources=sources, full=full, version=version)
-    two_side = state.light_model.two_side
     if material.mode == "GOURAUD":
         color = _gouraud_color(B, state)
+        if heatmap_tree.shows(mat):  # |per-pixel - Gouraud| instead (addon/heatmap_tree.py)
+            pixel = replace(material, mode="PIXEL", vertex_normals="BLENDER")
+            color = heatmap_tree.heatmap(B, color, pixel_color(B, sources, state, pixel, full),
+                                         mat.classic_shading.gouraud_error_scale)
         note = B.node("NodeFrame", label=GOURAUD_LABEL)
         note.label_size = 12
         note.text = _note_text()
         note.shrink = False
         note.width, note.height = 420.0, 160.0
     else:
-        if material.mode == "FLAT":
-            surface = _flat_surface(B, sources, two_side, state.light_model.local_viewer)
-        elif material.vertex_normals != "BLENDER":
-            surface = _attribute_normal_surface(B, two_side)
-        else:
-            surface = _geometry_surface(B, two_side)
-        color = lit_color(B, state, material, surface, full=full)
+        color = pixel_color(B, sources, state, material, full)
 
     emission = B.node("ShaderNodeEmission", label="Classic Emission")
     B._wire(emission, [(socket_by_name(emission.inputs, "Color"), color)])

@@ -154,6 +154,15 @@ class ClassicMaterialSettings(bpy.types.PropertyGroup):
                ("ANGLE", "Angle-Weighted", "Facet normals weighted by the corner angles", 3)])
     texture: PointerProperty(type=ClassicTextureSettings)
     color_material: PointerProperty(type=ClassicColorMaterialSettings)
+    show_gouraud_error: BoolProperty(
+        name="Show Gouraud Error", default=False, update=_changed,
+        description="Gouraud mode: show |per-pixel - Gouraud| (the largest over R, G, B) as "
+                    "a heatmap instead of the colour, live (moving a light moves it); "
+                    "compared with per-pixel shading on Blender's normals")
+    gouraud_error_scale: FloatProperty(
+        name="Error Scale", default=0.1, min=1e-6, soft_max=1.0, update=_changed,
+        description="The error shown red, the top of the heatmap's legend, in colour units "
+                    "(1 = a channel's whole range, 255 levels of an 8-bit image)")
 
 
 class ClassicFogSettings(bpy.types.PropertyGroup):
@@ -211,6 +220,11 @@ class ClassicSceneSettings(bpy.types.PropertyGroup):
         options={"HIDDEN"}, default=False,
         description="The user switched the OpenGL Look on or off: it is not switched on "
                     "by itself any more (addon/look.py)")
+    gouraud_error_budget: FloatProperty(
+        name="Error Budget", default=0.01, min=1e-6, soft_max=0.5,
+        description="The largest |per-pixel - Gouraud| a face may have, in colour units "
+                    "(1 = a channel's whole range; 0.01 is 2.55 levels of 8 bits): faces "
+                    "above it are reported, with the subdivision that brings them under")
 
 
 CLASSES = (ClassicLightSettings, ClassicTextureSettings, ClassicColorMaterialSettings,

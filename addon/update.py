@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from . import bake as bake_mod
 from . import gather as gather_mod
-from . import live
+from . import heatmap_tree, live
 from . import shading_modifier
 from .gather import renders  # noqa: F401  (operators select objects with it)
 from .lighting.signature import structure_key
@@ -44,8 +44,9 @@ def _context_view_layer():
     return bpy.context.view_layer
 
 
-def tree_key(gathered, full=False) -> str:
-    return structure_key(gathered.state, extra=f"{VERSION} full={full}")
+def tree_key(gathered, full=False, heatmap="") -> str:
+    """``heatmap``: heatmap_tree.key_of(material) ('' for every tree without one)."""
+    return structure_key(gathered.state, extra=f"{VERSION} full={full}{heatmap}")
 
 
 def update_materials(scene, targets=None, view_layer=None, warnings=None):
@@ -89,7 +90,7 @@ def update_materials(scene, targets=None, view_layer=None, warnings=None):
         for mat in targets:
             full = mat.classic_shading.full_tree
             build_material_tree(mat, gathered, VERSION, full=full)
-            mat.node_tree[SIGNATURE_KEY] = tree_key(gathered, full)
+            mat.node_tree[SIGNATURE_KEY] = tree_key(gathered, full, heatmap_tree.key_of(mat))
         write_bakes(bakes)
         if targets:  # the scene is classic now: show it as OpenGL would, unless the user chose
             from . import look
@@ -194,4 +195,5 @@ def stale_materials(scene, view_layer=None):
     gathered = gather_mod.gather(scene, view_layer, materials=mats)
     return [m for m in mats if m.library is None and (
         m.node_tree is None
-        or m.node_tree.get(SIGNATURE_KEY) != tree_key(gathered, m.classic_shading.full_tree))]
+        or m.node_tree.get(SIGNATURE_KEY) != tree_key(gathered, m.classic_shading.full_tree,
+                                                      heatmap_tree.key_of(m)))]

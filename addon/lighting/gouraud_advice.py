@@ -1,0 +1,113 @@
+"""Where to subdivide: for an error budget, the faces Gouraud gets wrong and the subdivision
+that brings the worst under it (no bpy).
+
+A face is predicted after ``level`` subdivisions by splitting each of its triangles ``level``
+times into 4 at the edges' midpoints, positions on the flat triangle and normals the
+normalized interpolation of its corner normals (the surface per-pixel shading already sees),
+and estimating the Gouraud error of the pieces (``gouraud_error.triangle_errors``). Blender's
+Subdivision modifier (Catmull-Clark) also moves the vertices towards a smooth surface and
+recomputes the normals, so the prediction is a model: ``scripts/gouraud_error.py`` measures
+it against the subdivided mesh.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .gouraud_error import face_errors, triangle_errors
+
+MAX_LEVEL = 4  # 256 pieces a triangle; Blender's modifier offers up to 6 in the viewport
+
+
+def split(corners, normals, level: int):
+    """Each triangle (T, 3, 3) split ``level`` times into 4: (T * 4^level, 3, 3) corners and
+    unit normals, and each piece's triangle (T * 4^level,)."""
+    P = np.asarray(corners, dtype=np.float64)
+    N = np.asarray(normals, dtype=np.float64)
+    parent = np.arange(len(P))
+    for _ in range(level):
+        a, b, c = P[:, 0], P[:, 1], P[:, 2]
+        na, nb, nc = N[:, 0], N[:, 1], N[:, 2]
+        mid = [(a + b) / 2, (b + c) / 2, (c + a) / 2]
+        nmid = [_unit(na + nb), _unit(nb + nc), _unit(nc + na)]
+        ab, bc, ca = mid
+        nab, nbc, nca = nmid
+        P = np.stack([np.stack(t, 1) for t in ((a, ab, ca), (ab, b, bc), (ca, bc, c),
+                                              (ab, bc, ca))], 1).reshape(-1, 3, 3)
+        N = np.stack([np.stack(t, 1) for t in ((na, nab, nca), (nab, nb, nbc), (nca, nbc, nc),
+                                              (nab, nbc, nca))], 1).reshape(-1, 3, 3)
+        parent = np.repeat(parent, 4)
+    return P, N, parent
+
+
+def _unit(v):
+    n = np.linalg.norm(v, axis=-1, keepdims=True)
+    return np.where(n > 0, v / np.where(n > 0, n, 1.0), 0.0)
+
+
+@dataclass
+class Advice:
+    """``errors[L]`` (F,): each face's predicted worst error after L subdivisions (NaN-free;
+    -1 where not predicted: the face was already under the budget at a lower level);
+    ``face_level`` (F,): the fewest subdivisions that bring each face under ``budget``
+    (MAX_LEVEL + 1 where none up to MAX_LEVEL does); ``level``: the uniform level for the
+    whole mesh (its worst face's); ``predicted``: the worst face's error at ``level``."""
+
+    budget: float
+    errors: list
+    face_level: np.ndarray
+    level: int
+    predicted: float
+
+    @property
+    def over(self) -> np.ndarray:
+        """Indices of the faces over the budget as they are."""
+        return np.nonzero(self.errors[0] > self.budget)[0]
+
+
+def advise(state, mesh, tri_poly, faces: int, budget: float, max_level: int = MAX_LEVEL,
+           **search) -> Advice:
+    """The advice for a reference ``MeshData`` whose triangle ``i`` belongs to polygon
+    ``tri_poly[i]`` of ``faces``: each face is split further only while it is over
+    ``budget`` (a face under it stays as it is, so the cost follows the faces that need
+    it)."""
+    if not budget > 0:
+        raise ValueError(f"the error budget must be positive, not {budget!r}")
+    tri_poly = np.asarray(tri_poly)
+    by_name = {m.name: m for m in state.materials}
+    names = list(mesh.material_names)
+    errors = []
+    todo = np.ones(faces, bool)
+    level_of = np.full(faces, max_level + 1)
+    for level in range(max_level + 1):
+        tri = np.nonzero(todo[tri_poly])[0]
+        err = np.full(faces, -1.0)
+        if len(tri):
+            per_tri = np.zeros(len(tri))
+            for index, name in enumerate(names):
+                sel = np.nonzero(mesh.material[tri] == index)[0]
+                if name not in by_name or len(sel) == 0:
+                    continue
+                P, N, parent = split(mesh.corners[tri[sel]], mesh.normals[tri[sel]], level)
+                r = triangle_errors(state, by_name[name], P, N, **search)
+                np.maximum.at(per_tri, sel[parent], r.error)
+            worst = face_errors(per_tri, tri_poly[tri], faces)
+            err[todo] = worst[todo]
+        errors.append(err)
+        done = todo & (err <= budget)
+        level_of[done] = level
+        todo &= ~done
+        if not todo.any():
+            break
+    level = int(level_of.max()) if faces else 0
+    predicted = 0.0
+    if faces and level <= max_level:
+        # the worst face at the uniform level: each face at its own level is under the
+        # budget; the faces that reach it earlier are taken at the level they reached it
+        predicted = float(max(errors[min(int(l), len(errors) - 1)][f]
+                              for f, l in enumerate(level_of)))
+    elif faces:
+        predicted = float(errors[-1].max())
+    return Advice(budget, errors, level_of, level, predicted)
