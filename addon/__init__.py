@@ -6,6 +6,7 @@ Imported lazily, so that ``addon.lighting`` (pure numpy) can be used without Ble
 import importlib
 
 MODULES = ("preferences", "properties", "operators", "io_operators", "ui", "presets", "convert",
+           "gouraud_error_op", "gouraud_error_ui",
            "node_menu", "live")
 
 

@@ -238,3 +238,17 @@ def animate_point_and_sun(frames=(1, 3)):
     for frame, rot in ((first, (0.7, -0.5, 0.0)), (last, (-0.4, 0.9, 0.2))):
         sun.rotation_euler = rot
         sun.keyframe_insert("rotation_euler", frame=frame)
+
+
+def highlight_sphere_scene(segments=16, rings=8, resolution=(160, 160)):
+    """A shiny sphere under one point light, its highlight on the upper left (no cone edge,
+    no step: every error Gouraud makes there shrinks with finer tessellation)."""
+    clear()
+    add_camera(location=(0.0, -6.0, 0.0), lens=70.0, resolution=resolution)
+    shiny = add_material("Shiny", use=True, mode="GOURAUD", ambient=(0.2, 0.2, 0.2, 1.0),
+                         diffuse=(0.7, 0.25, 0.15, 1.0), specular=(0.9, 0.9, 0.9, 1.0),
+                         shininess=40.0)
+    add_sphere(material=shiny, segments=segments, rings=rings)
+    add_light("Light", "POINT", (-3.0, -5.0, 3.0), diffuse=(0.9, 0.9, 0.9, 1.0))
+    bpy.context.scene.classic_shading.local_viewer = True
+    return bpy.context.scene

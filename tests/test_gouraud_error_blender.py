@@ -1,0 +1,146 @@
+"""Where Gouraud misses, in Blender: the face attribute written by
+``classic_shading.gouraud_error``, the heatmap material against two renders, live and in a
+saved file without the extension, and the advice on a sphere at three tessellations."""
+
+import numpy as np
+import pytest
+
+import _scenes as scenes
+import gouraud_error as script
+from classic_shading.addon import gather, gather_mesh, gouraud_error_op, heatmap_tree
+from classic_shading.addon.mesh_read import read_evaluated
+from test_gouraud_error import GRID_SHORTFALL, RATIO, dense_max
+from test_saved_file import render_fresh
+from tolerances import FLOAT32_FLOOR
+
+
+def _world_triangles(scene, obj):
+    bpy_ctx = __import__("bpy").context
+    bpy_ctx.view_layer.update()
+    depsgraph = bpy_ctx.evaluated_depsgraph_get()
+    arrays = read_evaluated(obj, depsgraph)
+    mesh = gather_mesh.mesh_data(obj, depsgraph)
+    return gather.gather(scene).state, mesh, arrays
+
+
+def test_operator_writes_the_face_attribute_against_a_dense_evaluation(bpy_clean):
+    scene = scenes.highlight_sphere_scene(12, 6)
+    bpy_clean.ops.classic_shading.update_materials()
+    scene.classic_shading.gouraud_error_budget = 0.05
+    assert bpy_clean.ops.classic_shading.gouraud_error(select=True) == {"FINISHED"}
+    obj = bpy_clean.data.objects["Sphere"]
+    attr = obj.data.attributes[gouraud_error_op.ATTRIBUTE]
+    assert (attr.domain, attr.data_type) == ("FACE", "FLOAT")
+    values = np.empty(len(obj.data.polygons), np.float32)
+    attr.data.foreach_get("value", values)
+    assert np.isfinite(values).all() and values.min() >= 0.0
+    state, mesh, arrays = _world_triangles(scene, obj)
+    mat = state.material("Shiny")
+    # the six worst faces, each against the dense float64 maximum over its triangles
+    ratios = []
+    for face in np.argsort(-values)[:6]:
+        tris = np.nonzero(arrays.tri_poly == face)[0]
+        true = max(dense_max(state, mat, mesh.corners[t], mesh.normals[t], m=300,
+                             fine=30000) for t in tris)
+        ratios.append(values[face] / true)
+        assert values[face] <= true * (1 + 1e-6) + GRID_SHORTFALL  # float32 storage
+    print(f"\nattribute of the 6 worst faces / dense float64 maximum: min {min(ratios):.6f}, "
+          f"max {max(ratios):.6f}; worst {values.max():.4g}")
+    assert min(ratios) >= RATIO
+    over = values > 0.05
+    selected = np.zeros(len(values), bool)
+    obj.data.polygons.foreach_get("select", selected)
+    assert over.any() and (selected == over).all()
+    line = scene[gouraud_error_op.REPORT_KEY]
+    assert line.startswith(f"Gouraud error: worst {values.max():.3g} on Sphere face "
+                           f"{int(values.argmax())}; {int(over.sum())} of {len(values)} faces")
+
+
+def test_a_user_attribute_of_that_name_is_refused(bpy_clean):
+    scene = scenes.highlight_sphere_scene(8, 4)
+    bpy_clean.ops.classic_shading.update_materials()
+    mesh = bpy_clean.data.objects["Sphere"].data
+    mine = mesh.attributes.new(gouraud_error_op.ATTRIBUTE, "FLOAT", "FACE")
+    mine.data.foreach_set("value", np.full(len(mesh.polygons), 7.0, np.float32))
+    with pytest.raises(RuntimeError) as info:
+        bpy_clean.ops.classic_shading.gouraud_error()
+    assert "Sphere: attribute = 'classic_shading_gouraud_error' exists on the mesh but was " \
+           "not made by Classic Shading" in str(info.value)
+    values = np.empty(len(mesh.polygons), np.float32)
+    mesh.attributes[gouraud_error_op.ATTRIBUTE].data.foreach_get("value", values)
+    assert (values == 7.0).all()
+    assert gouraud_error_op.REPORT_KEY not in scene
+
+
+def _grey_ramp(mat):
+    """The heatmap's ramp made black (0) to white (1): the render is then error / scale."""
+    r = heatmap_tree.ramp_node(mat).color_ramp
+    while len(r.elements) > 1:
+        r.elements.remove(r.elements[-1])
+    r.elements[0].position, r.elements[0].color = 0.0, (0.0, 0.0, 0.0, 1.0)
+    r.elements.new(1.0).color = (1.0, 1.0, 1.0, 1.0)
+
+
+def _heatmap_against_two_renders(scene, mat, scale):
+    err, covered = script.two_renders(scene)
+    mat.classic_shading.mode = "GOURAUD"
+    mat.classic_shading.show_gouraud_error = True
+    mat.classic_shading.gouraud_error_scale = scale
+    import bpy
+
+    bpy.ops.classic_shading.update_materials()
+    ramp = script.render(scene)
+    _grey_ramp(mat)
+    grey = script.render(scene)
+    covered &= (ramp[..., 3] > 0.999)
+    d_grey = np.abs(grey[..., 0] - np.minimum(err / scale, 1.0))[covered] * scale
+    d_ramp = np.abs(ramp[..., :3] - script.ramp_colors(err / scale)).max(axis=2)[covered]
+    return err, covered, float(d_grey.max()), float(d_ramp.max())
+
+
+# Cycles samples a Color Ramp through a table of 256 entries, interpolated linearly: at the
+# legend's inner stops (0.25, 0.5, 0.75, between table entries) the table cuts a corner of
+# at most (slope change) x (entry spacing) / 4 = 8 x (1/255) / 4 = 7.8e-3 of a channel.
+RAMP_TABLE = 8.0 / 255.0 / 4.0
+
+
+def test_heatmap_render_is_the_difference_of_two_renders(bpy_clean):
+    scene = scenes.coarse_sphere_scene("PIXEL")
+    mat = bpy_clean.data.materials["Shiny"]
+    err, covered, d_grey, d_ramp = _heatmap_against_two_renders(scene, mat, 1.0)
+    print(f"\nheatmap (scale 1, black-to-white ramp) against |per-pixel - Gouraud| from two "
+          f"Cycles renders: max difference {d_grey:.3g} over {covered.sum()} px (largest "
+          f"error {err[covered].max():.3g}); the legend's ramp against it in numpy: "
+          f"{d_ramp:.3g}")
+    assert covered.sum() > 1000 and err[covered].max() > 0.2
+    assert d_grey <= FLOAT32_FLOOR
+    assert d_ramp <= RAMP_TABLE
+
+
+def test_heatmap_follows_a_moved_light_and_renders_in_a_saved_file(bpy_clean, tmp_path):
+    scene = scenes.coarse_sphere_scene("PIXEL")
+    mat = bpy_clean.data.materials["Shiny"]
+    mat.classic_shading.mode = "GOURAUD"
+    mat.classic_shading.show_gouraud_error = True
+    mat.classic_shading.gouraud_error_scale = 0.5
+    bpy_clean.ops.classic_shading.update_materials()
+    before = script.render(scene)
+    blend = tmp_path / "heatmap.blend"
+    bpy_clean.ops.wm.save_as_mainfile(filepath=str(blend))
+    moved = (-1.0, -2.5, -1.5)
+    there = render_fresh(blend, tmp_path / "there.exr", move=",".join(map(str, moved)))
+    bpy_clean.data.objects["Point"].location = moved
+    bpy_clean.context.view_layer.update()
+    here = script.render(scene)  # no operator called: drivers and the modifier follow
+    err, covered = script.two_renders(scene)
+    covered &= here[..., 3] > 0.999
+    d_ramp = float(np.abs(here[..., :3] - script.ramp_colors(err / 0.5)).max(axis=2)[covered]
+                   .max())
+    changed = float(np.abs(here - before).max())
+    fresh = float(np.abs(here - there).max())
+    print(f"\nheatmap after moving the light: changed by up to {changed:.3g}; against the "
+          f"ramp of two renders after the move {d_ramp:.3g} over {covered.sum()} px; the saved "
+          f"file in a fresh process without the extension, auto-exec off: {fresh:.3g} from it")
+    assert changed > 0.2
+    assert d_ramp <= RAMP_TABLE
+    assert fresh <= 1e-6
