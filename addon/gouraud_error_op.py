@@ -44,8 +44,10 @@ def has_classic(obj) -> bool:
         s.material is not None and s.material.classic_shading.use for s in obj.material_slots)
 
 
-def measure_object(obj, gathered, depsgraph, budget=None, arrays=None) -> ObjectError:
-    """The errors of ``obj``'s evaluated mesh (and the advice, with a ``budget``)."""
+def measure_object(obj, gathered, depsgraph, budget=None, arrays=None,
+                   search=None) -> ObjectError:
+    """The errors of ``obj``'s evaluated mesh (and the advice, with a ``budget``);
+    ``search``: triangle_errors' search settings (default: its own)."""
     arrays = read_evaluated(obj, depsgraph) if arrays is None else arrays
     slots = [gather_mesh._settings(s.material) for s in obj.material_slots]
     mesh = gather_mesh.mesh_data_of(arrays, slots)
@@ -54,11 +56,12 @@ def measure_object(obj, gathered, depsgraph, budget=None, arrays=None) -> Object
         empty = gouraud_error.TriangleErrors(np.zeros(0), np.zeros((0, 3)),
                                              gouraud_error.nonfinite.NonFinite())
         return ObjectError(obj.name, np.zeros(F), None, empty, arrays, None)
-    tri = gouraud_error.mesh_triangle_errors(gathered.state, mesh)
+    tri = gouraud_error.mesh_triangle_errors(gathered.state, mesh, **(search or {}))
     faces = gouraud_error.face_errors(tri.error, arrays.tri_poly, F)
     advice = None
     if budget is not None:
-        advice = gouraud_advice.advise(gathered.state, mesh, arrays.tri_poly, F, budget)
+        advice = gouraud_advice.advise(gathered.state, mesh, arrays.tri_poly, F, budget,
+                                       level0=tri.error)
     return ObjectError(obj.name, faces, advice, tri, arrays, mesh)
 
 

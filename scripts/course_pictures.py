@@ -1,6 +1,7 @@
 """The course's pictures: flat, Gouraud and per-pixel shading side by side, a highlight that
 Gouraud misses, Mach bands with their intensity profile, perspective-correct against affine
-interpolation, and the three recipes for vertex normals.
+interpolation, the three recipes for vertex normals, and where Gouraud misses (a heatmap of
+the error at three tessellations).
 
     python scripts/course_pictures.py [--out DIR]
     blender -b --python scripts/course_pictures.py -- [--out DIR]
@@ -387,6 +388,43 @@ def vertex_normals(out_dir):
 
 # --- driver ---------------------------------------------------------------------------------
 
+TESSELLATIONS = ((8, 4), (16, 8), (32, 16))
+HEATMAP_SCALE = 0.2
+
+
+def gouraud_error(out_dir):
+    """6. Where Gouraud misses: one shiny sphere at three tessellations, its Gouraud render
+    above the heatmap of |per-pixel - Gouraud| (the material's Show Gouraud Error, scale
+    HEATMAP_SCALE), each with the worst face's error (the classic_shading.gouraud_error
+    attribute) written below it, and the legend under all."""
+    import _font as font
+    import _scenes as scenes
+    import gouraud_error as ge_script
+
+    size = (160, 160)
+    columns, worst = [], []
+    for segments, rings in TESSELLATIONS:
+        scene = scenes.highlight_sphere_scene(segments, rings, resolution=size)
+        gouraud = _render(scene, size)
+        heat = ge_script.heatmap(scene, HEATMAP_SCALE)
+        heat = heat[..., :3] + (1.0 - heat[..., 3:4]) * BACKGROUND
+        w = float(max(r.faces.max() for r in ge_script.measure(scene, 0.01)))
+        worst.append(w)
+        label = np.ones((18, size[0], 3))
+        text = f"{w:.3f}"
+        font.draw(label, (size[0] - font.text_size(text)[0]) // 2, 4, text, (0.0, 0.0, 0.0))
+        columns.append(_vstack([gouraud, heat, label], gap=0))
+    grid = _hstack(columns)
+    image = np.concatenate([grid, ge_script.legend(grid.shape[1], HEATMAP_SCALE)], axis=0)
+    name = "gouraud_error.png"
+    _write(out_dir, name, image)
+    figures = ", ".join(f"{s}x{r}: {w:.3f}" for (s, r), w in zip(TESSELLATIONS, worst))
+    return name, ("Where Gouraud misses: a shiny UV sphere at 8x4, 16x8 and 32x16 segments "
+                  "under one point light. Top: Gouraud; middle: the heatmap of |per-pixel - "
+                  f"Gouraud| (0 black to red at {HEATMAP_SCALE} and above, colour units); "
+                  f"below: the worst face's error ({figures}).")
+
+
 def bpy_scene():
     import bpy
 
@@ -400,7 +438,7 @@ def _write(out_dir, name, image):
 
 
 PICTURES = (flat_gouraud_pixel, highlight_missed, mach_bands, perspective_vs_affine,
-            vertex_normals)
+            vertex_normals, gouraud_error)
 
 
 def make_all(out_dir):

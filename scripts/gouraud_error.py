@@ -39,8 +39,9 @@ def classic_objects(scene):
                    and gather.renders(o, None)), key=lambda o: o.name)
 
 
-def measure(scene, budget):
-    """Per object (ObjectError): the faces' errors and the advice, for the scene as it is."""
+def measure(scene, budget, search=None):
+    """Per object (ObjectError): the faces' errors and, with a ``budget``, the advice, for
+    the scene as it is (``search``: the estimate's settings, default its own)."""
     import bpy
 
     from classic_shading.addon import gather, gouraud_error_op
@@ -48,7 +49,7 @@ def measure(scene, budget):
     bpy.context.view_layer.update()
     gathered = gather.gather(scene)
     depsgraph = bpy.context.evaluated_depsgraph_get()
-    return [gouraud_error_op.measure_object(o, gathered, depsgraph, budget)
+    return [gouraud_error_op.measure_object(o, gathered, depsgraph, budget, search=search)
             for o in classic_objects(scene)]
 
 
@@ -183,6 +184,15 @@ def subdivide(scene, results, level):
     bpy.ops.classic_shading.update_materials()
 
 
+def check_advice(scene, results, level):
+    """Subdivide at ``level`` (``subdivide``) and measure the subdivided meshes' errors, with
+    the search the advice used for pieces of that level (they are as small)."""
+    from classic_shading.addon.lighting.gouraud_advice import piece_search
+
+    subdivide(scene, results, level)
+    return measure(scene, None, search=piece_search(level))
+
+
 def parse(argv):
     p = classic_loader.ArgumentParser(prog="gouraud_error.py",
                                       description=__doc__.split("\n\n")[0])
@@ -238,12 +248,11 @@ def main(argv=None):
     level = advised_level(results)
     if args.check_advice and level is not None and level <= MAX_LEVEL:
         predicted = max(r.advice.predicted for r in results if r.advice is not None)
-        subdivide(scene, results, level)
-        after = measure(scene, budget)
+        after = check_advice(scene, results, level)
         err, covered = two_renders(scene, size)
         print(f"after Subdivision level {level}: predicted worst {predicted:.4g}; measured "
               f"{max(r.faces.max() for r in after):.4g} (estimate on the subdivided mesh), "
-              f"{err[covered].max():.4g} (per-pixel render - Gouraud render)")
+              f"{err[covered].max():.4g} (per-pixel render - Gouraud render, pixel centres)")
 
 
 if __name__ == "__main__":

@@ -9,7 +9,8 @@ import _scenes as scenes
 import gouraud_error as script
 from classic_shading.addon import gather, gather_mesh, gouraud_error_op, heatmap_tree
 from classic_shading.addon.mesh_read import read_evaluated
-from test_gouraud_error import GRID_SHORTFALL, RATIO, dense_max
+from classic_shading.addon.lighting import gouraud_error
+from test_gouraud_error import RATIO, dense_max, spec_error
 from test_saved_file import render_fresh
 from tolerances import FLOAT32_FLOOR
 
@@ -36,16 +37,21 @@ def test_operator_writes_the_face_attribute_against_a_dense_evaluation(bpy_clean
     assert np.isfinite(values).all() and values.min() >= 0.0
     state, mesh, arrays = _world_triangles(scene, obj)
     mat = state.material("Shiny")
-    # the six worst faces, each against the dense float64 maximum over its triangles
+    # the six worst faces: the value is the error at a point of the face (recomputed there
+    # from gl_spec alone: no overstatement), and close to the dense float64 maximum
+    named = gouraud_error.mesh_triangle_errors(state, mesh)
     ratios = []
     for face in np.argsort(-values)[:6]:
         tris = np.nonzero(arrays.tri_poly == face)[0]
+        t = tris[np.argmax(named.error[tris])]
+        at = spec_error(state, mat, mesh.corners[t], mesh.normals[t], named.bary[t])
+        assert abs(at - values[face]) <= 1e-6 * at + 1e-9, (face, at, values[face])
         true = max(dense_max(state, mat, mesh.corners[t], mesh.normals[t], m=300,
                              fine=30000) for t in tris)
         ratios.append(values[face] / true)
-        assert values[face] <= true * (1 + 1e-6) + GRID_SHORTFALL  # float32 storage
     print(f"\nattribute of the 6 worst faces / dense float64 maximum: min {min(ratios):.6f}, "
-          f"max {max(ratios):.6f}; worst {values.max():.4g}")
+          f"max {max(ratios):.6f} (above 1: the dense grid fell short); worst "
+          f"{values.max():.4g}")
     assert min(ratios) >= RATIO
     over = values > 0.05
     selected = np.zeros(len(values), bool)
@@ -98,9 +104,10 @@ def _heatmap_against_two_renders(scene, mat, scale):
     return err, covered, float(d_grey.max()), float(d_ramp.max())
 
 
-# Cycles samples a Color Ramp through a table of 256 entries, interpolated linearly: at the
-# legend's inner stops (0.25, 0.5, 0.75, between table entries) the table cuts a corner of
-# at most (slope change) x (entry spacing) / 4 = 8 x (1/255) / 4 = 7.8e-3 of a channel.
+# Where a renderer samples a Color Ramp through a table of 256 entries (EEVEE's GPU ramp
+# does), interpolated linearly, the legend's inner stops (0.25, 0.5, 0.75, between entries)
+# are cut by at most (slope change) x (entry spacing) / 4 = 8 x (1/255) / 4 = 7.8e-3 of a
+# channel; Cycles on the CPU measured 0.
 RAMP_TABLE = 8.0 / 255.0 / 4.0
 
 

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .gouraud_error import face_errors, triangle_errors
+from .gouraud_error import LEVELS, face_errors, triangle_errors
 
 MAX_LEVEL = 4  # 256 pieces a triangle; Blender's modifier offers up to 6 in the viewport
 
@@ -47,6 +47,15 @@ def _unit(v):
     return np.where(n > 0, v / np.where(n > 0, n, 1.0), 0.0)
 
 
+def piece_search(level: int) -> dict:
+    """The search for pieces of ``level`` subdivisions: the whole face's at level 0; for
+    pieces 2^-level of it, a smaller grid, fewer cells and fewer halvings (their cells
+    end as small, relative to the face, as level 0's), so that 4^level pieces cost less."""
+    if level == 0:
+        return {}
+    return dict(grid=6, keep=3, levels=max(LEVELS - level - 2, 4))
+
+
 @dataclass
 class Advice:
     """``errors[L]`` (F,): each face's predicted worst error after L subdivisions (NaN-free;
@@ -68,11 +77,11 @@ class Advice:
 
 
 def advise(state, mesh, tri_poly, faces: int, budget: float, max_level: int = MAX_LEVEL,
-           **search) -> Advice:
+           level0=None, **search) -> Advice:
     """The advice for a reference ``MeshData`` whose triangle ``i`` belongs to polygon
     ``tri_poly[i]`` of ``faces``: each face is split further only while it is over
     ``budget`` (a face under it stays as it is, so the cost follows the faces that need
-    it)."""
+    it). ``level0``: the triangles' errors as they are, when already known."""
     if not budget > 0:
         raise ValueError(f"the error budget must be positive, not {budget!r}")
     tri_poly = np.asarray(tri_poly)
@@ -84,14 +93,16 @@ def advise(state, mesh, tri_poly, faces: int, budget: float, max_level: int = MA
     for level in range(max_level + 1):
         tri = np.nonzero(todo[tri_poly])[0]
         err = np.full(faces, -1.0)
-        if len(tri):
+        if level == 0 and level0 is not None:
+            err = face_errors(level0, tri_poly, faces)
+        elif len(tri):
             per_tri = np.zeros(len(tri))
             for index, name in enumerate(names):
                 sel = np.nonzero(mesh.material[tri] == index)[0]
                 if name not in by_name or len(sel) == 0:
                     continue
                 P, N, parent = split(mesh.corners[tri[sel]], mesh.normals[tri[sel]], level)
-                r = triangle_errors(state, by_name[name], P, N, **search)
+                r = triangle_errors(state, by_name[name], P, N, **(search or piece_search(level)))
                 np.maximum.at(per_tri, sel[parent], r.error)
             worst = face_errors(per_tri, tri_poly[tri], faces)
             err[todo] = worst[todo]

@@ -41,6 +41,7 @@ GRID = 10  # intervals per edge of the first grid: 66 points a triangle
 KEEP = 6  # cells kept per level
 LEVELS = 16  # halvings of the cells: 2^-16 = 1.5e-5 of the triangle's edges at the end
 CELL = 3  # intervals per edge of the grid sampled in each cell: 10 points
+CHUNK = 256  # triangles searched together: 256 x 24 cells x 10 points a level
 
 
 @dataclass
@@ -135,10 +136,22 @@ class _Triangles:
 
 
 def triangle_errors(state, material, corners, normals, grid=GRID, keep=KEEP,
-                    levels=LEVELS) -> TriangleErrors:
+                    levels=LEVELS, chunk=CHUNK) -> TriangleErrors:
     """The largest |per-pixel - Gouraud| (max over RGB) on each triangle of ``material``:
     ``corners`` and ``normals`` (T, 3, 3) in world space, normals unit, counter-clockwise
-    seen from the front. See the module's docstring for the search."""
+    seen from the front. See the module's docstring for the search; ``chunk`` triangles are
+    searched at a time (about 0.6 MB of points each)."""
+    corners, normals = np.asarray(corners), np.asarray(normals)
+    parts = [_search(state, material, corners[i:i + chunk], normals[i:i + chunk], grid, keep,
+                     levels) for i in range(0, max(len(corners), 1), chunk)]
+    found = sum((p.nonfinite for p in parts), nonfinite.NonFinite())
+    nonfinite.report(found, f"{material.name} (Gouraud error)",
+                     "taken as 0 (NaN) or the colour's limit (infinity)")
+    return TriangleErrors(np.concatenate([p.error for p in parts]),
+                          np.concatenate([p.bary for p in parts]), found)
+
+
+def _search(state, material, corners, normals, grid, keep, levels) -> TriangleErrors:
     tris = _Triangles(state, material, corners, normals)
     T = len(tris.corners)
     if T == 0:
@@ -163,8 +176,6 @@ def triangle_errors(state, material, corners, normals, grid=GRID, keep=KEEP,
         better = flat[np.arange(T), j] > val
         b = np.where(better[:, None], p.reshape(T, -1, 3)[np.arange(T), j], b)
         val = np.where(better, flat[np.arange(T), j], val)
-    nonfinite.report(tris.found, f"{material.name} (Gouraud error)",
-                     "taken as 0 (NaN) or the colour's limit (infinity)")
     return TriangleErrors(val, b, tris.found)
 
 
