@@ -151,3 +151,33 @@ def test_heatmap_follows_a_moved_light_and_renders_in_a_saved_file(bpy_clean, tm
     assert changed > 0.2
     assert d_ramp <= RAMP_TABLE
     assert fresh <= 1e-6
+
+
+ADVICE_BUDGET = 0.07
+# The prediction splits the faces at their edges' midpoints, on the flat triangles, with
+# interpolated normals; Blender's Catmull-Clark also moves the vertices onto a smoother
+# surface and recomputes the normals: a model, within PREDICTION of the measured worst face.
+PREDICTION = 0.35
+
+
+@pytest.mark.parametrize("segments, rings", [(8, 4), (16, 8), (32, 16)])
+def test_advice_predicted_against_measured_after_subdivision(bpy_clean, segments, rings):
+    scene = scenes.highlight_sphere_scene(segments, rings)
+    bpy_clean.ops.classic_shading.update_materials()
+    before = script.measure(scene, ADVICE_BUDGET)
+    advice = before[0].advice
+    level = script.advised_level(before)
+    assert level is not None and 1 <= level <= 4  # over the budget, and a level brings it under
+    assert advice.predicted <= ADVICE_BUDGET
+    after = script.check_advice(scene, before, level)
+    measured = float(after[0].faces.max())
+    err, covered = script.two_renders(scene)
+    rendered = float(err[covered].max())
+    print(f"\nsphere {segments}x{rings}: worst {before[0].faces.max():.4g}, "
+          f"{len(advice.over)} of {len(before[0].faces)} faces over {ADVICE_BUDGET}; advised "
+          f"Subdivision level {level}: predicted {advice.predicted:.4g}, measured "
+          f"{measured:.4g} (estimate on the {len(after[0].faces)} subdivided faces), "
+          f"{rendered:.4g} (two renders, pixel centres)")
+    assert abs(measured - advice.predicted) <= PREDICTION * advice.predicted
+    # pixel centres sample the error the estimate maximizes (float32 renders: 1e-4)
+    assert rendered <= measured / RATIO + 1e-4
