@@ -181,3 +181,29 @@ def test_advice_predicted_against_measured_after_subdivision(bpy_clean, segments
     assert abs(measured - advice.predicted) <= PREDICTION * advice.predicted
     # pixel centres sample the error the estimate maximizes (float32 renders: 1e-4)
     assert rendered <= measured / RATIO + 1e-4
+
+
+HALF = 2.4e-4  # EEVEE's half-float film: rounding of a value below 1 (tests/test_eevee.py)
+RAMP_SLOPE = 4.0  # the legend's ramp changes a channel by at most 4 per unit of error / scale
+
+
+@pytest.mark.slow
+def test_heatmap_in_eevee(bpy_clean):
+    """EEVEE's heatmap against the ramp of two EEVEE renders (scale 1): three half floats
+    (two renders and the heatmap) through the ramp's slope, plus the ramp's table."""
+    from classic_shading.addon import measure
+
+    scene = scenes.coarse_sphere_scene("GOURAUD", resolution=(64, 64))
+    with script.shading("PIXEL"):
+        pixel = measure.render_exr(scene, engine="eevee").astype(np.float64)
+    with script.shading("GOURAUD"):
+        gouraud = measure.render_exr(scene, engine="eevee").astype(np.float64)
+    with script.shading("GOURAUD", heatmap=True, scale=1.0):
+        heat = measure.render_exr(scene, engine="eevee").astype(np.float64)
+    err = np.abs(pixel[..., :3] - gouraud[..., :3]).max(axis=2)
+    covered = (heat[..., 3] > 0.999) & (pixel[..., 3] > 0.999) & (gouraud[..., 3] > 0.999)
+    d = float(np.abs(heat[..., :3] - script.ramp_colors(err)).max(axis=2)[covered].max())
+    print(f"\nEEVEE heatmap against the ramp of two EEVEE renders: {d:.3g} over "
+          f"{covered.sum()} px (largest error {err[covered].max():.3g})")
+    assert covered.sum() > 300 and err[covered].max() > 0.2
+    assert d <= RAMP_SLOPE * 3 * HALF + RAMP_TABLE
