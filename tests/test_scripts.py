@@ -104,3 +104,25 @@ def test_pure_package_never_imports_bpy():
         "print('ok')\n")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert r.returncode == 0 and r.stdout.strip() == "ok", r.stderr
+
+
+def test_gouraud_error_py_writes_the_heatmap_the_table_and_the_advice(bpy_clean, tmp_path):
+    scenes.highlight_sphere_scene(8, 4, resolution=(64, 64))
+    bpy_clean.ops.classic_shading.update_materials()
+    path = tmp_path / "sphere.blend"
+    bpy_clean.ops.wm.save_as_mainfile(filepath=str(path))
+    out = tmp_path / "h.png"
+    r = run("gouraud_error.py", str(path), "--output", str(out), "--budget", "0.3")
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    import csv
+
+    rows = list(csv.DictReader(open(tmp_path / "h.csv")))
+    assert len(rows) == 32 and {row["object"] for row in rows} == {"Sphere"}
+    errors = [float(row["gouraud_error"]) for row in rows]
+    over = sum(int(row["over_budget"]) for row in rows)
+    assert over == sum(e > 0.3 for e in errors) > 0
+    assert f"Gouraud error: worst {max(errors):.3g} on Sphere face" in r.stdout
+    assert "Subdivision level" in r.stdout
+    bad = run("gouraud_error.py", str(path), "--output", str(out), "--budget", "0")
+    assert bad.returncode != 0 and "--budget must be a positive number, not 0.0" in bad.stderr

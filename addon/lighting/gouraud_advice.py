@@ -23,23 +23,21 @@ MAX_LEVEL = 4  # 256 pieces a triangle; Blender's modifier offers up to 6 in the
 
 def split(corners, normals, level: int):
     """Each triangle (T, 3, 3) split ``level`` times into 4: (T * 4^level, 3, 3) corners and
-    unit normals, and each piece's triangle (T * 4^level,)."""
+    unit normals, and each piece's triangle (T * 4^level,). A piece corner at barycentric b
+    of its triangle is at b.P with the normal normalize(b.N): the surface and normals
+    per-pixel shading sees on the triangle."""
     P = np.asarray(corners, dtype=np.float64)
     N = np.asarray(normals, dtype=np.float64)
-    parent = np.arange(len(P))
+    cells = np.eye(3)[None]  # (pieces, 3 corners, 3 barycentric) of one triangle
     for _ in range(level):
-        a, b, c = P[:, 0], P[:, 1], P[:, 2]
-        na, nb, nc = N[:, 0], N[:, 1], N[:, 2]
-        mid = [(a + b) / 2, (b + c) / 2, (c + a) / 2]
-        nmid = [_unit(na + nb), _unit(nb + nc), _unit(nc + na)]
-        ab, bc, ca = mid
-        nab, nbc, nca = nmid
-        P = np.stack([np.stack(t, 1) for t in ((a, ab, ca), (ab, b, bc), (ca, bc, c),
-                                              (ab, bc, ca))], 1).reshape(-1, 3, 3)
-        N = np.stack([np.stack(t, 1) for t in ((na, nab, nca), (nab, nb, nbc), (nca, nbc, nc),
-                                              (nab, nbc, nca))], 1).reshape(-1, 3, 3)
-        parent = np.repeat(parent, 4)
-    return P, N, parent
+        a, b, c = cells[:, 0], cells[:, 1], cells[:, 2]
+        ab, bc, ca = (a + b) / 2, (b + c) / 2, (c + a) / 2
+        cells = np.stack([np.stack(t, 1) for t in ((a, ab, ca), (ab, b, bc), (ca, bc, c),
+                                                  (ab, bc, ca))], 1).reshape(-1, 3, 3)
+    pieces = len(cells)
+    Q = np.einsum("qkj,tji->tqki", cells, P).reshape(-1, 3, 3)
+    M = _unit(np.einsum("qkj,tji->tqki", cells, N)).reshape(-1, 3, 3)
+    return Q, M, np.repeat(np.arange(len(P)), pieces)
 
 
 def _unit(v):
