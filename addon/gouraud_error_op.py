@@ -21,6 +21,7 @@ from . import bake, gather, gather_mesh, live
 from .lighting import gouraud_advice, gouraud_error
 from .lighting.state import StateError
 from .mesh_read import read_evaluated
+from .shading_modifier import MODIFIER
 
 ATTRIBUTE = "classic_shading_gouraud_error"
 OWN_KEY = "classic_shading_gouraud_error_own"  # mesh ID property: the attribute is ours
@@ -75,7 +76,7 @@ def check_writable(obj, depsgraph):
                          "exists on the mesh but was not made by Classic Shading; rename it")
     evaluated = obj.evaluated_get(depsgraph).data
     if len(evaluated.polygons) != len(mesh.polygons):
-        mods = [m.name for m in obj.modifiers if m.show_viewport and m.name != "Classic Shading"]
+        mods = [m.name for m in obj.modifiers if m.show_viewport and m.name != MODIFIER]
         raise StateError(obj.name, "modifiers", mods,
                          "change the number of faces: the error is stored per face of the "
                          "mesh, so apply them (scripts/gouraud_error.py measures the "
