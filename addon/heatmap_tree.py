@@ -53,7 +53,8 @@ def ramp(B, value, scale):
     r.elements[0].position, r.elements[0].color = RAMP[0]
     for position, color in RAMP[1:]:
         r.elements.new(position).color = color
-    B._wire(node, [(socket_by_name(node.inputs, "Fac"), B.mul(value, 1.0 / float(scale)))])
+    # the factor is the ramp's one input ("Fac" in 4.x, "Factor" in 5.x)
+    B._wire(node, [(node.inputs[0], B.mul(value, 1.0 / float(scale)))])
     return NodeValue(socket_by_name(node.outputs, "Color"), "V")
 
 

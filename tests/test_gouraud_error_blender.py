@@ -207,3 +207,24 @@ def test_heatmap_in_eevee(bpy_clean):
           f"{covered.sum()} px (largest error {err[covered].max():.3g})")
     assert covered.sum() > 300 and err[covered].max() > 0.2
     assert d <= RAMP_SLOPE * 3 * HALF + RAMP_TABLE
+
+
+def test_panels_show_the_legend_and_the_advice_line(bpy_clean):
+    from classic_shading.addon import gouraud_error_ui
+    from test_ui import draw
+
+    scene = scenes.highlight_sphere_scene(8, 4)
+    mat = bpy_clean.data.materials["Shiny"]
+    mat.classic_shading.show_gouraud_error = True
+    mat.classic_shading.gouraud_error_scale = 0.2
+    bpy_clean.ops.classic_shading.update_materials()
+    log = draw(gouraud_error_ui.CLASSIC_SHADING_PT_material_gouraud_error, material=mat)
+    labels = [text for kind, text in log if kind == "label"]
+    assert ("prop", "show_gouraud_error") in log and ("prop", "gouraud_error_scale") in log
+    assert labels == ["0", "0.05", "0.1", "0.15", "0.2+", gouraud_error_ui.UNITS]
+    bpy_clean.ops.classic_shading.gouraud_error()
+    log = draw(gouraud_error_ui.CLASSIC_SHADING_PT_sidebar_gouraud_error, scene=scene)
+    assert ("operator", "classic_shading.gouraud_error") in log
+    line = scene[gouraud_error_op.REPORT_KEY]
+    assert [text for kind, text in log if kind == "label"] == line.split("; ")
+    assert "Subdivision level" in line or "no Subdivision" in line

@@ -224,7 +224,7 @@ def test_installs_enables_and_disables(package, tmp_path):
         "add_headlight", "add_node_group", "add_node_groups", "apply_light_preset",
         "apply_material_preset",
         "bake_gouraud", "convert_lights", "convert_materials", "convert_scene",
-        "light_preset_add", "material_preset_add", "report", "update_materials",
+        "gouraud_error", "light_preset_add", "material_preset_add", "report", "update_materials",
         "export_scene.classic_gl_lighting", "import_scene.classic_gl_lighting"], output
     assert enabled["owners"] == ["Scene", "Light", "Material"], output
     assert enabled["handlers"], output
