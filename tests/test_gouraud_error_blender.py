@@ -228,3 +228,16 @@ def test_panels_show_the_legend_and_the_advice_line(bpy_clean):
     line = scene[gouraud_error_op.REPORT_KEY]
     assert [text for kind, text in log if kind == "label"] == line.split("; ")
     assert "Subdivision level" in line or "no Subdivision" in line
+
+
+def test_the_toggle_rebuilds_the_tree_by_itself(bpy_clean):
+    """Switching Show Gouraud Error (or its scale) is followed by the automatic refresh, as
+    every classic setting is; switching it off gives the Gouraud tree back."""
+    scenes.highlight_sphere_scene(8, 4)
+    bpy_clean.ops.classic_shading.update_materials()
+    mat = bpy_clean.data.materials["Shiny"]
+    assert heatmap_tree.ramp_node(mat) is None
+    mat.classic_shading.show_gouraud_error = True  # no operator called
+    assert heatmap_tree.ramp_node(mat) is not None
+    mat.classic_shading.show_gouraud_error = False
+    assert heatmap_tree.ramp_node(mat) is None
