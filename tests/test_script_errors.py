@@ -93,6 +93,16 @@ CASES = [
      "export_gl.py: error: cannot write {d}/taken.png: it is a directory"),
     ("export_gl.py", ["{d}/good.blend", "--output", "{d}/s.json", "--form", "hlsl"],
      re.compile(r"export_gl\.py: error: argument --form: invalid choice: 'hlsl' .+")),
+    ("gouraud_error.py", ["{d}/noise.blend", "--output", "{d}/h.png"],
+     "gouraud_error.py: error: {d}/noise.blend is not a .blend file (no BLENDER header)"),
+    ("gouraud_error.py", ["{d}/nocam.blend", "--output", "{d}/h.png"],
+     "gouraud_error.py: error: scene 'Scene' of nocam.blend has no camera (add one, or pick "
+     "it in Scene > Camera)"),
+    ("gouraud_error.py", ["{d}/good.blend", "--output", "{d}/a_file/h.png"],
+     "gouraud_error.py: error: cannot write {d}/a_file/h.png: {d}/a_file is a file, not a "
+     "folder"),
+    ("gouraud_error.py", ["{d}/good.blend", "--output", "{d}/h.exr"],
+     "gouraud_error.py: error: --output must end in .png, not '.exr' (see --help)"),
     ("demo.py", ["--out", "{d}/a_file/demo"],
      "demo.py: error: cannot write {d}/a_file/demo: {d}/a_file is a file, not a folder"),
     ("course_pictures.py", ["--out", "{d}/a_file"],
