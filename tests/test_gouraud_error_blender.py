@@ -16,9 +16,11 @@ from tolerances import FLOAT32_FLOOR
 
 
 def _world_triangles(scene, obj):
-    bpy_ctx = __import__("bpy").context
-    bpy_ctx.view_layer.update()
-    depsgraph = bpy_ctx.evaluated_depsgraph_get()
+    """The scene's state, and ``obj``'s evaluated triangles in world space and its arrays."""
+    import bpy
+
+    bpy.context.view_layer.update()
+    depsgraph = bpy.context.evaluated_depsgraph_get()
     arrays = read_evaluated(obj, depsgraph)
     mesh = gather_mesh.mesh_data(obj, depsgraph)
     return gather.gather(scene).state, mesh, arrays
