@@ -10,7 +10,7 @@ import sys
 
 from . import bake as bake_mod
 from . import gather as gather_mod
-from . import live
+from . import heatmap_tree, live
 from . import shading_modifier
 from .gather import renders  # noqa: F401  (operators select objects with it)
 from . import light_groups
@@ -47,20 +47,21 @@ def _context_view_layer():
     return bpy.context.view_layer
 
 
-_keys = {}  # (state's structure key, material, full) -> tree key: light moves reuse them
+_keys = {}  # (state's structure key, material, full, heatmap) -> tree key: light moves reuse them
 
 
-def tree_key(gathered, name, full=False, structure=None) -> str:
+def tree_key(gathered, name, full=False, structure=None, heatmap="") -> str:
     """What material ``name``'s tree is built from (``signature.material_key``): a change to
     another material, or to a light's colours, leaves it as it is. ``structure``: the
-    state's ``structure_key``, when the caller has it (the keys are kept by it)."""
+    state's ``structure_key``, when the caller has it (the keys are kept by it).
+    ``heatmap``: heatmap_tree.key_of(material) ('' for every tree without one)."""
     state = gathered.state
     structure = structure or structure_key(state)
-    cache = (structure, name, full)
+    cache = (structure, name, full, heatmap)
     key = _keys.get(cache)
     if key is None:
         material = state.material(name)
-        extra = f"{VERSION} {light_groups.code_key()} full={full}"
+        extra = f"{VERSION} {light_groups.code_key()} full={full}{heatmap}"
         if material.mode == "GOURAUD":  # colours from the modifier: no light in the tree
             key = structure_key(type(state)(lights=[], materials=[material],
                                             light_model=state.light_model,
@@ -134,7 +135,8 @@ def update_materials(scene, targets=None, view_layer=None, warnings=None, refuse
         for mat in targets:
             full = mat.classic_shading.full_tree
             build_material_tree(mat, gathered, VERSION, full=full, groups=groups)
-            mat.node_tree[SIGNATURE_KEY] = tree_key(gathered, mat.name, full, structure)
+            mat.node_tree[SIGNATURE_KEY] = tree_key(gathered, mat.name, full, structure,
+                                                    heatmap_tree.key_of(mat))
         # the lights' shared groups that other materials use: current too; unused: removed
         light_groups.sync(gathered, mats, VERSION, groups, built=targets)
         write_bakes(bakes)
@@ -296,4 +298,4 @@ def stale_materials(scene, view_layer=None):
     structure = structure_key(gathered.state)
     return [m for m in mats if m.library is None and (
         m.node_tree is None or m.node_tree.get(SIGNATURE_KEY) != tree_key(
-            gathered, m.name, m.classic_shading.full_tree, structure))]
+            gathered, m.name, m.classic_shading.full_tree, structure, heatmap_tree.key_of(m)))]

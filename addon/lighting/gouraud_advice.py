@@ -1,0 +1,122 @@
+"""Where to subdivide: for an error budget, the faces Gouraud gets wrong and the subdivision
+that brings the worst under it (no bpy).
+
+A face is predicted after ``level`` subdivisions by splitting each of its triangles ``level``
+times into 4 at the edges' midpoints, positions on the flat triangle and normals the
+normalized interpolation of its corner normals (the surface per-pixel shading already sees),
+and estimating the Gouraud error of the pieces (``gouraud_error.triangle_errors``). Blender's
+Subdivision modifier (Catmull-Clark) also moves the vertices towards a smooth surface and
+recomputes the normals, so the prediction is a model: ``scripts/gouraud_error.py`` measures
+it against the subdivided mesh.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .gouraud_error import LEVELS, face_errors, triangle_errors
+
+MAX_LEVEL = 4  # 256 pieces a triangle; Blender's modifier offers up to 6 in the viewport
+
+
+def split(corners, normals, level: int):
+    """Each triangle (T, 3, 3) split ``level`` times into 4: (T * 4^level, 3, 3) corners and
+    unit normals, and each piece's triangle (T * 4^level,). A piece corner at barycentric b
+    of its triangle is at b.P with the normal normalize(b.N): the surface and normals
+    per-pixel shading sees on the triangle."""
+    P = np.asarray(corners, dtype=np.float64)
+    N = np.asarray(normals, dtype=np.float64)
+    cells = np.eye(3)[None]  # (pieces, 3 corners, 3 barycentric) of one triangle
+    for _ in range(level):
+        a, b, c = cells[:, 0], cells[:, 1], cells[:, 2]
+        ab, bc, ca = (a + b) / 2, (b + c) / 2, (c + a) / 2
+        cells = np.stack([np.stack(t, 1) for t in ((a, ab, ca), (ab, b, bc), (ca, bc, c),
+                                                  (ab, bc, ca))], 1).reshape(-1, 3, 3)
+    pieces = len(cells)
+    Q = np.einsum("qkj,tji->tqki", cells, P).reshape(-1, 3, 3)
+    M = _unit(np.einsum("qkj,tji->tqki", cells, N)).reshape(-1, 3, 3)
+    return Q, M, np.repeat(np.arange(len(P)), pieces)
+
+
+def _unit(v):
+    n = np.linalg.norm(v, axis=-1, keepdims=True)
+    return np.where(n > 0, v / np.where(n > 0, n, 1.0), 0.0)
+
+
+def piece_search(level: int) -> dict:
+    """The search for pieces of ``level`` subdivisions: the whole face's at level 0; for
+    pieces 2^-level of it, a smaller grid, fewer cells and fewer halvings (their cells
+    end as small, relative to the face, as level 0's), so that 4^level pieces cost less."""
+    if level == 0:
+        return {}
+    return dict(grid=6, keep=3, levels=max(LEVELS - level - 2, 4))
+
+
+@dataclass
+class Advice:
+    """``errors[L]`` (F,): each face's predicted worst error after L subdivisions (NaN-free;
+    -1 where not predicted: the face was already under the budget at a lower level);
+    ``face_level`` (F,): the fewest subdivisions that bring each face under ``budget``
+    (MAX_LEVEL + 1 where none up to MAX_LEVEL does); ``level``: the uniform level for the
+    whole mesh (its worst face's); ``predicted``: the worst face's error at ``level``."""
+
+    budget: float
+    errors: list
+    face_level: np.ndarray
+    level: int
+    predicted: float
+
+    @property
+    def over(self) -> np.ndarray:
+        """Indices of the faces over the budget as they are."""
+        return np.nonzero(self.errors[0] > self.budget)[0]
+
+
+def advise(state, mesh, tri_poly, faces: int, budget: float, max_level: int = MAX_LEVEL,
+           level0=None, **search) -> Advice:
+    """The advice for a reference ``MeshData`` whose triangle ``i`` belongs to polygon
+    ``tri_poly[i]`` of ``faces``: each face is split further only while it is over
+    ``budget`` (a face under it stays as it is, so the cost follows the faces that need
+    it). ``level0``: the triangles' errors as they are, when already known."""
+    if not budget > 0:
+        raise ValueError(f"the error budget must be positive, not {budget!r}")
+    tri_poly = np.asarray(tri_poly)
+    by_name = {m.name: m for m in state.materials}
+    names = list(mesh.material_names)
+    errors = []
+    todo = np.ones(faces, bool)
+    level_of = np.full(faces, max_level + 1)
+    for level in range(max_level + 1):
+        tri = np.nonzero(todo[tri_poly])[0]
+        err = np.full(faces, -1.0)
+        if level == 0 and level0 is not None:
+            err = face_errors(level0, tri_poly, faces)
+        elif len(tri):
+            per_tri = np.zeros(len(tri))
+            for index, name in enumerate(names):
+                sel = np.nonzero(mesh.material[tri] == index)[0]
+                if name not in by_name or len(sel) == 0:
+                    continue
+                P, N, parent = split(mesh.corners[tri[sel]], mesh.normals[tri[sel]], level)
+                r = triangle_errors(state, by_name[name], P, N, **(search or piece_search(level)))
+                np.maximum.at(per_tri, sel[parent], r.error)
+            worst = face_errors(per_tri, tri_poly[tri], faces)
+            err[todo] = worst[todo]
+        errors.append(err)
+        done = todo & (err <= budget)
+        level_of[done] = level
+        todo &= ~done
+        if not todo.any():
+            break
+    level = int(level_of.max()) if faces else 0
+    predicted = 0.0
+    if faces and level <= max_level:
+        # the worst face at the uniform level: each face at its own level is under the
+        # budget; the faces that reach it earlier are taken at the level they reached it
+        predicted = float(max(errors[min(int(l), len(errors) - 1)][f]
+                              for f, l in enumerate(level_of)))
+    elif faces:
+        predicted = float(errors[-1].max())
+    return Advice(budget, errors, level_of, level, predicted)
