@@ -123,13 +123,8 @@ json_value = st.recursive(
     max_leaves=12)
 
 
-@tried("importer: mutated files", 1500)
-@FAST
-@given(path=st.sampled_from(ALL_PATHS), action=st.sampled_from(["replace", "delete", "add"]),
-       value=json_value)
-def test_importer_refuses_mutated_files_by_key(path, action, value):
-    _count("importer: mutated files")
-    doc = _valid_doc()
+def _mutate(doc, path, action, value):
+    """Replace, delete or add to (an extra key, an extra item) the entry at ``path``."""
     parent = doc
     for p in path[:-1]:
         parent = parent[p]
@@ -147,14 +142,32 @@ def test_importer_refuses_mutated_files_by_key(path, action, value):
             target["extra_key"] = value
         elif isinstance(target, list):
             target.append(value)
+
+
+def _parse_or_refuse(doc):
+    """The importer's reading of ``doc``, or None where it refused it naming a key; any other
+    exception fails the test."""
     text = json.dumps(doc)
     try:
-        parsed = gl_import.parse(text)
+        return gl_import.parse(text)
     except gl_import.ImportError_ as exc:
         assert exc.key, str(exc)
-        return
+        return None
     except Exception as exc:
         pytest.fail(f"{type(exc).__name__}: {exc}\n{text}")
+
+
+@tried("importer: mutated files", 1500)
+@FAST
+@given(path=st.sampled_from(ALL_PATHS), action=st.sampled_from(["replace", "delete", "add"]),
+       value=json_value)
+def test_importer_refuses_mutated_files_by_key(path, action, value):
+    _count("importer: mutated files")
+    doc = _valid_doc()
+    _mutate(doc, path, action, value)
+    parsed = _parse_or_refuse(doc)
+    if parsed is None:
+        return
     gl_export.check_finite(parsed)  # whatever it accepts is finite
 
 
@@ -284,31 +297,10 @@ ALL_PATHS_V2 = list(_paths(_valid_doc_v2()))
 def test_importer_refuses_mutated_v2_files_by_key(path, action, value):
     _count("importer: mutated version-2 files")
     doc = _valid_doc_v2()
-    parent = doc
-    for p in path[:-1]:
-        parent = parent[p]
-    last = path[-1]
-    if action == "replace":
-        parent[last] = value
-    elif action == "delete":
-        if isinstance(parent, list):
-            parent.pop(last)
-        else:
-            del parent[last]
-    else:
-        target = parent[last]
-        if isinstance(target, dict):
-            target["extra_key"] = value
-        elif isinstance(target, list):
-            target.append(value)
-    text = json.dumps(doc)
-    try:
-        parsed = gl_import.parse(text)
-    except gl_import.ImportError_ as exc:
-        assert exc.key, str(exc)
+    _mutate(doc, path, action, value)
+    parsed = _parse_or_refuse(doc)
+    if parsed is None:
         return
-    except Exception as exc:
-        pytest.fail(f"{type(exc).__name__}: {exc}\n{text}")
     gl_export.check_finite(parsed)
     for m in parsed["materials"]:  # an accepted texture path stays inside the file's folder
         if m.get("texture"):
