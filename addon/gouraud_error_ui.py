@@ -3,16 +3,13 @@ Shading panel, and the measurement, budget and advice line in the sidebar."""
 
 import bpy
 
+from .ui import MaterialSubpanel
+
 UNITS = "colour units: 1 = a channel's range (255 levels)"
 
 
-class CLASSIC_SHADING_PT_material_gouraud_error(bpy.types.Panel):
+class CLASSIC_SHADING_PT_material_gouraud_error(MaterialSubpanel, bpy.types.Panel):
     bl_label = "Gouraud Error"
-    bl_space_type = "PROPERTIES"
-    bl_region_type = "WINDOW"
-    bl_context = "material"
-    bl_parent_id = "CLASSIC_SHADING_PT_material"
-    bl_options = {"DEFAULT_CLOSED"}
 
     @classmethod
     def poll(cls, context):

@@ -126,10 +126,19 @@ def _mesh_of(context):
     return data if isinstance(data, bpy.types.Mesh) else None
 
 
-class CLASSIC_SHADING_PT_material_texture(bpy.types.Panel):
-    """glTexImage2D + glTexEnvi: the texture combined with the lit colour per fragment."""
+def _prop_from_mesh(layout, context, data, key, collection):
+    """``data.key`` chosen from the active mesh's ``collection``, or typed in without one."""
+    mesh = _mesh_of(context)
+    if mesh is not None:
+        layout.prop_search(data, key, mesh, collection)
+    else:
+        layout.prop(data, key)
 
-    bl_label = "Texture"
+
+class MaterialSubpanel:
+    """Mixin of the folded panels under the material's Classic Shading panel (Blender reads
+    the bl_ settings and poll through the bases)."""
+
     bl_space_type = "PROPERTIES"
     bl_region_type = "WINDOW"
     bl_context = "material"
@@ -139,6 +148,20 @@ class CLASSIC_SHADING_PT_material_texture(bpy.types.Panel):
     @classmethod
     def poll(cls, context):
         return context.material is not None
+
+
+def _part_layout(layout, cs, part):
+    """The layout of a material part's sub-panel, greyed out unless both the material and
+    the part (its own ``use``, toggled in the header) are on."""
+    layout.use_property_split = True
+    layout.active = cs.use and part.use
+    return layout
+
+
+class CLASSIC_SHADING_PT_material_texture(MaterialSubpanel, bpy.types.Panel):
+    """glTexImage2D + glTexEnvi: the texture combined with the lit colour per fragment."""
+
+    bl_label = "Texture"
 
     def draw_header(self, context):
         self.layout.prop(context.material.classic_shading.texture, "use", text="")
@@ -146,15 +169,9 @@ class CLASSIC_SHADING_PT_material_texture(bpy.types.Panel):
     def draw(self, context):
         cs = context.material.classic_shading
         t = cs.texture
-        layout = self.layout
-        layout.use_property_split = True
-        layout.active = cs.use and t.use
+        layout = _part_layout(self.layout, cs, t)
         layout.prop(t, "image")
-        mesh = _mesh_of(context)
-        if mesh is not None:
-            layout.prop_search(t, "uv_map", mesh, "uv_layers")
-        else:
-            layout.prop(t, "uv_map")
+        _prop_from_mesh(layout, context, t, "uv_map", "uv_layers")
         layout.prop(t, "env_mode")
         if t.env_mode == "BLEND":
             layout.prop(t, "env_color")
@@ -162,19 +179,10 @@ class CLASSIC_SHADING_PT_material_texture(bpy.types.Panel):
             layout.prop(t, key)
 
 
-class CLASSIC_SHADING_PT_material_color(bpy.types.Panel):
+class CLASSIC_SHADING_PT_material_color(MaterialSubpanel, bpy.types.Panel):
     """glColorMaterial: a colour attribute of the mesh as the per-vertex colour."""
 
     bl_label = "Colour Material"
-    bl_space_type = "PROPERTIES"
-    bl_region_type = "WINDOW"
-    bl_context = "material"
-    bl_parent_id = "CLASSIC_SHADING_PT_material"
-    bl_options = {"DEFAULT_CLOSED"}
-
-    @classmethod
-    def poll(cls, context):
-        return context.material is not None
 
     def draw_header(self, context):
         self.layout.prop(context.material.classic_shading.color_material, "use", text="")
@@ -182,14 +190,8 @@ class CLASSIC_SHADING_PT_material_color(bpy.types.Panel):
     def draw(self, context):
         cs = context.material.classic_shading
         cm = cs.color_material
-        layout = self.layout
-        layout.use_property_split = True
-        layout.active = cs.use and cm.use
-        mesh = _mesh_of(context)
-        if mesh is not None:
-            layout.prop_search(cm, "attribute", mesh, "color_attributes")
-        else:
-            layout.prop(cm, "attribute")
+        layout = _part_layout(self.layout, cs, cm)
+        _prop_from_mesh(layout, context, cm, "attribute", "color_attributes")
         layout.prop(cm, "mode")
 
 

@@ -38,7 +38,7 @@ def draw(panel_cls, **context):
     log = []
     panel = types.SimpleNamespace(layout=Layout(log))  # Blender makes panels itself
     ctx = types.SimpleNamespace(**context)
-    if "poll" in panel_cls.__dict__ and not panel_cls.poll(ctx):
+    if hasattr(panel_cls, "poll") and not panel_cls.poll(ctx):  # its own or a mixin's
         return None
     if "draw_header" in panel_cls.__dict__:
         panel_cls.draw_header(panel, ctx)
