@@ -91,6 +91,15 @@ def median_time(fn, repeat):
     return statistics.median(times)
 
 
+def _write_report(lines, out_path):
+    """Print the report and write it whole (atomically) to ``out_path``."""
+    text = "\n".join(lines)
+    print(text)
+    with classic_loader.atomic_output(out_path) as partial:
+        with open(partial, "w") as f:
+            f.write(text + "\n")
+
+
 def all_node_count(tree, seen=None):
     """Every node of a tree and, once each, of the groups it uses: group nodes, their Group
     Input / Output nodes, reroutes and the user's kept (disconnected) nodes included; frames
@@ -577,11 +586,7 @@ def main(argv=None):
               f"`gl_io.export_file` (gather, validate, document, JSON, atomic write): "
               f"**{export:.2f} s** (median of {repeat}), {size / 1e6:.1f} MB.", ""]
 
-    text = "\n".join(lines)
-    print(text)
-    with classic_loader.atomic_output(out_path) as partial:
-        with open(partial, "w") as f:
-            f.write(text + "\n")
+    _write_report(lines, out_path)
 
 
 def scaling(args, out_path):
@@ -614,11 +619,7 @@ def scaling(args, out_path):
     lines += ["", "Fitted exponents (least squares on log t):", ""] + _scaling.exponents(rows)
     lines += ["", f"Plot: `{os.path.basename(png)}`, log-log, time against materials x "
               f"lights; {_scaling.legend()}.", ""]
-    text = "\n".join(lines)
-    print(text)
-    with classic_loader.atomic_output(out_path) as partial:
-        with open(partial, "w") as f:
-            f.write(text + "\n")
+    _write_report(lines, out_path)
 
 
 if __name__ == "__main__":
