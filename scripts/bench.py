@@ -32,7 +32,6 @@ import functools
 import gc
 import math
 import os
-import platform
 import statistics
 import subprocess
 import sys
@@ -41,6 +40,7 @@ import tracemalloc
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import _classic_loader as classic_loader  # noqa: E402
+from _bench_host import machine, timed  # noqa: E402
 
 SIZES = {"10k": 100, "100k": 316, "1M": 1000, "4M": 2000}  # grid side: side**2 vertices
 LIGHT_COUNTS = (1, 2, 4, 8)
@@ -100,29 +100,6 @@ def log(message):
 
 # --- the machine --------------------------------------------------------------------------
 
-def machine():
-    import bpy
-    import numpy as np
-
-    info = {}
-    try:
-        with open("/proc/cpuinfo") as fh:
-            for line in fh:
-                key, _, value = line.partition(":")
-                if not key.strip():
-                    break  # the first processor's block is enough
-                info.setdefault(key.strip(), value.strip())
-    except OSError:
-        pass
-    model = info.get("model name") or platform.processor() or platform.machine()
-    if "cpu family" in info and "model" in info:
-        model += f" (family {info['cpu family']} model {info['model']})"
-    usable = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
-    return (f"{model}, {os.cpu_count()} cores ({usable} usable); bpy "
-            f"{bpy.app.version_string}, Python {platform.python_version()}, numpy "
-            f"{np.__version__}")
-
-
 def load_average():
     try:
         return f"{os.getloadavg()[0]:.2f}"
@@ -131,20 +108,6 @@ def load_average():
 
 
 # --- measuring ----------------------------------------------------------------------------
-
-def timed(fn, repeat):
-    """Seconds of ``repeat`` calls of ``fn``: (median wall clock, every run's wall clock,
-    median CPU time of the process: all its threads, and less disturbed than the wall clock
-    by other work on the machine)."""
-    times, cpu = [], []
-    for _ in range(repeat):
-        gc.collect()
-        t0, c0 = time.perf_counter(), time.process_time()
-        fn()
-        times.append(time.perf_counter() - t0)
-        cpu.append(time.process_time() - c0)
-    return statistics.median(times), times, statistics.median(cpu)
-
 
 def peak_memory(fn):
     """Peak bytes allocated during one (untimed) call of ``fn``, above what was allocated

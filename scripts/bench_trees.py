@@ -21,7 +21,6 @@ update, one material's and one light's change, a light moved, Cycles' render; a 
 """
 
 import os
-import platform
 import statistics
 import subprocess
 import sys
@@ -31,6 +30,7 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import _classic_loader as classic_loader  # noqa: E402
+from _bench_host import machine, timed  # noqa: E402
 
 
 def parse(argv):
@@ -70,25 +70,8 @@ def parse(argv):
     return args
 
 
-def machine():
-    model = platform.processor() or platform.machine()
-    try:
-        with open("/proc/cpuinfo") as f:
-            model = next(ln.split(":", 1)[1].strip() for ln in f if ln.startswith("model name"))
-    except (OSError, StopIteration):
-        pass
-    import bpy
-
-    return f"{model}, {os.cpu_count()} cores, bpy {bpy.app.version_string}"
-
-
 def median_time(fn, repeat):
-    times = []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t)
-    return statistics.median(times)
+    return timed(fn, repeat)[0]
 
 
 def _write_report(lines, out_path):

@@ -1,0 +1,47 @@
+"""What both benchmarks (bench.py, bench_trees.py) say about the machine they ran on, and
+how they time a call: one description and one timer, so that their reports compare."""
+
+import gc
+import os
+import platform
+import statistics
+import time
+
+
+def machine():
+    """The CPU model (with family and model where /proc/cpuinfo has them), cores (and the
+    ones this process may use), bpy, Python and numpy versions: one line for a report."""
+    import bpy
+    import numpy as np
+
+    info = {}
+    try:
+        with open("/proc/cpuinfo") as fh:
+            for line in fh:
+                key, _, value = line.partition(":")
+                if not key.strip():
+                    break  # the first processor's block is enough
+                info.setdefault(key.strip(), value.strip())
+    except OSError:
+        pass
+    model = info.get("model name") or platform.processor() or platform.machine()
+    if "cpu family" in info and "model" in info:
+        model += f" (family {info['cpu family']} model {info['model']})"
+    usable = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    return (f"{model}, {os.cpu_count()} cores ({usable} usable); bpy "
+            f"{bpy.app.version_string}, Python {platform.python_version()}, numpy "
+            f"{np.__version__}")
+
+
+def timed(fn, repeat):
+    """Seconds of ``repeat`` calls of ``fn``: (median wall clock, every run's wall clock,
+    median CPU time of the process: all its threads, and less disturbed than the wall clock
+    by other work on the machine). A garbage collection before each run, outside the clock."""
+    times, cpu = [], []
+    for _ in range(repeat):
+        gc.collect()
+        t0, c0 = time.perf_counter(), time.process_time()
+        fn()
+        times.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
+    return statistics.median(times), times, statistics.median(cpu)
