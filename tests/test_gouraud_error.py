@@ -254,22 +254,6 @@ def test_face_errors_take_the_worst_triangle():
     assert ge.face_errors([0.1, 0.3, 0.2], [0, 0, 1], 3).tolist() == [0.3, 0.2, 0.0]
 
 
-def test_the_pure_modules_never_import_bpy():
-    import os
-    import subprocess
-    import sys
-
-    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    code = ("import sys; sys.modules['bpy'] = None; sys.modules['mathutils'] = None\n"
-            f"sys.path.insert(0, {os.path.join(root, 'scripts')!r})\n"
-            "import _classic_loader; _classic_loader.load()\n"
-            "import classic_shading.addon.lighting.gouraud_error\n"
-            "import classic_shading.addon.lighting.gouraud_advice\n"
-            "print('ok')\n")
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
-    assert r.returncode == 0 and r.stdout.strip() == "ok", r.stderr
-
-
 def test_split_keeps_the_surface_per_pixel_shading_sees():
     """A split piece's corners lie on its triangle, their normals the normalized
     interpolation of the triangle's: per-pixel shading of the pieces is the triangle's."""

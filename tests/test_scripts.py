@@ -95,13 +95,17 @@ def test_helpers_are_private():
 
 
 def test_pure_package_never_imports_bpy():
+    """Every module of the pure core (addon/lighting/) imports with bpy and mathutils
+    blocked: listed from the folder, so a new module is checked without being named here."""
+    folder = os.path.join(ROOT, "addon", "lighting")
+    modules = sorted(f[:-3] for f in os.listdir(folder) if f.endswith(".py") and f != "__init__.py")
+    assert {"reference", "metrics", "signature", "gouraud_error", "gouraud_advice"} <= set(modules)
     code = (
         "import sys; sys.modules['bpy'] = None; sys.modules['mathutils'] = None\n"
         f"sys.path.insert(0, {os.path.join(ROOT, 'scripts')!r})\n"
         "import _classic_loader; _classic_loader.load()\n"
-        "import classic_shading.addon.lighting.reference, classic_shading.addon.lighting.metrics\n"
-        "import classic_shading.addon.lighting.signature\n"
-        "print('ok')\n")
+        + "".join(f"import classic_shading.addon.lighting.{m}\n" for m in modules)
+        + "print('ok')\n")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert r.returncode == 0 and r.stdout.strip() == "ok", r.stderr
 
