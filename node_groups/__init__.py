@@ -23,6 +23,14 @@ TERMS = {
     "Classic Sharp Phong Specular": equation.sharp_phong_specular,
     "Classic Sharp Spot Factor": equation.sharp_spot_factor,
     "Classic Shading": equation.light_contribution,
+    "Classic Texture Modulate": equation.texture_modulate,
+    "Classic Texture Decal": equation.texture_decal,
+    "Classic Texture Blend": equation.texture_blend,
+    "Classic Texture Add": equation.texture_add,
+    "Classic Linear Fog": equation.fog_linear,
+    "Classic Exp Fog": equation.fog_exp,
+    "Classic Exp2 Fog": equation.fog_exp2,
+    "Classic Fog": equation.fog_blend,
 }
 
 

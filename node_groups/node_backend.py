@@ -225,6 +225,9 @@ class NodeBackend(FoldingBackend):
     def eye_axis(self):
         return self.sources.eye_axis(self)
 
+    def camera_position(self):
+        return self.sources.camera_position(self)
+
     # --- named terms as node groups ---------------------------------------------------------
     def group(self, name, fn, *args):
         if not self.full and all(is_const(a) for a in args):

@@ -35,6 +35,17 @@ SYMBOLS = {
     "n_shiny": (FLOAT, 1.0, "Shininess: the specular exponent"),
     "att": (FLOAT, 1.0, "Attenuation of the light at the point"),
     "spot": (FLOAT, 1.0, "Spot factor of the light at the point"),
+    "C_f": (COLOR, (1.0, 1.0, 1.0), "The fragment's primary (lit) colour"),
+    "C_t": (COLOR, (1.0, 1.0, 1.0), "The texture's colour at the fragment"),
+    "A_t": (FLOAT, 1.0, "The texture's alpha at the fragment"),
+    "C_c": (COLOR, (0.0, 0.0, 0.0), "GL_TEXTURE_ENV_COLOR"),
+    "C": (COLOR, (1.0, 1.0, 1.0), "The fragment's colour before fog"),
+    "f": (FLOAT, 1.0, "Fog factor: 1 no fog, 0 all fog"),
+    "C_fog": (COLOR, (0.0, 0.0, 0.0), "GL_FOG_COLOR"),
+    "c": (FLOAT, 0.0, "Fog coordinate: the fragment's eye distance"),
+    "fog_start": (FLOAT, 0.0, "GL_FOG_START"),
+    "fog_end": (FLOAT, 1.0, "GL_FOG_END"),
+    "density": (FLOAT, 1.0, "GL_FOG_DENSITY"),
 }
 
 OUTPUTS = {
@@ -61,6 +72,14 @@ OUTPUTS = {
                                             "0 if n.l <= 0; stable for shininess above 128")],
     "Classic Front Facing": [("f", FLOAT, "1 where n.l > 0, else 0")],
     "Classic Shading": [("color", COLOR, "One light's contribution, OpenGL's equation")],
+    "Classic Texture Modulate": [("C", COLOR, "GL_MODULATE: C_f C_t")],
+    "Classic Texture Decal": [("C", COLOR, "GL_DECAL: C_f (1 - A_t) + C_t A_t")],
+    "Classic Texture Blend": [("C", COLOR, "GL_BLEND: C_f (1 - C_t) + C_c C_t")],
+    "Classic Texture Add": [("C", COLOR, "GL_ADD: C_f + C_t")],
+    "Classic Linear Fog": [("f", FLOAT, "(end - c) / (end - start), clamped to [0, 1]")],
+    "Classic Exp Fog": [("f", FLOAT, "exp(-density c)")],
+    "Classic Exp2 Fog": [("f", FLOAT, "exp(-(density c)^2)")],
+    "Classic Fog": [("color", COLOR, "f C + (1 - f) C_fog")],
 }
 
 

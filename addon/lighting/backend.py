@@ -223,6 +223,10 @@ class NumpyBackend(FoldingBackend):
     def spot_cos_cutoff(self, light):
         return cos_cutoff(light.spot_cutoff)
 
+    def camera_position(self):
+        """The eye (the camera's location), relative to ``origin``."""
+        return tuple(float(x) - o for x, o in zip(self.state.camera.location, self.origin))
+
     def eye_axis(self):
         if self.state.camera is None:
             return (0.0, 0.0, 1.0)

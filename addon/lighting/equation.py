@@ -44,13 +44,25 @@ backend:
   equation is invariant under translation.
 - Constants are folded in float64 and kept inside +-``CONST_LIMIT`` (below) where a
   backend stores them, so that 1e30 * 1e30 never becomes an infinity.
+
+What a draw call sets besides the lights (version 2 of the format, OpenGL 2.1 sections
+2.14.3, 3.9.14-15 and 3.10), written here once too:
+
+- colour material: the vertex colour (``Surface.color``) replaces the material colour(s) its
+  mode names before lighting (``color_material_targets``);
+- per fragment (``finish``): the texture environment on the primary colour (``Fragment.texel``,
+  sampled by the backend), then the secondary (specular) colour added (the colour sum), then
+  fog with the fragment's eye distance (``Fragment.distance``, ``fog_coordinate``).
 """
 
 from __future__ import annotations
 
+import dataclasses
+import math
 from dataclasses import dataclass
 
-from .state import BLINN_PHONG, DIRECTIONAL, SEPARATE_SPECULAR_COLOR, Light, LightingState, Material
+from .state import (BLINN_PHONG, DIRECTIONAL, SEPARATE_SPECULAR_COLOR, Fog, Light, LightingState,
+                    Material)
 
 ATTENUATION_FLOOR = 1e-30
 # Colour products and folded constants stay inside +-CONST_LIMIT in every backend, and an
@@ -245,8 +257,43 @@ def plan_light(light: Light, material: Material, full: bool = False):
     return plan
 
 
-def plan_material(state: LightingState, material: Material, full: bool = False):
-    return [p for p in (plan_light(light, material, full) for light in state.lights) if p]
+def plan_material(state: LightingState, material: Material, full: bool = False, lights=None):
+    """The plans of the lights (``lights``, default all of the state's: the lights that reach
+    the object, under light linking) that give ``material`` something."""
+    planned = planned_material(material)
+    lights = state.lights if lights is None else lights
+    return [p for p in (plan_light(light, planned, full) for light in lights) if p]
+
+
+# --- colour material (glColorMaterial) -------------------------------------------------------
+
+COLOR_MATERIAL_TARGETS = {
+    "AMBIENT_AND_DIFFUSE": ("ambient", "diffuse"),
+    "AMBIENT": ("ambient",),
+    "DIFFUSE": ("diffuse",),
+    "SPECULAR": ("specular",),
+    "EMISSION": ("emission",),
+}
+
+
+def color_material_targets(material: Material) -> tuple:
+    """The material colours the vertex colour replaces (none without colour material)."""
+    cm = getattr(material, "color_material", None)
+    return () if cm is None else COLOR_MATERIAL_TARGETS[cm.mode]
+
+
+def planned_material(material: Material) -> Material:
+    """``material`` as the plan sees it: a colour the vertex colour replaces can be anything,
+    so it is taken as white, and no term it enters is pruned."""
+    targets = color_material_targets(material)
+    if not targets:
+        return material
+    return dataclasses.replace(material, **{t: (1.0, 1.0, 1.0, 1.0) for t in targets})
+
+
+def _factors(k, I):
+    """``factors`` for a constant k; a per-point k (a vertex colour) goes in as it is."""
+    return factors(k, I) if isinstance(k, tuple) else (k, I)
 
 
 # --- the whole equation --------------------------------------------------------------------
@@ -258,22 +305,35 @@ class Surface:
     ``n`` is the unit normal of the front face, ``backfacing`` 1 where the viewer sees the
     back (None when it never does), ``P`` the position, ``v`` the unit vector towards the eye
     (the local viewer's), or a function that makes it: it is called only if a term uses v.
+    ``color`` is the vertex colour (RGB) at the points, for a material with colour material.
     """
 
     P: object
     n: object
     v: object
     backfacing: object = None
+    color: object = None
 
 
-def shade(B, state: LightingState, material: Material, surface: Surface, full: bool = False):
+def shade(B, state: LightingState, material: Material, surface: Surface, full: bool = False,
+          lights=None):
     """The lit colour (RGB) of ``material`` at ``surface``: (primary, secondary).
 
     ``secondary`` is the specular sum under SEPARATE_SPECULAR_COLOR and None otherwise.
     ``full`` keeps every term, for teaching ("show every term"); the result is the same.
+    ``lights``: the lights that reach the object (light linking), default all.
+    Under colour material, ``surface.color`` replaces the colours its mode names.
     """
     lm = state.light_model
-    k_a, k_d, k_s = rgb(material.ambient), rgb(material.diffuse), rgb(material.specular)
+    targets = color_material_targets(material)
+    if targets and surface.color is None:
+        raise ValueError(f"material {material.name!r} has colour material: the surface needs "
+                         "its vertex colour")
+
+    def coefficient(name):
+        return surface.color if name in targets else rgb(getattr(material, name))
+
+    k_a, k_d, k_s = coefficient("ambient"), coefficient("diffuse"), coefficient("specular")
     separate = lm.color_control == SEPARATE_SPECULAR_COLOR
 
     n = surface.n
@@ -281,12 +341,12 @@ def shade(B, state: LightingState, material: Material, surface: Surface, full: b
         n = B.scale(n, B.mul_add(surface.backfacing, -2.0, 1.0))  # n (1 - 2 backfacing)
     view = _view(B, surface, lm.local_viewer)
 
-    scene_term = B.group("Classic Ambient", ambient_term, *factors(k_a, rgb(lm.ambient))) \
-        if full else cmul(k_a, rgb(lm.ambient))
-    primary = B.add(rgb(material.emission), scene_term)
+    scene_term = B.group("Classic Ambient", ambient_term, *_factors(k_a, rgb(lm.ambient))) \
+        if full else B.mul(k_a, rgb(lm.ambient))
+    primary = B.add(coefficient("emission"), scene_term)
     secondary = (0.0, 0.0, 0.0)
 
-    for plan in plan_material(state, material, full):
+    for plan in plan_material(state, material, full, lights):
         light = plan.light
         B.begin_light(plan)  # the node backend frames each light's nodes
         l, att, spot = _light_geometry(B, plan, surface.P)
@@ -294,14 +354,14 @@ def shade(B, state: LightingState, material: Material, surface: Surface, full: b
 
         terms = (0.0, 0.0, 0.0)
         if full:
-            terms = B.group("Classic Ambient", ambient_term, *factors(k_a, rgb(light.ambient)))
+            terms = B.group("Classic Ambient", ambient_term, *_factors(k_a, rgb(light.ambient)))
         elif not is_zero(plan.ambient):
-            terms = plan.ambient
+            terms = plan.ambient if isinstance(k_a, tuple) else B.mul(k_a, rgb(light.ambient))
         if plan.diffuse:
             terms = B.add(terms, B.group("Classic Diffuse", diffuse_term, n, l,
-                                         *factors(k_d, rgb(light.diffuse))))
+                                         *_factors(k_d, rgb(light.diffuse))))
         if plan.specular:
-            spec = _specular(B, material, n, l, view, *factors(k_s, rgb(light.specular)))
+            spec = _specular(B, material, n, l, view, *_factors(k_s, rgb(light.specular)))
             if separate:
                 secondary = B.add(secondary, B.scale(spec, weight))
             else:
@@ -354,7 +414,7 @@ def _specular(B, material: Material, n, l, view, k_s, I_s):
     """The specular term; ``view()`` gives v (the gate of shininess 0 needs none)."""
     if material.shininess == 0.0:
         # x ** 0 is 1 (OpenGL), evaluated without a power so that no backend sees pow(0, 0).
-        return B.scale(cmul(k_s, I_s), B.group("Classic Front Facing", front_facing_gate, n, l))
+        return B.scale(B.mul(k_s, I_s), B.group("Classic Front Facing", front_facing_gate, n, l))
     v = view()
     sharp = material.shininess > SHARP_EXPONENT
     if material.specular_model == BLINN_PHONG:
@@ -400,8 +460,11 @@ class ColorBounds:
 
 
 def color_bounds(state: LightingState, material: Material) -> ColorBounds:
-    """The bounds of ``material``'s colour under ``state`` (the pruned plans')."""
+    """The bounds of ``material``'s colour under ``state`` (the pruned plans'). Under colour
+    material nothing is proven: a vertex colour is any float."""
     lm = state.light_model
+    if color_material_targets(material):
+        return ColorBounds((math.inf,) * 3, (math.inf,) * 3, False, math.inf)
     separate = lm.color_control == SEPARATE_SPECULAR_COLOR
     k_a, k_d, k_s = rgb(material.ambient), rgb(material.diffuse), rgb(material.specular)
     base = [rgb(material.emission), cmul(k_a, rgb(lm.ambient))]
@@ -432,40 +495,201 @@ def _below(bound, top) -> bool:
     return all(b <= top * (1.0 - BOUND_ROOM) for b in bound)
 
 
-def finish(B, primary, secondary, clamp: bool, bounds: ColorBounds | None = None):
-    """The colour written out: OpenGL clamps each colour to [0, 1] before summing them.
-    Unclamped (HDR), it is kept inside +-CONST_LIMIT: float32 holds no more, and an
-    overflow must not reach the image as an infinity.
+# --- per fragment: texture environment, colour sum, fog --------------------------------------
+
+@dataclass
+class Fragment:
+    """What a backend knows per fragment besides the lit colour: ``texel`` the material's
+    texture sampled there, (C_t, A_t) (RGB, alpha; A_t 1.0 for an RGB texture), and
+    ``distance`` the fog coordinate c (``fog_coordinate``). None: not used (no texture, or
+    fog off or never reaching the scene)."""
+
+    texel: tuple | None = None
+    distance: object = None
+
+
+def texture_modulate(B, C_f, C_t):
+    """GL_MODULATE: C = C_f C_t."""
+    return B.mul(C_f, C_t)
+
+
+def texture_decal(B, C_f, C_t, A_t):
+    """GL_DECAL (RGBA): C = C_f (1 - A_t) + C_t A_t."""
+    return B.add(C_f, B.scale(B.sub(C_t, C_f), A_t))
+
+
+def texture_blend(B, C_f, C_t, C_c):
+    """GL_BLEND: C = C_f (1 - C_t) + C_c C_t, C_c the environment colour."""
+    return B.add(C_f, B.mul(B.sub(C_c, C_f), C_t))
+
+
+def texture_add(B, C_f, C_t):
+    """GL_ADD: C = C_f + C_t (clamped after, where the scene clamps)."""
+    return B.add(C_f, C_t)
+
+
+def texture_environment(B, texture, C_f, C_t, A_t):
+    """OpenGL 2.1's texture environment (table 3.22, RGB and RGBA formats) on the primary
+    colour C_f: REPLACE C_t; MODULATE C_f C_t; DECAL C_f (1 - A_t) + C_t A_t (RGB: C_t);
+    BLEND C_f (1 - C_t) + C_c C_t; ADD C_f + C_t. Only RGB is computed: the Emission
+    shader has no alpha, and A = A_f A_t or A_t never enters an RGB formula."""
+    mode = texture.env_mode
+    if mode == "REPLACE" or (mode == "DECAL" and texture.format == "RGB"):
+        return C_t
+    if mode == "MODULATE":
+        return B.group("Classic Texture Modulate", texture_modulate, C_f, C_t)
+    if mode == "DECAL":
+        return B.group("Classic Texture Decal", texture_decal, C_f, C_t, A_t)
+    if mode == "BLEND":
+        return B.group("Classic Texture Blend", texture_blend, C_f, C_t, env_color(texture))
+    if mode == "ADD":
+        return B.group("Classic Texture Add", texture_add, C_f, C_t)
+    raise ValueError(f"unknown texture environment {mode!r}")
+
+
+def env_color(texture) -> tuple:
+    """GL_TEXTURE_ENV_COLOR's RGB, clamped to [0, 1] as OpenGL 2.1 does when it is set."""
+    return tuple(min(max(x, 0.0), 1.0) for x in rgb(texture.env_color))
+
+
+def _after_texture(texture, top):
+    """An upper bound per channel of the textured colour, given ``top`` for C_f and texels
+    in [0, 1] (8-bit GL textures; the trees clamp a float image's texels)."""
+    if texture is None or texture.env_mode == "MODULATE":
+        return top
+    if texture.env_mode == "ADD":
+        return tuple(t + 1.0 for t in top)
+    if texture.env_mode == "BLEND":
+        return tuple(max(t, 1.0) for t in top)
+    return tuple(max(t, 1.0) for t in top)  # REPLACE, DECAL: C_t or between C_f and C_t
+
+
+def fog_coordinate(B, P, distance: str):
+    """OpenGL's fog coordinate c of the fragment at world position P: EYE_PLANE_ABSOLUTE
+    |z_e| = (eye - P).axis (a visible fragment lies in front of the camera, z_e < 0),
+    EYE_RADIAL |P - eye|."""
+    d = B.sub(B.camera_position(), P)
+    if distance == "EYE_RADIAL":
+        return B.length(d)
+    return B.dot(d, B.eye_axis())
+
+
+def fog_linear(B, c, fog_start, fog_end):
+    """GL_LINEAR fog: f = (end - c) / (end - start), clamped to [0, 1]."""
+    if all(is_const_number(x) for x in (fog_start, fog_end)):
+        inv = 1.0 / (fog_end - fog_start)
+        return B.clamp01(B.mul_add(c, -inv, fog_end * inv))
+    return B.clamp01(B.div(B.sub(fog_end, c), B.sub(fog_end, fog_start)))
+
+
+def fog_exp(B, c, density):
+    """GL_EXP fog: f = exp(-density c) (in [0, 1]: c, density >= 0)."""
+    return B.exp(B.mul(c, B.neg(density)))
+
+
+def fog_exp2(B, c, density):
+    """GL_EXP2 fog: f = exp(-(density c)^2)."""
+    t = B.mul(c, density)
+    return B.exp(B.neg(B.mul(t, t)))
+
+
+def fog_blend(B, C, f, C_fog):
+    """The fogged colour: f C + (1 - f) C_fog = C_fog + f (C - C_fog)."""
+    return B.add(C_fog, B.scale(B.sub(C, C_fog), f))
+
+
+def fog_factor(B, fog: Fog, c):
+    if fog.mode == "LINEAR":
+        return B.group("Classic Linear Fog", fog_linear, c, float(fog.start), float(fog.end))
+    if fog.mode == "EXP":
+        return B.group("Classic Exp Fog", fog_exp, c, float(fog.density))
+    if fog.mode == "EXP2":
+        return B.group("Classic Exp2 Fog", fog_exp2, c, float(fog.density))
+    raise ValueError(f"unknown fog mode {fog.mode!r}")
+
+
+def fog_needed(fog: Fog | None, max_distance: float | None = None) -> bool:
+    """Whether fog changes any fragment: not with density 0 (EXP, EXP2), nor LINEAR fog that
+    starts beyond ``max_distance`` (an upper bound of every fragment's c), where f = 1."""
+    if fog is None:
+        return False
+    if fog.mode in ("EXP", "EXP2"):
+        return fog.density > 0.0
+    if max_distance is not None and fog.end > fog.start and max_distance <= fog.start:
+        return False
+    return True
+
+
+def fog_color(fog: Fog) -> tuple:
+    """GL_FOG_COLOR's RGB, clamped to [0, 1] as OpenGL 2.1 does when it is specified (HDR
+    scenes too: ARB_color_buffer_float's unclamped fog colour is not modelled)."""
+    return tuple(min(max(x, 0.0), 1.0) for x in rgb(fog.color))
+
+
+def finish(B, primary, secondary, clamp: bool, bounds: ColorBounds | None = None,
+           texture=None, fragment: Fragment | None = None, fog: Fog | None = None,
+           clamped: bool = False):
+    """The colour written out, per fragment as OpenGL makes it: the primary colour clamped
+    to [0, 1], the texture environment (``texture`` with ``fragment.texel``), the secondary
+    colour (clamped) added and the sum clamped (the colour sum), then ``fog`` with
+    ``fragment.distance``. Unclamped (HDR) nothing is clamped and the result is kept inside
+    +-CONST_LIMIT: float32 holds no more, and an overflow must not reach the image as an
+    infinity. ``clamped``: primary and secondary are clamped already (Gouraud's
+    interpolated vertex colours).
 
     With ``bounds`` (``color_bounds``), a clamp or limit the bounds prove idle is left out:
     a matte material under lights that cannot sum above 1 needs no clamp."""
+    if texture is not None and (fragment is None or fragment.texel is None):
+        raise ValueError("a textured material needs the texel of each fragment")
+    fogged = fog is not None and fragment is not None and fragment.distance is not None
     proven = bounds is not None and bounds.nonnegative
     if clamp:
-        keep_primary = not (proven and _below(bounds.primary, 1.0))
-        if keep_primary:
+        p_top = tuple(min(b, 1.0) for b in bounds.primary) if proven else (1.0,) * 3
+        if not clamped and not (proven and _below(bounds.primary, 1.0)):
             primary = B.clamp01(primary)
-        if secondary is None:
-            return primary
-        keep_secondary = not (proven and _below(bounds.secondary, 1.0))
-        if keep_secondary:
-            secondary = B.clamp01(secondary)
-        color = B.add(primary, secondary)
-        top = tuple(min(p, 1.0) + min(s, 1.0) for p, s in
-                    zip(bounds.primary, bounds.secondary)) if proven else None
-        return color if proven and _below(top, 1.0) else B.clamp01(color)
+        if texture is not None:
+            primary = texture_environment(B, texture, primary, *fragment.texel)
+            p_top = _after_texture(texture, p_top)
+            if not _below(p_top, 1.0) and texture.env_mode == "ADD":
+                primary = B.clamp01(primary)
+            p_top = tuple(min(t, 1.0) for t in p_top)
+        color = primary
+        if secondary is not None:
+            if not clamped and not (proven and _below(bounds.secondary, 1.0)):
+                secondary = B.clamp01(secondary)
+            color = B.add(primary, secondary)
+            s_top = tuple(min(s, 1.0) for s in bounds.secondary) if proven else (1.0,) * 3
+            if not (proven and _below(tuple(p + s for p, s in zip(p_top, s_top)), 1.0)):
+                color = B.clamp01(color)
+        if fogged:  # a convex combination of colours in [0, 1]: no clamp needed after it
+            color = B.group("Classic Fog", fog_blend, color,
+                            fog_factor(B, fog, fragment.distance), fog_color(fog))
+        return color
+    if texture is not None:
+        primary = texture_environment(B, texture, primary, *fragment.texel)
     color = primary if secondary is None else B.add(primary, secondary)
-    if bounds is not None and bounds.magnitude <= CONST_LIMIT * (1.0 - BOUND_ROOM):
+    if fogged:
+        color = B.group("Classic Fog", fog_blend, color, fog_factor(B, fog, fragment.distance),
+                        fog_color(fog))
+    magnitude = None if bounds is None else bounds.magnitude
+    if magnitude is not None and texture is not None:
+        magnitude += 1.0  # texels and the environment colour are in [0, 1]
+    if magnitude is not None and fogged:
+        magnitude = max(magnitude, 1.0)
+    if magnitude is not None and magnitude <= CONST_LIMIT * (1.0 - BOUND_ROOM):
         return color
     return hdr_limit(B, color)
 
 
 def lit_color(B, state: LightingState, material: Material, surface: Surface,
-              full: bool = False):
+              full: bool = False, fragment: Fragment | None = None, lights=None):
     """``shade`` then ``finish``: the colour a backend writes out, with the clamps the scene
-    needs (``full`` keeps them all, for teaching)."""
-    primary, secondary = shade(B, state, material, surface, full=full)
+    needs (``full`` keeps them all, for teaching); the material's texture and the scene's
+    fog where ``fragment`` supplies their inputs."""
+    primary, secondary = shade(B, state, material, surface, full=full, lights=lights)
     return finish(B, primary, secondary, state.light_model.clamp,
-                  None if full else color_bounds(state, material))
+                  None if full else color_bounds(state, material),
+                  texture=material.texture, fragment=fragment, fog=state.fog)
 
 
 def hdr_limit(B, color):

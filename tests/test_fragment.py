@@ -1,0 +1,182 @@
+"""Colour material, the texture environment, the colour sum and fog (equation.py, numpy
+backend, float64) against the independent transcription of OpenGL 2.1 (tests/gl_spec.py),
+on random states, points, vertex colours, texels and fog settings."""
+
+import dataclasses
+import random
+import zlib
+
+import numpy as np
+import pytest
+
+import gl_spec
+from classic_shading.addon.lighting import equation
+from classic_shading.addon.lighting.backend import NumpyBackend
+from classic_shading.addon.lighting.state import (COLOR_MATERIAL_MODES, FOG_DISTANCES,
+                                                  FOG_MODES, TEXTURE_ENV_MODES, ColorMaterial,
+                                                  Fog, Texture)
+from test_equation import _spec_lights, random_state
+
+TOL = 1e-12  # float64 against float64: only rounding differs
+
+
+def _eye_space(camera, P):
+    M = np.asarray(camera.matrix_world, dtype=np.float64)
+    return (P - M[:3, 3]) @ M[:3, :3]  # rigid camera: R^T (P - C)
+
+
+def _ours(state, mat, P, n, vc, texel, fog_on):
+    B = NumpyBackend(state, np.float64)
+    eye = np.asarray(state.camera.location)
+    v = (eye - P) / np.linalg.norm(eye - P, axis=1, keepdims=True)
+    surface = equation.Surface(P=P, n=n, v=v, color=vc)
+    fragment = equation.Fragment(
+        texel=None if texel is None else (texel[:, :3], texel[:, 3]),
+        distance=equation.fog_coordinate(B, P, state.fog.distance) if fog_on else None)
+    c = equation.lit_color(B, state, mat, surface, fragment=fragment)
+    return np.broadcast_to(np.asarray(c, float), P.shape)
+
+
+def _spec(state, mat, P, n, vc, texel):
+    cam, lm = state.camera, state.light_model
+    spec_mat = dict(emission=mat.emission, ambient=mat.ambient, diffuse=mat.diffuse,
+                    specular=mat.specular, shininess=mat.shininess)
+    p_eye = _eye_space(cam, P)
+    out = []
+    for i in range(len(P)):
+        m = spec_mat
+        if mat.color_material is not None:
+            m = gl_spec.color_material(spec_mat, list(vc[i]) + [1.0], mat.color_material.mode)
+        pri, sec = gl_spec.gl_color(list(P[i]), list(n[i]), list(cam.location),
+                                    list(cam.axis_z), _spec_lights(state.lights), m,
+                                    dict(ambient=lm.ambient, local_viewer=lm.local_viewer),
+                                    phong=mat.specular_model == "PHONG")
+        tex = None if mat.texture is None else dict(
+            env_mode=mat.texture.env_mode, format=mat.texture.format,
+            env_color=mat.texture.env_color)
+        fog = None if state.fog is None else dataclasses.asdict(state.fog)
+        rgba = gl_spec.fragment(pri, sec, gl_spec.lit_alpha(m), lm.color_control,
+                                None if texel is None else list(texel[i]), tex, fog,
+                                list(p_eye[i]))
+        out.append(rgba[:3])
+    return np.array(out)
+
+
+def _case(rng, color_control, cm_mode=None, env_mode=None, fmt="RGBA", fog_mode=None,
+          fog_distance="EYE_PLANE_ABSOLUTE"):
+    state, mat = random_state(rng, rng.choice(["BLINN_PHONG", "PHONG"]),
+                              local_viewer=rng.random() < 0.5, color_control=color_control)
+    if cm_mode is not None:
+        mat.color_material = ColorMaterial("Col", cm_mode)
+    if env_mode is not None:
+        mat.texture = Texture("T", env_mode=env_mode, format=fmt,
+                              env_color=tuple(rng.uniform(-0.2, 1.2) for _ in range(4)))
+    if fog_mode is not None:
+        start = rng.uniform(0, 5)
+        state.fog = Fog(fog_mode, density=rng.uniform(0, 0.6), start=start,
+                        end=start + rng.choice([-1, 1]) * rng.uniform(0.5, 4),
+                        color=tuple(rng.uniform(-0.2, 1.2) for _ in range(4)),
+                        distance=fog_distance)
+    state.validate()
+    P = np.array([[rng.uniform(-1, 1) for _ in range(3)] for _ in range(12)])
+    n = np.array([[rng.uniform(-1, 1) for _ in range(3)] for _ in range(12)])
+    n /= np.linalg.norm(n, axis=1, keepdims=True)
+    vc = np.array([[rng.uniform(0, 1) for _ in range(3)] for _ in range(12)])
+    texel = np.array([[rng.uniform(0, 1) for _ in range(4)] for _ in range(12)])
+    return state, mat, P, n, vc, (texel if env_mode is not None else None)
+
+
+CONTROLS = ["SINGLE_COLOR", "SEPARATE_SPECULAR_COLOR"]
+
+
+@pytest.mark.parametrize("mode", COLOR_MATERIAL_MODES)
+@pytest.mark.parametrize("color_control", CONTROLS)
+def test_color_material_against_gl_spec(mode, color_control):
+    rng = random.Random(zlib.crc32(repr((mode, color_control)).encode()))
+    worst = 0.0
+    for _ in range(20):
+        state, mat, P, n, vc, _t = _case(rng, color_control, cm_mode=mode)
+        got = _ours(state, mat, P, n, vc, None, False)
+        worst = max(worst, np.abs(got - _spec(state, mat, P, n, vc, None)).max())
+    assert worst < TOL, worst
+
+
+@pytest.mark.parametrize("env_mode", TEXTURE_ENV_MODES)
+@pytest.mark.parametrize("fmt", ["RGB", "RGBA"])
+@pytest.mark.parametrize("color_control", CONTROLS)
+def test_texture_environment_and_color_sum_against_gl_spec(env_mode, fmt, color_control):
+    rng = random.Random(zlib.crc32(repr((env_mode, fmt, color_control)).encode()))
+    worst = 0.0
+    for _ in range(20):
+        state, mat, P, n, vc, texel = _case(rng, color_control, env_mode=env_mode, fmt=fmt)
+        if fmt == "RGB":
+            texel[:, 3] = 1.0  # an RGB texture's alpha is 1 (what the sampler gives)
+        got = _ours(state, mat, P, n, vc, texel, False)
+        worst = max(worst, np.abs(got - _spec(state, mat, P, n, vc, texel)).max())
+    assert worst < TOL, worst
+
+
+@pytest.mark.parametrize("fog_mode", FOG_MODES)
+@pytest.mark.parametrize("distance", FOG_DISTANCES)
+def test_fog_after_texture_and_color_sum_against_gl_spec(fog_mode, distance):
+    rng = random.Random(zlib.crc32(repr((fog_mode, distance)).encode()))
+    worst = 0.0
+    for _ in range(20):
+        state, mat, P, n, vc, texel = _case(
+            rng, rng.choice(CONTROLS), cm_mode=rng.choice([None, "DIFFUSE"]),
+            env_mode=rng.choice([None, "MODULATE", "ADD"]), fog_mode=fog_mode,
+            fog_distance=distance)
+        got = _ours(state, mat, P, n, vc, texel, True)
+        worst = max(worst, np.abs(got - _spec(state, mat, P, n, vc, texel)).max())
+    assert worst < TOL, worst
+
+
+def test_fog_moves_the_colour_towards_the_fog_colour():
+    # hand-worked: EXP fog, density ln 2 / 5, a fragment 5 units in front: f = 1/2
+    rng = random.Random(1)
+    state, mat, P, n, vc, _ = _case(rng, "SINGLE_COLOR")
+    state.fog = Fog("EXP", density=np.log(2.0) / 5.0, color=(1.0, 0.0, 0.5, 1.0))
+    B = NumpyBackend(state, np.float64)
+    P = np.array([[0.0, 0.0, 0.0]])  # the camera is at (0, -5, 0), looking down +Y
+    c = equation.fog_coordinate(B, P, "EYE_PLANE_ABSOLUTE")
+    assert np.allclose(c, 5.0, atol=TOL)
+    fogged = equation.finish(B, (0.2, 0.4, 0.6), None, True, fog=state.fog,
+                             fragment=equation.Fragment(distance=c))
+    assert np.allclose(fogged, [0.6, 0.2, 0.55], atol=TOL)
+
+
+def test_fog_pruning_rules():
+    assert not equation.fog_needed(None)
+    assert not equation.fog_needed(Fog("EXP", density=0.0))
+    assert not equation.fog_needed(Fog("EXP2", density=0.0))
+    assert equation.fog_needed(Fog("EXP", density=1e-6))
+    linear = Fog("LINEAR", start=10.0, end=20.0)
+    assert not equation.fog_needed(linear, max_distance=9.5)  # f = 1 everywhere
+    assert equation.fog_needed(linear, max_distance=10.5)
+    assert equation.fog_needed(linear)  # no bound known: kept
+    assert equation.fog_needed(Fog("LINEAR", start=20.0, end=10.0), max_distance=5.0)
+
+
+def test_a_textured_material_needs_its_texel():
+    rng = random.Random(2)
+    state, mat, P, n, vc, _ = _case(rng, "SINGLE_COLOR", env_mode="MODULATE")
+    B = NumpyBackend(state, np.float64)
+    with pytest.raises(ValueError, match="texel"):
+        equation.lit_color(B, state, mat, equation.Surface(P=P, n=n, v=n))
+
+
+def test_color_material_needs_the_vertex_colour():
+    rng = random.Random(2)
+    state, mat, P, n, vc, _ = _case(rng, "SINGLE_COLOR", cm_mode="DIFFUSE")
+    B = NumpyBackend(state, np.float64)
+    with pytest.raises(ValueError, match="vertex colour"):
+        equation.shade(B, state, mat, equation.Surface(P=P, n=n, v=n))
+
+
+def test_color_material_keeps_terms_a_zero_material_colour_would_prune():
+    # the material's diffuse is black, but the vertex colour replaces it: the diffuse term stays
+    rng = random.Random(4)
+    state, mat, P, n, vc, _ = _case(rng, "SINGLE_COLOR", cm_mode="DIFFUSE")
+    mat.diffuse = (0.0, 0.0, 0.0, 1.0)
+    got = _ours(state, mat, P, n, vc, None, False)
+    assert np.abs(got - _spec(state, mat, P, n, vc, None)).max() < TOL
