@@ -10,6 +10,13 @@ material's mode, in float64:
   as a teaching option, affine in screen space (the "swimming colours" artifact);
 - FLAT: each polygon lit once, at its face point with its face normal (its centre and facet
   normal, or OpenGL's provoking vertex).
+
+Then per fragment, in every mode (``equation.finish``): the material's texture sampled at the
+perspective-correct UV (``texturing.sample``: nearest or linear, repeat or clamp to edge),
+the texture environment, the colour sum, and the scene's fog with the hit's eye distance.
+Colour material takes the vertex colours interpolated per pixel (PIXEL), per corner
+(GOURAUD) or the face's colour by the flat rule (FLAT); each object is lit only by the lights
+that reach it (``LightingState.lights_reaching``, from light linking).
 """
 
 from __future__ import annotations
@@ -19,9 +26,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .backend import NumpyBackend
-from .equation import Surface, finish, shade
+from .equation import Fragment, Surface, finish, fog_coordinate, fog_needed, shade
 from .state import Camera, LightingState
-from .vertex_lighting import combine, light_points
+from .texturing import texel_of
+from .vertex_lighting import light_points
 
 
 @dataclass
@@ -41,6 +49,9 @@ class MeshData:
     material_names: list = field(default_factory=list)
     face_points: np.ndarray | None = None
     face_normals: np.ndarray | None = None
+    uvs: np.ndarray | None = None  # (T, 3, 2): each triangle's corners' UVs (its texture's map)
+    colors: np.ndarray | None = None  # (T, 3, 3): the corners' colour-material colours (RGB)
+    face_colors: np.ndarray | None = None  # (T, 3): the polygon's colour by the flat rule
 
 
 @dataclass
@@ -251,42 +262,80 @@ def render(state: LightingState, meshes: list, full: bool = False,
     by_name = {m.name: m for m in state.materials}
     mats = mat_of_tri[t_hit]
     clamp = state.light_model.clamp
+    owner = np.concatenate([[i] * len(m.material_names) for i, m in enumerate(meshes)]
+                           ).astype(np.int64) if names else np.zeros(0, np.int64)
+    per_tri = {key: _concat(meshes, key) for key in ("uvs", "colors", "face_colors")}
+    fog = state.fog if fog_needed(state.fog) else None
     for index in np.unique(mats):
         if index < 0 or names[index] not in by_name:
             continue
         material = by_name[names[index]]
+        lights = state.lights_reaching(meshes[owner[index]].name)
         how = mode or material.mode
         sel = mats == index
+        ts, b = t_hit[sel], b_hit[sel]
+        fragment = Fragment(
+            texel=None if material.texture is None else
+            texel_of(material.texture, _interp(per_tri["uvs"], ts, b, "uvs", material)),
+            distance=None if fog is None else fog_coordinate(B, P[sel], fog.distance))
+        colored = material.color_material is not None
         if how == "PIXEL":
-            surface = Surface(P=P[sel], n=n[sel], v=v[sel], backfacing=backfacing[sel])
-            primary, secondary = shade(B, state, material, surface, full=full)
-            c = finish(B, primary, secondary, clamp)
-            out[sel] = np.broadcast_to(np.asarray(c, dtype=np.float64), (sel.sum(), 3))
-        elif how == "GOURAUD":
-            tris = np.unique(t_hit[sel])
-            lit = light_points(state, material, corners[tris].reshape(-1, 3),
-                               normals[tris].reshape(-1, 3), dtype=np.float64)
-            where = np.searchsorted(tris, t_hit[sel])
-            b = b_interp[sel]
+            vc = _interp(per_tri["colors"], ts, b, "colors", material) if colored else None
+            surface = Surface(P=P[sel], n=n[sel], v=v[sel], backfacing=backfacing[sel],
+                              color=vc)
+            primary, secondary = shade(B, state, material, surface, full=full, lights=lights)
+            c = finish(B, primary, secondary, clamp, texture=material.texture,
+                       fragment=fragment, fog=fog)
+        elif how in ("GOURAUD", "FLAT"):
+            tris = np.unique(ts)
+            where = np.searchsorted(tris, ts)
+            if how == "GOURAUD":
+                points, point_normals = corners[tris].reshape(-1, 3), normals[tris].reshape(-1, 3)
+                vc = _need(per_tri["colors"], "colors", material)[tris].reshape(-1, 3) \
+                    if colored else None
+                bi = b_interp[sel]
 
-            def interp(a, where=where, b=b):
-                return None if a is None else \
-                    np.einsum("pk,pki->pi", b, a.reshape(-1, 3, 3)[where])
+                def pick(a, where=where, bi=bi):
+                    return None if a is None else \
+                        np.einsum("pk,pki->pi", bi, a.reshape(-1, 3, 3)[where])
+            else:
+                if face_points is None:
+                    raise ValueError("flat shading needs the meshes' face points")
+                points, point_normals = face_points[tris], face_normals[tris]
+                vc = _need(per_tri["face_colors"], "face_colors", material)[tris] \
+                    if colored else None
 
-            lit_px = type(lit)(interp(lit.front), interp(lit.back), interp(lit.specular),
-                               interp(lit.back_specular))
-            out[sel] = combine(lit_px, backfacing[sel], clamp)
-        elif how == "FLAT":
-            if face_points is None:
-                raise ValueError("flat shading needs the meshes' face points")
-            tris = np.unique(t_hit[sel])
-            lit = light_points(state, material, face_points[tris], face_normals[tris],
-                               dtype=np.float64)
-            where = np.searchsorted(tris, t_hit[sel])
-            pick = type(lit)(*(None if a is None else a[where] for a in
-                               (lit.front, lit.back, lit.specular, lit.back_specular)))
-            out[sel] = combine(pick, backfacing[sel], clamp)
+                def pick(a, where=where):
+                    return None if a is None else a[where]
+            lit = light_points(state, material, points, point_normals, dtype=np.float64,
+                               color=vc, lights=lights)
+            front, spec = pick(lit.front), pick(lit.specular)
+            if lit.back is not None:
+                bf = backfacing[sel].astype(bool)[:, None]
+                front = np.where(bf, pick(lit.back), front)
+                if spec is not None:
+                    spec = np.where(bf, pick(lit.back_specular), spec)
+            c = finish(B, front, spec, clamp, texture=material.texture, fragment=fragment,
+                       fog=fog, clamped=True)
         else:
             raise ValueError(f"unknown shading mode {how!r}")
+        out[sel] = np.broadcast_to(np.asarray(c, dtype=np.float64), (sel.sum(), 3))
     color[hit] = out
     return RenderResult(color, hit, tri, bary, position)
+
+
+def _concat(meshes, key):
+    """The meshes' per-triangle ``key`` arrays, concatenated; None if any mesh lacks it."""
+    arrays = [getattr(m, key) for m in meshes]
+    return None if any(a is None for a in arrays) else np.concatenate(arrays)
+
+
+def _need(array, key, material):
+    if array is None:
+        raise ValueError(f"material {material.name!r} needs the meshes' {key}")
+    return array
+
+
+def _interp(array, ts, b, key, material):
+    """Per-corner values of triangles ``ts`` interpolated at barycentrics ``b``."""
+    return np.einsum("pk,pki->pi", b, _need(array, key, material)[ts])

@@ -13,7 +13,7 @@ import numpy as np
 
 from . import nonfinite
 from .block_backend import Recorder
-from .equation import CONST_LIMIT, Surface, shade
+from .equation import CONST_LIMIT, Surface, color_material_targets, shade
 from .nonfinite import NonFinite
 
 BLOCK = 32768
@@ -41,12 +41,13 @@ def view_vectors(state, P):
         return np.where(n > 0, v / np.where(n > 0, n, 1.0), 0.0)
 
 
-def evaluate(B, state, material, P, n, v, clamp):
+def evaluate(B, state, material, P, n, v, clamp, color=None, lights=None):
     """The equation evaluated straight through on (N, 3) arrays by backend ``B`` (no blocks,
     no recording): the float64 reference of the stability suite and the benchmark's
     straightforward numpy version. (primary, secondary or None), clamped or kept inside
     float32 as ``light_points`` stores them."""
-    primary, secondary = shade(B, state, material, Surface(P=P, n=n, v=v))
+    primary, secondary = shade(B, state, material, Surface(P=P, n=n, v=v, color=color),
+                               lights=lights)
     out = []
     for c in (primary, secondary):
         if c is not None:
@@ -87,8 +88,12 @@ def origin_of(state, P):
 
 
 def light_points(state, material, P, n, dtype=np.float32, block=BLOCK,
-                 threads=None, matrix=None, front=None, label=None) -> PointColors:
+                 threads=None, matrix=None, front=None, label=None, color=None,
+                 lights=None) -> PointColors:
     """Light points ``P`` (N, 3) with unit normals ``n`` (world space) by ``material``.
+
+    ``color`` (N, 3): the points' vertex colours, for a material with colour material;
+    ``lights``: the lights that reach the object (light linking), default all.
 
     The points go in blocks of ``block``, laid out by component, over ``threads`` threads
     (numpy lets go of the GIL in its loops; default: the machine's cores, at most 4; one for
@@ -123,8 +128,11 @@ def light_points(state, material, P, n, dtype=np.float32, block=BLOCK,
     # the equation, recorded once; every block replays it (block_backend.py)
     rec = Recorder(state, dtype, origin=origin)
     inputs = [rec.input(), rec.input()] + ([rec.input()] if lm.local_viewer else [])
-    surface = Surface(P=inputs[0], n=inputs[1], v=inputs[2] if lm.local_viewer else None)
-    program = rec.program(*shade(rec, state, material, surface))
+    colored = color is not None and bool(color_material_targets(material))
+    vc = rec.input() if colored else None
+    surface = Surface(P=inputs[0], n=inputs[1], v=inputs[2] if lm.local_viewer else None,
+                      color=vc)
+    program = rec.program(*shade(rec, state, material, surface, lights=lights))
 
     found = []  # one NonFinite per stored block (list.append is atomic across threads)
 
@@ -148,6 +156,8 @@ def light_points(state, material, P, n, dtype=np.float32, block=BLOCK,
             rel += origin[:, None]  # world positions, for the view vectors
             v = [np.ascontiguousarray(view_vectors(state, rel.T).T, dtype=dtype)]
         del rel  # float64: 24 B per point, not kept while the block is lit
+        if colored:
+            v.append(np.ascontiguousarray(np.asarray(color[sl]).T, dtype=dtype))
         sides = [(nn, front, spec)]
         if lm.two_side:
             sides.append((-nn, back, back_spec))
