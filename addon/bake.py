@@ -25,6 +25,7 @@ GOURAUD_BACK = "classic_shading_gouraud_back"
 GOURAUD_BACK_SPECULAR = "classic_shading_gouraud_back_specular"
 FACE_POINT = "classic_shading_face_point"
 FACE_NORMAL = "classic_shading_face_normal"
+FACE_COLOR = "classic_shading_face_color"  # flat colour material: the face's colour
 NORMAL = "classic_shading_normal"
 OWN = "classic_shading_attributes"  # mesh ID property: names of the attributes we made
 KEY = "classic_shading_bake_key"
@@ -166,7 +167,8 @@ class VertexBake:
         rgba = np.ones((V, 4), np.float32)  # the colours land straight in the attribute's array
         lit = light_points(state, state.material(self.material.name), self.positions,
                            self.normals, dtype=np.float32, matrix=M, front=rgba[:, :3],
-                           label=f"{self.obj.name} / {self.material.name}")
+                           label=f"{self.obj.name} / {self.material.name}",
+                           lights=state.lights_reaching(self.obj.name))
         self.positions = self.normals = None
         bake = Bake(self.obj)  # light_points stores no NaN or infinity (and warns of any)
         bake.add(GOURAUD, "FLOAT_COLOR", "POINT", rgba)
@@ -205,6 +207,7 @@ def prepare(obj, gathered, depsgraph):
     mesh = evaluated.data
     if classic and len({m.name for m in classic}) == 1 and \
             classic[0].classic_shading.mode == "GOURAUD" and \
+            not classic[0].classic_shading.color_material.use and \
             classic[0].classic_shading.vertex_normals == "BLENDER" and \
             getattr(mesh, "normals_domain", None) == "POINT":
         base = obj.data
@@ -260,13 +263,20 @@ def plan(obj, gathered, depsgraph, arrays=None):
     if flat_slots:
         F = len(arrays.poly.loop_start)
         points, normals = np.zeros((F, 3)), np.zeros((F, 3))
+        colors = None
         for i in flat_slots:
             cs = mats[i].classic_shading
             p, n = mg.flat_points(arrays, cs.flat_rule, corner_normals(cs.vertex_normals))
             sel = poly_slot == i
             points[sel], normals[sel] = p[sel], n[sel]
+            if cs.color_material.use:
+                colors = np.zeros((F, 3)) if colors is None else colors
+                corner = corner_colors(obj, cs.color_material.attribute, arrays)
+                colors[sel] = mg.face_values(arrays, cs.flat_rule, corner)[sel]
         bake.add(FACE_POINT, "FLOAT_VECTOR", "FACE", points)
         bake.add(FACE_NORMAL, "FLOAT_VECTOR", "FACE", normals)
+        if colors is not None:
+            bake.add(FACE_COLOR, "FLOAT_COLOR", "FACE", _rgba(colors))
     pixel_slots = [i for i, m in enumerate(mats) if m is not None and m.name in classic
                    and m.classic_shading.mode == "PIXEL"
                    and m.classic_shading.vertex_normals != "BLENDER"]
@@ -285,7 +295,8 @@ def _plan_gouraud(bake, arrays, state, mats, slots, corner_slot, corner_normals,
     C, V = len(arrays.poly.corner_vert), len(arrays.poly.positions)
     single = len(slots) == 1 and (len(mats) == 1 or np.all(corner_slot == slots[0]))
     method = mats[slots[0]].classic_shading.vertex_normals
-    per_vertex = single and (method != "BLENDER" or _normals_agree(arrays))
+    per_vertex = single and (method != "BLENDER" or _normals_agree(arrays)) and \
+        not _corner_colour_material(bake.obj, mats[slots[0]])
     sep = state.light_model.color_control == "SEPARATE_SPECULAR_COLOR"
     two = state.light_model.two_side
     names = [GOURAUD] + ([GOURAUD_SPECULAR] if sep else []) + ([GOURAUD_BACK] if two else []) \
@@ -293,19 +304,28 @@ def _plan_gouraud(bake, arrays, state, mats, slots, corner_slot, corner_normals,
     size = V if per_vertex else C
     out = {name: np.zeros((size, 3), np.float32) for name in names}
     world = mg.transform_points(M, arrays.poly.positions)
+    lights = state.lights_reaching(bake.obj.name)
     for i in slots:
         material = state.material(mats[i].name)
         cn = corner_normals(mats[i].classic_shading.vertex_normals)
+        cm = material.color_material
+        corner = None if cm is None else corner_colors(bake.obj, cm.attribute, arrays)
         if per_vertex:
             normals = np.zeros((V, 3))
             normals[arrays.poly.corner_vert] = cn
             P, n, sel = world, mg.transform_normals(M, normals), slice(None)
+            if corner is not None:  # a point attribute: every corner of a vertex agrees
+                vc = np.zeros((V, 3))
+                vc[arrays.poly.corner_vert] = corner
+                corner = vc
         else:
             sel = corner_slot == i
             P = world[arrays.poly.corner_vert[sel]]
             n = mg.transform_normals(M, cn[sel])
+            corner = None if corner is None else corner[sel]
         lit = light_points(state, material, P, n, dtype=np.float32,
-                           label=f"{bake.obj.name} / {material.name}")
+                           label=f"{bake.obj.name} / {material.name}", color=corner,
+                           lights=lights)
         out[GOURAUD][sel] = lit.front
         if sep:
             out[GOURAUD_SPECULAR][sel] = lit.specular
@@ -316,6 +336,24 @@ def _plan_gouraud(bake, arrays, state, mats, slots, corner_slot, corner_normals,
     domain = "POINT" if per_vertex else "CORNER"
     for name in names:
         bake.add(name, "FLOAT_COLOR", domain, _rgba(out[name]))
+
+
+def _corner_colour_material(obj, mat) -> bool:
+    cm = mat.classic_shading.color_material
+    attr = obj.data.attributes.get(cm.attribute) if cm.use else None
+    return attr is not None and attr.domain == "CORNER"
+
+
+def corner_colors(obj, name, arrays):
+    """The colour attribute ``name`` of ``obj``'s mesh per face corner (C, 3), linear RGB
+    (a byte colour decoded from sRGB, as the renderers and Geometry Nodes read it)."""
+    attr = obj.data.attributes[name]
+    values = np.empty(len(attr.data) * 4, np.float32)
+    attr.data.foreach_get("color", values)
+    values = values.reshape(-1, 4)[:, :3].astype(np.float64)
+    if attr.domain == "POINT":
+        return values[arrays.poly.corner_vert]
+    return values
 
 
 def _normals_agree(arrays) -> bool:

@@ -11,7 +11,8 @@ from __future__ import annotations
 
 from ..node_groups.node_backend import PREFIX, NodeBackend, NodeValue, socket_by_name
 from . import bake
-from .lighting.equation import Surface, lit_color
+from . import fragment_nodes
+from .lighting.equation import Surface, finish, lit_color
 
 SIGNATURE_KEY = "classic_shading_signature"
 
@@ -227,9 +228,10 @@ def _flat_surface(B, sources, two_side, local_viewer):
     return Surface(P=P, n=n, v=v, backfacing=_backfacing(B) if two_side else None)
 
 
-def _gouraud_color(B, state):
+def _gouraud_color(B, state, material=None, fragment=None):
     """Gouraud: the baked colours, interpolated by the renderer; back colours on back faces
-    under two-sided lighting; the separate specular colour added after clamping."""
+    under two-sided lighting; then per fragment the texture, the separate specular colour
+    (the colour sum) and fog (``equation.finish``)."""
     lm = state.light_model
     separate = lm.color_control == "SEPARATE_SPECULAR_COLOR"
     front = _attribute(B, bake.GOURAUD, "Color", "Gouraud colour")
@@ -241,10 +243,31 @@ def _gouraud_color(B, state):
         if separate:
             bspec = _attribute(B, bake.GOURAUD_BACK_SPECULAR, "Color", "Gouraud back specular")
             spec = B.add(spec, B.scale(B.sub(bspec, spec), bf))
+    if material is not None and (material.texture is not None or fragment.distance is not None):
+        return finish(B, front, spec, lm.clamp, texture=material.texture, fragment=fragment,
+                      fog=state.fog, clamped=True)
     if spec is None:
         return front
     color = B.add(front, spec)
     return B.clamp01(color) if lm.clamp else color
+
+
+def _color_material(B, material, surface):
+    """glColorMaterial: the colour attribute interpolated per pixel, or flat's face colour."""
+    if material.color_material is None:
+        return
+    if material.mode == "FLAT":
+        surface.color = fragment_nodes.face_color(B)
+    else:
+        surface.color = fragment_nodes.vertex_color(B, material.color_material.attribute)
+
+
+def _users(mat):
+    """Names of the objects drawn with ``mat`` (light linking may light them differently)."""
+    import bpy
+
+    return sorted(o.name for o in bpy.data.objects
+                  if any(s.material == mat for s in getattr(o, "material_slots", ())))
 
 
 def build_material_tree(mat, gathered, version, full=False):
@@ -258,8 +281,9 @@ def build_material_tree(mat, gathered, version, full=False):
     sources = DrivenSources(gathered)
     B = NodeBackend(tree, sources=sources, full=full, version=version)
     two_side = state.light_model.two_side
+    fragment = fragment_nodes.fragment(B, state, material, mat)
     if material.mode == "GOURAUD":
-        color = _gouraud_color(B, state)
+        color = _gouraud_color(B, state, material, fragment)
         note = B.node("NodeFrame", label=GOURAUD_LABEL)
         note.label_size = 12
         note.text = _note_text()
@@ -272,7 +296,11 @@ def build_material_tree(mat, gathered, version, full=False):
             surface = _attribute_normal_surface(B, two_side)
         else:
             surface = _geometry_surface(B, two_side)
-        color = lit_color(B, state, material, surface, full=full)
+        _color_material(B, material, surface)
+        lights, switches = fragment_nodes.light_switches(
+            B, state, mat.name, _users(mat) if state.objects else [])
+        color = lit_color(B, state, material, surface, full=full, fragment=fragment,
+                          lights=lights, switches=switches)
 
     emission = B.node("ShaderNodeEmission", label="Classic Emission")
     B._wire(emission, [(socket_by_name(emission.inputs, "Color"), color)])

@@ -27,6 +27,7 @@ from ..node_groups.node_backend import PREFIX, NodeValue, socket_by_name
 from . import bake as bake_mod
 from .lighting.equation import (BOUND_ROOM, CONST_LIMIT, Surface, _below, color_bounds,
                                 hdr_limit, shade)
+from .fragment_nodes import FACE_COLOR
 from .lighting.state import SEPARATE_SPECULAR_COLOR
 from .material_builder import DrivenSources
 
@@ -241,12 +242,26 @@ def _stored(B, color, bound, bounds, clamp):
         hdr_limit(B, color)
 
 
-def gouraud_fields(B, sources, state, material):
-    """{attribute name: field} of one Gouraud material, as ``light_points`` computes them."""
+def named_color(B, name):
+    """The mesh's colour attribute ``name`` as a field (linear RGB, on whatever domain it is
+    used: a corner attribute on points is the mean of the vertex's corners)."""
+    node = B.node("GeometryNodeInputNamedAttribute", label=f"colour {name}",
+                  data_type="FLOAT_COLOR")
+    socket_by_name(node.inputs, "Name").default_value = name
+    B.depth[node.name] = 0
+    return NodeValue(socket_by_name(node.outputs, "Attribute"), "V")
+
+
+def gouraud_fields(B, sources, state, material, lights=None):
+    """{attribute name: field} of one Gouraud material, as ``light_points`` computes them:
+    lit by ``lights`` (those that reach the object), the colour attribute per vertex under
+    colour material."""
     lm = state.light_model
     separate = lm.color_control == SEPARATE_SPECULAR_COLOR
     bounds = color_bounds(state, material)
     P, n = sources.surface(B, material.vertex_normals)
+    color = None if material.color_material is None else \
+        named_color(B, material.color_material.attribute)
 
     def v():
         return B.normalize(B.neg(P))  # towards the camera, the origin of P
@@ -255,7 +270,8 @@ def gouraud_fields(B, sources, state, material):
     sides = [("", n)] + ([("back", B.neg(n))] if lm.two_side else [])
     for side, normal in sides:
         primary, secondary = shade(B, state, material,
-                                   Surface(P=P, n=normal, v=v if lm.local_viewer else None))
+                                   Surface(P=P, n=normal, v=v if lm.local_viewer else None,
+                                           color=color), lights=lights)
         front_name = bake_mod.GOURAUD_BACK if side else bake_mod.GOURAUD
         out[front_name] = _stored(B, primary, bounds.primary, bounds, lm.clamp)
         if separate:
@@ -274,15 +290,20 @@ def _corner_value(B, geometry, field, index, label):
     return NodeValue(socket_by_name(node.outputs, "Value"), "V")
 
 
-def flat_fields(B, geometry, rule, method):
+def flat_fields(B, geometry, rule, method, color_attribute=None):
     """{attribute name: field} of flat polygons (object space), evaluated on faces: the
     centre (mean of the vertices) and facet normal, or the last corner's position and normal
-    (OpenGL's provoking vertex)."""
+    (OpenGL's provoking vertex); under colour material the face's colour by the same rule
+    (the mean of its vertices' colours, or the last corner's)."""
     pos = B.node("GeometryNodeInputPosition", label="Position")
     B.depth[pos.name] = 0
     P = NodeValue(socket_by_name(pos.outputs, "Position"), "V")
+    color = None if color_attribute is None else named_color(B, color_attribute)
     if str(rule).upper() == "CENTER":
-        return {bake_mod.FACE_POINT: P, bake_mod.FACE_NORMAL: normal_field(B, "FACE")}
+        out = {bake_mod.FACE_POINT: P, bake_mod.FACE_NORMAL: normal_field(B, "FACE")}
+        if color is not None:
+            out[FACE_COLOR] = color  # stored on faces: the mean of the face's values
+        return out
     N = B.sources.object_normal(B, method)
     corners = B.node("GeometryNodeCornersOfFace", label="first corner")
     socket_by_name(corners.inputs, "Sort Index").default_value = 0
@@ -291,8 +312,11 @@ def flat_fields(B, geometry, rule, method):
                     NodeValue(socket_by_name(corners.outputs, "Corner Index"), "S"))])
     socket_by_name(last.inputs, "Offset").default_value = -1  # cyclic: the last corner
     index = NodeValue(socket_by_name(last.outputs, "Corner Index"), "S")
-    return {bake_mod.FACE_POINT: _corner_value(B, geometry, P, index, "provoking position"),
-            bake_mod.FACE_NORMAL: _corner_value(B, geometry, N, index, "provoking normal")}
+    out = {bake_mod.FACE_POINT: _corner_value(B, geometry, P, index, "provoking position"),
+           bake_mod.FACE_NORMAL: _corner_value(B, geometry, N, index, "provoking normal")}
+    if color is not None:
+        out[FACE_COLOR] = _corner_value(B, geometry, color, index, "provoking colour")
+    return out
 
 
 def _select(B, parts):
@@ -346,16 +370,21 @@ def build_tree(tree, obj, gathered, slots, gouraud_domain, normals_domain, versi
     whole = len(distinct) == 1 and all(m is not None and m.name in distinct for m in slots)
 
     fields = {}  # name -> [(material or None, field)]
+    lights = state.lights_reaching(obj.name)  # light linking: OpenGL's glEnable per draw
     for mat in gouraud:
-        for name, field in gouraud_fields(B, sources, state, state.material(mat.name)).items():
+        for name, field in gouraud_fields(B, sources, state, state.material(mat.name),
+                                          lights).items():
             fields.setdefault(name, []).append((None if whole else mat, field))
     stores = [(name, "FLOAT_COLOR", gouraud_domain, parts) for name, parts in fields.items()]
     flat_parts = {}
     for mat in flat:
+        cm = state.material(mat.name).color_material
         for name, field in flat_fields(B, geometry, mat.classic_shading.flat_rule,
-                                       mat.classic_shading.vertex_normals).items():
+                                       mat.classic_shading.vertex_normals,
+                                       None if cm is None else cm.attribute).items():
             flat_parts.setdefault(name, []).append((None if whole else mat, field))
-    stores += [(name, "FLOAT_VECTOR", "FACE", parts) for name, parts in flat_parts.items()]
+    stores += [(name, "FLOAT_COLOR" if name == FACE_COLOR else "FLOAT_VECTOR", "FACE", parts)
+               for name, parts in flat_parts.items()]
     pixel = [m for m in distinct.values() if m.classic_shading.mode == "PIXEL"
              and m.classic_shading.vertex_normals != "BLENDER"]
     if pixel:  # per-pixel with recomputed normals: the corner normals its tree interpolates

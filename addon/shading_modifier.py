@@ -17,7 +17,7 @@ from __future__ import annotations
 import hashlib
 
 from . import bake as bake_mod
-from . import modifier_tree
+from . import fragment_nodes, modifier_tree
 from .lighting.signature import structure_key
 from .lighting.state import SEPARATE_SPECULAR_COLOR, StateError
 from .modifier_tree import build_tree, corner_normals_in_nodes
@@ -161,7 +161,8 @@ def plan(obj, gathered, depsgraph, version):
     gouraud = [m for m in lit if m.classic_shading.mode == "GOURAUD"]
     domain = "CORNER"
     if len({m.name for m in gouraud}) == 1 and _covers_all(mats, gouraud[0], mesh) and (
-            normals_domain == "POINT" or gouraud[0].classic_shading.vertex_normals != "BLENDER"):
+            normals_domain == "POINT" or gouraud[0].classic_shading.vertex_normals != "BLENDER") \
+            and not fragment_nodes.corner_colors(obj, mats):
         domain = "POINT"
     return ModifierPlan(obj, gathered, mats, domain, normals_domain, version)
 
@@ -196,6 +197,9 @@ def _names(state, lit):
             ([bake_mod.GOURAUD_BACK_SPECULAR] if sep and lm.two_side else [])
     if any(m.classic_shading.mode == "FLAT" for m in lit):
         names += [bake_mod.FACE_POINT, bake_mod.FACE_NORMAL]
+    if any(m.classic_shading.mode == "FLAT" and m.classic_shading.color_material.use
+           for m in lit):
+        names.append(fragment_nodes.FACE_COLOR)
     if any(m.classic_shading.mode == "PIXEL" and m.classic_shading.vertex_normals != "BLENDER" for m in lit):
         names.append(bake_mod.NORMAL)
     return names

@@ -7,6 +7,7 @@ the command-line scripts, so that all three do exactly the same thing.
 from __future__ import annotations
 
 from . import bake as bake_mod
+from . import fragment_nodes
 from . import gather as gather_mod
 from . import live
 from . import shading_modifier
@@ -132,6 +133,7 @@ def plan_bakes(scene, gathered, view_layer, objects=None, force=False, warnings=
     candidates = objects if objects is not None else [
         o for o in scene.objects if gather_mod.renders(o, view_layer)]
     for obj in sorted(candidates, key=lambda o: o.name):
+        fragment_nodes.check_mesh_inputs(obj)  # colour attributes and UV maps exist
         modifier = shading_modifier.plan(obj, gathered, depsgraph, VERSION) \
             if obj.type == "MESH" else None
         if use_modifier:

@@ -316,12 +316,14 @@ class Surface:
 
 
 def shade(B, state: LightingState, material: Material, surface: Surface, full: bool = False,
-          lights=None):
+          lights=None, switches=None):
     """The lit colour (RGB) of ``material`` at ``surface``: (primary, secondary).
 
     ``secondary`` is the specular sum under SEPARATE_SPECULAR_COLOR and None otherwise.
     ``full`` keeps every term, for teaching ("show every term"); the result is the same.
-    ``lights``: the lights that reach the object (light linking), default all.
+    ``lights``: the lights that reach the object (light linking), default all;
+    ``switches``: per light name, a value that is 1 where the light reaches and 0 where it
+    does not (a material shared by objects that different lights reach).
     Under colour material, ``surface.color`` replaces the colours its mode names.
     """
     lm = state.light_model
@@ -351,6 +353,8 @@ def shade(B, state: LightingState, material: Material, surface: Surface, full: b
         B.begin_light(plan)  # the node backend frames each light's nodes
         l, att, spot = _light_geometry(B, plan, surface.P)
         weight = B.mul(att, spot)
+        if switches and light.name in switches:
+            weight = B.mul(weight, switches[light.name])
 
         terms = (0.0, 0.0, 0.0)
         if full:
@@ -620,6 +624,29 @@ def fog_needed(fog: Fog | None, max_distance: float | None = None) -> bool:
     return True
 
 
+def max_fog_distance(camera, distance: str):
+    """An upper bound of any rendered fragment's fog coordinate: the far clip plane's
+    distance (|z_e| <= clip_end), and for radial fog the far plane's corners."""
+    if camera is None:
+        return None
+    far = float(camera.clip_end)
+    if distance != "EYE_RADIAL":
+        return far
+    left, right, bottom, top = camera.frame
+    if camera.ortho:  # the frame is in scene units at any distance
+        return math.hypot(far, max(abs(left), abs(right)), max(abs(bottom), abs(top)))
+    return far * math.hypot(1.0, max(abs(left), abs(right)), max(abs(bottom), abs(top)))
+
+
+def scene_fog(state: LightingState):
+    """The scene's fog where it changes some fragment, else None (pruned)."""
+    fog = state.fog
+    if fog is None:
+        return None
+    bound = max_fog_distance(state.camera, fog.distance)
+    return fog if fog_needed(fog, bound) else None
+
+
 def fog_color(fog: Fog) -> tuple:
     """GL_FOG_COLOR's RGB, clamped to [0, 1] as OpenGL 2.1 does when it is specified (HDR
     scenes too: ARB_color_buffer_float's unclamped fog colour is not modelled)."""
@@ -682,11 +709,13 @@ def finish(B, primary, secondary, clamp: bool, bounds: ColorBounds | None = None
 
 
 def lit_color(B, state: LightingState, material: Material, surface: Surface,
-              full: bool = False, fragment: Fragment | None = None, lights=None):
+              full: bool = False, fragment: Fragment | None = None, lights=None,
+              switches=None):
     """``shade`` then ``finish``: the colour a backend writes out, with the clamps the scene
     needs (``full`` keeps them all, for teaching); the material's texture and the scene's
     fog where ``fragment`` supplies their inputs."""
-    primary, secondary = shade(B, state, material, surface, full=full, lights=lights)
+    primary, secondary = shade(B, state, material, surface, full=full, lights=lights,
+                               switches=switches)
     return finish(B, primary, secondary, state.light_model.clamp,
                   None if full else color_bounds(state, material),
                   texture=material.texture, fragment=fragment, fog=state.fog)

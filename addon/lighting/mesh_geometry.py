@@ -155,3 +155,16 @@ def flat_points(mesh: MeshArrays, rule: str, corner_normals: np.ndarray):
         return face_centers(mesh.poly), face_normals(mesh.poly)
     last = last_corner(mesh.poly)
     return mesh.poly.positions[mesh.poly.corner_vert[last]], corner_normals[last]
+
+
+def face_values(mesh: MeshArrays, rule: str, corner_values: np.ndarray):
+    """Per polygon, the value (F, k) a flat polygon takes from per-corner ``corner_values``
+    (a colour-material colour): the mean of its corners (CENTER, with the centre), or its
+    last corner's (PROVOKING, OpenGL's provoking vertex)."""
+    values = np.asarray(corner_values, dtype=np.float64)
+    if rule != "CENTER":
+        return values[last_corner(mesh.poly)]
+    poly = mesh.poly
+    sums = np.zeros((len(poly.loop_start),) + values.shape[1:])
+    np.add.at(sums, poly.corner_poly, values)
+    return sums / np.maximum(poly.loop_total, 1)[:, None]

@@ -25,5 +25,14 @@ def structure_key(state, extra="") -> str:
         repr([sorted(asdict(m).items()) for m in state.materials]),
         repr(sorted(asdict(state.light_model).items())),
         repr(state.camera.name if state.camera else None),
+        repr(asdict(state.fog) if state.fog is not None else None),
+        repr(_fog_pruned(state)),
+        repr(sorted((o.name, tuple(o.lights), tuple(o.materials)) for o in state.objects)),
     ]
     return hashlib.sha1("\n".join(parts).encode()).hexdigest()
+
+
+def _fog_pruned(state) -> bool:
+    from .equation import scene_fog
+
+    return state.fog is not None and scene_fog(state) is None

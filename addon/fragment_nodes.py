@@ -1,0 +1,197 @@
+"""The material tree's inputs for what a draw call sets besides the lights: the texture's
+texel, the colour-material colour, the fog coordinate and the per-object light switches.
+
+``material_builder`` calls these where those values enter the equation; the equation itself
+(``equation.finish``, ``equation.shade``) does the arithmetic, as in every backend.
+
+Texels: OpenGL samples an 8-bit texture's codes / 255. Cycles and EEVEE decode a byte image
+from its colour space (sRGB by default) per texel, before filtering, and Cycles premultiplies
+a straight alpha: an inverse transform after a linear filter cannot undo that (the mean of
+decoded texels is not the decoded mean). So the tree samples a twin of the user's image,
+made once by the extension and named after it: the same pixels (a copy of the datablock, the
+same file), read as Non-Color with channel-packed alpha -- exactly the codes / 255. The
+user's image is never changed.
+"""
+
+from __future__ import annotations
+
+import re
+
+from ..node_groups.node_backend import NodeValue, socket_by_name
+from .bake import FACE_COLOR  # noqa: F401  (flat: the polygon's colour by the flat rule)
+from .lighting.equation import Fragment, fog_coordinate, scene_fog
+
+TWIN_OF = "classic_shading_codes_of"  # the twin image's ID property: the user's image's name
+CODES_SPACE = "Non-Color"
+UNLIT_PREFIX = "classic_shading_unlit_"  # object property: 1 where a light does not reach
+
+
+def codes_image(image):
+    """``image`` as OpenGL samples it (codes / 255): itself when Blender already reads it so
+    (Non-Color, channel-packed alpha, or a float image), else the extension's twin."""
+    import bpy
+
+    if image.is_float or (image.colorspace_settings.name == CODES_SPACE
+                          and image.alpha_mode in ("CHANNEL_PACKED", "NONE")):
+        return image
+    for twin in bpy.data.images:
+        if twin.get(TWIN_OF) == image.name and twin.filepath == image.filepath \
+                and tuple(twin.size) == tuple(image.size) and twin.library is None:
+            break
+    else:
+        twin = image.copy()
+        twin.name = f"{image.name} (Classic: GL codes)"
+        twin[TWIN_OF] = image.name
+    if twin.colorspace_settings.name != CODES_SPACE:
+        twin.colorspace_settings.name = CODES_SPACE
+    if twin.alpha_mode != "CHANNEL_PACKED":
+        twin.alpha_mode = "CHANNEL_PACKED"
+    return twin
+
+
+def texel(B, mat, texture):
+    """(C_t, A_t): an Image Texture node on the twin of the material's image, at its UV map,
+    Closest or Linear, Repeat or Extend (clamp to edge); a float image's texels clamped to
+    [0, 1] as an 8-bit GL texture holds them."""
+    image = mat.classic_shading.texture.image
+    node = B.node("ShaderNodeTexImage", label=f"texture {image.name}",
+                  interpolation="Closest" if texture.filter == "NEAREST" else "Linear",
+                  extension="REPEAT" if texture.wrap == "REPEAT" else "EXTEND")
+    node.image = codes_image(image)
+    B.depth[node.name] = 1
+    if texture.uv_map:
+        uv = B.node("ShaderNodeUVMap", label=f"UV {texture.uv_map}", uv_map=texture.uv_map)
+        B.depth[uv.name] = 0
+        B.tree.links.new(socket_by_name(uv.outputs, "UV"), socket_by_name(node.inputs, "Vector"))
+    color = NodeValue(socket_by_name(node.outputs, "Color"), "V")
+    alpha = NodeValue(socket_by_name(node.outputs, "Alpha"), "S") \
+        if texture.format == "RGBA" else 1.0
+    if image.is_float:
+        color = B.clamp01(color)
+        alpha = alpha if alpha == 1.0 else B.clamp01(alpha)
+    return color, alpha
+
+
+def vertex_color(B, attribute):
+    """The colour attribute, interpolated by the renderer (per-pixel colour material)."""
+    node = B.node("ShaderNodeAttribute", label=f"vertex colour {attribute}",
+                  attribute_type="GEOMETRY", attribute_name=attribute)
+    B.depth[node.name] = 0
+    return NodeValue(socket_by_name(node.outputs, "Color"), "V")
+
+
+def face_color(B):
+    """Flat colour material: the polygon's colour by its flat rule (a face attribute the
+    modifier or the bake stores beside the lighting point)."""
+    return vertex_color(B, FACE_COLOR)
+
+
+def fragment(B, state, material, mat):
+    """The per-fragment inputs of ``equation.finish`` for ``mat``: its texel (texture on)
+    and the fog coordinate at the shaded point (fog on and reaching the scene)."""
+    texture = material.texture
+    fog = scene_fog(state)
+    distance = None
+    if fog is not None:
+        geo = B.node("ShaderNodeNewGeometry", label="Geometry (fog)")
+        B.depth[geo.name] = 0
+        P = NodeValue(socket_by_name(geo.outputs, "Position"), "V")
+        distance = fog_coordinate(B, P, fog.distance)
+    return Fragment(texel=None if texture is None else texel(B, mat, texture),
+                    distance=distance)
+
+
+def unlit_property(light_name: str) -> str:
+    """The object property that switches ``light_name`` off for that object."""
+    return UNLIT_PREFIX + re.sub(r"[^0-9A-Za-z_]", "_", light_name)
+
+
+def users_lights(state, mat_name, objects):
+    """The light names that reach each object of ``objects`` drawn with ``mat_name``."""
+    return {o: {light.name for light in state.lights_reaching(o)} for o in objects}
+
+
+def light_switches(B, state, mat_name, object_names):
+    """(lights, switches) for a tree shared by ``object_names``: the lights that reach any
+    of them, and for each light that does not reach them all an Attribute node (Object) of
+    1 - the object's ``unlit_property`` (absent: 0, so a new object gets every light, as
+    OpenGL's lights are on until disabled)."""
+    reach = users_lights(state, mat_name, object_names)
+    if not reach:
+        return None, None
+    union = set().union(*reach.values())
+    common = set.intersection(*reach.values())
+    lights = [light for light in state.lights if light.name in union]
+    switches = {}
+    for light in lights:
+        if light.name in common:
+            continue
+        node = B.node("ShaderNodeAttribute", label=f"{light.name} reaches this object",
+                      attribute_type="OBJECT", attribute_name=unlit_property(light.name))
+        B.depth[node.name] = 0
+        unlit = NodeValue(socket_by_name(node.outputs, "Fac"), "S")
+        switches[light.name] = B.sub(1.0, unlit)
+    return lights, switches
+
+
+def set_unlit_properties(state, objects):
+    """Write each object's switches: 1.0 for every light that does not reach it; the
+    properties of lights that reach it (or no longer exist) are removed."""
+    names = {light.name for light in state.lights}
+    for obj in objects:
+        reach = {light.name for light in state.lights_reaching(obj.name)}
+        for light in names - reach:
+            key = unlit_property(light)
+            if obj.get(key) != 1.0:
+                obj[key] = 1.0
+        for key in [k for k in obj.keys() if k.startswith(UNLIT_PREFIX)]:
+            if not any(unlit_property(n) == key for n in names - reach):
+                del obj[key]
+
+
+COLOR_TYPES = ("FLOAT_COLOR", "BYTE_COLOR")
+COLOR_DOMAINS = ("POINT", "CORNER")
+
+
+def check_mesh_inputs(obj):
+    """Refuse, naming the object and the value, a classic material's colour attribute or UV
+    map that ``obj``'s mesh lacks, or a colour attribute of a domain or type that is not a
+    per-vertex colour (glColor takes one colour per vertex)."""
+    from .lighting.state import StateError
+
+    mesh = getattr(obj, "data", None)
+    if obj.type != "MESH" or mesh is None:
+        return
+    for slot in obj.material_slots:
+        mat = slot.material
+        if mat is None or not mat.classic_shading.use:
+            continue
+        cs = mat.classic_shading
+        if cs.color_material.use:
+            name = cs.color_material.attribute
+            attr = mesh.attributes.get(name) if name else None
+            if attr is None:
+                raise StateError(obj.name, f"colour attribute (material {mat.name!r})", name,
+                                 "is not an attribute of the mesh")
+            if attr.data_type not in COLOR_TYPES or attr.domain not in COLOR_DOMAINS:
+                raise StateError(obj.name, f"colour attribute {name!r} (material {mat.name!r})",
+                                 f"{attr.domain} {attr.data_type}",
+                                 "is not a colour per vertex or face corner "
+                                 f"({'/'.join(COLOR_TYPES)} on {'/'.join(COLOR_DOMAINS)})")
+        if cs.texture.use and cs.texture.uv_map and cs.texture.uv_map not in mesh.uv_layers:
+            raise StateError(obj.name, f"UV map (material {mat.name!r})", cs.texture.uv_map,
+                             "is not a UV map of the mesh")
+
+
+def corner_colors(obj, mats) -> bool:
+    """Whether a Gouraud material of ``obj`` takes its colour material from a corner
+    attribute: its colours then differ per corner, and so must the lit colours."""
+    mesh = obj.data
+    for mat in mats:
+        if mat is None or not mat.classic_shading.use or mat.classic_shading.mode != "GOURAUD":
+            continue
+        cm = mat.classic_shading.color_material
+        attr = mesh.attributes.get(cm.attribute) if cm.use else None
+        if attr is not None and attr.domain == "CORNER":
+            return True
+    return False
