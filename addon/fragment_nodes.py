@@ -39,13 +39,36 @@ def codes_image(image):
                 and tuple(twin.size) == tuple(image.size) and twin.library is None:
             break
     else:
-        twin = image.copy()
+        twin = _copy_pixels(image)
         twin.name = f"{image.name} (Classic: GL codes)"
         twin[TWIN_OF] = image.name
     if twin.colorspace_settings.name != CODES_SPACE:
         twin.colorspace_settings.name = CODES_SPACE
     if twin.alpha_mode != "CHANNEL_PACKED":
         twin.alpha_mode = "CHANNEL_PACKED"
+    return twin
+
+
+def _copy_pixels(image):
+    """A new datablock with ``image``'s pixels: a copy reading the same file (or packed
+    data); an image made in Blender and not saved (a copy would regenerate it blank) gets
+    its pixels copied into a packed twin, so that a saved file keeps them."""
+    import bpy
+    import numpy as np
+
+    if image.source == "FILE" and not image.is_dirty:
+        return image.copy()
+    w, h = image.size
+    twin = bpy.data.images.new(image.name, w, h, alpha=True, float_buffer=False)
+    px = np.empty(w * h * image.channels, np.float32)
+    image.pixels.foreach_get(px)
+    rgba = np.ones((w * h, 4), np.float32)
+    rgba[:, :min(image.channels, 4)] = px.reshape(-1, image.channels)[:, :4]
+    if image.channels < 3:
+        rgba[:, 1] = rgba[:, 2] = rgba[:, 0]
+    twin.colorspace_settings.name = CODES_SPACE
+    twin.pixels.foreach_set(rgba.ravel())
+    twin.pack()
     return twin
 
 

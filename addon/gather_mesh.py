@@ -19,9 +19,63 @@ def _settings(slot_material):
 
 def mesh_data(obj, depsgraph) -> MeshData | None:
     """The evaluated mesh of ``obj`` in world space with, per triangle, the normals its
-    material asks for and the point its flat polygon is lit at; None if it has no faces."""
+    material asks for and the point its flat polygon is lit at, and the UVs and colours its
+    material's texture and colour material read; None if it has no faces."""
     arrays = read_evaluated(obj, depsgraph)
-    return mesh_data_of(arrays, [_settings(s.material) for s in obj.material_slots])
+    data = mesh_data_of(arrays, [_settings(s.material) for s in obj.material_slots])
+    if data is not None:
+        _add_texture_and_colors(data, obj, depsgraph, arrays)
+    return data
+
+
+def _corner_uvs(mesh, name):
+    layer = mesh.uv_layers.get(name) if name else next(
+        (uv for uv in mesh.uv_layers if uv.active_render), None)
+    if layer is None:
+        raise ValueError(f"{mesh.name}: no UV map {name!r}")
+    out = np.empty(len(mesh.loops) * 2, np.float32)
+    layer.data.foreach_get("uv", out)
+    return out.reshape(-1, 2).astype(np.float64)
+
+
+def _corner_colors(mesh, name, corner_vert):
+    attr = mesh.attributes[name]
+    out = np.empty(len(attr.data) * 4, np.float32)
+    attr.data.foreach_get("color", out)  # linear (a byte colour decoded from sRGB)
+    out = out.reshape(-1, 4)[:, :3].astype(np.float64)
+    return out[corner_vert] if attr.domain == "POINT" else out
+
+
+def _add_texture_and_colors(data, obj, depsgraph, arrays):
+    """Per triangle corner: the UVs of each slot's texture map and its colour-material
+    colours, and flat's face colours by the slot's flat rule (what the reference samples)."""
+    slots = [s.material for s in obj.material_slots]
+    wanted = [(i, m) for i, m in enumerate(slots) if m is not None and m.classic_shading.use
+              and (m.classic_shading.texture.use or m.classic_shading.color_material.use)]
+    if not wanted:
+        return
+    T = len(arrays.tri_corners)
+    data.uvs, data.colors, data.face_colors = np.zeros((T, 3, 2)), np.zeros((T, 3, 3)), \
+        np.zeros((T, 3))
+    tri_slot = np.clip(arrays.poly_material[arrays.tri_poly], 0, max(len(slots) - 1, 0))
+    evaluated = obj.evaluated_get(depsgraph)
+    mesh = evaluated.to_mesh()
+    try:
+        for i, m in wanted:
+            sel = tri_slot == i
+            cs = m.classic_shading
+            corners = arrays.tri_corners[sel]
+            if cs.texture.use:
+                data.uvs[sel] = _corner_uvs(mesh, cs.texture.uv_map)[corners]
+            if cs.color_material.use:
+                cc = _corner_colors(mesh, cs.color_material.attribute, arrays.poly.corner_vert)
+                data.colors[sel] = cc[corners]
+                data.face_colors[sel] = mg.face_values(arrays, cs.flat_rule, cc)[
+                    arrays.tri_poly[sel]]
+    finally:
+        evaluated.to_mesh_clear()
+    if np.linalg.det(arrays.matrix_world[:3, :3]) < 0:  # the winding was reversed
+        data.uvs, data.colors = data.uvs[:, ::-1], data.colors[:, ::-1]
 
 
 def mesh_data_of(arrays, slots) -> MeshData | None:

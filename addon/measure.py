@@ -60,6 +60,9 @@ def reference_of(scene, offset=(0.0, 0.0), full=False, interpolation="perspectiv
     """The float64 reference of ``scene`` as it is now; ``offset`` moves the sample point."""
     bpy.context.view_layer.update()  # objects linked since the last evaluation take part
     g = gather.gather(scene)
+    for material in g.state.materials:  # the reference samples the texels OpenGL would
+        if material.texture is not None:
+            material.texture.texels = gather.texels_of(bpy.data.images[material.texture.image])
     cam = g.state.camera
     if offset != (0.0, 0.0):
         left, right, bottom, top = cam.frame

@@ -238,3 +238,79 @@ def animate_point_and_sun(frames=(1, 3)):
     for frame, rot in ((first, (0.7, -0.5, 0.0)), (last, (-0.4, 0.9, 0.2))):
         sun.rotation_euler = rot
         sun.keyframe_insert("rotation_euler", frame=frame)
+
+
+# --- textures, colour material, fog (issue 14) ---------------------------------------------
+
+ENV_CASES = [  # (env mode, format, filter, wrap): every environment, both of the rest
+    ("MODULATE", "RGBA", "LINEAR", "REPEAT"), ("REPLACE", "RGB", "NEAREST", "REPEAT"),
+    ("DECAL", "RGBA", "NEAREST", "CLAMP_TO_EDGE"), ("BLEND", "RGB", "LINEAR", "CLAMP_TO_EDGE"),
+    ("ADD", "RGBA", "LINEAR", "REPEAT")]
+COLOR_MATERIAL_CASES = ["AMBIENT_AND_DIFFUSE", "AMBIENT", "DIFFUSE", "SPECULAR", "EMISSION"]
+
+
+def code_image(name="Codes", size=(6, 4), seed=3):
+    """A small byte image of random 8-bit codes (sRGB colour space, Blender's default for a
+    byte image: the trees must still sample codes / 255), packed into the file."""
+    import numpy as np
+
+    w, h = size
+    img = bpy.data.images.new(name, w, h, alpha=True)
+    codes = np.random.default_rng(seed).integers(0, 256, (h, w, 4))
+    img.pixels.foreach_set((codes / 255.0).astype(np.float32).ravel())
+    img.pack()
+    return img
+
+
+def _uv_and_colours(obj, seed):
+    """A UV map running a little past [0, 1] (REPEAT against CLAMP_TO_EDGE) and a random
+    per-vertex float colour attribute 'Col'."""
+    import numpy as np
+
+    mesh = obj.data
+    uv = mesh.uv_layers.new(name="UVMap")
+    co = np.array([v.co[:] for v in mesh.vertices])
+    lo, hi = co.min(0), co.max(0)
+    for loop in mesh.loops:
+        x, y = (co[loop.vertex_index] - lo)[:2] / np.maximum(hi - lo, 1e-9)[:2]
+        uv.data[loop.index].uv = (1.3 * x - 0.15, 1.2 * y - 0.1)
+    col = mesh.color_attributes.new("Col", "FLOAT_COLOR", "POINT")
+    rng = np.random.default_rng(seed)
+    for d in col.data:
+        d.color = tuple(rng.uniform(0.05, 0.95, 3)) + (1.0,)
+
+
+def fragment_scene(mode="PIXEL", resolution=(200, 80)):
+    """Ten tilted 2x2 grids facing the camera, in two rows: the five texture environments
+    on top, the five colour-material modes below, all in ``mode``, under a Point and a Sun,
+    separate specular colour on (the colour sum)."""
+    scene = bpy.context.scene
+    add_camera(location=(0.0, -9.0, 0.0), resolution=resolution, lens=50.0)
+    scene.camera.data.sensor_fit = "HORIZONTAL"
+    add_light("Point", "POINT", (0.5, -3.0, 1.5), diffuse=(0.9, 0.85, 0.8, 1.0),
+              specular=(1.0, 1.0, 1.0, 1.0), ambient=(0.05, 0.05, 0.05, 1.0),
+              linear_attenuation=0.05)
+    add_light("Sun", "SUN", (0.0, 0.0, 5.0), rotation=(math.radians(-40), math.radians(25), 0),
+              diffuse=(0.3, 0.35, 0.4, 1.0), specular=(0.4, 0.4, 0.4, 1.0))
+    scene.classic_shading.color_control = "SEPARATE_SPECULAR_COLOR"
+    image = code_image()
+    base = dict(ambient=(0.3, 0.25, 0.2, 1.0), diffuse=(0.7, 0.6, 0.55, 1.0),
+                specular=(0.5, 0.5, 0.5, 1.0), shininess=12.0, emission=(0.02, 0.0, 0.03, 1.0))
+    cases = [("tex", c) for c in ENV_CASES] + [("cm", c) for c in COLOR_MATERIAL_CASES]
+    for index, (kind, case) in enumerate(cases):
+        mat = add_material(f"{kind} {case if kind == 'cm' else case[0]}", use=True,
+                           mode=mode, flat_rule="PROVOKING", **base)
+        if kind == "tex":
+            t = mat.classic_shading.texture
+            t.use, t.image = True, image
+            t.env_mode, t.format, t.filter, t.wrap = case
+            t.env_color = (0.2, 0.8, 0.4, 1.0)
+        else:
+            cm = mat.classic_shading.color_material
+            cm.use, cm.attribute, cm.mode = True, "Col", case
+        row, col = divmod(index, 5)
+        obj = add_grid(f"Grid {index}", location=(-3.2 + 1.6 * col, 0.0, 0.8 - 1.6 * row),
+                       size=1.4, cuts=2, rotation=(math.radians(75), math.radians(10 * col - 20),
+                                                   0.0), material=mat)
+        _uv_and_colours(obj, seed=index)
+    return scene

@@ -1,0 +1,112 @@
+"""Textures, colour material and fog in Cycles against the float64 reference, in every mode.
+
+One scene (scripts/_scenes.fragment_scene): ten grids, the five texture environments (with
+nearest and linear filtering, repeat and clamp to edge, RGB and RGBA) and the five
+colour-material modes, under a Point and a Sun with the separate specular colour (the colour
+sum); rendered once per fog mode and shading mode (9 renders of 200x80, 1 sample).
+
+Compared at Cycles' own sample point (the reference's rays moved by
+``measure.cycles_sample_offset``), over pixels off triangle edges and off texel boundaries
+(NEAREST: within 0.05 texel of a boundary the sub-pixel position decides the texel; LINEAR:
+within 0.05 texel of a centre line, where the filter has a kink): what is left is float32
+arithmetic, in the nodes and in the texture's filter.
+"""
+
+import numpy as np
+import pytest
+
+import _scenes as scenes
+from classic_shading.addon import measure
+from classic_shading.addon.lighting import texturing
+from classic_shading.addon.lighting.metrics import figures
+
+# float32 through a longer program than the lighting alone (texture environment, colour sum,
+# fog: about 12 more steps) and Cycles' bilinear filter on float32 UVs: a UV off by 1 ulp
+# (6e-8) moves a linear texel by |dtexel| w 6e-8 <= 6 x 6e-8; 4 x the lighting's floor
+SAMPLE_POINT_TOL = 4 * 2 * 64 * 2.0 ** -24  # 3.1e-5
+
+
+def _off_texel_boundaries(scene, result):
+    """Pixels whose texture coordinate is not near a texel boundary (or centre line)."""
+    import bpy
+
+    from classic_shading.addon import gather, gather_mesh
+
+    keep = np.ones(result.mask.shape, bool)
+    meshes = gather_mesh.scene_meshes(scene, bpy.context.evaluated_depsgraph_get())
+    state = gather.gather(scene).state
+    offset = 0
+    for mesh in meshes:
+        T = len(mesh.corners)
+        sel = result.mask & (result.triangle >= offset) & (result.triangle < offset + T)
+        material = state.material(mesh.material_names[0])
+        if material.texture is not None and sel.any():
+            material.texture.texels = gather.texels_of(bpy.data.images[material.texture.image])
+            t = result.triangle[sel] - offset
+            uv = np.einsum("pk,pki->pi", result.bary[sel], mesh.uvs[t])
+            near = texturing.near_texel_boundary(material.texture, uv)
+            ys, xs = np.nonzero(sel)
+            keep[ys[near], xs[near]] = False
+        offset += T
+    return keep
+
+
+FOGS = {"LINEAR": dict(mode="LINEAR", start=6.0, end=12.0),
+        "EXP": dict(mode="EXP", density=0.08, distance="EYE_RADIAL"),
+        "EXP2": dict(mode="EXP2", density=0.1)}
+
+
+@pytest.mark.parametrize("fog", ["LINEAR", "EXP", "EXP2"])
+@pytest.mark.parametrize("mode", ["PIXEL", "GOURAUD", "FLAT"])
+def test_textures_colour_material_and_fog_in_cycles(bpy_clean, mode, fog):
+    import bpy
+
+    scene = scenes.fragment_scene(mode)
+    f = scene.classic_shading.fog
+    f.use, f.color = True, (0.55, 0.6, 0.7, 1.0)
+    for key, value in FOGS[fog].items():
+        setattr(f, key, value)
+    bpy.ops.classic_shading.update_materials()
+    m = measure.measure(scene, "cycles")
+    at_sample = measure.reference_of(scene, measure.cycles_sample_offset())
+    sel = m.off_edges & at_sample.mask & at_sample.triangle_interior() & \
+        _off_texel_boundaries(scene, at_sample)
+    got = figures(m.image, at_sample.color, sel)
+    centre = figures(m.image, m.reference.color, m.off_edges)
+    # every material is measured: each grid keeps pixels off its edges and texel boundaries
+    tri = at_sample.triangle[sel]
+    grids = {int(t) // 8 for t in np.unique(tri)}
+    print(f"\n{mode} + {fog} fog (bpy {bpy.app.version_string}): at Cycles' sample point, off "
+          f"triangle edges and texel boundaries: {got}; at pixel centres, off edges: {centre}")
+    # the comparison can fail: the reference without the fog, or in another mode, is far off
+    f.use = False
+    unfogged = figures(m.image, measure.reference_of(scene, measure.cycles_sample_offset()).color,
+                       sel)
+    f.use = True
+    other = "PIXEL" if mode != "PIXEL" else "GOURAUD"
+    other_mode = figures(m.image, measure.reference_of(scene, measure.cycles_sample_offset(),
+                                                       mode=other).color, sel)
+    print(f"  controls: reference without fog {unfogged.max_abs:.3g} off; in {other} mode "
+          f"{other_mode.max_abs:.3g} off")
+    assert unfogged.max_abs > 0.05 and other_mode.max_abs > 100 * SAMPLE_POINT_TOL
+    assert np.isfinite(m.image).all()
+    assert grids == set(range(10)), grids
+    assert got.pixels > 1500
+    assert got.max_abs <= SAMPLE_POINT_TOL, got
+
+
+def test_the_users_image_is_not_changed(bpy_clean):
+    import bpy
+
+    scene = scenes.fragment_scene("PIXEL", resolution=(20, 8))
+    image = bpy.data.images["Codes"]
+    before = (image.colorspace_settings.name, image.alpha_mode, tuple(image.pixels[:16]))
+    bpy.ops.classic_shading.update_materials()
+    assert (image.colorspace_settings.name, image.alpha_mode, tuple(image.pixels[:16])) == before
+    twins = [i for i in bpy.data.images if i.get("classic_shading_codes_of") == "Codes"]
+    assert len(twins) == 1 and twins[0].colorspace_settings.name == "Non-Color"
+    assert twins[0].alpha_mode == "CHANNEL_PACKED"
+    assert np.allclose(np.array(twins[0].pixels[:]), np.array(image.pixels[:]), atol=1e-6)
+    bpy.ops.classic_shading.update_materials()  # a second update reuses the twin
+    assert len([i for i in bpy.data.images if i.get("classic_shading_codes_of")]) == 1
+    assert scene is not None
