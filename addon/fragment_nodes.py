@@ -129,17 +129,12 @@ def unlit_property(light_name: str) -> str:
     return UNLIT_PREFIX + re.sub(r"[^0-9A-Za-z_]", "_", light_name)
 
 
-def users_lights(state, mat_name, objects):
-    """The light names that reach each object of ``objects`` drawn with ``mat_name``."""
-    return {o: {light.name for light in state.lights_reaching(o)} for o in objects}
-
-
 def light_switches(B, state, mat_name, object_names):
     """(lights, switches) for a tree shared by ``object_names``: the lights that reach any
     of them, and for each light that does not reach them all an Attribute node (Object) of
     1 - the object's ``unlit_property`` (absent: 0, so a new object gets every light, as
     OpenGL's lights are on until disabled)."""
-    reach = users_lights(state, mat_name, object_names)
+    reach = {o: {light.name for light in state.lights_reaching(o)} for o in object_names}
     if not reach:
         return None, None
     union = set().union(*reach.values())
@@ -170,40 +165,6 @@ def set_unlit_properties(state, objects):
         for key in [k for k in obj.keys() if k.startswith(UNLIT_PREFIX)]:
             if not any(unlit_property(n) == key for n in names - reach):
                 del obj[key]
-
-
-COLOR_TYPES = ("FLOAT_COLOR", "BYTE_COLOR")
-COLOR_DOMAINS = ("POINT", "CORNER")
-
-
-def check_mesh_inputs(obj):
-    """Refuse, naming the object and the value, a classic material's colour attribute or UV
-    map that ``obj``'s mesh lacks, or a colour attribute of a domain or type that is not a
-    per-vertex colour (glColor takes one colour per vertex)."""
-    from .lighting.state import StateError
-
-    mesh = getattr(obj, "data", None)
-    if obj.type != "MESH" or mesh is None:
-        return
-    for slot in obj.material_slots:
-        mat = slot.material
-        if mat is None or not mat.classic_shading.use:
-            continue
-        cs = mat.classic_shading
-        if cs.color_material.use:
-            name = cs.color_material.attribute
-            attr = mesh.attributes.get(name) if name else None
-            if attr is None:
-                raise StateError(obj.name, f"colour attribute (material {mat.name!r})", name,
-                                 "is not an attribute of the mesh")
-            if attr.data_type not in COLOR_TYPES or attr.domain not in COLOR_DOMAINS:
-                raise StateError(obj.name, f"colour attribute {name!r} (material {mat.name!r})",
-                                 f"{attr.domain} {attr.data_type}",
-                                 "is not a colour per vertex or face corner "
-                                 f"({'/'.join(COLOR_TYPES)} on {'/'.join(COLOR_DOMAINS)})")
-        if cs.texture.use and cs.texture.uv_map and cs.texture.uv_map not in mesh.uv_layers:
-            raise StateError(obj.name, f"UV map (material {mat.name!r})", cs.texture.uv_map,
-                             "is not a UV map of the mesh")
 
 
 def corner_colors(obj, mats) -> bool:

@@ -92,6 +92,10 @@ def update_materials(scene, targets=None, view_layer=None, warnings=None):
             build_material_tree(mat, gathered, VERSION, full=full)
             mat.node_tree[SIGNATURE_KEY] = tree_key(gathered, full)
         write_bakes(bakes)
+        # light linking: each object's switches for the trees it shares with others
+        fragment_nodes.set_unlit_properties(gathered.state, [
+            o for o in scene.objects if o.type != "LIGHT" and o.library is None
+            and getattr(o, "material_slots", None)])
         if targets:  # the scene is classic now: show it as OpenGL would, unless the user chose
             from . import look
 
@@ -133,7 +137,6 @@ def plan_bakes(scene, gathered, view_layer, objects=None, force=False, warnings=
     candidates = objects if objects is not None else [
         o for o in scene.objects if gather_mod.renders(o, view_layer)]
     for obj in sorted(candidates, key=lambda o: o.name):
-        fragment_nodes.check_mesh_inputs(obj)  # colour attributes and UV maps exist
         modifier = shading_modifier.plan(obj, gathered, depsgraph, VERSION) \
             if obj.type == "MESH" else None
         if use_modifier:
