@@ -154,6 +154,37 @@ def surface_shader(mat):
     return None
 
 
+def image_texture_of(socket):
+    """(image node, UV map name) when ``socket`` is fed by an Image Texture's Color output
+    with an image (its UV map: a UV Map node's, else "" -- the active render map); else
+    None."""
+    if socket is None or not socket.is_linked:
+        return None
+    link = socket.links[0]
+    node = link.from_node
+    if node.bl_idname != "ShaderNodeTexImage" or node.image is None or \
+            link.from_socket.name != "Color":
+        return None
+    vector = node.inputs.get("Vector")
+    uv_map = ""
+    if vector is not None and vector.is_linked:
+        src = vector.links[0].from_node
+        if src.bl_idname == "ShaderNodeUVMap":
+            uv_map = src.uv_map
+        elif not (src.bl_idname == "ShaderNodeTexCoord" and
+                  vector.links[0].from_socket.name == "UV"):
+            return None  # a mapping or another coordinate: not a plain UV lookup
+    return node, uv_map
+
+
+def texture_settings(node, uv_map):
+    """The classic texture of an Image Texture node on Base Color: OpenGL's MODULATE of the
+    image's RGB (Base Color takes no alpha), the node's filter and wrap."""
+    return {"use": True, "image": node.image, "uv_map": uv_map, "env_mode": "MODULATE",
+            "format": "RGB", "filter": "NEAREST" if node.interpolation == "Closest" else "LINEAR",
+            "wrap": "REPEAT" if node.extension == "REPEAT" else "CLAMP_TO_EDGE"}
+
+
 def _input(node, name, mat, warnings, default=None):
     socket = node.inputs.get(name)
     if socket is None:
@@ -175,7 +206,11 @@ def material_classic_values(mat, ambient_factor=1.0, max_shininess=128.0,
         return diffuse_to_classic(_input(node, "Color", mat, warnings), ambient_factor), \
             node.name
     if node is not None:
+        textured = image_texture_of(node.inputs.get("Base Color"))
+
         def get(name, default=None):
+            if textured is not None and name == "Base Color":
+                return (1.0, 1.0, 1.0, 1.0)  # white: the texture (MODULATE) gives the colour
             return _input(node, name, mat, warnings, default)
 
         values = principled_to_classic(
@@ -184,6 +219,21 @@ def material_classic_values(mat, ambient_factor=1.0, max_shininess=128.0,
             get("Transmission Weight", 0.0), get("Emission Color", (0.0, 0.0, 0.0)),
             get("Emission Strength", 0.0), get("Alpha", 1.0), ambient_factor=ambient_factor,
             max_shininess=max_shininess, normalize_specular=normalize_specular)
+        if textured is not None:
+            image_node, uv_map = textured
+            values["texture"] = texture_settings(image_node, uv_map)
+            if warnings is not None:
+                t = values["texture"]
+                warnings.append(
+                    f"{mat.name}: {node.name}'s Base Color is the image "
+                    f"{image_node.image.name!r} ({image_node.name}): kept as the classic "
+                    f"texture, MODULATE, UV map {uv_map or '(active render)'}, "
+                    f"{t['filter']}, {t['wrap']}; diffuse and ambient are white times the "
+                    "conversion's factors")
+                if image_node.extension in ("CLIP", "MIRROR"):
+                    warnings.append(f"{mat.name}: {image_node.name}'s extension "
+                                    f"{image_node.extension} has no OpenGL 2.1 wrap here; "
+                                    "CLAMP_TO_EDGE is used")
         return values, node.name
     if warnings is not None and _uses_nodes(mat):
         warnings.append(f"{mat.name}: no Principled or Diffuse BSDF found; its viewport "
@@ -259,7 +309,10 @@ def world_ambient(world, warnings=None):
 
 def _set(settings, values):
     for key, value in values.items():
-        setattr(settings, key, value)
+        if isinstance(value, dict):  # a group of settings (the texture)
+            _set(getattr(settings, key), value)
+        else:
+            setattr(settings, key, value)
 
 
 def convert_materials(mats, ambient_factor=1.0, max_shininess=128.0, normalize_specular=False,

@@ -332,3 +332,77 @@ def test_match_cycles_uniform_world_is_the_ambient(bpy_clean):
     b = classic[covered][:, :3].astype(np.float64)
     assert a == approx(np.broadcast_to((0.12, 0.15, 0.135), a.shape), rel=1e-5)
     assert float(np.max(np.abs(a - b) / a)) <= MATCH_REL_TOL
+
+
+def _textured_principled(bpy, image, metallic=0.25, interpolation="Closest", uv_node=True):
+    mat = node_material(bpy, "Painted", **{"Base Color": (0.3, 0.3, 0.3, 1.0),
+                                           "Metallic": metallic, "Roughness": 0.6})
+    tree = mat.node_tree
+    tex = tree.nodes.new("ShaderNodeTexImage")
+    tex.image, tex.interpolation, tex.extension = image, interpolation, "EXTEND"
+    principled = next(n for n in tree.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled")
+    tree.links.new(tex.outputs["Color"], principled.inputs["Base Color"])
+    if uv_node:
+        uv = tree.nodes.new("ShaderNodeUVMap")
+        uv.uv_map = "UVMap"
+        tree.links.new(uv.outputs["UV"], tex.inputs["Vector"])
+    return mat
+
+
+def test_an_image_texture_on_base_color_is_kept_as_the_texture(bpy_clean):
+    bpy = bpy_clean
+    image = scenes.code_image()
+    mat = _textured_principled(bpy, image)
+    warnings = []
+    d, _ = convert.material_classic_values(mat, warnings=warnings)
+    # base colour white: k_d = 1 x (1 - 0.25) = 0.75; k_a = k_d (ambient factor 1);
+    # k_s = (1 - 0.25) 0.04 + 0.25 x 1 = 0.28 (white, not the socket's 0.3)
+    assert d["diffuse"] == approx((0.75, 0.75, 0.75, 1.0)) and d["ambient"] == d["diffuse"]
+    assert d["specular"] == approx((0.28, 0.28, 0.28, 1.0))
+    assert d["texture"] == {"use": True, "image": image, "uv_map": "UVMap",
+                            "env_mode": "MODULATE", "format": "RGB", "filter": "NEAREST",
+                            "wrap": "CLAMP_TO_EDGE"}
+    assert len(warnings) == 1 and "kept as the classic texture, MODULATE, UV map UVMap" in \
+        warnings[0] and "its own value is used" not in warnings[0]
+    convert.convert_materials([mat])
+    t = mat.classic_shading.texture
+    assert (t.use, t.image, t.uv_map, t.env_mode, t.filter, t.wrap) == \
+        (True, image, "UVMap", "MODULATE", "NEAREST", "CLAMP_TO_EDGE")
+
+
+def test_a_texture_through_a_mapping_is_not_taken(bpy_clean):
+    bpy = bpy_clean
+    mat = _textured_principled(bpy, scenes.code_image(), uv_node=False)
+    tree = mat.node_tree
+    tex = next(n for n in tree.nodes if n.bl_idname == "ShaderNodeTexImage")
+    mapping = tree.nodes.new("ShaderNodeMapping")
+    tree.links.new(mapping.outputs[0], tex.inputs["Vector"])
+    warnings = []
+    d, _ = convert.material_classic_values(mat, warnings=warnings)
+    assert "texture" not in d and "Base Color is linked; its own value is used" in warnings[0]
+
+
+def test_a_converted_textured_scene_renders_its_texture(bpy_clean):
+    """Converted, then rendered by Cycles: the texture's pixels against the float64
+    reference (at Cycles' sample point, off triangle edges and texel boundaries)."""
+    bpy = bpy_clean
+    scene = scenes.fragment_scene("PIXEL", resolution=(64, 48))
+    for obj in [o for o in bpy.data.objects if o.name.startswith("Grid ") and o.name != "Grid 0"]:
+        bpy.data.objects.remove(obj)
+    grid = bpy.data.objects["Grid 0"]
+    grid.location = (0.0, 0.0, 0.0)
+    scene.camera.location = (0.0, -3.5, 0.0)
+    mat = _textured_principled(bpy, bpy.data.images["Codes"], interpolation="Linear")
+    grid.data.materials[0] = mat
+    bpy.ops.classic_shading.convert_materials(scope="ALL")
+    assert mat.classic_shading.texture.use and mat.classic_shading.use
+    m = measure.measure(scene, "cycles")
+    at_sample = measure.reference_of(scene, measure.cycles_sample_offset())
+    from test_cycles_fragment import SAMPLE_POINT_TOL, _off_texel_boundaries
+
+    sel = m.off_edges & at_sample.mask & _off_texel_boundaries(scene, at_sample)
+    err = np.abs(m.image[..., :3] - at_sample.color)[sel]
+    spread = np.ptp(at_sample.color[sel], axis=0).max()  # the texture shows: not flat grey
+    print(f"\nconverted textured Principled: {sel.sum()} px, max {err.max():.3g}, "
+          f"colour spread {spread:.3g}")
+    assert sel.sum() > 300 and err.max() <= SAMPLE_POINT_TOL and spread > 0.3
