@@ -343,8 +343,12 @@ def shade(B, state: LightingState, material: Material, surface: Surface, full: b
         n = B.scale(n, B.mul_add(surface.backfacing, -2.0, 1.0))  # n (1 - 2 backfacing)
     view = _view(B, surface, lm.local_viewer)
 
-    scene_term = B.group("Classic Ambient", ambient_term, *_factors(k_a, rgb(lm.ambient))) \
-        if full else B.mul(k_a, rgb(lm.ambient))
+    if full:
+        scene_term = B.group("Classic Ambient", ambient_term, *_factors(k_a, rgb(lm.ambient)))
+    elif is_zero(rgb(lm.ambient)):
+        scene_term = (0.0, 0.0, 0.0)  # a vertex colour times no ambient: nothing
+    else:
+        scene_term = B.mul(k_a, rgb(lm.ambient))
     primary = B.add(coefficient("emission"), scene_term)
     secondary = (0.0, 0.0, 0.0)
 
