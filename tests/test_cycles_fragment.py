@@ -110,3 +110,24 @@ def test_the_users_image_is_not_changed(bpy_clean):
     bpy.ops.classic_shading.update_materials()  # a second update reuses the twin
     assert len([i for i in bpy.data.images if i.get("classic_shading_codes_of")]) == 1
     assert scene is not None
+
+
+@pytest.mark.parametrize("mode", ["GOURAUD", "FLAT"])
+def test_the_numpy_bake_gives_the_same_colour_material(bpy_clean, mode, monkeypatch):
+    """Without the modifier (shading_modifier.ENABLED off: what the numpy bake does for
+    meshes the modifier cannot light), colour material per vertex and per face."""
+    import bpy
+
+    from classic_shading.addon import shading_modifier
+
+    monkeypatch.setattr(shading_modifier, "ENABLED", False)
+    scene = scenes.fragment_scene(mode)
+    bpy.ops.classic_shading.update_materials()
+    assert not any(o.modifiers for o in bpy.data.objects if o.type == "MESH")
+    m = measure.measure(scene, "cycles")
+    at_sample = measure.reference_of(scene, measure.cycles_sample_offset())
+    sel = m.off_edges & at_sample.mask & at_sample.triangle_interior() & \
+        _off_texel_boundaries(scene, at_sample)
+    got = figures(m.image, at_sample.color, sel)
+    print(f"\n{mode}, numpy bake (bpy {bpy.app.version_string}): {got}")
+    assert got.pixels > 1500 and got.max_abs <= SAMPLE_POINT_TOL, got
