@@ -147,7 +147,9 @@ def light_switches(B, state, mat_name, object_names):
         node = B.node("ShaderNodeAttribute", label=f"{light.name} reaches this object",
                       attribute_type="OBJECT", attribute_name=unlit_property(light.name))
         B.depth[node.name] = 0
-        unlit = NodeValue(socket_by_name(node.outputs, "Fac"), "S")
+        names = [s.name for s in node.outputs]
+        unlit = NodeValue(socket_by_name(node.outputs, "Fac" if "Fac" in names else "Factor"),
+                          "S")  # renamed Factor in 5.x
         switches[light.name] = B.sub(1.0, unlit)
     return lights, switches
 

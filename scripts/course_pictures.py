@@ -387,6 +387,77 @@ def vertex_normals(out_dir):
 
 # --- driver ---------------------------------------------------------------------------------
 
+def converted_texture(out_dir):
+    """6. A textured Principled BSDF converted to a classic material: Blender's own render |
+    the conversion as it was (the texture dropped: "its own value is used") | the conversion
+    now (the image kept as the classic texture, MODULATE)."""
+    import bmesh
+    import bpy
+
+    import _scenes as scenes
+
+    scenes.clear()
+    size = (240, 180)
+    scene = bpy_scene()
+    scenes.add_camera(location=(0.0, -6.5, 2.0), rotation=(math.radians(78), 0.0, 0.0),
+                      lens=45.0, resolution=size)
+    # a 32 x 16 image of 8-bit codes: coloured bands and a checker, to see the UVs
+    j, i = np.mgrid[0:16, 0:32]
+    codes = np.zeros((16, 32, 4))
+    codes[..., 0] = np.where((i // 4 + j // 4) % 2, 230, 40)
+    codes[..., 1] = 60 + 150 * j / 15
+    codes[..., 2] = 200 - 150 * i / 31
+    codes[..., 3] = 255
+    image = bpy.data.images.new("Painted", 32, 16, alpha=True)
+    image.pixels.foreach_set((codes / 255.0).astype(np.float32).ravel())
+    image.pack()
+    mat = bpy.data.materials.new("Painted")
+    if bpy.app.version < (5, 0, 0):
+        mat.use_nodes = True
+    tree = mat.node_tree
+    principled = next(n for n in tree.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled")
+    principled.inputs["Base Color"].default_value = (0.5, 0.5, 0.5, 1.0)
+    principled.inputs["Roughness"].default_value = 0.45
+    tex = tree.nodes.new("ShaderNodeTexImage")
+    tex.image, tex.interpolation = image, "Closest"
+    link = tree.links.new(tex.outputs["Color"], principled.inputs["Base Color"])
+    mesh = bpy.data.meshes.new("Ball")
+    bm = bmesh.new()
+    bm.loops.layers.uv.new("UVMap")  # create_uvsphere fills the UV layer it finds
+    bmesh.ops.create_uvsphere(bm, u_segments=48, v_segments=24, radius=1.0, calc_uvs=True)
+    bm.to_mesh(mesh)
+    bm.free()
+    for poly in mesh.polygons:
+        poly.use_smooth = True
+    scenes._place("Ball", mesh, (0.0, 0.0, 1.0), material=mat)
+    floor = bpy.data.materials.new("Floor")
+    if bpy.app.version < (5, 0, 0):
+        floor.use_nodes = True
+    next(n for n in floor.node_tree.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled") \
+        .inputs["Base Color"].default_value = (0.35, 0.35, 0.4, 1.0)
+    scenes.add_plane("Floor", size=8.0, material=floor)
+    sun = scenes.add_light("Sun", "SUN", (0, 0, 5), rotation=(math.radians(35), 0.0,
+                                                              math.radians(30)))
+    sun.data.energy = 3.0
+    point = scenes.add_light("Point", "POINT", (-2.0, -2.5, 3.0))
+    point.data.energy = 300.0
+    from classic_shading.addon import measure
+
+    blender = measure.render_exr(scene, engine="cycles", resolution=size, samples=64)
+    panels = [blender[..., :3] + (1.0 - blender[..., 3:4]) * BACKGROUND]
+    tree.links.remove(link)  # as the conversion was: the texture dropped
+    bpy.ops.classic_shading.convert_scene()
+    panels.append(_render(scene, size))
+    tree.links.new(tex.outputs["Color"], principled.inputs["Base Color"])
+    bpy.ops.classic_shading.convert_scene()
+    panels.append(_render(scene, size))
+    name = "converted_texture.png"
+    _write(out_dir, name, _hstack([np.clip(p, 0.0, 1.0) for p in panels]))
+    return name, ("A Principled BSDF with an image on Base Color: Blender's own render "
+                  "(Cycles, 64 samples) | converted before (the image dropped: flat grey) | "
+                  "converted now (the image kept as the classic texture, GL_MODULATE)")
+
+
 def bpy_scene():
     import bpy
 
@@ -400,7 +471,7 @@ def _write(out_dir, name, image):
 
 
 PICTURES = (flat_gouraud_pixel, highlight_missed, mach_bands, perspective_vs_affine,
-            vertex_normals)
+            vertex_normals, converted_texture)
 
 
 def make_all(out_dir):

@@ -27,6 +27,7 @@ PICTURES = {
     "mach_bands.png": "course/mach_bands.png",
     "perspective_vs_affine.png": "course/perspective_vs_affine.png",
     "vertex_normals.png": "course/vertex_normals.png",
+    "converted_texture.png": "course/converted_texture.png",
 }
 REPORT_PICTURES = {"report.png": "report/report.png"}
 

@@ -398,11 +398,11 @@ def test_a_converted_textured_scene_renders_its_texture(bpy_clean):
     assert mat.classic_shading.texture.use and mat.classic_shading.use
     m = measure.measure(scene, "cycles")
     at_sample = measure.reference_of(scene, measure.cycles_sample_offset())
-    from test_cycles_fragment import SAMPLE_POINT_TOL, _off_texel_boundaries
+    from test_cycles_fragment import _off_texel_boundaries, sample_point_tolerance
 
     sel = m.off_edges & at_sample.mask & _off_texel_boundaries(scene, at_sample)
     err = np.abs(m.image[..., :3] - at_sample.color)[sel]
     spread = np.ptp(at_sample.color[sel], axis=0).max()  # the texture shows: not flat grey
     print(f"\nconverted textured Principled: {sel.sum()} px, max {err.max():.3g}, "
           f"colour spread {spread:.3g}")
-    assert sel.sum() > 300 and err.max() <= SAMPLE_POINT_TOL and spread > 0.3
+    assert sel.sum() > 300 and err.max() <= sample_point_tolerance("PIXEL") and spread > 0.3

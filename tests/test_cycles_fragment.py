@@ -24,6 +24,19 @@ from classic_shading.addon.lighting.metrics import figures
 # fog: about 12 more steps) and Cycles' bilinear filter on float32 UVs: a UV off by 1 ulp
 # (6e-8) moves a linear texel by |dtexel| w 6e-8 <= 6 x 6e-8; 4 x the lighting's floor
 SAMPLE_POINT_TOL = 4 * 2 * 64 * 2.0 ** -24  # 3.1e-5
+# bpy 5.x per-pixel: Cycles stores smooth normals as 2 x 16-bit octahedral values, off by up
+# to 6.5e-5 (scripts/stability.py), which the lighting turns into at most 6.5e-5 x
+# (k_d I_d + n_shiny k_s I_s summed over the lights) = 6.5e-5 x (1.25 + 12 x 0.7) = 6.3e-4
+# for fragment_scene's material and lights (texture and fog only scale it by <= 1)
+NORMAL_5X = 6.5e-5 * (1.25 + 12 * 0.7)
+
+
+def sample_point_tolerance(mode):
+    import bpy
+
+    if mode == "PIXEL" and bpy.app.version >= (5, 0, 0):
+        return SAMPLE_POINT_TOL + NORMAL_5X
+    return SAMPLE_POINT_TOL
 
 
 def _off_texel_boundaries(scene, result):
@@ -92,7 +105,7 @@ def test_textures_colour_material_and_fog_in_cycles(bpy_clean, mode, fog):
     assert np.isfinite(m.image).all()
     assert grids == set(range(10)), grids
     assert got.pixels > 1500
-    assert got.max_abs <= SAMPLE_POINT_TOL, got
+    assert got.max_abs <= sample_point_tolerance(mode), got
 
 
 def test_the_users_image_is_not_changed(bpy_clean):

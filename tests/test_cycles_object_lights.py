@@ -12,6 +12,7 @@ import pytest
 import _scenes as scenes
 from classic_shading.addon import fragment_nodes, measure
 from classic_shading.addon.lighting.metrics import figures
+from test_cycles_pixel import sample_point_tolerance
 from tolerances import FLOAT32_FLOOR
 
 
@@ -53,8 +54,10 @@ def test_a_light_linked_away_from_one_object(bpy_clean, mode):
     unlinked = figures(m.image, measure.reference_of(scene, measure.cycles_sample_offset()).color,
                        sel)
     print(f"\n{mode}, Point linked away from 'Right' (bpy {bpy.app.version_string}): at "
-          f"Cycles' sample point, off edges: {got}; against every light everywhere: "
+          f"Cycles' sample point, {'interior' if mode == 'PIXEL' else 'off edges'}: {got}; against every light everywhere: "
           f"{unlinked.max_abs:.3g}")
     assert got.pixels > 1000
-    assert got.max_abs <= 4 * FLOAT32_FLOOR, got
+    # per-pixel: the sphere's own tolerance at the sample point (5.x's compact normals)
+    tol = sample_point_tolerance() if mode == "PIXEL" else 4 * FLOAT32_FLOOR
+    assert got.max_abs <= tol, got
     assert unlinked.max_abs > 0.05
