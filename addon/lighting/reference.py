@@ -324,10 +324,17 @@ def render(state: LightingState, meshes: list, full: bool = False,
     return RenderResult(color, hit, tri, bary, position)
 
 
+SHAPES = {"uvs": (3, 2), "colors": (3, 3), "face_colors": (3,)}
+
+
 def _concat(meshes, key):
-    """The meshes' per-triangle ``key`` arrays, concatenated; None if any mesh lacks it."""
+    """The meshes' per-triangle ``key`` arrays, concatenated (zeros for a mesh without them:
+    none of its materials reads them); None if no mesh has them."""
     arrays = [getattr(m, key) for m in meshes]
-    return None if any(a is None for a in arrays) else np.concatenate(arrays)
+    if all(a is None for a in arrays):
+        return None
+    return np.concatenate([np.zeros((len(m.corners),) + SHAPES[key]) if a is None else a
+                           for m, a in zip(meshes, arrays)])
 
 
 def _need(array, key, material):

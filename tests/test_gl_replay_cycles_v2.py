@@ -1,0 +1,80 @@
+"""Blender (Cycles, the classic trees) against real OpenGL (Mesa, scripts/gl_replay.py) for
+version 2: texture environments, colour material, fog, per-object lights, Gouraud and flat
+(provoking vertex), on the scene of the replay's own tests (scripts/_v2_scenes.py).
+
+Compared where tests/test_gl_replay_v2.py compares Mesa with the specification: pixels off
+triangle edges and off texel boundaries (five rays on the same triangle and texel or 2x2
+texel cell), fog of a colour sum past 1 masked (Mesa fogs it unclamped; the reference text's
+last paragraph). Asserted: the issue's 2/255.
+"""
+
+import numpy as np
+import pytest
+
+import gl_offscreen  # noqa: F401  (first: it picks PyOpenGL's platform)
+import gl_replay
+import needs
+import _v2_scenes as v2
+from classic_shading.addon import gl_io, measure
+from test_gl_replay_v2 import reference
+
+OK, WHY = gl_offscreen.available()
+pytestmark = needs.mark(OK, needs.MESA, WHY)
+TOL = 2.0 / 255.0  # the issue's target
+
+
+def compare(tmp_path, label, **options):
+    import bpy
+
+    scene = v2.textured_scene(**dict({"resolution": (128, 128)}, **options))
+    bpy.ops.classic_shading.update_materials()
+    path = tmp_path / "v2.json"
+    gl_io.export_file(scene, str(path))
+    doc = gl_io.read_file(str(path))
+    draws = gl_replay.scene_draws(scene, doc)
+    w, h = doc["camera"]["resolution"]
+    info = {}
+    gl_image = gl_replay.replay(doc, draws, w, h, info)
+    _, usable, masked = reference(doc, draws)
+    m = measure.measure(scene)
+    sel = usable & (gl_image[..., 3] > 0) & m.off_edges
+    assert sel.sum() > 1000, (label, int(sel.sum()))
+    d = np.abs(gl_image[..., :3] - m.image[..., :3])[sel]
+    print(f"\n{label} (bpy {bpy.app.version_string}, {info['GL_RENDERER']}): Cycles vs Mesa "
+          f"max {d.max():.3g} = {d.max() * 255:.3f}/255 over {int(sel.sum())} px"
+          + (f" ({masked} px masked: fog of a sum past 1)" if masked else ""))
+    assert np.isfinite(m.image).all()
+    assert d.max() <= TOL, (label, float(d.max()) * 255)
+
+
+@pytest.mark.parametrize("mode", ["GOURAUD", "FLAT"])
+@pytest.mark.parametrize("env", ["MODULATE", "REPLACE", "DECAL", "ADD", "BLEND"])
+def test_texture_environments(bpy_clean, tmp_path, env, mode):
+    compare(tmp_path, f"texture {env} RGBA, {mode}, nearest, repeat", env_mode=env, mode=mode)
+
+
+@pytest.mark.parametrize("mode", ["GOURAUD", "FLAT"])
+@pytest.mark.parametrize("cm", ["AMBIENT_AND_DIFFUSE", "AMBIENT", "DIFFUSE", "SPECULAR",
+                                "EMISSION"])
+def test_color_material(bpy_clean, tmp_path, cm, mode):
+    compare(tmp_path, f"colour material {cm}, {mode}", color_material=cm, mode=mode)
+
+
+@pytest.mark.parametrize("mode", ["GOURAUD", "FLAT"])
+@pytest.mark.parametrize("fog", [{"mode": "LINEAR", "start": 4.0, "end": 9.0},
+                                 {"mode": "EXP", "density": 0.12},
+                                 {"mode": "EXP2", "density": 0.15}],
+                         ids=["LINEAR", "EXP", "EXP2"])
+def test_fog(bpy_clean, tmp_path, fog, mode):
+    fog = dict(fog, color=(0.6, 0.65, 0.8, 1.0))
+    compare(tmp_path, f"fog {fog['mode']}, texture MODULATE nearest, {mode}", fog=fog,
+            mode=mode)
+
+
+@pytest.mark.parametrize("mode", ["GOURAUD", "FLAT"])
+@pytest.mark.parametrize("wrap", ["REPEAT", "CLAMP_TO_EDGE"])
+def test_linear_filter(bpy_clean, tmp_path, wrap, mode):
+    # Mesa filters with 8-bit weights (tests/test_gl_replay_v2.py: up to 1.1/255 from the
+    # specification), Cycles in float
+    compare(tmp_path, f"texture MODULATE linear {wrap}, {mode}", mode=mode, filter="LINEAR",
+            wrap=wrap, uv_scale=1.6)
