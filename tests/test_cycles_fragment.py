@@ -144,3 +144,32 @@ def test_the_numpy_bake_gives_the_same_colour_material(bpy_clean, mode, monkeypa
     got = figures(m.image, at_sample.color, sel)
     print(f"\n{mode}, numpy bake (bpy {bpy.app.version_string}): {got}")
     assert got.pixels > 1500 and got.max_abs <= SAMPLE_POINT_TOL, got
+
+
+@pytest.mark.slow
+def test_eevee_textures_colour_material_and_fog(bpy_clean):
+    """EEVEE (one render): the same scene per-pixel with EXP fog, against the reference at
+    pixel centres, off triangle edges and texel boundaries, within EEVEE's tolerance of
+    tests/test_eevee.py (half-float film, 10-bit normals: 1e-2), on the grids with NEAREST
+    textures and colour material. LINEAR filtering is measured, not asserted: EEVEE is off
+    there by 0.074 (0.15 without the fog; median 0.01), more than its slope times any
+    sub-pixel offset explains (1.4x the allowance of half a pixel): not understood here."""
+    import bpy
+
+    from test_eevee import EEVEE_TOL
+
+    scene = scenes.fragment_scene("PIXEL")
+    f = scene.classic_shading.fog
+    f.use, f.mode, f.density, f.color = True, "EXP", 0.08, (0.55, 0.6, 0.7, 1.0)
+    bpy.ops.classic_shading.update_materials()
+    m = measure.measure(scene, "eevee")
+    sel = m.off_edges & _off_texel_boundaries(scene, m.reference)
+    grid = m.reference.triangle // 8  # 8 triangles a grid, in fragment_scene's order
+    linear = [i for i, case in enumerate(scenes.ENV_CASES) if case[2] == "LINEAR"]
+    asserted = sel & ~np.isin(grid, linear)
+    got = figures(m.image, m.reference.color, asserted)
+    lin = figures(m.image, m.reference.color, sel & np.isin(grid, linear))
+    print(f"\nEEVEE, per-pixel + EXP fog (bpy {bpy.app.version_string}): NEAREST textures and "
+          f"colour material {got}; LINEAR textures (not asserted) {lin}")
+    assert np.isfinite(m.image).all()
+    assert got.pixels > 1500 and got.max_abs <= EEVEE_TOL, got
