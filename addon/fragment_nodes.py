@@ -181,3 +181,34 @@ def corner_colors(obj, mats) -> bool:
         if attr is not None and attr.domain == "CORNER":
             return True
     return False
+
+
+def check_vertex_colors(objects, state):
+    """Refuse a colour-material attribute holding NaN or an infinity (it would reach the
+    lighting of every backend): a StateError naming the object, the attribute and how many
+    values, before anything is changed."""
+    import numpy as np
+
+    from .lighting.state import StateError
+
+    wanted = {m.name: m.color_material.attribute for m in state.materials
+              if m.color_material is not None}
+    if not wanted:
+        return
+    for obj in objects:
+        if obj.type != "MESH":
+            continue
+        names = {wanted[s.material.name] for s in obj.material_slots
+                 if s.material is not None and s.material.name in wanted}
+        for name in sorted(names):
+            attr = obj.data.attributes.get(name)
+            if attr is None or attr.data_type != "FLOAT_COLOR":
+                continue  # missing: gather names it; byte colours are always finite
+            values = np.empty(len(attr.data) * 4, np.float32)
+            attr.data.foreach_get("color", values)
+            bad = ~np.isfinite(values)
+            if bad.any():
+                first = float(values[np.argmax(bad)])
+                raise StateError(obj.name, f"colour attribute {name!r}", first,
+                                 f"is not finite ({int(bad.sum())} values of "
+                                 f"{len(values)} are NaN or infinite)")

@@ -136,6 +136,7 @@ def plan_bakes(scene, gathered, view_layer, objects=None, force=False, warnings=
     out = []
     candidates = objects if objects is not None else [
         o for o in scene.objects if gather_mod.renders(o, view_layer)]
+    fragment_nodes.check_vertex_colors(candidates, gathered.state)  # NaN refused first
     for obj in sorted(candidates, key=lambda o: o.name):
         modifier = shading_modifier.plan(obj, gathered, depsgraph, VERSION) \
             if obj.type == "MESH" else None

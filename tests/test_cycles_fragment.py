@@ -173,3 +173,22 @@ def test_eevee_textures_colour_material_and_fog(bpy_clean):
           f"colour material {got}; LINEAR textures (not asserted) {lin}")
     assert np.isfinite(m.image).all()
     assert got.pixels > 1500 and got.max_abs <= EEVEE_TOL, got
+
+
+def test_a_vertex_colour_that_is_not_finite_is_refused(bpy_clean):
+    import bpy
+
+    scene = scenes.fragment_scene("GOURAUD", resolution=(20, 8))
+    bpy.ops.classic_shading.update_materials()
+    grid = bpy.data.objects["Grid 7"]
+    before = {o.name: o.modifiers[0].node_group.get("classic_shading_modifier_key")
+              for o in bpy.data.objects if o.modifiers}
+    grid.data.color_attributes["Col"].data[2].color = (0.5, float("nan"), 0.5, 1.0)
+    mat = grid.data.materials[0]
+    mat.classic_shading.color_material.mode = "DIFFUSE"  # a change, so that a rebuild is due
+    with pytest.raises(RuntimeError, match=r"Grid 7: colour attribute 'Col' = nan is not "
+                                           r"finite \(1 values of 36"):
+        bpy.ops.classic_shading.update_materials()
+    after = {o.name: o.modifiers[0].node_group.get("classic_shading_modifier_key")
+             for o in bpy.data.objects if o.modifiers}
+    assert after == before and scene is not None  # nothing was rebuilt
