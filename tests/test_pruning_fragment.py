@@ -130,3 +130,26 @@ def test_lights_are_switched_per_object_only_where_they_differ(bpy_clean):
     bpy.data.objects["Sun"].light_linking.receiver_collection = None
     _update(bpy)
     assert fragment_nodes.unlit_property("Sun") not in other
+
+
+@pytest.mark.parametrize("mode", ["PIXEL", "FLAT"])
+def test_every_term_renders_as_the_pruned_tree(bpy_clean, mode):
+    """"Show Every Term" keeps every clamp of the texture, colour sum and fog: the same
+    image as the pruned tree (within 2e-6, as tests/test_pruning.py holds the lighting)."""
+    import numpy as np
+
+    from classic_shading.addon import measure
+
+    bpy = bpy_clean
+    scene = scenes.fragment_scene(mode, resolution=(100, 40))
+    f = scene.classic_shading.fog
+    f.use, f.mode, f.density = True, "EXP2", 0.1
+    _update(bpy)
+    pruned = measure.render_exr(scene)
+    for mat in bpy.data.materials:
+        mat.classic_shading.full_tree = True
+    _update(bpy)
+    full = measure.render_exr(scene)
+    d = np.abs(full - pruned).max()
+    print(f"\n{mode}: every term against pruned, textures + colour material + fog: {d:.3g}")
+    assert d <= 2e-6 and pruned[..., :3].max() > 0.3
