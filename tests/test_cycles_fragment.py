@@ -111,7 +111,7 @@ def test_textures_colour_material_and_fog_in_cycles(bpy_clean, mode, fog):
 def test_the_users_image_is_not_changed(bpy_clean):
     import bpy
 
-    scene = scenes.fragment_scene("PIXEL", resolution=(20, 8))
+    scenes.fragment_scene("PIXEL", resolution=(20, 8))
     image = bpy.data.images["Codes"]
     before = (image.colorspace_settings.name, image.alpha_mode, tuple(image.pixels[:16]))
     bpy.ops.classic_shading.update_materials()
@@ -122,7 +122,6 @@ def test_the_users_image_is_not_changed(bpy_clean):
     assert np.allclose(np.array(twins[0].pixels[:]), np.array(image.pixels[:]), atol=1e-6)
     bpy.ops.classic_shading.update_materials()  # a second update reuses the twin
     assert len([i for i in bpy.data.images if i.get("classic_shading_codes_of")]) == 1
-    assert scene is not None
 
 
 @pytest.mark.parametrize("mode", ["GOURAUD", "FLAT"])
@@ -178,7 +177,7 @@ def test_eevee_textures_colour_material_and_fog(bpy_clean):
 def test_a_vertex_colour_that_is_not_finite_is_refused(bpy_clean):
     import bpy
 
-    scene = scenes.fragment_scene("GOURAUD", resolution=(20, 8))
+    scenes.fragment_scene("GOURAUD", resolution=(20, 8))
     bpy.ops.classic_shading.update_materials()
     grid = bpy.data.objects["Grid 7"]
     before = {o.name: o.modifiers[0].node_group.get("classic_shading_modifier_key")
@@ -191,4 +190,4 @@ def test_a_vertex_colour_that_is_not_finite_is_refused(bpy_clean):
         bpy.ops.classic_shading.update_materials()
     after = {o.name: o.modifiers[0].node_group.get("classic_shading_modifier_key")
              for o in bpy.data.objects if o.modifiers}
-    assert after == before and scene is not None  # nothing was rebuilt
+    assert after == before  # nothing was rebuilt

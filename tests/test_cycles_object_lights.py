@@ -54,8 +54,8 @@ def test_a_light_linked_away_from_one_object(bpy_clean, mode):
     unlinked = figures(m.image, measure.reference_of(scene, measure.cycles_sample_offset()).color,
                        sel)
     print(f"\n{mode}, Point linked away from 'Right' (bpy {bpy.app.version_string}): at "
-          f"Cycles' sample point, {'interior' if mode == 'PIXEL' else 'off edges'}: {got}; against every light everywhere: "
-          f"{unlinked.max_abs:.3g}")
+          f"Cycles' sample point, {'interior' if mode == 'PIXEL' else 'off edges'}: {got}; "
+          f"against every light everywhere: {unlinked.max_abs:.3g}")
     assert got.pixels > 1000
     # per-pixel: the sphere's own tolerance at the sample point (5.x's compact normals)
     tol = sample_point_tolerance() if mode == "PIXEL" else 4 * FLOAT32_FLOOR
