@@ -4,13 +4,16 @@ texel, the colour-material colour, the fog coordinate and the per-object light s
 ``material_builder`` calls these where those values enter the equation; the equation itself
 (``equation.finish``, ``equation.shade``) does the arithmetic, as in every backend.
 
-Texels: OpenGL samples an 8-bit texture's codes / 255. Cycles and EEVEE decode a byte image
-from its colour space (sRGB by default) per texel, before filtering, and Cycles premultiplies
-a straight alpha: an inverse transform after a linear filter cannot undo that (the mean of
-decoded texels is not the decoded mean). So the tree samples a twin of the user's image,
-made once by the extension and named after it: the same pixels (a copy of the datablock, the
-same file), read as Non-Color with channel-packed alpha -- exactly the codes / 255. The
-user's image is never changed.
+Texels: OpenGL samples an 8-bit texture's codes / 255. Blender decodes a byte image from its
+colour space (sRGB by default), and not in the same order: Cycles filters the codes and then
+decodes (measured: 0.214 = decode(0.5) midway between codes 51 and 204), EEVEE decodes each
+texel and then filters (0.318, the mean of the decoded codes); Cycles also premultiplies a
+straight alpha. An inverse transform after sampling would undo Cycles' but not EEVEE's. So
+the tree samples a twin of the user's image, made once by the extension and named after it:
+the same pixels (a copy of the datablock, the same file), read as Non-Color with
+channel-packed alpha -- exactly the codes / 255 in both (tests/test_cycles_fragment.py). The
+user's image is never changed; a twin of an image painted in Blender is refreshed when the
+tree is rebuilt.
 """
 
 from __future__ import annotations
@@ -37,6 +40,8 @@ def codes_image(image):
     for twin in bpy.data.images:
         if twin.get(TWIN_OF) == image.name and twin.filepath == image.filepath \
                 and tuple(twin.size) == tuple(image.size) and twin.library is None:
+            if not (image.source == "FILE" and not image.is_dirty):
+                _refresh_pixels(image, twin)  # painted or made in Blender: copy again
             break
     else:
         twin = _copy_pixels(image)
@@ -49,23 +54,42 @@ def codes_image(image):
     return twin
 
 
-def _copy_pixels(image):
-    """A new datablock with ``image``'s pixels: a copy reading the same file (or packed
-    data); an image made in Blender and not saved (a copy would regenerate it blank) gets
-    its pixels copied into a packed twin, so that a saved file keeps them."""
-    import bpy
+def _rgba_of(image):
     import numpy as np
 
-    if image.source == "FILE" and not image.is_dirty:
-        return image.copy()
     w, h = image.size
-    twin = bpy.data.images.new(image.name, w, h, alpha=True, float_buffer=False)
     px = np.empty(w * h * image.channels, np.float32)
     image.pixels.foreach_get(px)
     rgba = np.ones((w * h, 4), np.float32)
     rgba[:, :min(image.channels, 4)] = px.reshape(-1, image.channels)[:, :4]
     if image.channels < 3:
         rgba[:, 1] = rgba[:, 2] = rgba[:, 0]
+    return rgba
+
+
+def _refresh_pixels(image, twin):
+    """The twin's pixels made the image's again where they differ (then packed)."""
+    import numpy as np
+
+    rgba = _rgba_of(image)
+    have = np.empty(rgba.size, np.float32)
+    twin.pixels.foreach_get(have)
+    if not np.array_equal(have, rgba.ravel()):
+        twin.pixels.foreach_set(rgba.ravel())
+        twin.pack()
+
+
+def _copy_pixels(image):
+    """A new datablock with ``image``'s pixels: a copy reading the same file (or packed
+    data); an image made in Blender and not saved (a copy would regenerate it blank) gets
+    its pixels copied into a packed twin, so that a saved file keeps them."""
+    import bpy
+
+    if image.source == "FILE" and not image.is_dirty:
+        return image.copy()
+    w, h = image.size
+    twin = bpy.data.images.new(image.name, w, h, alpha=True, float_buffer=False)
+    rgba = _rgba_of(image)
     twin.colorspace_settings.name = CODES_SPACE
     twin.pixels.foreach_set(rgba.ravel())
     twin.pack()

@@ -122,6 +122,12 @@ def test_the_users_image_is_not_changed(bpy_clean):
     assert np.allclose(np.array(twins[0].pixels[:]), np.array(image.pixels[:]), atol=1e-6)
     bpy.ops.classic_shading.update_materials()  # a second update reuses the twin
     assert len([i for i in bpy.data.images if i.get("classic_shading_codes_of")]) == 1
+    pixels = np.array(image.pixels[:])
+    pixels[:4] = (1.0, 0.0, 0.2, 1.0)  # painted in Blender: the next rebuild copies it again
+    image.pixels.foreach_set(pixels.astype(np.float32))
+    bpy.data.materials["tex MODULATE"].classic_shading.texture.filter = "NEAREST"
+    bpy.ops.classic_shading.update_materials()
+    assert np.allclose(np.array(twins[0].pixels[:4]), (1.0, 0.0, 0.2, 1.0), atol=1e-6)
 
 
 @pytest.mark.parametrize("mode", ["GOURAUD", "FLAT"])
@@ -191,3 +197,59 @@ def test_a_vertex_colour_that_is_not_finite_is_refused(bpy_clean):
     after = {o.name: o.modifiers[0].node_group.get("classic_shading_modifier_key")
              for o in bpy.data.objects if o.modifiers}
     assert after == before  # nothing was rebuilt
+
+
+def test_why_the_tree_samples_a_twin(bpy_clean):
+    """What Cycles makes of a byte sRGB image (Blender's default) with Linear interpolation,
+    read straight: measured on a 2 x 1 image (codes 51 and 204) at the midpoint between the
+    texel centres, Cycles filters the codes and then decodes from sRGB (0.214 = decode(0.5));
+    OpenGL gives the codes' mean, 0.5. The tree samples a Non-Color twin instead, which
+    needs no transform at all (0.5 in Cycles; EEVEE decodes an sRGB texture on the GPU, where
+    the order may differ, and a twin is exact there too, for NEAREST at least: see the EEVEE
+    test)."""
+    import bpy
+
+    scene = bpy.context.scene
+    scenes.add_camera(location=(0.0, 0.0, 5.0), rotation=(0.0, 0.0, 0.0), resolution=(8, 8))
+    scene.camera.data.type, scene.camera.data.ortho_scale = "ORTHO", 0.05
+    image = bpy.data.images.new("Two", 2, 1, alpha=False)
+    image.pixels.foreach_set(np.array([0.2, 0.2, 0.2, 1, 0.8, 0.8, 0.8, 1], np.float32))
+    image.pack()
+    assert image.colorspace_settings.name == "sRGB"
+    mat = bpy.data.materials.new("Raw")
+    if bpy.app.version < (5, 0, 0):
+        mat.use_nodes = True
+    nodes, links = mat.node_tree.nodes, mat.node_tree.links
+    nodes.clear()
+    tex, emit = nodes.new("ShaderNodeTexImage"), nodes.new("ShaderNodeEmission")
+    out = nodes.new("ShaderNodeOutputMaterial")
+    tex.image, tex.interpolation, tex.extension = image, "Linear", "EXTEND"
+    links.new(tex.outputs["Color"], emit.inputs["Color"])
+    links.new(emit.outputs["Emission"], out.inputs["Surface"])
+    # a plane whose UVs put the midpoint (u = 1/2) of the image at the camera
+    scenes.add_plane("P", size=2.0, material=mat)
+    plane = bpy.data.objects["P"].data
+    uv = plane.uv_layers.new(name="UVMap")
+    for loop in plane.loops:
+        x, y = plane.vertices[loop.vertex_index].co[:2]
+        uv.data[loop.index].uv = ((x + 1) / 2, (y + 1) / 2)
+
+    def decode(c):
+        return c / 12.92 if c <= 0.04045 else ((c + 0.055) / 1.055) ** 2.4
+
+    def encode(x):
+        return 12.92 * x if x <= 0.0031308 else 1.055 * x ** (1 / 2.4) - 0.055
+
+    straight = float(np.median(measure.render_exr(scene)[..., 0]))
+    c0, c1 = round(0.2 * 255) / 255, round(0.8 * 255) / 255
+    gl = (c0 + c1) / 2
+    assert abs(straight - decode(gl)) < 2e-3  # filtered, then decoded
+    assert abs(straight - gl) > 0.2
+    tex.image = __import__("classic_shading.addon.fragment_nodes",
+                           fromlist=["codes_image"]).codes_image(image)
+    twin = float(np.median(measure.render_exr(scene)[..., 0]))
+    print(f"\nbyte sRGB image, Linear, midpoint of codes {c0 * 255:.0f} and {c1 * 255:.0f}: "
+          f"Cycles reads {straight:.4f} (decode of the codes' mean {decode(gl):.4f}, mean of "
+          f"the decoded codes {(decode(c0) + decode(c1)) / 2:.4f}; re-encoded "
+          f"{encode(straight):.4f}); the twin {twin:.6f}; OpenGL {gl:.6f}")
+    assert abs(twin - gl) < 1e-5
