@@ -345,8 +345,10 @@ def guards_off():
     from classic_shading.addon import material_builder
     from classic_shading.addon.lighting import equation
 
-    def unguarded(B, state, material, surface, full=False):
-        primary, secondary = equation.shade(B, state, material, surface, full=full)
+    def unguarded(B, state, material, surface, full=False, fragment=None, lights=None,
+                  switches=None):  # the stability cases have no texture and no fog
+        primary, secondary = equation.shade(B, state, material, surface, full=full,
+                                            lights=lights, switches=switches)
         return primary if secondary is None else B.add(primary, secondary)
 
     saved = material_builder.lit_color
