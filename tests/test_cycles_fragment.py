@@ -71,10 +71,11 @@ FOGS = {"LINEAR": dict(mode="LINEAR", start=6.0, end=12.0),
 
 @pytest.mark.parametrize("fog", ["LINEAR", "EXP", "EXP2"])
 @pytest.mark.parametrize("mode", ["PIXEL", "GOURAUD", "FLAT"])
-def test_textures_colour_material_and_fog_in_cycles(bpy_clean, mode, fog):
+def test_textures_colour_material_and_fog_in_cycles(bpy_clean, mode, fog, hdr=False):
     import bpy
 
     scene = scenes.fragment_scene(mode)
+    scene.classic_shading.clamp = not hdr
     f = scene.classic_shading.fog
     f.use, f.color = True, (0.55, 0.6, 0.7, 1.0)
     for key, value in FOGS[fog].items():
@@ -89,7 +90,8 @@ def test_textures_colour_material_and_fog_in_cycles(bpy_clean, mode, fog):
     # every material is measured: each grid keeps pixels off its edges and texel boundaries
     tri = at_sample.triangle[sel]
     grids = {int(t) // 8 for t in np.unique(tri)}
-    print(f"\n{mode} + {fog} fog (bpy {bpy.app.version_string}): at Cycles' sample point, off "
+    print(f"\n{mode} + {fog} fog{' (HDR)' if hdr else ''} (bpy {bpy.app.version_string}): at "
+          f"Cycles' sample point, off "
           f"triangle edges and texel boundaries: {got}; at pixel centres, off edges: {centre}")
     # the comparison can fail: the reference without the fog, or in another mode, is far off
     f.use = False
@@ -106,6 +108,15 @@ def test_textures_colour_material_and_fog_in_cycles(bpy_clean, mode, fog):
     assert grids == set(range(10)), grids
     assert got.pixels > 1500
     assert got.max_abs <= sample_point_tolerance(mode), got
+    assert (m.image[..., :3][sel].max() > 1.0) == hdr  # HDR: some colour passes 1
+
+
+@pytest.mark.parametrize("mode", ["PIXEL", "GOURAUD"])
+def test_hdr_textures_colour_material_and_fog(bpy_clean, mode):
+    """The scene unclamped (HDR): nothing is clamped, ADD and the colour sum pass 1. The
+    specification has no HDR fixed-function pipeline to hold it against: this is the trees
+    against the reference (one equation, two backends), at the same tolerance."""
+    test_textures_colour_material_and_fog_in_cycles(bpy_clean, mode, "EXP", hdr=True)
 
 
 def test_the_users_image_is_not_changed(bpy_clean):
