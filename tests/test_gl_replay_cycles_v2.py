@@ -78,3 +78,36 @@ def test_linear_filter(bpy_clean, tmp_path, wrap, mode):
     # specification), Cycles in float
     compare(tmp_path, f"texture MODULATE linear {wrap}, {mode}", mode=mode, filter="LINEAR",
             wrap=wrap, uv_scale=1.6)
+
+
+@pytest.mark.parametrize("mode", ["GOURAUD", "FLAT"])
+def test_opengl_look_png_is_the_framebuffer(bpy_clean, tmp_path, mode):
+    """The 8-bit PNG Blender saves with the OpenGL look against Mesa's 8-bit framebuffer, a
+    texture, colour material and fog at once: within one level (the PNG rounds Cycles'
+    float, the framebuffer Mesa's; they differ by 0.002/255 before rounding)."""
+    import bpy
+
+    from classic_shading.addon import render_setup
+    from test_look import read_png_bytes
+
+    scene = v2.textured_scene(resolution=(128, 128), mode=mode, color_material="DIFFUSE",
+                              fog={"mode": "EXP", "density": 0.12,
+                                   "color": (0.6, 0.65, 0.8, 1.0)})
+    scene.view_settings.view_transform = "Standard"  # what the look must undo
+    scene.classic_shading.opengl_look = True
+    bpy.ops.classic_shading.update_materials()
+    render_setup.configure(scene, "cycles", exr=False)
+    render_setup.render_to(scene, str(tmp_path / "blender.png"))
+    png = read_png_bytes(bpy, tmp_path / "blender.png")
+    path = tmp_path / "v2.json"
+    gl_io.export_file(scene, str(path))
+    doc = gl_io.read_file(str(path))
+    draws = gl_replay.scene_draws(scene, doc)
+    gl = gl_replay.replay(doc, draws, 128, 128)
+    _, usable, _ = reference(doc, draws)
+    sel = usable & (gl[..., 3] > 0) & (png[..., 3] == 255)
+    diff = np.abs(png[..., :3] - np.round(np.clip(gl[..., :3], 0, 1) * 255.0))[sel]
+    print(f"\nOpenGL look PNG vs Mesa's 8-bit framebuffer, {mode}, texture + colour material + "
+          f"fog: max {diff.max():.0f}/255 over {int(sel.sum())} px, "
+          f"{np.mean(diff.max(-1) > 0) * 100:.2f}% one level apart")
+    assert sel.sum() > 1000 and diff.max() <= 1
