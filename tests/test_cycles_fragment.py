@@ -169,7 +169,11 @@ def test_eevee_textures_colour_material_and_fog(bpy_clean):
     tests/test_eevee.py (half-float film, 10-bit normals: 1e-2), on the grids with NEAREST
     textures and colour material. LINEAR filtering is measured, not asserted: EEVEE is off
     there by 0.074 (0.15 without the fog; median 0.01), more than its slope times any
-    sub-pixel offset explains (1.4x the allowance of half a pixel): not understood here."""
+    sub-pixel offset explains (1.4x the allowance of half a pixel). Its Linear magnification
+    is not linear in the texture coordinate: between two texels (codes 51 and 204 of the
+    twin) it gives weights 0.598, 0.768, 0.946 at t = 0.6, 0.8, 1.0, where GL_LINEAR's are t
+    (measured on this machine's software GL, llvmpipe, which EEVEE runs on here); not
+    resolved: EEVEE's own filtering, or llvmpipe's."""
     import bpy
 
     from test_eevee import EEVEE_TOL
