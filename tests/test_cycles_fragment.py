@@ -268,3 +268,26 @@ def test_why_the_tree_samples_a_twin(bpy_clean):
           f"the decoded codes {(decode(c0) + decode(c1)) / 2:.4f}; re-encoded "
           f"{encode(straight):.4f}); the twin {twin:.6f}; OpenGL {gl:.6f}")
     assert abs(twin - gl) < 1e-5
+
+
+@pytest.mark.parametrize("mode", ["PIXEL", "GOURAUD"])
+def test_a_saved_file_renders_the_same_without_the_extension(bpy_clean, tmp_path, mode):
+    """Textures (the packed twin), colour material (the Attribute node; Gouraud: the
+    modifier's Named Attribute) and fog, saved and rendered in a fresh process with the
+    extension absent and auto-exec off (tests/test_saved_file.py's way): the same image."""
+    import bpy
+
+    from test_saved_file import render_fresh
+
+    scene = scenes.fragment_scene(mode, resolution=(100, 40))
+    f = scene.classic_shading.fog
+    f.use, f.mode, f.density = True, "EXP2", 0.1
+    bpy.ops.classic_shading.update_materials()
+    here = measure.render_exr(scene, str(tmp_path / "here.exr"))
+    blend = tmp_path / "scene.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(blend))
+    there = render_fresh(blend, tmp_path / "there.exr")
+    diff = float(np.abs(here - there).max())
+    print(f"\n{mode}, textures + colour material + fog, fresh process without the extension: "
+          f"max difference {diff:.3g}")
+    assert diff <= 1e-6 and here[..., :3].max() > 0.3

@@ -61,3 +61,23 @@ def test_a_light_linked_away_from_one_object(bpy_clean, mode):
     tol = sample_point_tolerance() if mode == "PIXEL" else 4 * FLOAT32_FLOOR
     assert got.max_abs <= tol, got
     assert unlinked.max_abs > 0.05
+
+
+def test_the_switch_works_in_a_saved_file_without_the_extension(bpy_clean, tmp_path):
+    """The per-pixel switch is an Object attribute of a plain custom property: a fresh
+    process without the extension, auto-exec off, renders the same image."""
+    import bpy
+    import numpy as np
+
+    from test_saved_file import render_fresh
+
+    scene = _scene("PIXEL")
+    bpy.ops.classic_shading.update_materials()
+    here = measure.render_exr(scene, str(tmp_path / "here.exr"))
+    blend = tmp_path / "scene.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(blend))
+    there = render_fresh(blend, tmp_path / "there.exr")
+    diff = float(np.abs(here - there).max())
+    print(f"\nlight linked away, per-pixel switch, fresh process without the extension: "
+          f"max difference {diff:.3g}")
+    assert diff <= 1e-6
