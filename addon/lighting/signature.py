@@ -25,9 +25,9 @@ def structure_key(state, extra="") -> str:
         repr([sorted(asdict(m).items()) for m in state.materials]),
         repr(sorted(asdict(state.light_model).items())),
         repr(state.camera.name if state.camera else None),
-        repr(asdict(state.fog) if state.fog is not None else None),
-        repr(_fog_pruned(state)),
-        repr(sorted((o.name, tuple(o.lights), tuple(o.materials)) for o in state.objects)),
+        repr(state.fog),  # version 2: fog and which lights reach which object
+        repr(state.objects),
+        repr(_fog_pruned(state)),  # LINEAR fog that starts beyond the far plane: left out
     ]
     return hashlib.sha1("\n".join(parts).encode()).hexdigest()
 
