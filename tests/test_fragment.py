@@ -180,3 +180,50 @@ def test_color_material_keeps_terms_a_zero_material_colour_would_prune():
     mat.diffuse = (0.0, 0.0, 0.0, 1.0)
     got = _ours(state, mat, P, n, vc, None, False)
     assert np.abs(got - _spec(state, mat, P, n, vc, None)).max() < TOL
+
+
+def test_flat_colour_material_takes_the_face_value_by_its_rule():
+    """mesh_geometry.face_values: a quad and a triangle, corner colours by hand."""
+    from classic_shading.addon.lighting import mesh_geometry as mg
+
+    poly = mg.PolyMesh(positions=np.zeros((5, 3)), loop_start=np.array([0, 4]),
+                       loop_total=np.array([4, 3]), corner_vert=np.array([0, 1, 2, 3, 1, 4, 2]))
+    arrays = mg.MeshArrays("M", poly, np.zeros((7, 3)), np.zeros(2, np.int64),
+                           np.zeros((0, 3), np.int64), np.zeros(0, np.int64), np.eye(4))
+    corner = np.array([[0.1, 0.0, 0.0], [0.3, 0.2, 0.0], [0.5, 0.4, 0.0], [0.7, 0.6, 0.0],
+                       [1.0, 0.0, 0.5], [0.0, 1.0, 0.5], [0.5, 0.5, 0.2]])
+    # CENTER: the mean of the corners, (0.1 + 0.3 + 0.5 + 0.7) / 4 = 0.4, ...
+    assert np.allclose(mg.face_values(arrays, "CENTER", corner),
+                       [[0.4, 0.3, 0.0], [0.5, 0.5, 0.4]], atol=TOL)
+    # PROVOKING: the last corner of each polygon (OpenGL's provoking vertex)
+    assert np.allclose(mg.face_values(arrays, "PROVOKING", corner), corner[[3, 6]], atol=TOL)
+
+
+@pytest.mark.parametrize("cm_mode", COLOR_MATERIAL_MODES)
+def test_the_float32_bake_lights_vertex_colours_and_linked_lights(cm_mode):
+    """vertex_lighting.light_points (the recorded float32 program, in blocks) with vertex
+    colours and a subset of the lights, against the float64 equation: within float32's
+    rounding of a few dozen steps on colours <= 1 (64 u per sum, 1e-5)."""
+    from classic_shading.addon.lighting.vertex_lighting import light_points
+
+    rng = random.Random(zlib.crc32(cm_mode.encode()))
+    state, mat, P, n, vc, _ = _case(rng, "SEPARATE_SPECULAR_COLOR", cm_mode=cm_mode)
+    P = np.repeat(P, 300, axis=0)  # past one block of the bake
+    n, vc = np.repeat(n, 300, axis=0), np.repeat(vc, 300, axis=0)
+    lights = state.lights[:1]
+    got = light_points(state, mat, P, n, dtype=np.float32, block=1024, color=vc,
+                       lights=lights)
+    B = NumpyBackend(state, np.float64)
+    eye = np.asarray(state.camera.location)
+    v = (eye - P) / np.linalg.norm(eye - P, axis=1, keepdims=True)
+    want_p, want_s = equation.shade(B, state, mat, equation.Surface(P=P, n=n, v=v, color=vc),
+                                    lights=lights)
+    want_p = np.clip(np.broadcast_to(np.asarray(want_p, float), P.shape), 0, 1)
+    want_s = np.clip(np.broadcast_to(np.asarray(want_s, float), P.shape), 0, 1)
+    assert np.abs(got.front - want_p).max() < 1e-5
+    assert np.abs(got.specular - want_s).max() < 1e-5
+    # and with every light (the default), the float64 equation's colours with every light
+    every = light_points(state, mat, P, n, dtype=np.float32, color=vc)
+    all_p, _ = equation.shade(B, state, mat, equation.Surface(P=P, n=n, v=v, color=vc))
+    all_p = np.clip(np.broadcast_to(np.asarray(all_p, float), P.shape), 0, 1)
+    assert np.abs(every.front - all_p).max() < 1e-5
