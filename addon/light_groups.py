@@ -202,11 +202,13 @@ class SharedGroups:
                             "+ diffuse + specular), the material's colours as inputs "
                             "(Classic Shading)")
 
-    def lights(self, plans, material, separate, full, variants, color_in=True):
+    def lights(self, plans, material, separate, full, variants, color_in=True, switched=()):
         """``Classic Lights: ...``: every light's part added to a material's colour
-        (``equation.light_sum``), shared by the materials that need the same of each light."""
+        (``equation.light_sum``), shared by the materials that need the same of each light.
+        ``switched``: the lights whose part is multiplied by a per-object switch (light
+        linking), each an input ``switch <light>``."""
         idents = [identity(plan.light, var) for plan, var in zip(plans, variants)]
-        ident = "lights|" + _hash(repr((idents, separate, full, color_in)))
+        ident = "lights|" + _hash(repr((idents, separate, full, color_in, tuple(switched))))
         if ident in self.ensured:
             return self.ensured[ident]
         for plan, var in zip(plans, variants):  # its parts current, even where it is
@@ -220,6 +222,7 @@ class SharedGroups:
                  ("k_d", COLOR), ("k_s", COLOR), ("n_shiny", FLOAT)]
         ins = [(name, kind) for name, kind in order
                if name in needed or (name == "color" and color_in)]
+        ins += [(switch_socket(name), FLOAT) for name in switched]
         outs = [("color", COLOR)] + ([("specular", COLOR)] if separate else [])
 
         def fill(tree):
@@ -233,7 +236,8 @@ class SharedGroups:
             primary, secondary = light_sum(
                 B, plans, material, separate, full, got.get("P"), got.get("n"),
                 lambda: got["v"], got.get("color", unused), unused, got.get("k_a", unused),
-                got.get("k_d", unused), got.get("k_s", unused), got.get("n_shiny", 0.0))
+                got.get("k_d", unused), got.get("k_s", unused), got.get("n_shiny", 0.0),
+                {name: got[switch_socket(name)] for name in switched})
             _finish(B, tree, [primary] + ([secondary] if separate else []), gin=gin)
 
         names = ", ".join(plan.light.name for plan in plans)
@@ -260,6 +264,18 @@ class SharedGroups:
         self.renamed.clear()
 
 
+def switch_socket(light_name) -> str:
+    """The shared sum's input that switches ``light_name``'s part per object."""
+    return f"switch {light_name}"
+
+
+def _description(name, descriptions) -> str:
+    if name.startswith("switch "):
+        return (f"1 where light '{name[len('switch '):]}' reaches the object, 0 where light "
+                "linking excludes it (per object)")
+    return descriptions.get(name, name)
+
+
 def source_outputs(light) -> list:
     if light.type == DIRECTIONAL:
         return [("direction", VECTOR)]
@@ -282,7 +298,7 @@ def _interface(tree, inputs, outputs, description, descriptions=DESCRIPTIONS):
     tree.interface.clear()
     for name, kind, in_out in want:
         item = tree.interface.new_socket(name, in_out=in_out, socket_type=kind)
-        item.description = descriptions.get(name, name)
+        item.description = _description(name, descriptions)
 
 
 def _inputs(tree, gin):
@@ -397,15 +413,16 @@ class MaterialSources(PartSources):
         return self._camera(B, "v")
 
     def shared_light_sum(self, B, fn, plans, material, separate, full, P, n, view, primary,
-                         secondary, k_a, k_d, k_s, n_shiny):
+                         secondary, k_a, k_d, k_s, n_shiny, switches=None):
         args = (plans, material, separate, full, P, n, view, primary, secondary, k_a, k_d, k_s,
-                n_shiny)
+                n_shiny, switches)
         variants = []
         for plan in plans:
             light = plan.light
             pairs = [(k, rgb(c)) for k, c in ((k_a, light.ambient), (k_d, light.diffuse),
                                                (k_s, light.specular))]
-            if any(factors(k, I) != (k, I) for k, I in pairs):
+            # a per-point k (colour material) is never folded: it is the group's input
+            if any(isinstance(k, tuple) and factors(k, I) != (k, I) for k, I in pairs):
                 return fn(B, *args)  # a product folded: this material's own parts, each shared
             variants.append(variant(plan, material, separate, full, *(I for _, I in pairs)))
         if not plans or secondary != (0.0, 0.0, 0.0):
@@ -413,9 +430,13 @@ class MaterialSources(PartSources):
         # the colour so far is an input only if it can be other than 0 (as a constant 0 the
         # equation adds nothing for it)
         zero = isinstance(primary, tuple) and all(c == 0.0 for c in primary)
-        tree = self.groups.lights(plans, material, separate, full, variants, not zero)
+        switched = [plan.light.name for plan in plans
+                    if switches and plan.light.name in switches]
+        tree = self.groups.lights(plans, material, separate, full, variants, not zero,
+                                  switched)
         given = {"P": P, "n": n, "color": primary, "k_a": k_a, "k_d": k_d, "k_s": k_s,
                  "n_shiny": n_shiny}
+        given.update({switch_socket(name): switches[name] for name in switched})
         outs = _group_node(B, tree, given, view)
         return outs[0], (outs[1] if separate else secondary)
 
@@ -425,6 +446,7 @@ def sync(gathered, materials, version, groups=None, built=()):
     none) use up to date, and remove those nothing uses. Returns the registry (``built``
     lists what was rebuilt). ``built``: materials whose trees ``groups`` has just built (their
     groups are current already)."""
+    from . import fragment_nodes
     from .lighting.signature import structure_key
 
     groups = groups or SharedGroups(gathered, version)
@@ -442,7 +464,8 @@ def sync(gathered, materials, version, groups=None, built=()):
         m = state.material(mat.name)
         if m.mode == "GOURAUD":
             continue
-        trace(state, m, mat.classic_shading.full_tree, on_part=groups.part)
+        users = fragment_nodes.users(mat) if state.objects else ()
+        trace(state, m, mat.classic_shading.full_tree, on_part=groups.part, users=users)
     groups.prune()
     _last_sync["stamp"] = (stamp[0], stamp[1], tuple(sorted(
         (i, t.get(BUILD_KEY, "")) for i, t in groups.index.items())))

@@ -7,6 +7,7 @@ the command-line scripts, so that all three do exactly the same thing.
 from __future__ import annotations
 
 from . import bake as bake_mod
+from . import fragment_nodes
 from . import gather as gather_mod
 from . import live
 from . import shading_modifier
@@ -52,9 +53,14 @@ def tree_key(gathered, name, full=False, structure=None) -> str:
     """What material ``name``'s tree is built from (``signature.material_key``): a change to
     another material, or to a light's colours, leaves it as it is. ``structure``: the
     state's ``structure_key``, when the caller has it (the keys are kept by it)."""
+    import bpy
+
     state = gathered.state
     structure = structure or structure_key(state)
-    cache = (structure, name, full)
+    # light linking: which lights reach the material's objects, which are switched per object
+    users = tuple(fragment_nodes.users(bpy.data.materials[name])) \
+        if state.objects and name in bpy.data.materials else ()
+    cache = (structure, name, full, users)
     key = _keys.get(cache)
     if key is None:
         material = state.material(name)
@@ -62,9 +68,10 @@ def tree_key(gathered, name, full=False, structure=None) -> str:
         if material.mode == "GOURAUD":  # colours from the modifier: no light in the tree
             key = structure_key(type(state)(lights=[], materials=[material],
                                             light_model=state.light_model,
-                                            camera=state.camera), extra=extra + " gouraud")
+                                            camera=state.camera, fog=state.fog),
+                                extra=extra + " gouraud")
         else:
-            key = material_key(state, material, full, extra=extra)
+            key = material_key(state, material, full, extra=extra, users=users)
         if len(_keys) > 4096:
             _keys.clear()
         _keys[cache] = key
@@ -118,6 +125,10 @@ def update_materials(scene, targets=None, view_layer=None, warnings=None):
         # the lights' shared groups that other materials use: current too; unused: removed
         light_groups.sync(gathered, mats, VERSION, groups, built=targets)
         write_bakes(bakes)
+        # light linking: each object's switches for the trees it shares with others
+        fragment_nodes.set_unlit_properties(gathered.state, [
+            o for o in scene.objects if o.type != "LIGHT" and o.library is None
+            and getattr(o, "material_slots", None)])
         if targets:  # the scene is classic now: show it as OpenGL would, unless the user chose
             from . import look
 
@@ -158,6 +169,7 @@ def plan_bakes(scene, gathered, view_layer, objects=None, force=False, warnings=
     out = []
     candidates = objects if objects is not None else [
         o for o in scene.objects if gather_mod.renders(o, view_layer)]
+    fragment_nodes.check_vertex_colors(candidates, gathered.state)  # NaN refused first
     for obj in sorted(candidates, key=lambda o: o.name):
         modifier = shading_modifier.plan(obj, gathered, depsgraph, VERSION) \
             if obj.type == "MESH" else None

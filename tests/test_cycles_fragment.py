@@ -1,0 +1,293 @@
+"""Textures, colour material and fog in Cycles against the float64 reference, in every mode.
+
+One scene (scripts/_scenes.fragment_scene): ten grids, the five texture environments (with
+nearest and linear filtering, repeat and clamp to edge, RGB and RGBA) and the five
+colour-material modes, under a Point and a Sun with the separate specular colour (the colour
+sum); rendered once per fog mode and shading mode (9 renders of 200x80, 1 sample).
+
+Compared at Cycles' own sample point (the reference's rays moved by
+``measure.cycles_sample_offset``), over pixels off triangle edges and off texel boundaries
+(NEAREST: within 0.05 texel of a boundary the sub-pixel position decides the texel; LINEAR:
+within 0.05 texel of a centre line, where the filter has a kink): what is left is float32
+arithmetic, in the nodes and in the texture's filter.
+"""
+
+import numpy as np
+import pytest
+
+import _scenes as scenes
+from classic_shading.addon import measure
+from classic_shading.addon.lighting import texturing
+from classic_shading.addon.lighting.metrics import figures
+
+# float32 through a longer program than the lighting alone (texture environment, colour sum,
+# fog: about 12 more steps) and Cycles' bilinear filter on float32 UVs: a UV off by 1 ulp
+# (6e-8) moves a linear texel by |dtexel| w 6e-8 <= 6 x 6e-8; 4 x the lighting's floor
+SAMPLE_POINT_TOL = 4 * 2 * 64 * 2.0 ** -24  # 3.1e-5
+# bpy 5.x per-pixel: Cycles stores smooth normals as 2 x 16-bit octahedral values, off by up
+# to 6.5e-5 (scripts/stability.py), which the lighting turns into at most 6.5e-5 x
+# (k_d I_d + n_shiny k_s I_s summed over the lights) = 6.5e-5 x (1.25 + 12 x 0.7) = 6.3e-4
+# for fragment_scene's material and lights (texture and fog only scale it by <= 1)
+NORMAL_5X = 6.5e-5 * (1.25 + 12 * 0.7)
+
+
+def sample_point_tolerance(mode):
+    import bpy
+
+    if mode == "PIXEL" and bpy.app.version >= (5, 0, 0):
+        return SAMPLE_POINT_TOL + NORMAL_5X
+    return SAMPLE_POINT_TOL
+
+
+def _off_texel_boundaries(scene, result):
+    """Pixels whose texture coordinate is not near a texel boundary (or centre line)."""
+    import bpy
+
+    from classic_shading.addon import gather, gather_mesh
+
+    keep = np.ones(result.mask.shape, bool)
+    meshes = gather_mesh.scene_meshes(scene, bpy.context.evaluated_depsgraph_get())
+    state = gather.gather(scene).state
+    offset = 0
+    for mesh in meshes:
+        T = len(mesh.corners)
+        sel = result.mask & (result.triangle >= offset) & (result.triangle < offset + T)
+        material = state.material(mesh.material_names[0])
+        if material.texture is not None and sel.any():
+            material.texture.texels = gather.texels_of(bpy.data.images[material.texture.image])
+            t = result.triangle[sel] - offset
+            uv = np.einsum("pk,pki->pi", result.bary[sel], mesh.uvs[t])
+            near = texturing.near_texel_boundary(material.texture, uv)
+            ys, xs = np.nonzero(sel)
+            keep[ys[near], xs[near]] = False
+        offset += T
+    return keep
+
+
+FOGS = {"LINEAR": dict(mode="LINEAR", start=6.0, end=12.0),
+        "EXP": dict(mode="EXP", density=0.08, distance="EYE_RADIAL"),
+        "EXP2": dict(mode="EXP2", density=0.1)}
+
+
+@pytest.mark.parametrize("fog", ["LINEAR", "EXP", "EXP2"])
+@pytest.mark.parametrize("mode", ["PIXEL", "GOURAUD", "FLAT"])
+def test_textures_colour_material_and_fog_in_cycles(bpy_clean, mode, fog, hdr=False):
+    import bpy
+
+    scene = scenes.fragment_scene(mode)
+    scene.classic_shading.clamp = not hdr
+    f = scene.classic_shading.fog
+    f.use, f.color = True, (0.55, 0.6, 0.7, 1.0)
+    for key, value in FOGS[fog].items():
+        setattr(f, key, value)
+    bpy.ops.classic_shading.update_materials()
+    m = measure.measure(scene, "cycles")
+    at_sample = measure.reference_of(scene, measure.cycles_sample_offset())
+    sel = m.off_edges & at_sample.mask & at_sample.triangle_interior() & \
+        _off_texel_boundaries(scene, at_sample)
+    got = figures(m.image, at_sample.color, sel)
+    centre = figures(m.image, m.reference.color, m.off_edges)
+    # every material is measured: each grid keeps pixels off its edges and texel boundaries
+    tri = at_sample.triangle[sel]
+    grids = {int(t) // 8 for t in np.unique(tri)}
+    print(f"\n{mode} + {fog} fog{' (HDR)' if hdr else ''} (bpy {bpy.app.version_string}): at "
+          f"Cycles' sample point, off "
+          f"triangle edges and texel boundaries: {got}; at pixel centres, off edges: {centre}")
+    # the comparison can fail: the reference without the fog, or in another mode, is far off
+    f.use = False
+    unfogged = figures(m.image, measure.reference_of(scene, measure.cycles_sample_offset()).color,
+                       sel)
+    f.use = True
+    other = "PIXEL" if mode != "PIXEL" else "GOURAUD"
+    other_mode = figures(m.image, measure.reference_of(scene, measure.cycles_sample_offset(),
+                                                       mode=other).color, sel)
+    print(f"  controls: reference without fog {unfogged.max_abs:.3g} off; in {other} mode "
+          f"{other_mode.max_abs:.3g} off")
+    assert unfogged.max_abs > 0.05 and other_mode.max_abs > 100 * SAMPLE_POINT_TOL
+    assert np.isfinite(m.image).all()
+    assert grids == set(range(10)), grids
+    assert got.pixels > 1500
+    assert got.max_abs <= sample_point_tolerance(mode), got
+    assert (m.image[..., :3][sel].max() > 1.0) == hdr  # HDR: some colour passes 1
+
+
+@pytest.mark.parametrize("mode", ["PIXEL", "GOURAUD"])
+def test_hdr_textures_colour_material_and_fog(bpy_clean, mode):
+    """The scene unclamped (HDR): nothing is clamped, ADD and the colour sum pass 1. The
+    specification has no HDR fixed-function pipeline to hold it against: this is the trees
+    against the reference (one equation, two backends), at the same tolerance."""
+    test_textures_colour_material_and_fog_in_cycles(bpy_clean, mode, "EXP", hdr=True)
+
+
+def test_the_users_image_is_not_changed(bpy_clean):
+    import bpy
+
+    scenes.fragment_scene("PIXEL", resolution=(20, 8))
+    image = bpy.data.images["Codes"]
+    before = (image.colorspace_settings.name, image.alpha_mode, tuple(image.pixels[:16]))
+    bpy.ops.classic_shading.update_materials()
+    assert (image.colorspace_settings.name, image.alpha_mode, tuple(image.pixels[:16])) == before
+    twins = [i for i in bpy.data.images if i.get("classic_shading_codes_of") == "Codes"]
+    assert len(twins) == 1 and twins[0].colorspace_settings.name == "Non-Color"
+    assert twins[0].alpha_mode == "CHANNEL_PACKED"
+    assert np.allclose(np.array(twins[0].pixels[:]), np.array(image.pixels[:]), atol=1e-6)
+    bpy.ops.classic_shading.update_materials()  # a second update reuses the twin
+    assert len([i for i in bpy.data.images if i.get("classic_shading_codes_of")]) == 1
+    pixels = np.array(image.pixels[:])
+    pixels[:4] = (1.0, 0.0, 0.2, 1.0)  # painted in Blender: the next rebuild copies it again
+    image.pixels.foreach_set(pixels.astype(np.float32))
+    bpy.data.materials["tex MODULATE"].classic_shading.texture.filter = "NEAREST"
+    bpy.ops.classic_shading.update_materials()
+    assert np.allclose(np.array(twins[0].pixels[:4]), (1.0, 0.0, 0.2, 1.0), atol=1e-6)
+
+
+@pytest.mark.parametrize("mode", ["GOURAUD", "FLAT"])
+def test_the_numpy_bake_gives_the_same_colour_material(bpy_clean, mode, monkeypatch):
+    """Without the modifier (shading_modifier.ENABLED off: what the numpy bake does for
+    meshes the modifier cannot light), colour material per vertex and per face."""
+    import bpy
+
+    from classic_shading.addon import shading_modifier
+
+    monkeypatch.setattr(shading_modifier, "ENABLED", False)
+    scene = scenes.fragment_scene(mode)
+    bpy.ops.classic_shading.update_materials()
+    assert not any(o.modifiers for o in bpy.data.objects if o.type == "MESH")
+    m = measure.measure(scene, "cycles")
+    at_sample = measure.reference_of(scene, measure.cycles_sample_offset())
+    sel = m.off_edges & at_sample.mask & at_sample.triangle_interior() & \
+        _off_texel_boundaries(scene, at_sample)
+    got = figures(m.image, at_sample.color, sel)
+    print(f"\n{mode}, numpy bake (bpy {bpy.app.version_string}): {got}")
+    assert got.pixels > 1500 and got.max_abs <= SAMPLE_POINT_TOL, got
+
+
+@pytest.mark.slow
+def test_eevee_textures_colour_material_and_fog(bpy_clean):
+    """EEVEE (one render): the same scene per-pixel with EXP fog, against the reference at
+    pixel centres, off triangle edges and texel boundaries, within EEVEE's tolerance of
+    tests/test_eevee.py (half-float film, 10-bit normals: 1e-2), on the grids with NEAREST
+    textures and colour material. LINEAR filtering is measured, not asserted: EEVEE is off
+    there by 0.074 (0.15 without the fog; median 0.01), more than its slope times any
+    sub-pixel offset explains (1.4x the allowance of half a pixel). Its Linear magnification
+    is not linear in the texture coordinate: between two texels (codes 51 and 204 of the
+    twin) it gives weights 0.598, 0.768, 0.946 at t = 0.6, 0.8, 1.0, where GL_LINEAR's are t
+    (measured on this machine's software GL, llvmpipe, which EEVEE runs on here); not
+    resolved: EEVEE's own filtering, or llvmpipe's."""
+    import bpy
+
+    from test_eevee import EEVEE_TOL
+
+    scene = scenes.fragment_scene("PIXEL")
+    f = scene.classic_shading.fog
+    f.use, f.mode, f.density, f.color = True, "EXP", 0.08, (0.55, 0.6, 0.7, 1.0)
+    bpy.ops.classic_shading.update_materials()
+    m = measure.measure(scene, "eevee")
+    sel = m.off_edges & _off_texel_boundaries(scene, m.reference)
+    grid = m.reference.triangle // 8  # 8 triangles a grid, in fragment_scene's order
+    linear = [i for i, case in enumerate(scenes.ENV_CASES) if case[2] == "LINEAR"]
+    asserted = sel & ~np.isin(grid, linear)
+    got = figures(m.image, m.reference.color, asserted)
+    lin = figures(m.image, m.reference.color, sel & np.isin(grid, linear))
+    print(f"\nEEVEE, per-pixel + EXP fog (bpy {bpy.app.version_string}): NEAREST textures and "
+          f"colour material {got}; LINEAR textures (not asserted) {lin}")
+    assert np.isfinite(m.image).all()
+    assert got.pixels > 1500 and got.max_abs <= EEVEE_TOL, got
+
+
+def test_a_vertex_colour_that_is_not_finite_is_refused(bpy_clean):
+    import bpy
+
+    scenes.fragment_scene("GOURAUD", resolution=(20, 8))
+    bpy.ops.classic_shading.update_materials()
+    grid = bpy.data.objects["Grid 7"]
+    before = {o.name: o.modifiers[0].node_group.get("classic_shading_modifier_key")
+              for o in bpy.data.objects if o.modifiers}
+    grid.data.color_attributes["Col"].data[2].color = (0.5, float("nan"), 0.5, 1.0)
+    mat = grid.data.materials[0]
+    mat.classic_shading.color_material.mode = "DIFFUSE"  # a change, so that a rebuild is due
+    with pytest.raises(RuntimeError, match=r"Grid 7: colour attribute 'Col' = nan is not "
+                                           r"finite \(1 values of 36"):
+        bpy.ops.classic_shading.update_materials()
+    after = {o.name: o.modifiers[0].node_group.get("classic_shading_modifier_key")
+             for o in bpy.data.objects if o.modifiers}
+    assert after == before  # nothing was rebuilt
+
+
+def test_why_the_tree_samples_a_twin(bpy_clean):
+    """What Cycles makes of a byte sRGB image (Blender's default) with Linear interpolation,
+    read straight: measured on a 2 x 1 image (codes 51 and 204) at the midpoint between the
+    texel centres, Cycles filters the codes and then decodes from sRGB (0.214 = decode(0.5));
+    OpenGL gives the codes' mean, 0.5. The tree samples a Non-Color twin instead, which
+    needs no transform at all (0.5 in Cycles; EEVEE decodes an sRGB texture on the GPU, where
+    the order may differ, and a twin is exact there too, for NEAREST at least: see the EEVEE
+    test)."""
+    import bpy
+
+    scene = bpy.context.scene
+    scenes.add_camera(location=(0.0, 0.0, 5.0), rotation=(0.0, 0.0, 0.0), resolution=(8, 8))
+    scene.camera.data.type, scene.camera.data.ortho_scale = "ORTHO", 0.05
+    image = bpy.data.images.new("Two", 2, 1, alpha=False)
+    image.pixels.foreach_set(np.array([0.2, 0.2, 0.2, 1, 0.8, 0.8, 0.8, 1], np.float32))
+    image.pack()
+    assert image.colorspace_settings.name == "sRGB"
+    mat = bpy.data.materials.new("Raw")
+    if bpy.app.version < (5, 0, 0):
+        mat.use_nodes = True
+    nodes, links = mat.node_tree.nodes, mat.node_tree.links
+    nodes.clear()
+    tex, emit = nodes.new("ShaderNodeTexImage"), nodes.new("ShaderNodeEmission")
+    out = nodes.new("ShaderNodeOutputMaterial")
+    tex.image, tex.interpolation, tex.extension = image, "Linear", "EXTEND"
+    links.new(tex.outputs["Color"], emit.inputs["Color"])
+    links.new(emit.outputs["Emission"], out.inputs["Surface"])
+    # a plane whose UVs put the midpoint (u = 1/2) of the image at the camera
+    scenes.add_plane("P", size=2.0, material=mat)
+    plane = bpy.data.objects["P"].data
+    uv = plane.uv_layers.new(name="UVMap")
+    for loop in plane.loops:
+        x, y = plane.vertices[loop.vertex_index].co[:2]
+        uv.data[loop.index].uv = ((x + 1) / 2, (y + 1) / 2)
+
+    def decode(c):
+        return c / 12.92 if c <= 0.04045 else ((c + 0.055) / 1.055) ** 2.4
+
+    def encode(x):
+        return 12.92 * x if x <= 0.0031308 else 1.055 * x ** (1 / 2.4) - 0.055
+
+    straight = float(np.median(measure.render_exr(scene)[..., 0]))
+    c0, c1 = round(0.2 * 255) / 255, round(0.8 * 255) / 255
+    gl = (c0 + c1) / 2
+    assert abs(straight - decode(gl)) < 2e-3  # filtered, then decoded
+    assert abs(straight - gl) > 0.2
+    tex.image = __import__("classic_shading.addon.fragment_nodes",
+                           fromlist=["codes_image"]).codes_image(image)
+    twin = float(np.median(measure.render_exr(scene)[..., 0]))
+    print(f"\nbyte sRGB image, Linear, midpoint of codes {c0 * 255:.0f} and {c1 * 255:.0f}: "
+          f"Cycles reads {straight:.4f} (decode of the codes' mean {decode(gl):.4f}, mean of "
+          f"the decoded codes {(decode(c0) + decode(c1)) / 2:.4f}; re-encoded "
+          f"{encode(straight):.4f}); the twin {twin:.6f}; OpenGL {gl:.6f}")
+    assert abs(twin - gl) < 1e-5
+
+
+@pytest.mark.parametrize("mode", ["PIXEL", "GOURAUD"])
+def test_a_saved_file_renders_the_same_without_the_extension(bpy_clean, tmp_path, mode):
+    """Textures (the packed twin), colour material (the Attribute node; Gouraud: the
+    modifier's Named Attribute) and fog, saved and rendered in a fresh process with the
+    extension absent and auto-exec off (tests/test_saved_file.py's way): the same image."""
+    import bpy
+
+    from test_saved_file import render_fresh
+
+    scene = scenes.fragment_scene(mode, resolution=(100, 40))
+    f = scene.classic_shading.fog
+    f.use, f.mode, f.density = True, "EXP2", 0.1
+    bpy.ops.classic_shading.update_materials()
+    here = measure.render_exr(scene, str(tmp_path / "here.exr"))
+    blend = tmp_path / "scene.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(blend))
+    there = render_fresh(blend, tmp_path / "there.exr")
+    diff = float(np.abs(here - there).max())
+    print(f"\n{mode}, textures + colour material + fog, fresh process without the extension: "
+          f"max difference {diff:.3g}")
+    assert diff <= 1e-6 and here[..., :3].max() > 0.3
