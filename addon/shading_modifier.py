@@ -53,6 +53,9 @@ class ModifierPlan:
                        for m in slots]).encode())
         h.update(f"{gouraud_domain}:{normals_domain}:{gathered.camera_object is not None}"
                  .encode())
+        # light linking: objects lit by different lights never share a tree
+        h.update(repr([light.name for light in gathered.state.lights_reaching(obj.name)])
+                 .encode())
         self.key = h.hexdigest()
         self.version = version
 
@@ -63,8 +66,8 @@ class ModifierPlan:
             self.obj.modifiers[-1] == mod and mod.show_render and mod.show_viewport
 
     def write(self):
-        # objects of the same plan (the same materials, modes and domains under the same
-        # state) share one tree: it reads its object through Self Object
+        # objects of the same plan (the same materials, modes, domains and lights under the
+        # same state) share one tree: it reads its object through Self Object
         tree = _built(self.key)
         if tree is None:
             tree = _tree_for(self.obj)
