@@ -267,14 +267,15 @@ def plan_material(state: LightingState, material: Material, full: bool = False, 
 
 def light_reach(state: LightingState, object_names) -> tuple:
     """(lights, switched) for a tree drawn on ``object_names`` (light linking): the lights
-    that reach any of them (None: all, no object restricted or none named), and the names of
+    that reach any of them (None: all of the state's), and the names of
     those that do not reach them all, which the tree switches per object."""
     if not state.objects or not object_names:
         return None, ()
     reach = [{light.name for light in state.lights_reaching(o)} for o in object_names]
     union, common = set().union(*reach), set.intersection(*reach)
     lights = [light for light in state.lights if light.name in union]
-    return lights, tuple(light.name for light in lights if light.name not in common)
+    switched = tuple(light.name for light in lights if light.name not in common)
+    return (None if len(lights) == len(state.lights) else lights), switched
 
 
 # --- colour material (glColorMaterial) -------------------------------------------------------
