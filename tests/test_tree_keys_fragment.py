@@ -113,3 +113,39 @@ def test_a_new_texture_environment_rebuilds_that_tree_alone_and_renders_it(bpy_c
     assert got.pixels > 100
     assert old.max_abs > 100 * sample_point_tolerance("PIXEL")
     assert got.max_abs <= sample_point_tolerance("PIXEL"), got
+
+
+def test_colour_material_feeds_the_shared_sum_per_point(bpy_clean):
+    """Colour material makes k_a, k_d, k_s or the emission per-point values: the material's
+    colour attribute is linked into the shared ``Classic Lights`` group's input of the
+    colours its mode names (the emission into the colour so far), the other inputs hold the
+    material's constants; textured and colour-material materials of the same needs share
+    that one group (its identity is what each light's part computes, not the values fed)."""
+    import bpy
+
+    from classic_shading.addon.lighting.equation import COLOR_MATERIAL_TARGETS
+
+    scenes.fragment_scene("PIXEL")
+    bpy.ops.classic_shading.update_materials()
+    sums = set()
+    for mode, targets in COLOR_MATERIAL_TARGETS.items():
+        mat = bpy.data.materials[f"cm {mode}"]
+        nodes = [n for n in mat.node_tree.nodes if n.bl_idname == "ShaderNodeGroup"
+                 and n.node_tree is not None and n.node_tree.name.startswith("Classic Lights")]
+        assert len(nodes) == 1, mode
+        node = nodes[0]
+        sums.add(node.node_tree.name)
+        linked = {s.name for s in node.inputs if s.is_linked}
+        wanted = {"k_" + t[0] for t in targets if t != "emission"} | {"P", "n", "v"}
+        if "emission" in targets:
+            wanted.add("color")
+        assert wanted <= linked, (mode, linked)
+        constants = {"k_a", "k_d", "k_s"} - wanted
+        assert not constants & linked, (mode, linked)
+    for mat in bpy.data.materials:
+        if mat.name.startswith("tex "):
+            sums |= {n.node_tree.name for n in mat.node_tree.nodes
+                     if n.bl_idname == "ShaderNodeGroup" and n.node_tree is not None
+                     and n.node_tree.name.startswith("Classic Lights")}
+    print(f"\nshared sums of the ten materials: {sorted(sums)}")
+    assert len(sums) == 1, sums  # the same base colours, shininess and lights
