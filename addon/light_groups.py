@@ -62,11 +62,12 @@ def code_key() -> str:
     import sys
 
     from ..node_groups import node_backend
-    from . import material_builder
+    from . import fragment_nodes, material_builder
     from .lighting import equation, signature
 
     text = "".join(inspect.getsource(m) for m in (equation, signature, node_backend,
-                                                   material_builder, sys.modules[__name__]))
+                                                   material_builder, fragment_nodes,
+                                                   sys.modules[__name__]))
     return hashlib.sha1(text.encode()).hexdigest()[:12]
 
 
