@@ -350,6 +350,23 @@ def states_v2(draw):
     return state
 
 
+def _nonfinite_literals(source):
+    """NaN or infinity written as a number in GLSL or C ``source``, outside comments (a user's
+    name, 'INF' or 'banana', may stand in a comment; identifiers are prefixed classic_)."""
+    import re
+
+    code = re.sub(r"/\*.*?\*/", " ", re.sub(r"//[^\n]*", " ", source), flags=re.S)
+    return re.findall(r"(?<![\w.])[-+]?(?:nan|inf(?:inity)?)(?!\w)", code, re.I)
+
+
+def test_the_nonfinite_literal_check_finds_them():
+    """The check above can fail: a NaN or infinity written as a number is found, a name in a
+    comment or inside an identifier is not."""
+    assert _nonfinite_literals("float a = inf; vec3 b = vec3(-NaN, 1.0, +Infinity);") == \
+        ["inf", "-NaN", "+Infinity"]
+    assert _nonfinite_literals("// attribute INF\n/* banana */ int classic_inf_nan = 1;") == []
+
+
 def _without_defaults(doc):
     """A parsed document as it was written: the keys parse() adds as null removed."""
     out = copy.deepcopy(doc)
@@ -379,4 +396,4 @@ def test_v2_export_reimports_exactly(state, frame, axes):
     assert again == doc
     assert gl_writers.to_json(again) == text
     glsl = gl_writers.to_glsl(copy.deepcopy(doc))
-    assert "nan" not in glsl.lower() and "inf" not in glsl.lower().replace("info", "")
+    assert _nonfinite_literals(glsl) == [], _nonfinite_literals(glsl)
