@@ -12,8 +12,8 @@ from __future__ import annotations
 from dataclasses import replace
 
 from ..node_groups.node_backend import PREFIX, NodeBackend, NodeValue, socket_by_name
-from . import bake, heatmap_tree
-from .lighting.equation import Surface, lit_color
+from . import bake, fragment_nodes, heatmap_tree
+from .lighting.equation import Surface, finish, lit_color
 
 SIGNATURE_KEY = "classic_shading_signature"
 
@@ -234,9 +234,10 @@ def _flat_surface(B, sources, two_side, local_viewer):
     return Surface(P=P, n=n, v=v, backfacing=_backfacing(B) if two_side else None)
 
 
-def _gouraud_color(B, state):
+def _gouraud_color(B, state, material=None, fragment=None):
     """Gouraud: the baked colours, interpolated by the renderer; back colours on back faces
-    under two-sided lighting; the separate specular colour added after clamping."""
+    under two-sided lighting; then per fragment the texture, the separate specular colour
+    (the colour sum) and fog (``equation.finish``)."""
     lm = state.light_model
     separate = lm.color_control == "SEPARATE_SPECULAR_COLOR"
     front = _attribute(B, bake.GOURAUD, "Color", "Gouraud colour")
@@ -248,14 +249,29 @@ def _gouraud_color(B, state):
         if separate:
             bspec = _attribute(B, bake.GOURAUD_BACK_SPECULAR, "Color", "Gouraud back specular")
             spec = B.add(spec, B.scale(B.sub(bspec, spec), bf))
+    if material is not None and (material.texture is not None or fragment.distance is not None):
+        return finish(B, front, spec, lm.clamp, texture=material.texture, fragment=fragment,
+                      fog=state.fog, clamped=True)
     if spec is None:
         return front
     color = B.add(front, spec)
     return B.clamp01(color) if lm.clamp else color
 
 
-def pixel_color(B, sources, state, material, full=False):
-    """The colour lit in the tree (per-pixel and flat): the material's surface, lit."""
+def _color_material(B, material, surface):
+    """glColorMaterial: the colour attribute interpolated per pixel, or flat's face colour."""
+    if material.color_material is None:
+        return
+    if material.mode == "FLAT":
+        surface.color = fragment_nodes.face_color(B)
+    else:
+        surface.color = fragment_nodes.vertex_color(B, material.color_material.attribute)
+
+
+def pixel_color(B, sources, state, material, mat, full=False, fragment=None):
+    """The colour lit in the tree (per-pixel and flat): the material's surface (colour
+    material included), lit by the lights that reach ``mat``'s objects, then finished per
+    fragment (texture, colour sum, fog: ``fragment``)."""
     two_side = state.light_model.two_side
     if material.mode == "FLAT":
         surface = _flat_surface(B, sources, two_side, state.light_model.local_viewer)
@@ -263,7 +279,11 @@ def pixel_color(B, sources, state, material, full=False):
         surface = _attribute_normal_surface(B, two_side)
     else:
         surface = _geometry_surface(B, two_side)
-    return lit_color(B, state, material, surface, full=full)
+    _color_material(B, material, surface)
+    lights, switches = fragment_nodes.light_switches(
+        B, state, mat.name, fragment_nodes.users(mat) if state.objects else [])
+    return lit_color(B, state, material, surface, full=full, fragment=fragment,
+                     lights=lights, switches=switches)
 
 
 def build_material_tree(mat, gathered, version, full=False, groups=None):
@@ -282,19 +302,24 @@ def build_material_tree(mat, gathered, version, full=False, groups=None):
     groups = groups or light_groups.SharedGroups(gathered, version)
     sources = light_groups.MaterialSources(groups)
     B = NodeBackend(tree, sources=sources, full=full, version=version)
+    if material.mode == "GOURAUD" and heatmap_tree.shows(mat):
+        # |per-pixel - Gouraud| of the lighting alone (addon/heatmap_tree.py): no texture, fog
+        pixel = replace(material, mode="PIXEL", vertex_normals="BLENDER", texture=None)
+        color = heatmap_tree.heatmap(B, _gouraud_color(B, state),
+                                     pixel_color(B, sources, state, pixel, mat, full),
+                                     mat.classic_shading.gouraud_error_scale)
+    elif material.mode == "GOURAUD":
+        color = _gouraud_color(B, state, material,
+                               fragment_nodes.fragment(B, state, material, mat))
+    else:
+        color = pixel_color(B, sources, state, material, mat, full,
+                            fragment_nodes.fragment(B, state, material, mat))
     if material.mode == "GOURAUD":
-        color = _gouraud_color(B, state)
-        if heatmap_tree.shows(mat):  # |per-pixel - Gouraud| instead (addon/heatmap_tree.py)
-            pixel = replace(material, mode="PIXEL", vertex_normals="BLENDER")
-            color = heatmap_tree.heatmap(B, color, pixel_color(B, sources, state, pixel, full),
-                                         mat.classic_shading.gouraud_error_scale)
         note = B.node("NodeFrame", label=GOURAUD_LABEL)
         note.label_size = 12
         note.text = _note_text()
         note.shrink = False
         note.width, note.height = 420.0, 160.0
-    else:
-        color = pixel_color(B, sources, state, material, full)
 
     emission = B.node("ShaderNodeEmission", label="Classic Emission")
     B._wire(emission, [(socket_by_name(emission.inputs, "Color"), color)])

@@ -17,7 +17,7 @@ from __future__ import annotations
 import hashlib
 
 from . import bake as bake_mod
-from . import modifier_tree
+from . import fragment_nodes, modifier_tree
 from .lighting.signature import structure_key
 from .lighting.state import SEPARATE_SPECULAR_COLOR, StateError
 from .modifier_tree import build_tree, corner_normals_in_nodes
@@ -53,6 +53,9 @@ class ModifierPlan:
                        for m in slots]).encode())
         h.update(f"{gouraud_domain}:{normals_domain}:{gathered.camera_object is not None}"
                  .encode())
+        # light linking: objects lit by different lights never share a tree
+        h.update(repr([light.name for light in gathered.state.lights_reaching(obj.name)])
+                 .encode())
         self.key = h.hexdigest()
         self.version = version
 
@@ -63,8 +66,8 @@ class ModifierPlan:
             self.obj.modifiers[-1] == mod and mod.show_render and mod.show_viewport
 
     def write(self):
-        # objects of the same plan (the same materials, modes and domains under the same
-        # state) share one tree: it reads its object through Self Object
+        # objects of the same plan (the same materials, modes, domains and lights under the
+        # same state) share one tree: it reads its object through Self Object
         tree = _built(self.key)
         if tree is None:
             tree = _tree_for(self.obj)
@@ -182,7 +185,8 @@ def plan(obj, gathered, depsgraph, version):
     gouraud = [m for m in lit if m.classic_shading.mode == "GOURAUD"]
     domain = "CORNER"
     if len({m.name for m in gouraud}) == 1 and _covers_all(mats, gouraud[0], mesh) and (
-            normals_domain == "POINT" or gouraud[0].classic_shading.vertex_normals != "BLENDER"):
+            normals_domain == "POINT" or gouraud[0].classic_shading.vertex_normals != "BLENDER") \
+            and not fragment_nodes.corner_colors(obj, mats):
         domain = "POINT"
     return ModifierPlan(obj, gathered, mats, domain, normals_domain, version)
 
@@ -217,6 +221,9 @@ def _names(state, lit):
             ([bake_mod.GOURAUD_BACK_SPECULAR] if sep and lm.two_side else [])
     if any(m.classic_shading.mode == "FLAT" for m in lit):
         names += [bake_mod.FACE_POINT, bake_mod.FACE_NORMAL]
+    if any(m.classic_shading.mode == "FLAT" and m.classic_shading.color_material.use
+           for m in lit):
+        names.append(fragment_nodes.FACE_COLOR)
     if any(m.classic_shading.mode == "PIXEL" and m.classic_shading.vertex_normals != "BLENDER" for m in lit):
         names.append(bake_mod.NORMAL)
     return names

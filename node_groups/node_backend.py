@@ -245,6 +245,9 @@ class NodeBackend(FoldingBackend):
             return fn(self, *args)
         return shared(self, fn, *args)
 
+    def camera_position(self):
+        return self.sources.camera_position(self)
+
     # --- named terms as node groups ---------------------------------------------------------
     def group(self, name, fn, *args):
         if not self.full and all(is_const(a) for a in args):

@@ -28,6 +28,7 @@ PICTURES = {
     "perspective_vs_affine.png": "course/perspective_vs_affine.png",
     "vertex_normals.png": "course/vertex_normals.png",
     "gouraud_error.png": "course/gouraud_error.png",
+    "converted_texture.png": "course/converted_texture.png",
 }
 REPORT_PICTURES = {"report.png": "report/report.png"}
 

@@ -14,7 +14,8 @@ import hashlib
 from dataclasses import fields
 
 from .backend import FoldingBackend
-from .equation import SHARP_EXPONENT, Surface, factors, lit_color, rgb
+from .equation import (SHARP_EXPONENT, Fragment, Surface, color_material_targets, factors,
+                       light_reach, lit_color, rgb, scene_fog)
 from .state import DIRECTIONAL
 
 VECTOR, FLOAT, COLOR = "NodeSocketVector", "NodeSocketFloat", "NodeSocketColor"
@@ -38,6 +39,7 @@ def structure_key(state, extra="") -> str:
         repr(state.camera.name if state.camera else None),
         repr(state.fog),  # version 2: fog and which lights reach which object
         repr(state.objects),
+        repr(_fog_pruned(state)),  # LINEAR fog that starts beyond the far plane: left out
     ]
     return hashlib.sha1("\n".join(parts).encode()).hexdigest()
 
@@ -114,14 +116,15 @@ class _Symbol:
         return self.text
 
 
-def trace(state, material, full, on_part=None):
+def trace(state, material, full, on_part=None, users=()):
     """The material tree's structure as text (the equation run on symbols), and the shared
     parts it uses as (plan, variant) pairs, in order. ``on_part(plan, var, I's)`` is called
-    for each (to ensure its group)."""
+    for each (to ensure its group). ``users``: the names of the objects drawn with the
+    material (light linking: which lights reach, which are switched per object)."""
     parts = []
 
     def part(plan, mat, separate, full, P, n, view, k_a, I_a, k_d, I_d, k_s, I_s, n_shiny):
-        if not full:
+        if not full and isinstance(k_a, tuple):
             k_a, I_a = factors(k_a, I_a)
         var = variant(plan, mat, separate, full, I_a, I_d, I_s)
         parts.append((plan, var))
@@ -133,15 +136,32 @@ def trace(state, material, full, on_part=None):
         return sym, (_Symbol(f"specular of {sym.text}") if len(outputs_of(var)) > 1 else None)
 
     surface = Surface(P=_Symbol("P"), n=_Symbol("n"), v=lambda: _Symbol("v"),
-                      backfacing=_Symbol("backfacing"))
-    text = repr(lit_color(_Probe(part), state, material, surface, full=full))
+                      backfacing=_Symbol("backfacing"),
+                      color=_Symbol("color") if color_material_targets(material) else None)
+    fragment = Fragment(
+        texel=(_Symbol("C_t"), _Symbol("A_t")) if material.texture is not None else None,
+        distance=_Symbol("fog c") if scene_fog(state) is not None else None)
+    lights, switched = light_reach(state, users)
+    switches = {name: _Symbol(f"switch {name}") for name in switched}
+    text = repr(lit_color(_Probe(part), state, material, surface, full=full,
+                          fragment=fragment, lights=lights, switches=switches))
     return text, parts
 
 
-def material_key(state, material, full=False, extra="") -> str:
-    """A fingerprint of ``material``'s tree (pixel or flat): the material, the light model,
-    the camera and the structure of its equation with each light's shared part named."""
-    text, _ = trace(state, material, full)
+def material_key(state, material, full=False, extra="", users=()) -> str:
+    """A fingerprint of ``material``'s tree (pixel or flat): the material (its texture and
+    colour material too), the light model, the camera, the fog and the structure of its
+    equation with each light's shared part named, which lights reach its ``users`` and
+    which of them are switched per object."""
+    text, _ = trace(state, material, full, users=users)
+    lights, switched = light_reach(state, users)
     parts = [extra, repr(fields_of(material)), repr(fields_of(state.light_model)),
-             repr(state.camera.name if state.camera else None), text]
+             repr(state.camera.name if state.camera else None), repr(state.fog),
+             repr(_fog_pruned(state)), text,
+             repr(None if lights is None else [light.name for light in lights]),
+             repr(switched)]
     return hashlib.sha1("\n".join(parts).encode()).hexdigest()
+
+
+def _fog_pruned(state) -> bool:
+    return state.fog is not None and scene_fog(state) is None
