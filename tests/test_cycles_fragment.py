@@ -277,17 +277,13 @@ def test_a_saved_file_renders_the_same_without_the_extension(bpy_clean, tmp_path
     extension absent and auto-exec off (tests/test_saved_file.py's way): the same image."""
     import bpy
 
-    from test_saved_file import render_fresh
+    from test_saved_file import here_and_fresh
 
     scene = scenes.fragment_scene(mode, resolution=(100, 40))
     f = scene.classic_shading.fog
     f.use, f.mode, f.density = True, "EXP2", 0.1
     bpy.ops.classic_shading.update_materials()
-    here = measure.render_exr(scene, str(tmp_path / "here.exr"))
-    blend = tmp_path / "scene.blend"
-    bpy.ops.wm.save_as_mainfile(filepath=str(blend))
-    there = render_fresh(blend, tmp_path / "there.exr")
-    diff = float(np.abs(here - there).max())
+    diff, here = here_and_fresh(scene, tmp_path)
     print(f"\n{mode}, textures + colour material + fog, fresh process without the extension: "
           f"max difference {diff:.3g}")
     assert diff <= 1e-6 and here[..., :3].max() > 0.3

@@ -67,17 +67,12 @@ def test_the_switch_works_in_a_saved_file_without_the_extension(bpy_clean, tmp_p
     """The per-pixel switch is an Object attribute of a plain custom property: a fresh
     process without the extension, auto-exec off, renders the same image."""
     import bpy
-    import numpy as np
 
-    from test_saved_file import render_fresh
+    from test_saved_file import here_and_fresh
 
     scene = _scene("PIXEL")
     bpy.ops.classic_shading.update_materials()
-    here = measure.render_exr(scene, str(tmp_path / "here.exr"))
-    blend = tmp_path / "scene.blend"
-    bpy.ops.wm.save_as_mainfile(filepath=str(blend))
-    there = render_fresh(blend, tmp_path / "there.exr")
-    diff = float(np.abs(here - there).max())
+    diff, _ = here_and_fresh(scene, tmp_path)
     print(f"\nlight linked away, per-pixel switch, fresh process without the extension: "
           f"max difference {diff:.3g}")
     assert diff <= 1e-6

@@ -30,15 +30,23 @@ def render_fresh(blend, exr, move=None):
     return measure.read_exr(exr)
 
 
-def test_saved_file_renders_identically_without_the_extension(bpy_clean, tmp_path):
-    bpy = bpy_clean
-    scene = scenes.three_lights_scene()
-    bpy.ops.classic_shading.update_materials()
+def here_and_fresh(scene, tmp_path):
+    """``scene`` rendered here, then saved and rendered in a fresh process without the
+    extension: the largest difference between the two images, and the image rendered here."""
+    import bpy
+
     here = measure.render_exr(scene, str(tmp_path / "here.exr"))
     blend = tmp_path / "scene.blend"
     bpy.ops.wm.save_as_mainfile(filepath=str(blend))
     there = render_fresh(blend, tmp_path / "there.exr")
-    diff = float(np.abs(here - there).max())
+    return float(np.abs(here - there).max()), here
+
+
+def test_saved_file_renders_identically_without_the_extension(bpy_clean, tmp_path):
+    bpy = bpy_clean
+    scene = scenes.three_lights_scene()
+    bpy.ops.classic_shading.update_materials()
+    diff, _ = here_and_fresh(scene, tmp_path)
     print(f"\nsame file, fresh process, no extension, auto-exec off: max difference {diff:.3g}")
     assert diff <= 1e-6
 
