@@ -38,10 +38,10 @@ PACKAGE = "classic_shading"
 
 # Where colour is computed (the exporters, metrics and signature are left to their tests).
 MODULES = ("equation", "backend", "block_backend", "vertex_lighting", "mesh_geometry",
-           "state")  # reference.py (the ray caster, 924 mutants): --modules ... reference
+           "state", "texturing")  # reference.py (the ray caster, 924 mutants): --modules ... reference
 # The fast tests: pure numpy, no bpy, no rendering (about 10 s together).
 TESTS = ("test_equation.py", "test_block_backend.py", "test_vertex_normals.py",
-         "test_nonfinite.py", "test_core_mutants.py")
+         "test_nonfinite.py", "test_core_mutants.py", "test_fragment.py")
 HELPERS = ("gl_spec.py", "core_reference.py")  # imported by the tests, not tests themselves
 
 # Survivors judged equivalent (no colour, error or result can tell them from the original),
