@@ -1,36 +1,6 @@
-"""Classic settings from Blender's own materials, lights and world.
-
-Materials (a Principled BSDF; a Diffuse BSDF; else the viewport display values), with
-``b`` the base colour, ``m`` metallic, ``t`` transmission, ``r`` roughness:
-
-    k_d = b (1 - m)(1 - t)                    Principled's diffuse weight; alpha = Alpha
-    k_a = ambient_factor * k_d                (1: a uniform world converted to
-                                               GL_LIGHT_MODEL_AMBIENT lights it as Cycles does)
-    F0  = ((ior - 1) / (ior + 1))^2 * 2 * specular_ior_level   (0.04 for ior 1.5, level 0.5)
-    k_s = (1 - m) F0 tint + m b               (metals reflect their base colour)
-          [* (n + 8) / 8 with normalize_specular: the normalised Blinn-Phong lobe, so the
-           highlight's peak is about Cycles' under lights converted with CYCLES]
-    n   = 2 / a^2 - 2,  a = r^2               (Blinn-Phong exponent of the Beckmann/GGX width
-                                               a, Walter et al. 2007), clamped to
-                                               [0, max_shininess] (128: OpenGL's limit)
-    e_m = emission colour * emission strength
-
-Lights (``c`` the colour, times the blackbody colour where Use Temperature is on; ``P`` the
-power or Sun strength, times 2^exposure, times the size where Normalize is off (where
-Blender has these settings: not 4.2); ``f`` the factor; I_d and I_s also times the light's
-Diffuse and Specular factors):
-
-    COLOR   I = c f,        attenuation (1, 0, 0)     OpenGL's look: unit intensity, no falloff
-    ENERGY  I = c P f,      attenuation (1, 0, 0)
-    CYCLES  Sun             I = c S f / pi                  a Diffuse BSDF of colour k_d under
-            Point, Spot     I = c P f / (4 pi^2), (0, 0, 1)  the light renders k_d I n.l att in
-            Area            I = c P f / pi^2,     (0, 0, 1)  Cycles (point and spot of radius 0,
-                                                             a small area light: classic area
-                                                             lights are cutoff 90, exponent 1)
-
-A light's ambient, spot exponent and cone are left as they are (Blender's spot blend has no
-OpenGL counterpart). The world: GL_LIGHT_MODEL_AMBIENT = background colour * strength (a
-uniform world through a Diffuse BSDF of colour k_d gives k_d times that, unoccluded).
+"""Classic settings from Blender's own materials, lights and world: reading them and writing
+the results, with the conversion operators. The formulas themselves (what each classic
+value is made of) are pure and live in ``addon/lighting/conversion.py``.
 """
 
 from __future__ import annotations
@@ -42,82 +12,8 @@ from bpy.props import BoolProperty, EnumProperty, FloatProperty
 
 from . import live
 from ..node_groups.node_backend import PREFIX
-
-# --- the mappings, without bpy -----------------------------------------------------------
-
-
-def _rgb(value):
-    return tuple(float(x) for x in tuple(value)[:3])
-
-
-def shininess_from_roughness(roughness, max_shininess=128.0):
-    """n = 2 / a^2 - 2 with a = roughness^2, clamped to [0, max_shininess]."""
-    r = min(max(float(roughness), 0.0), 1.0)
-    a2 = r ** 4
-    if a2 <= 2.0 / (max_shininess + 2.0):
-        return float(max_shininess)
-    return min(max(2.0 / a2 - 2.0, 0.0), float(max_shininess))
-
-
-def dielectric_f0(ior, level=0.5):
-    """Principled BSDF's reflectance at normal incidence for a dielectric."""
-    ior = float(ior)
-    return ((ior - 1.0) / (ior + 1.0)) ** 2 * 2.0 * float(level)
-
-
-def principled_to_classic(base, metallic=0.0, roughness=0.5, ior=1.5, specular_level=0.5,
-                          specular_tint=(1.0, 1.0, 1.0), transmission=0.0,
-                          emission=(0.0, 0.0, 0.0), emission_strength=0.0, alpha=1.0,
-                          ambient_factor=1.0, max_shininess=128.0, normalize_specular=False):
-    """The classic settings (RGBA tuples, shininess) of a Principled BSDF's values."""
-    b = _rgb(base)
-    m = min(max(float(metallic), 0.0), 1.0)
-    t = min(max(float(transmission), 0.0), 1.0)
-    f0 = dielectric_f0(ior, specular_level)
-    tint = _rgb(specular_tint)
-    n = shininess_from_roughness(roughness, max_shininess)
-    kd = tuple(x * (1.0 - m) * (1.0 - t) for x in b)
-    ks = tuple((1.0 - m) * f0 * tint[i] + m * b[i] for i in range(3))
-    if normalize_specular:
-        ks = tuple(x * (n + 8.0) / 8.0 for x in ks)
-    em = tuple(x * float(emission_strength) for x in _rgb(emission))
-    return {"emission": em + (1.0,), "ambient": tuple(ambient_factor * x for x in kd) + (1.0,),
-            "diffuse": kd + (float(alpha),), "specular": ks + (1.0,), "shininess": n}
-
-
-def diffuse_to_classic(color, ambient_factor=1.0):
-    kd = _rgb(color)
-    return {"emission": (0.0, 0.0, 0.0, 1.0), "ambient": tuple(ambient_factor * x for x in kd)
-            + (1.0,), "diffuse": kd + (1.0,), "specular": (0.0, 0.0, 0.0, 1.0), "shininess": 0.0}
-
-
-CONVENTIONS = ("COLOR", "ENERGY", "CYCLES")
-
-
-def light_to_classic(kind, color, power, convention="CYCLES", factor=1.0,
-                     diffuse_factor=1.0, specular_factor=1.0):
-    """Classic intensities and attenuation of a Blender light (``kind``: SUN, POINT, SPOT,
-    AREA) of colour ``color`` and power (Sun: strength) ``power``."""
-    c = _rgb(color)
-    if convention == "COLOR":
-        scale, att = float(factor), (1.0, 0.0, 0.0)
-    elif convention == "ENERGY":
-        scale, att = float(power) * factor, (1.0, 0.0, 0.0)
-    elif convention == "CYCLES":
-        if kind == "SUN":
-            scale, att = float(power) * factor / math.pi, (1.0, 0.0, 0.0)
-        elif kind in ("POINT", "SPOT"):
-            scale, att = float(power) * factor / (4.0 * math.pi ** 2), (0.0, 0.0, 1.0)
-        elif kind == "AREA":
-            scale, att = float(power) * factor / math.pi ** 2, (0.0, 0.0, 1.0)
-        else:
-            raise ValueError(f"unknown light type {kind!r}")
-    else:
-        raise ValueError(f"unknown convention {convention!r}: one of {', '.join(CONVENTIONS)}")
-    return {"diffuse": tuple(x * scale * diffuse_factor for x in c) + (1.0,),
-            "specular": tuple(x * scale * specular_factor for x in c) + (1.0,),
-            "constant_attenuation": att[0], "linear_attenuation": att[1],
-            "quadratic_attenuation": att[2]}
+from .lighting.conversion import (diffuse_to_classic, light_to_classic, principled_to_classic,
+                                  rgb3)
 
 
 # --- reading Blender ---------------------------------------------------------------------
@@ -264,9 +160,9 @@ def _size_factor(data):
 
 def light_color_power(data):
     """The light's effective colour and power as Cycles uses them."""
-    color = _rgb(data.color)
+    color = rgb3(data.color)
     if getattr(data, "use_temperature", False):
-        color = tuple(a * b for a, b in zip(color, _rgb(data.temperature_color)))
+        color = tuple(a * b for a, b in zip(color, rgb3(data.temperature_color)))
     power = float(data.energy) * 2.0 ** float(getattr(data, "exposure", 0.0))
     return color, power * _size_factor(data)
 
@@ -300,9 +196,9 @@ def world_ambient(world, warnings=None):
                                     "ambient is left as it is")
                 return None
             s = float(bg.inputs["Strength"].default_value)
-            return tuple(x * s for x in _rgb(bg.inputs["Color"].default_value)) + (1.0,)
+            return tuple(x * s for x in rgb3(bg.inputs["Color"].default_value)) + (1.0,)
         return (0.0, 0.0, 0.0, 1.0)
-    return _rgb(world.color) + (1.0,)
+    return rgb3(world.color) + (1.0,)
 
 
 # --- writing the classic settings --------------------------------------------------------

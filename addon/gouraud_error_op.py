@@ -18,7 +18,7 @@ import numpy as np
 from bpy.props import BoolProperty, EnumProperty
 
 from . import bake, gather, gather_mesh, live
-from .lighting import gouraud_advice, gouraud_error
+from .lighting import gouraud_advice, gouraud_error, reference
 from .lighting.state import StateError
 from .mesh_read import read_evaluated
 from .shading_modifier import MODIFIER
@@ -51,7 +51,7 @@ def measure_object(obj, gathered, depsgraph, budget=None, arrays=None,
     ``search``: triangle_errors' search settings (default: its own)."""
     arrays = read_evaluated(obj, depsgraph) if arrays is None else arrays
     slots = [gather_mesh._settings(s.material) for s in obj.material_slots]
-    mesh = gather_mesh.mesh_data_of(arrays, slots)
+    mesh = reference.mesh_data_of(arrays, slots)
     F = len(arrays.poly.loop_start)
     if mesh is None:
         empty = gouraud_error.TriangleErrors(np.zeros(0), np.zeros((0, 3)),

@@ -154,8 +154,8 @@ def ideal_image(state, material_name, centre, radii, supersample=1, block=1 << 1
     ``supersample`` s: every pixel is the box average of an s x s grid of rays through the
     centres of its s x s sub-pixels (s = 1: the pixel-centre ray)."""
     from classic_shading.addon.lighting.backend import NumpyBackend
-    from classic_shading.addon.lighting.equation import Surface, finish, shade
-    from classic_shading.addon.lighting.reference import camera_rays
+    from classic_shading.addon.lighting.equation import Surface
+    from classic_shading.addon.lighting.reference import camera_rays, shade_finished
 
     state.validate()
     cam = state.camera
@@ -188,10 +188,7 @@ def ideal_image(state, material_name, centre, radii, supersample=1, block=1 << 1
         n = (P - c) / (r * r)  # the gradient of the quadric: the exact normal
         n /= np.linalg.norm(n, axis=1, keepdims=True)
         surface = Surface(P=P, n=n, v=-D[ok], backfacing=np.zeros(len(P)))
-        primary, secondary = shade(B, state, material, surface)
-        lit = finish(B, primary, secondary, state.light_model.clamp)
-        color[np.arange(start, sl.stop)[ok]] = np.broadcast_to(
-            np.asarray(lit, np.float64), (int(ok.sum()), 3))
+        color[np.arange(start, sl.stop)[ok]] = shade_finished(B, state, material, surface)
         hit[np.arange(start, sl.stop)[ok]] = True
     color = color.reshape(h, s, w, s, 3).mean(axis=(1, 3))
     coverage = hit.reshape(h, s, w, s).mean(axis=(1, 3))

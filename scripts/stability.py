@@ -151,7 +151,8 @@ def shade_pixels(state, hits, P, n, v, raw=False):
     import numpy as np
 
     from classic_shading.addon.lighting.backend import NumpyBackend
-    from classic_shading.addon.lighting.equation import Surface, finish, shade
+    from classic_shading.addon.lighting.equation import Surface, shade
+    from classic_shading.addon.lighting.reference import shade_finished
 
     B = NumpyBackend(state, np.float64)
     out = np.zeros((len(P), 3))
@@ -162,11 +163,11 @@ def shade_pixels(state, hits, P, n, v, raw=False):
             continue
         sel = names == name
         surface = Surface(P=P[sel], n=n[sel], v=v[sel], backfacing=hits["backfacing"][sel])
-        primary, secondary = shade(B, state, by_name[name], surface)
         if raw:
+            primary, secondary = shade(B, state, by_name[name], surface)
             c = primary if secondary is None else B.add(primary, secondary)
         else:
-            c = finish(B, primary, secondary, state.light_model.clamp)
+            c = shade_finished(B, state, by_name[name], surface)
         out[sel] = np.broadcast_to(np.asarray(c, dtype=np.float64), (int(sel.sum()), 3))
     return out
 

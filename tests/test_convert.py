@@ -13,6 +13,7 @@ import pytest
 
 import _scenes as scenes
 from classic_shading.addon import convert, measure, render_setup
+from classic_shading.addon.lighting import conversion
 
 pytestmark = pytest.mark.bpy
 
@@ -43,22 +44,22 @@ def node_material(bpy, name, shader="ShaderNodeBsdfPrincipled", **inputs):
 
 def test_shininess_from_roughness_by_hand():
     # n = 2 / a^2 - 2 with a = r^2, i.e. n = 2 / r^4 - 2
-    assert convert.shininess_from_roughness(0.5) == pytest.approx(30.0)  # 2/0.0625 - 2
-    assert convert.shininess_from_roughness(1.0) == pytest.approx(0.0)  # 2/1 - 2
-    assert convert.shininess_from_roughness(0.8) == pytest.approx(2 / 0.4096 - 2)  # 2.8828
-    assert convert.shininess_from_roughness(0.2) == 128.0  # 2/0.0016 - 2 = 1248, clamped
-    assert convert.shininess_from_roughness(0.2, 2000.0) == pytest.approx(1248.0)
-    assert convert.shininess_from_roughness(0.0) == 128.0  # a mirror: the clamp
+    assert conversion.shininess_from_roughness(0.5) == pytest.approx(30.0)  # 2/0.0625 - 2
+    assert conversion.shininess_from_roughness(1.0) == pytest.approx(0.0)  # 2/1 - 2
+    assert conversion.shininess_from_roughness(0.8) == pytest.approx(2 / 0.4096 - 2)  # 2.8828
+    assert conversion.shininess_from_roughness(0.2) == 128.0  # 2/0.0016 - 2 = 1248, clamped
+    assert conversion.shininess_from_roughness(0.2, 2000.0) == pytest.approx(1248.0)
+    assert conversion.shininess_from_roughness(0.0) == 128.0  # a mirror: the clamp
     # 2 / r^4 - 2 = 128 at r = (2/130)^(1/4) = 0.35218: the clamp starts there, continuously
     r = (2.0 / 130.0) ** 0.25
-    assert convert.shininess_from_roughness(r) == pytest.approx(128.0)
-    assert convert.shininess_from_roughness(r + 1e-3) < 128.0
+    assert conversion.shininess_from_roughness(r) == pytest.approx(128.0)
+    assert conversion.shininess_from_roughness(r + 1e-3) < 128.0
 
 
 def test_dielectric_f0_by_hand():
-    assert convert.dielectric_f0(1.5) == pytest.approx(0.04)  # (0.5/2.5)^2 * 2 * 0.5
-    assert convert.dielectric_f0(1.5, 1.0) == pytest.approx(0.08)  # level 1 doubles it
-    assert convert.dielectric_f0(1.45, 0.5) == pytest.approx((0.45 / 2.45) ** 2)
+    assert conversion.dielectric_f0(1.5) == pytest.approx(0.04)  # (0.5/2.5)^2 * 2 * 0.5
+    assert conversion.dielectric_f0(1.5, 1.0) == pytest.approx(0.08)  # level 1 doubles it
+    assert conversion.dielectric_f0(1.45, 0.5) == pytest.approx((0.45 / 2.45) ** 2)
 
 
 def test_principled_material_by_hand(bpy_clean):
@@ -102,7 +103,7 @@ def test_principled_options_by_hand(bpy_clean):
     # normalised: k_s = b (n + 8) / 8 = (0.9, 0.6, 0.3) * 38 / 8 = (4.275, 2.85, 1.425)
     assert rgba(cs, "specular") == approx((4.275, 2.85, 1.425, 1.0))
     # a dielectric with a red tint and transmission 0.5: k_d = b * 0.5, k_s = 0.04 * tint
-    d = convert.principled_to_classic((0.8, 0.8, 0.8), 0.0, 1.0, 1.5, 0.5, (1.0, 0.0, 0.0),
+    d = conversion.principled_to_classic((0.8, 0.8, 0.8), 0.0, 1.0, 1.5, 0.5, (1.0, 0.0, 0.0),
                                       transmission=0.5, ambient_factor=0.25)
     assert d["diffuse"] == approx((0.4, 0.4, 0.4, 1.0))
     assert d["ambient"] == approx((0.1, 0.1, 0.1, 1.0))

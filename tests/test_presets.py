@@ -18,6 +18,7 @@ import pytest
 
 import _scenes as scenes
 from classic_shading.addon import measure, presets
+from classic_shading.addon.lighting import preset_tables
 
 pytestmark = pytest.mark.bpy
 
@@ -65,15 +66,15 @@ def expect_material(cs, name):
 # --- the table and the shipped files -----------------------------------------------------
 
 def test_table_holds_the_classic_materials():
-    assert sorted(presets.MATERIALS) == NAMES
+    assert sorted(preset_tables.MATERIALS) == NAMES
     for name, row in SPOT_CHECKS.items():
-        values = presets.material_values(name)
+        values = preset_tables.material_values(name)
         assert values["ambient"] == approx(row[0] + (1.0,))
         assert values["diffuse"] == approx(row[1] + (1.0,))
         assert values["specular"] == approx(row[2] + (1.0,))
         assert values["shininess"] == pytest.approx(row[3], abs=1e-5)
-    for name in presets.MATERIALS:
-        values = presets.material_values(name)
+    for name in preset_tables.MATERIALS:
+        values = preset_tables.material_values(name)
         assert 0.0 < values["shininess"] <= 128.0
         for key in ("ambient", "diffuse", "specular"):
             assert all(0.0 <= x <= 1.0 for x in values[key])
@@ -82,7 +83,7 @@ def test_table_holds_the_classic_materials():
 def test_shipped_files_are_the_tables():
     """presets/ holds exactly what the tables generate (regenerate with
     ``presets.write_shipped_presets()``)."""
-    expected = presets.shipped_files()
+    expected = preset_tables.shipped_files()
     found = {}
     for dirpath, dirnames, filenames in os.walk(presets.SHIPPED):
         dirnames[:] = [d for d in dirnames if d != "__pycache__"]
@@ -100,11 +101,11 @@ def test_preset_paths_are_registered(registered):
     bpy = registered
     shipped = os.path.realpath(os.path.join(presets.SHIPPED, "classic_shading", "material"))
     assert shipped in [os.path.realpath(p) for p in bpy.utils.preset_paths(
-        presets.MATERIAL_SUBDIR)]
-    assert sorted(presets.preset_files(presets.MATERIAL_SUBDIR)) == NAMES
-    assert sorted(presets.preset_files(presets.LIGHT_SUBDIR)) == ["GL LIGHT0", "GL LIGHT1-7"]
+        preset_tables.MATERIAL_SUBDIR)]
+    assert sorted(presets.preset_files(preset_tables.MATERIAL_SUBDIR)) == NAMES
+    assert sorted(presets.preset_files(preset_tables.LIGHT_SUBDIR)) == ["GL LIGHT0", "GL LIGHT1-7"]
     menu = bpy.types.CLASSIC_SHADING_MT_material_presets
-    assert menu.preset_subdir == presets.MATERIAL_SUBDIR
+    assert menu.preset_subdir == preset_tables.MATERIAL_SUBDIR
     assert menu.preset_operator == "script.execute_preset"
 
 
@@ -254,7 +255,7 @@ def test_user_presets_add_apply_remove(bpy_clean, tmp_path, monkeypatch):
         bpy.ops.classic_shading.material_preset_add(name="My Paint")
     written = tmp_path / "presets" / "classic_shading" / "material" / "My_Paint.py"
     assert written.exists()
-    assert "My Paint" in presets.preset_files(presets.MATERIAL_SUBDIR)
+    assert "My Paint" in presets.preset_files(preset_tables.MATERIAL_SUBDIR)
     other = bpy.data.materials.new("Other")
     bpy.ops.classic_shading.apply_material_preset(name="my paint", material="Other")
     assert rgba(other.classic_shading, "diffuse") == approx((0.1, 0.2, 0.3, 1.0))
@@ -397,7 +398,7 @@ def test_installed_extension_ships_and_finds_its_presets(tmp_path):
     (package,) = dist.glob("*.zip")
     with zipfile.ZipFile(package) as z:
         names = set(z.namelist())
-    for rel in presets.shipped_files():
+    for rel in preset_tables.shipped_files():
         assert f"presets/{rel}" in names
     resources = tmp_path / "user"
     resources.mkdir()

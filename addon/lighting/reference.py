@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import mesh_geometry as mg
 from .backend import NumpyBackend
 from .equation import Fragment, Surface, finish, fog_coordinate, fog_needed, shade
 from .state import Camera, LightingState
@@ -85,6 +86,46 @@ class RenderResult:
             for dx in range(-margin, margin + 1):
                 keep &= padded[margin + dy:margin + dy + h, margin + dx:margin + dx + w] == tri
         return keep
+
+
+def mesh_data_of(arrays, slots) -> MeshData | None:
+    """The world-space triangle soup of ``arrays`` (a ``mesh_geometry.MeshArrays``) for the
+    renderer, with per triangle the normals and flat point its slot's material asks for;
+    ``slots``: per material slot, (material name, normal method, flat rule) or None."""
+    T = len(arrays.tri_corners)
+    if T == 0:
+        return None
+    M = arrays.matrix_world
+    world = mg.transform_points(M, arrays.poly.positions)
+    tri_slot = arrays.poly_material[arrays.tri_poly] if len(slots) else np.zeros(T, np.int64)
+    tri_slot = np.clip(tri_slot, 0, max(len(slots) - 1, 0))
+    names, index = [], np.full(max(len(slots), 1), -1, dtype=np.int64)
+    normals = np.zeros((T, 3, 3))
+    face_points = np.zeros((T, 3))
+    face_normals = np.zeros((T, 3))
+    methods = {}
+    for i, s in enumerate(slots):
+        if s is None:
+            continue
+        name, method, rule = s
+        index[i] = len(names)
+        names.append(name)
+        sel = tri_slot == i
+        if not sel.any():
+            continue
+        if method not in methods:
+            methods[method] = mg.corner_normals_by(arrays, method)
+        cn = methods[method]
+        normals[sel] = mg.transform_normals(M, cn[arrays.tri_corners[sel]].reshape(-1, 3)) \
+            .reshape(-1, 3, 3)
+        fp, fn = mg.flat_points(arrays, rule, cn)
+        face_points[sel] = mg.transform_points(M, fp[arrays.tri_poly[sel]])
+        face_normals[sel] = mg.transform_normals(M, fn[arrays.tri_poly[sel]])
+    corners = world[arrays.poly.corner_vert[arrays.tri_corners]]
+    if np.linalg.det(M[:3, :3]) < 0:  # a mirroring transform reverses the winding
+        corners, normals = corners[:, ::-1], normals[:, ::-1]
+    mat = index[tri_slot] if len(slots) else np.full(T, -1, dtype=np.int64)
+    return MeshData(arrays.name, corners, normals, mat, names, face_points, face_normals)
 
 
 def material_indices(meshes):
@@ -221,6 +262,18 @@ def surface_points(t, b, d, corners, normals):
     return P, n, backfacing
 
 
+def shade_finished(B, state, material, surface, *, lights=None, full=False, fragment=None,
+                   fog=None):
+    """One material's colour at the (N, 3) points of ``surface``: the equation's ``shade``
+    then its ``finish`` (texture, colour sum, clamp or HDR limit, fog), as (N, 3) float64 --
+    the per-pixel colour of the reference renderer, of the stability suite and of the report's
+    ideal surface, written once here so that the three cannot differ."""
+    primary, secondary = shade(B, state, material, surface, full=full, lights=lights)
+    c = finish(B, primary, secondary, state.light_model.clamp, texture=material.texture,
+               fragment=fragment, fog=fog)
+    return np.broadcast_to(np.asarray(c, dtype=np.float64), (len(surface.P), 3))
+
+
 def render(state: LightingState, meshes: list, full: bool = False,
            interpolation: str = "perspective", mode: str | None = None) -> RenderResult:
     """The reference image of ``meshes`` under ``state``, float64.
@@ -283,9 +336,8 @@ def render(state: LightingState, meshes: list, full: bool = False,
             vc = _interp(per_tri["colors"], ts, b, "colors", material) if colored else None
             surface = Surface(P=P[sel], n=n[sel], v=v[sel], backfacing=backfacing[sel],
                               color=vc)
-            primary, secondary = shade(B, state, material, surface, full=full, lights=lights)
-            c = finish(B, primary, secondary, clamp, texture=material.texture,
-                       fragment=fragment, fog=fog)
+            c = shade_finished(B, state, material, surface, full=full, lights=lights,
+                               fragment=fragment, fog=fog)
         elif how in ("GOURAUD", "FLAT"):
             tris = np.unique(ts)
             where = np.searchsorted(tris, ts)
