@@ -24,7 +24,7 @@ def build(materials, lights, objects=None, segments=12, rings=6):
     above. Deterministic: the same arguments make the same scene on any checkout."""
     import bpy
 
-    import _scenes as scenes
+    from scenes import builders as scenes
 
     objects = 4 * materials if objects is None else objects
     scenes.clear()
@@ -87,7 +87,9 @@ def measure_cell(materials, lights, render=True, eevee=False, renders_dir=None, 
     """One scene of the grid: returns a dict of figures (seconds, counts)."""
     import bpy
 
-    from classic_shading.addon import live, render_setup
+    from classic_shading.addon import live
+
+    from harness import render_setup
 
     import bench_trees
 
@@ -205,8 +207,8 @@ PALETTE = ((0.85, 0.2, 0.15), (0.15, 0.45, 0.85), (0.2, 0.65, 0.25), (0.75, 0.5,
 def plot(rows, path, size=(480, 360)):
     """A log-log plot of each fitted time against materials x lights (one colour per
     figure, a dot per scene, a line through them in order), white ground, decade grid; PNG
-    through _png (numpy only)."""
-    import _png
+    through harness.png (numpy only)."""
+    from harness import png as _png
 
     w, h = size
     img = np.ones((h, w, 3))

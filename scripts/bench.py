@@ -39,8 +39,8 @@ import time
 import tracemalloc
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import _classic_loader as classic_loader  # noqa: E402
-from _bench_host import machine, timed  # noqa: E402
+from harness import classic_loader  # noqa: E402
+from harness.bench_host import machine, timed  # noqa: E402
 
 SIZES = {"10k": 100, "100k": 316, "1M": 1000, "4M": 2000}  # grid side: side**2 vertices
 LIGHT_COUNTS = (1, 2, 4, 8)
@@ -278,7 +278,7 @@ def build_scene(side):
     grid; returns (scene, object, material, lights)."""
     import bpy
 
-    import _scenes as scenes
+    from scenes import builders as scenes
 
     scenes.clear()
     scene = bpy.context.scene
@@ -378,7 +378,7 @@ def memory_child(backend):
         view_layer = bpy.context.view_layer
         view_layer.update()
         if backend == "cycles":
-            from classic_shading.addon import render_setup
+            from harness import render_setup
 
             render_setup.configure(scene, "cycles", None, 1, exr=True)
             scene.render.bake.target = "VERTEX_COLORS"
@@ -466,7 +466,9 @@ class Bench:
     def __init__(self, args):
         import bpy
 
-        from classic_shading.addon import bake, gather, render_setup, update
+        from classic_shading.addon import bake, gather, update
+
+        from harness import render_setup
         from classic_shading.addon.lighting import mesh_geometry, vertex_lighting
 
         self.args, self.R = args, args.repeat

@@ -29,8 +29,8 @@ import textwrap
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import _classic_loader as classic_loader  # noqa: E402
-from _bench_host import machine, timed  # noqa: E402
+from harness import classic_loader  # noqa: E402
+from harness.bench_host import machine, timed  # noqa: E402
 
 
 def parse(argv):
@@ -191,7 +191,7 @@ def node_dump(tree):
 def one_sun_scene():
     import math
 
-    import _scenes as scenes
+    from scenes import builders as scenes
 
     scenes.clear()
     scenes.add_camera(resolution=(128, 128))
@@ -209,7 +209,7 @@ def one_sun_scene():
 def eight_light_scene():
     import math
 
-    import _scenes as scenes
+    from scenes import builders as scenes
 
     scenes.clear()
     scenes.add_camera(resolution=(128, 128))
@@ -233,7 +233,7 @@ def floor_scene():
     matte floor (each with a classic material); the Principled BSDFs' bounces count here."""
     import math
 
-    import _scenes as scenes
+    from scenes import builders as scenes
 
     scene, mat = eight_light_scene()
     gold = scenes.add_material("Gold", use=True, diffuse=(0.75, 0.61, 0.23, 1.0),
@@ -419,7 +419,9 @@ def main(argv=None):
         return scaling(args, out_path)
     import bpy
 
-    from classic_shading.addon import gl_io, live, measure, render_setup
+    from classic_shading.addon import gl_io, live
+
+    from harness import measure, render_setup
 
     repeat = 1 if args.quick else args.repeat
     lines = ["# Classic Shading: tree benchmarks", "", f"Machine: {machine()}.", ""]
@@ -550,7 +552,7 @@ def main(argv=None):
     lines.append("")
 
     # 3. export of a big scene
-    import _scenes as scenes
+    from scenes import builders as scenes
 
     with live.suspended():
         scenes.clear()

@@ -18,7 +18,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import _classic_loader as classic_loader  # noqa: E402
+from harness import classic_loader  # noqa: E402
 
 import numpy as np  # noqa: E402
 
@@ -42,7 +42,7 @@ def _render_rgba(scene, size):
     and bakes brought up to date first): (H, W, 4) float64, top row first."""
     import bpy
 
-    from classic_shading.addon import measure
+    from harness import measure
 
     bpy.ops.classic_shading.update_materials()
     image = measure.render_exr(scene, engine="cycles", resolution=size).astype(np.float64)
@@ -166,7 +166,7 @@ def flat_gouraud_pixel(out_dir):
     """1. One coarse sphere, one light, one shiny material: flat | Gouraud | per-pixel. The
     light is placed for the highlight to peak at one vertex, so Gouraud shows it too (as a
     polygon spread over the facets around that vertex)."""
-    import _scenes as scenes
+    from scenes import builders as scenes
 
     scenes.clear()
     size = (240, 240)
@@ -202,7 +202,7 @@ def highlight_missed(out_dir):
     pool and the highlight; on 2 x 2 quads the centre vertex catches the highlight and
     smears it over the four quads; per-pixel lights every pixel."""
     import bpy
-    import _scenes as scenes
+    from scenes import builders as scenes
 
     scenes.clear()
     size = (256, 192)
@@ -235,7 +235,7 @@ def highlight_missed(out_dir):
 def mach_bands(out_dir):
     """3. A 12-sided cylinder under a sun, seen side-on (orthographic): flat, Gouraud and
     per-pixel, each with its intensity along the middle row plotted below it."""
-    import _scenes as scenes
+    from scenes import builders as scenes
 
     scenes.clear()
     size = (240, 160)
@@ -281,9 +281,9 @@ def perspective_vs_affine(out_dir):
     """4. One big rectangle (two triangles) on the floor at a grazing angle, Gouraud, vertex
     colours that differ strongly: Cycles' perspective-correct interpolation, the reference
     renderer's affine one, their difference x DIFF_SCALE, and a profile up the middle."""
-    import _scenes as scenes
+    from scenes import builders as scenes
 
-    from classic_shading.addon import measure
+    from harness import measure
 
     scenes.clear()
     size = (256, 144)
@@ -357,7 +357,7 @@ def vertex_normals(out_dir):
     """5. A low-poly cylinder (side quads, caps cut into triangle fans from one rim vertex)
     shaded per pixel with the vertex normals of Blender, the plain average, area and angle
     weights; its polygons drawn first."""
-    import _scenes as scenes
+    from scenes import builders as scenes
 
     scenes.clear()
     size = (200, 240)
@@ -397,8 +397,8 @@ def gouraud_error(out_dir):
     above the heatmap of |per-pixel - Gouraud| (the material's Show Gouraud Error, scale
     HEATMAP_SCALE), each with the worst face's error (the classic_shading.gouraud_error
     attribute) written below it, and the legend under all."""
-    import _font as font
-    import _scenes as scenes
+    from harness import font
+    from scenes import builders as scenes
     import gouraud_error as ge_script
 
     size = (160, 160)
@@ -432,7 +432,7 @@ def converted_texture(out_dir):
     import bmesh
     import bpy
 
-    import _scenes as scenes
+    from scenes import builders as scenes
 
     scenes.clear()
     size = (240, 180)
@@ -479,7 +479,7 @@ def converted_texture(out_dir):
     sun.data.energy = 3.0
     point = scenes.add_light("Point", "POINT", (-2.0, -2.5, 3.0))
     point.data.energy = 300.0
-    from classic_shading.addon import measure
+    from harness import measure
 
     blender = measure.render_exr(scene, engine="cycles", resolution=size, samples=64)
     panels = [blender[..., :3] + (1.0 - blender[..., 3:4]) * BACKGROUND]
@@ -503,7 +503,7 @@ def bpy_scene():
 
 
 def _write(out_dir, name, image):
-    import _png as png
+    from harness import png
 
     png.write_png(os.path.join(out_dir, name), image)
 
@@ -516,7 +516,7 @@ def make_all(out_dir):
     """Make every picture in ``out_dir``; returns [(file name, caption)] in course order.
     Clears the current Blender file (each picture builds its own scene)."""
     classic_loader.ensure_registered()
-    import _scenes as scenes
+    from scenes import builders as scenes
 
     os.makedirs(out_dir, exist_ok=True)
     made = [picture(out_dir) for picture in PICTURES]

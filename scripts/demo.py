@@ -19,7 +19,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import _classic_loader as classic_loader  # noqa: E402
+from harness import classic_loader  # noqa: E402
 
 
 def parse(argv):
@@ -52,9 +52,9 @@ def make(args, out):
     import bpy
     import numpy as np
 
-    import _png as png
-    import _scenes as scenes
-    from classic_shading.addon import measure
+    from harness import png
+    from scenes import builders as scenes
+    from harness import measure
     from classic_shading.addon.lighting.metrics import figures
 
     scene = scenes.demo_scene(tuple(args.resolution))

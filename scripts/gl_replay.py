@@ -22,7 +22,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import gl_offscreen  # noqa: E402  (before anything imports OpenGL: it picks the platform)
-import _classic_loader as classic_loader  # noqa: E402
+from harness import classic_loader  # noqa: E402
 
 
 def parse(argv):
@@ -296,7 +296,7 @@ def write_image(path, image):
     import numpy as np
 
     if path.lower().endswith(".png"):
-        import _png as png
+        from harness import png
 
         png.write_png(path, image)
         return

@@ -22,7 +22,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import _classic_loader as classic_loader  # noqa: E402
+from harness import classic_loader  # noqa: E402
 
 import numpy as np  # noqa: E402
 
@@ -84,7 +84,7 @@ def shading(mode, heatmap=False, scale=0.1):
 
 def render(scene, size=None):
     """Cycles' float render (H, W, 4), one sample, float64."""
-    from classic_shading.addon import measure as measure_mod
+    from harness import measure as measure_mod
 
     image = measure_mod.render_exr(scene, engine="cycles", resolution=size)
     if not np.isfinite(image).all():
@@ -121,7 +121,7 @@ def ramp_colors(values):
 
 def legend(width, scale):
     """A strip (LEGEND_HEIGHT, width, 3): the ramp from 0 to ``scale`` with its figures."""
-    import _font as font
+    from harness import font
 
     strip = np.ones((LEGEND_HEIGHT, width, 3))
     margin = 4
@@ -222,7 +222,7 @@ def main(argv=None):
     output = classic_loader.check_output(args.output, "gouraud_error.py")  # before any work
     import bpy
 
-    import _png as png
+    from harness import png
 
     classic_loader.open_scene(args.scene, "gouraud_error.py")
     from classic_shading.addon import gouraud_error_op

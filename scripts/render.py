@@ -14,7 +14,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import _classic_loader as classic_loader  # noqa: E402
+from harness import classic_loader  # noqa: E402
 
 MODES = ("pixel", "flat", "gouraud")
 
@@ -50,7 +50,8 @@ def main(argv=None):
     import bpy
 
     classic_loader.open_scene(args.scene, "render.py")
-    from classic_shading.addon import render_setup, update
+    from classic_shading.addon import update
+    from harness import render_setup
     from classic_shading.addon.lighting.state import StateError
 
     scene = bpy.context.scene

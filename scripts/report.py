@@ -36,7 +36,7 @@ import time
 from dataclasses import dataclass, field, replace
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import _classic_loader as classic_loader  # noqa: E402
+from harness import classic_loader  # noqa: E402
 
 import numpy as np  # noqa: E402
 
@@ -99,7 +99,7 @@ SPECS = {
 def build_scene(spec, width):
     """Camera, lights and the material of ``spec`` (no surface yet); returns the scene."""
     import bpy
-    import _scenes as scenes
+    from scenes import builders as scenes
 
     scenes.clear()
     scenes.add_camera(location=spec.camera, rotation=(math.pi / 2, 0.0, 0.0), lens=spec.lens,
@@ -118,7 +118,7 @@ def set_surface(spec, segments, rings):
     """Replace the surface by a UV sphere of ``segments`` x ``rings``, scaled to the quadric;
     returns (object, triangles)."""
     import bpy
-    import _scenes as scenes
+    from scenes import builders as scenes
 
     old = bpy.data.objects.get("Surface")
     if old is not None:
@@ -303,7 +303,7 @@ def run_once(scene, engine, spp, path):
     """One timed run: the extension's build + bake, then the render and its EXR read back."""
     import bpy
 
-    from classic_shading.addon import measure, render_setup
+    from harness import measure, render_setup
 
     t0 = time.perf_counter()
     with classic_loader.quiet_stdout():
@@ -702,7 +702,7 @@ def write_report(path, args, rows, specs, eevee_state, plot_name, seconds, load)
         fh.write("\n".join(lines))
 
 
-# --- the plot (numpy, scripts/_png.py: no imaging library) ----------------------------------
+# --- the plot (numpy, scripts/harness/png.py: no imaging library) ----------------------------------
 
 FONT = {  # 3 x 5 glyphs, rows top to bottom
     "0": "111101101101111", "1": "010110010010111", "2": "111001111100111",
@@ -783,7 +783,7 @@ def _tick_label(e, unit=""):
 
 def plot(path, rows, specs):
     """Error against time, log-log: a column per scene, a row per error figure."""
-    import _png as png
+    from harness import png
 
     pw, ph, ml, mr, mt, mb = 470, 330, 62, 16, 30, 40
     metrics = [("RMSE", lambda r: r.err.rmse, RMSE_LEVELS),

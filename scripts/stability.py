@@ -4,10 +4,10 @@
                                 [--resolution W H] [--out out/report/stability.md]
     blender -b --python scripts/stability.py -- [options]
 
-For every case of ``scripts/_stability_cases.py`` and every backend (Cycles per-pixel, EEVEE
+For every case of ``scripts/scenes/stability_cases.py`` and every backend (Cycles per-pixel, EEVEE
 per-pixel with --eevee, the float32 numpy Gouraud bake, the OpenGL export) it reports the
 worst error against the float64 reference, the tolerance at that point (derived from float32
-and the case's conditioning: see _stability_cases.py) and whether a NaN or an infinity
+and the case's conditioning: see scenes/stability_cases.py) and whether a NaN or an infinity
 appeared anywhere. Prints the Markdown table and writes it to --out. Exits 1 when a case is
 outside its tolerance (a known limit: above its ceiling), stored a NaN/Inf or made one where
 it may not.
@@ -33,7 +33,7 @@ import warnings
 from dataclasses import dataclass, field, replace
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import _classic_loader as classic_loader  # noqa: E402
+from harness import classic_loader  # noqa: E402
 
 # Every constant of the tolerances, as a formula with its reason (stability_cases.py has the
 # rule they enter):
@@ -373,7 +373,9 @@ def run_render(case, scene, engine):
     import bpy
     import numpy as np
 
-    from classic_shading.addon import measure, update
+    from classic_shading.addon import update
+
+    from harness import measure
 
     res = Result(case.name, engine)
     if not case.renders:
@@ -695,7 +697,7 @@ def markdown(rows, backends, title="Stability table"):
              "(anywhere in the image, the colours, the file), and any NaN or infinity made "
              "before a guard (counted by the bake; a render without the trees' guards). "
              "Tolerances: "
-             "scripts/_stability_cases.py.", "",
+             "scripts/scenes/stability_cases.py.", "",
              "| case | stresses | " + " | ".join(HEADERS[b] for b in backends) + " |",
              "|---|---|" + "---|" * len(backends)]
     for case, results in rows:
@@ -738,7 +740,7 @@ def main(argv=None):
     args = parse(classic_loader.script_args(argv))
     out = classic_loader.check_output(args.out, "stability.py")  # before any work
     classic_loader.ensure_registered()
-    import _stability_cases as stability_cases
+    from scenes import stability_cases
 
     cases = stability_cases.all_cases()
     if args.list:

@@ -10,7 +10,7 @@ ROOT = os.path.dirname(TESTS)
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
 sys.path.insert(0, TESTS)
 
-import _classic_loader as classic_loader  # noqa: E402
+from harness import classic_loader  # noqa: E402
 import needs  # noqa: E402
 from needs import pytest_runtest_makereport  # noqa: E402,F401  (CI: a missing tool fails)
 
@@ -36,7 +36,7 @@ def registered():
 @pytest.fixture
 def bpy_clean(registered, tmp_path):
     """An empty scene, the extension registered."""
-    import _scenes as scenes
+    from scenes import builders as scenes
 
     scenes.clear()
     yield registered

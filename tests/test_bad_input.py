@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-import _scenes as scenes
+from scenes import builders as scenes
 from classic_shading.addon.lighting.state import Light, LightingState, Material, StateError
 
 

@@ -5,7 +5,7 @@ import json
 
 import pytest
 
-import _v2_scenes as v2
+from scenes import v2
 from classic_shading.addon import gl_io
 from classic_shading.addon.lighting.state import Fog, LightingState, StateError
 

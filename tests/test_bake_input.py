@@ -3,8 +3,9 @@
 import numpy as np
 import pytest
 
-import _scenes as scenes
-from classic_shading.addon import bake, measure
+from scenes import builders as scenes
+from classic_shading.addon import bake
+from harness import measure
 
 
 def attribute_values(mesh, name):

@@ -11,8 +11,9 @@ import math
 import numpy as np
 import pytest
 
-import _scenes as scenes
-from classic_shading.addon import convert, measure, render_setup
+from scenes import builders as scenes
+from classic_shading.addon import convert
+from harness import measure, render_setup
 from classic_shading.addon.lighting import conversion
 
 pytestmark = pytest.mark.bpy

@@ -1,6 +1,6 @@
 """Textures, colour material and fog in Cycles against the float64 reference, in every mode.
 
-One scene (scripts/_scenes.fragment_scene): ten grids, the five texture environments (with
+One scene (scripts/scenes/builders.fragment_scene): ten grids, the five texture environments (with
 nearest and linear filtering, repeat and clamp to edge, RGB and RGBA) and the five
 colour-material modes, under a Point and a Sun with the separate specular colour (the colour
 sum); rendered once per fog mode and shading mode (9 renders of 200x80, 1 sample).
@@ -15,8 +15,8 @@ arithmetic, in the nodes and in the texture's filter.
 import numpy as np
 import pytest
 
-import _scenes as scenes
-from classic_shading.addon import measure
+from scenes import builders as scenes
+from harness import measure
 from classic_shading.addon.lighting import texturing
 from classic_shading.addon.lighting.metrics import figures
 

@@ -9,8 +9,9 @@ object with the lights that reach it. Compared at Cycles' sample point, off tria
 
 import pytest
 
-import _scenes as scenes
-from classic_shading.addon import fragment_nodes, measure
+from scenes import builders as scenes
+from classic_shading.addon import fragment_nodes
+from harness import measure
 from classic_shading.addon.lighting.metrics import figures
 from test_cycles_pixel import sample_point_tolerance
 from tolerances import FLOAT32_FLOOR

@@ -11,8 +11,8 @@ import math
 import numpy as np
 import pytest
 
-import _scenes as scenes
-from classic_shading.addon import measure
+from scenes import builders as scenes
+from harness import measure
 from classic_shading.addon.lighting.metrics import figures
 
 PIXEL_CENTRE_INTERIOR_TOL = 3e-4  # sub-pixel offset x gradient inside the silhouette

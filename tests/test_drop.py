@@ -6,7 +6,7 @@ import types
 
 import pytest
 
-import _scenes as scenes
+from scenes import builders as scenes
 from classic_shading.addon import io_operators
 from test_export import _valid, scene_snapshot
 

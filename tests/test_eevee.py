@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-import _scenes as scenes
-from classic_shading.addon import measure
+from scenes import builders as scenes
+from harness import measure
 from classic_shading.addon.lighting.metrics import figures
 
 # EEVEE writes half floats (11-bit mantissa: up to 2.4e-4 of rounding on values below 1)

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import needs
-import _scenes as scenes
+from scenes import builders as scenes
 from classic_shading.addon import gl_io
 from classic_shading.addon.lighting import gl_export, gl_import, gl_writers
 

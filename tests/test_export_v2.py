@@ -7,7 +7,7 @@ import subprocess
 import numpy as np
 import pytest
 
-import _v2_scenes as v2
+from scenes import v2
 import needs
 from classic_shading.addon import gl_io
 from classic_shading.addon.lighting import gl_import, gl_writers, png_codes

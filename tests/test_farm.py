@@ -13,8 +13,8 @@ import textwrap
 import numpy as np
 import pytest
 
-import _scenes as scenes
-from classic_shading.addon import measure, render_setup
+from scenes import builders as scenes
+from harness import measure, render_setup
 from classic_shading.addon.material_builder import GOURAUD_LABEL, GOURAUD_NOTE
 
 ROOT = __import__("pathlib").Path(__file__).parents[1]
@@ -24,7 +24,7 @@ FRAME = textwrap.dedent("""
     with_extension, autoexec = sys.argv[4] == "1", sys.argv[5] == "1"
     if with_extension:
         sys.path.insert(0, sys.argv[6])
-        import _classic_loader as classic_loader
+        from harness import classic_loader
         classic_loader.ensure_registered()
     import bpy
     bpy.context.preferences.filepaths.use_scripts_auto_execute = autoexec

@@ -11,8 +11,9 @@ import math
 import numpy as np
 import pytest
 
-import _scenes as scenes
-from classic_shading.addon import bake, measure
+from scenes import builders as scenes
+from classic_shading.addon import bake
+from harness import measure
 from classic_shading.addon.lighting.metrics import figures
 from tolerances import FLOAT32_FLOOR, sample_offset_allowance
 

@@ -245,7 +245,7 @@ def test_export_of_any_valid_state_is_finite_and_reimports(state, frame, axes):
 @given(path=st.sampled_from(ALL_PATHS), value=json_value)
 def test_hostile_files_through_the_import_operator_change_nothing(bpy_clean, tmp_path, path,
                                                                    value):
-    import _scenes as scenes
+    from scenes import builders as scenes
 
     _count("import operator: hostile files")
     bpy = bpy_clean

@@ -15,8 +15,9 @@ import math
 import numpy as np
 import pytest
 
-import _scenes as scenes
-from classic_shading.addon import bake, gather, live, measure, mesh_read, shading_modifier
+from scenes import builders as scenes
+from classic_shading.addon import bake, gather, live, mesh_read, shading_modifier
+from harness import measure
 from classic_shading.addon.lighting import mesh_geometry as mg
 from classic_shading.addon.lighting.metrics import figures
 from classic_shading.addon.lighting.vertex_lighting import light_points

@@ -9,8 +9,9 @@ import math
 import numpy as np
 import pytest
 
-import _scenes as scenes
-from classic_shading.addon import render_setup, shading_modifier
+from scenes import builders as scenes
+from classic_shading.addon import shading_modifier
+from harness import render_setup
 from test_farm import error, run_frame
 
 TOL = 1e-4
@@ -75,7 +76,7 @@ def test_deformed_animated_mesh_renders_each_frame_without_the_extension(
     for frame in (1, 2, 3):
         out = tmp_path / f"f{frame}.exr"
         run_frame(blend, frame, out, extension=False, autoexec=False)
-        image = __import__("classic_shading.addon.measure", fromlist=["x"]).read_exr(out)
+        image = __import__("harness.measure", fromlist=["x"]).read_exr(out)
         err = error(bpy, scene, image, frame, mode)
         seen.append(image)
         print(f"\n{mode} clamp={clamp} {rule if mode == 'FLAT' else ''}: subdivided, armature, "
@@ -94,7 +95,7 @@ def test_eevee_renders_the_modifiers_gouraud_colours(bpy_clean):
     a subdivided Gouraud sphere against the float64 reference, off triangle edges. EEVEE's
     film is half float (2^-11 relative: 2.4e-4 below 1); Gouraud colours need no normal,
     so the 10-bit normals of tests/test_eevee.py do not enter: tolerance 1e-3."""
-    from classic_shading.addon import measure
+    from harness import measure
     from classic_shading.addon.lighting.metrics import figures
 
     bpy = bpy_clean

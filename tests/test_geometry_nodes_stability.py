@@ -1,4 +1,4 @@
-"""The Classic Shading modifier on the stability suite's cases (scripts/_stability_cases.py),
+"""The Classic Shading modifier on the stability suite's cases (scripts/scenes/stability_cases.py),
 every material in Gouraud mode, every mesh subdivided (Simple, 4 levels: 289 points on a
 plane, not its 4 corners), per stored vertex (or corner) against the float64 model.
 
@@ -7,7 +7,7 @@ same evaluated mesh; the float64 evaluation (``light_points`` in float64, from t
 inputs) is the reference. The modifier must be as stable as the bake: its error may exceed
 the bake's by the case-independent factor 4 (the two order their roundings differently,
 about 20 operations each), or the arithmetic floor 64 u max(1, |ref|) (u = 2^-24, as in
-_stability_cases.py), whichever is larger; and no NaN or infinity in what it stores, ever
+scenes/stability_cases.py), whichever is larger; and no NaN or infinity in what it stores, ever
 (what the float32 bake's guards stored instead of a NaN or infinity is counted and printed;
 inside the tree nothing can count: its clamp to [0, 1] stores a NaN as 0, as the bake's does,
 its HDR limit an infinity as +-1e37, as the bake's does, and a NaN as 1e37). Cases the state
@@ -20,7 +20,7 @@ import warnings
 import numpy as np
 import pytest
 
-import _stability_cases as stability_cases
+from scenes import stability_cases
 from classic_shading.addon import bake, gather, mesh_read, shading_modifier
 from classic_shading.addon.lighting.equation import CONST_LIMIT
 from classic_shading.addon.lighting.nonfinite import NonFinite, NonFiniteWarning

@@ -16,8 +16,9 @@ import pytest
 import gl_offscreen  # noqa: F401  (first: it picks PyOpenGL's platform)
 import gl_replay
 import needs
-import _scenes as scenes
-from classic_shading.addon import gl_io, measure
+from scenes import builders as scenes
+from classic_shading.addon import gl_io
+from harness import measure
 from tolerances import sample_offset_allowance
 from classic_shading.addon.lighting import gl_import
 
@@ -135,7 +136,7 @@ def _geometry_file(path, doc, draws):
 
 def _v2_scene():
     """Texture, colour material, fog and a light that skips an object (format version 2)."""
-    import _v2_scenes as v2
+    from scenes import v2
 
     return v2.textured_scene(env_mode="DECAL", color_material="AMBIENT_AND_DIFFUSE",
                              fog={"mode": "EXP2", "density": 0.15, "color": (0.6, 0.6, 0.7, 1),

@@ -1,6 +1,6 @@
 """Blender (Cycles, the classic trees) against real OpenGL (Mesa, scripts/gl_replay.py) for
 version 2: texture environments, colour material, fog, per-object lights, Gouraud and flat
-(provoking vertex), on the scene of the replay's own tests (scripts/_v2_scenes.py).
+(provoking vertex), on the scene of the replay's own tests (scripts/_v2scenes/builders.py).
 
 Compared where tests/test_gl_replay_v2.py compares Mesa with the specification: pixels off
 triangle edges and off texel boundaries (five rays on the same triangle and texel or 2x2
@@ -14,8 +14,9 @@ import pytest
 import gl_offscreen  # noqa: F401  (first: it picks PyOpenGL's platform)
 import gl_replay
 import needs
-import _v2_scenes as v2
-from classic_shading.addon import gl_io, measure
+from scenes import v2
+from classic_shading.addon import gl_io
+from harness import measure
 from test_gl_replay_v2 import reference
 
 OK, WHY = gl_offscreen.available()
@@ -87,7 +88,7 @@ def test_opengl_look_png_is_the_framebuffer(bpy_clean, tmp_path, mode):
     float, the framebuffer Mesa's; they differ by 0.002/255 before rounding)."""
     import bpy
 
-    from classic_shading.addon import render_setup
+    from harness import render_setup
     from test_look import read_png_bytes
 
     scene = v2.textured_scene(resolution=(128, 128), mode=mode, color_material="DIFFUSE",

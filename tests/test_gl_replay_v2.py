@@ -18,13 +18,13 @@ import gl_offscreen  # noqa: F401  (first: it picks PyOpenGL's platform)
 import gl_replay
 import gl_spec
 import needs
-import _v2_scenes as v2
+from scenes import v2
 from classic_shading.addon import gl_io
 
 OK, WHY = gl_offscreen.available()
 pytestmark = needs.mark(OK, needs.MESA, WHY)
 TOL = 2.0 / 255.0  # the target
-REACH = {"Far": {"Sky"}, "Board": {"Key", "Sky"}}  # as _v2_scenes links them
+REACH = {"Far": {"Sky"}, "Board": {"Key", "Sky"}}  # as scenes/v2.py links them
 OFFSETS = [(0.0, 0.0), (0.6, 0.0), (-0.6, 0.0), (0.0, 0.6), (0.0, -0.6)]
 
 
@@ -268,7 +268,7 @@ def test_gl_replay_script_reads_the_png_beside_the_file(bpy_clean, tmp_path):
     import subprocess
     import sys
 
-    from classic_shading.addon import measure
+    from harness import measure
 
     scene = v2.textured_scene(env_mode="DECAL", color_material="DIFFUSE",
                               fog={"mode": "EXP", "density": 0.1, "color": (0.5, 0.5, 0.6, 1)})

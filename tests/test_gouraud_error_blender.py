@@ -5,7 +5,7 @@ saved file without the extension, and the advice on a sphere at three tessellati
 import numpy as np
 import pytest
 
-import _scenes as scenes
+from scenes import builders as scenes
 import gouraud_error as script
 from classic_shading.addon import gather, gather_mesh, gouraud_error_op, heatmap_tree
 from classic_shading.addon.mesh_read import read_evaluated
@@ -193,7 +193,7 @@ RAMP_SLOPE = 4.0  # the legend's ramp changes a channel by at most 4 per unit of
 def test_heatmap_in_eevee(bpy_clean):
     """EEVEE's heatmap against the ramp of two EEVEE renders (scale 1): three half floats
     (two renders and the heatmap) through the ramp's slope, plus the ramp's table."""
-    from classic_shading.addon import measure
+    from harness import measure
 
     scene = scenes.coarse_sphere_scene("GOURAUD", resolution=(64, 64))
     with script.shading("PIXEL"):

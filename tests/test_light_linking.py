@@ -6,8 +6,9 @@ import math
 
 import pytest
 
-import _scenes as scenes
-from classic_shading.addon import gather, measure
+from scenes import builders as scenes
+from classic_shading.addon import gather
+from harness import measure
 
 OBJECTS = ["O1", "O2", "O3", "O4", "O5"]
 RESOLUTION = (120, 24)

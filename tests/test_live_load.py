@@ -15,7 +15,7 @@ import types
 import numpy as np
 import pytest
 
-import _scenes as scenes
+from scenes import builders as scenes
 from classic_shading.addon import bake, live, update
 
 pytestmark = pytest.mark.bpy
@@ -101,7 +101,7 @@ FRESH = textwrap.dedent("""
     import sys
     sys.path.insert(0, sys.argv[2])
     import bpy
-    import _classic_loader as classic_loader
+    from harness import classic_loader
     classic_loader.ensure_registered()
     bpy.ops.wm.open_mainfile(filepath=sys.argv[1], load_ui=False)  # load_post refreshes
     from classic_shading.addon import bake, update

@@ -6,8 +6,9 @@ import pytest
 import gl_offscreen  # noqa: F401  (first: it picks PyOpenGL's platform)
 import gl_replay
 import needs
-import _scenes as scenes
-from classic_shading.addon import gl_io, live, measure, render_setup
+from scenes import builders as scenes
+from classic_shading.addon import gl_io, live
+from harness import measure, render_setup
 from classic_shading.addon.lighting import gl_import
 
 OK, WHY = gl_offscreen.available()

@@ -13,7 +13,7 @@ transcription of the specification (test_refused_per_object.reference_colours, T
 import numpy as np
 import pytest
 
-import _scenes as scenes
+from scenes import builders as scenes
 from classic_shading.addon import bake, shading_modifier
 from test_refused_per_object import TOL32, reference_colours
 

@@ -4,8 +4,8 @@ same as the pruned one."""
 
 import numpy as np
 
-import _scenes as scenes
-from classic_shading.addon import measure
+from scenes import builders as scenes
+from harness import measure
 from classic_shading.node_groups import TERMS
 from classic_shading.node_groups.node_backend import PREFIX
 

@@ -16,8 +16,9 @@ import zipfile
 import numpy as np
 import pytest
 
-import _scenes as scenes
-from classic_shading.addon import measure, presets
+from scenes import builders as scenes
+from classic_shading.addon import presets
+from harness import measure
 from classic_shading.addon.lighting import preset_tables
 
 pytestmark = pytest.mark.bpy

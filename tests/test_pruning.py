@@ -9,8 +9,9 @@ import random
 import numpy as np
 import pytest
 
-import _scenes as scenes
-from classic_shading.addon import light_groups, measure
+from scenes import builders as scenes
+from classic_shading.addon import light_groups
+from harness import measure
 from classic_shading.addon.lighting import equation
 from classic_shading.addon.lighting.backend import NumpyBackend
 from classic_shading.addon.lighting.state import (Camera, Light, LightingState, LightModel,

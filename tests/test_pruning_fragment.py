@@ -7,7 +7,7 @@ import math
 
 import pytest
 
-import _scenes as scenes
+from scenes import builders as scenes
 from classic_shading.addon import fragment_nodes
 
 FEATURE_NODES = {"ShaderNodeTexImage", "ShaderNodeUVMap"}
@@ -138,7 +138,7 @@ def test_every_term_renders_as_the_pruned_tree(bpy_clean, mode):
     image as the pruned tree (within 2e-6, as tests/test_pruning.py holds the lighting)."""
     import numpy as np
 
-    from classic_shading.addon import measure
+    from harness import measure
 
     bpy = bpy_clean
     scene = scenes.fragment_scene(mode, resolution=(100, 40))

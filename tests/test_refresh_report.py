@@ -3,7 +3,7 @@ through the report operator in the status bar and the Info log when there is a w
 
 import pytest
 
-import _scenes as scenes
+from scenes import builders as scenes
 from classic_shading.addon import live, notify
 
 

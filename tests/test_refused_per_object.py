@@ -10,7 +10,7 @@ a few float32 roundings magnified by a shininess of 40) bounds the difference.
 import numpy as np
 import pytest
 
-import _scenes as scenes
+from scenes import builders as scenes
 import core_reference
 from classic_shading.addon import bake, gather, shading_modifier
 

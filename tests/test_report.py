@@ -8,7 +8,8 @@ import sys
 import numpy as np
 
 import report
-from classic_shading.addon import gather, measure
+from classic_shading.addon import gather
+from harness import measure
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 

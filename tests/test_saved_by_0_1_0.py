@@ -76,7 +76,7 @@ def test_update_makes_the_tree_each_mode_says(bpy_clean):
 
 
 def render(bpy, scene, path):
-    from classic_shading.addon import measure
+    from harness import measure
 
     return measure.render_exr(scene, str(path), resolution=RESOLUTION)
 
@@ -86,7 +86,7 @@ def test_the_old_file_renders_as_the_same_scene_made_now(bpy_clean, tmp_path):
     identifiers; and both are what the float64 reference says each mode gives, while
     any other mode would be visibly different (so a mode read wrongly cannot pass)."""
     bpy = bpy_clean
-    from classic_shading.addon import measure
+    from harness import measure
 
     scene = open_fixture(bpy)
     assert bpy.ops.classic_shading.update_materials(scope="ALL") == {"FINISHED"}

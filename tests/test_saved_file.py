@@ -6,8 +6,8 @@ import textwrap
 
 import numpy as np
 
-import _scenes as scenes
-from classic_shading.addon import measure, render_setup
+from scenes import builders as scenes
+from harness import measure, render_setup
 
 FRESH = textwrap.dedent("""
     import sys

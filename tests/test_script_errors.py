@@ -9,7 +9,7 @@ import sys
 import pytest
 
 import gl_offscreen  # noqa: F401  (first: it picks PyOpenGL's platform)
-import _scenes as scenes
+from scenes import builders as scenes
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 GL_OK, GL_WHY = gl_offscreen.available()
@@ -163,7 +163,7 @@ def test_an_unexpected_error_is_one_line_and_debug_shows_the_traceback(tmp_path)
     script.write_text(
         "import sys\n"
         f"sys.path.insert(0, {os.path.join(ROOT, 'scripts')!r})\n"
-        "import _classic_loader as classic_loader\n"
+        "from harness import classic_loader\n"
         "def main():\n"
         "    classic_loader.ArgumentParser(prog='boom.py').parse_args(sys.argv[1:])\n"
         "    raise ValueError('the value 42 is wrong')\n"

@@ -7,8 +7,8 @@ import sys
 import numpy as np
 import pytest
 
-import _scenes as scenes
-from classic_shading.addon import measure
+from scenes import builders as scenes
+from harness import measure
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -87,10 +87,14 @@ def test_every_public_script_answers_help(script):
 
 
 def test_helpers_are_private():
-    """The modules scripts and tests import that are not tools: named _x.py (``png`` would
-    also shadow PyPI's pypng)."""
-    names = set(os.listdir(os.path.join(ROOT, "scripts")))
-    assert {"_png.py", "_classic_loader.py", "_scenes.py", "_stability_cases.py"} <= names
+    """The modules scripts and tests import that are not tools: in the packages
+    scripts/harness/ and scripts/scenes/, not beside the tools (``png`` there is
+    ``harness.png``: it cannot shadow PyPI's pypng)."""
+    scripts = os.path.join(ROOT, "scripts")
+    assert {"png.py", "classic_loader.py"} <= set(os.listdir(os.path.join(scripts, "harness")))
+    assert {"builders.py", "stability_cases.py"} <= set(os.listdir(os.path.join(scripts,
+                                                                                "scenes")))
+    names = set(os.listdir(scripts))
     assert not {"png.py", "classic_loader.py", "scenes.py", "stability_cases.py"} & names
 
 
@@ -103,7 +107,7 @@ def test_pure_package_never_imports_bpy():
     code = (
         "import sys; sys.modules['bpy'] = None; sys.modules['mathutils'] = None\n"
         f"sys.path.insert(0, {os.path.join(ROOT, 'scripts')!r})\n"
-        "import _classic_loader; _classic_loader.load()\n"
+        "from harness import classic_loader; classic_loader.load()\n"
         + "".join(f"import classic_shading.addon.lighting.{m}\n" for m in modules)
         + "print('ok')\n")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)

@@ -5,7 +5,7 @@ import ast
 import os
 import tomllib
 
-import _scenes as scenes
+from scenes import builders as scenes
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SHIPPED = ["__init__.py", "addon", "node_groups"]

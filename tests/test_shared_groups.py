@@ -6,7 +6,7 @@ reference's, and undo restores each step."""
 
 import math
 
-import _scenes as scenes
+from scenes import builders as scenes
 from classic_shading.addon import light_groups, live
 from classic_shading.addon.material_builder import SIGNATURE_KEY
 from test_cycles_pixel import check

@@ -1,4 +1,4 @@
-"""Stiff and extreme cases (scripts/_stability_cases.py) on every backend.
+"""Stiff and extreme cases (scripts/scenes/stability_cases.py) on every backend.
 
 For every case: Cycles per-pixel (the EXR against the float64 reference at Cycles' sample
 point), the float32 numpy bake (against float64, on the mesh corners, on every point the
@@ -6,7 +6,7 @@ camera sees and on the case's own points) and the JSON export (finite, re-import
 number the float32 rounding of the state's) are within their tolerances, and no NaN or
 infinity appears anywhere. The tolerances are derived, not tuned: float32's unit roundoff
 times the case's measured condition number (``stability.tolerance``, explained in
-_stability_cases.py). EEVEE: two cases (slow shader compiles).
+scenes/stability_cases.py). EEVEE: two cases (slow shader compiles).
 """
 
 import math
@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 import stability
-import _stability_cases as stability_cases
+from scenes import stability_cases
 
 CASES = stability_cases.all_cases()
 

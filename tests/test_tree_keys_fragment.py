@@ -6,7 +6,7 @@ import dataclasses
 
 import numpy as np
 
-import _scenes as scenes
+from scenes import builders as scenes
 from classic_shading.addon.lighting.signature import material_key
 from classic_shading.addon.lighting.state import (Camera, ColorMaterial, Fog, Light,
                                                   LightingState, Material, ObjectLights,
@@ -81,7 +81,9 @@ def test_a_new_texture_environment_rebuilds_that_tree_alone_and_renders_it(bpy_c
     at test_cycles_fragment's tolerance; the reference of MODULATE is far off (the control)."""
     import bpy
 
-    from classic_shading.addon import measure, update
+    from classic_shading.addon import update
+
+    from harness import measure
     from classic_shading.addon.lighting.metrics import figures
     from classic_shading.addon.material_builder import SIGNATURE_KEY
 

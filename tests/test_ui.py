@@ -5,7 +5,7 @@ import types
 
 import pytest
 
-import _scenes as scenes
+from scenes import builders as scenes
 from classic_shading.addon import preferences, ui
 
 

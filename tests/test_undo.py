@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-import _scenes as scenes
+from scenes import builders as scenes
 from classic_shading.addon import bake, gl_io, live
 
 

@@ -1,4 +1,7 @@
-"""Render a scene and its float64 reference together, for tests, the demo and the report."""
+"""Render a scene and its float64 reference together, for tests, the demo and the report.
+
+Harness, not extension: it reads EXRs with OpenEXR (which Blender does not ship), so it lives
+beside the scripts and is never in the zip. Import it after ``classic_loader.load()``."""
 
 from __future__ import annotations
 
@@ -10,8 +13,10 @@ from dataclasses import dataclass, replace
 import bpy
 import numpy as np
 
-from . import gather, gather_mesh, render_setup
-from .lighting import reference
+from classic_shading.addon import gather, gather_mesh
+from classic_shading.addon.lighting import reference
+
+from . import render_setup
 
 
 @dataclass

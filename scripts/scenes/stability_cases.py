@@ -1,6 +1,6 @@
 """Stiff and extreme cases of the classic lighting equation, for ``scripts/stability.py``.
 
-Each case is a scene built from nothing with ``_scenes.py`` (and, where Blender cannot hold a
+Each case is a scene built from nothing with ``scenes/builders.py`` (and, where Blender cannot hold a
 value, an edit of the gathered state), what it stresses, and how its tolerance follows from
 float32 and from the case's conditioning.
 
@@ -64,7 +64,7 @@ from dataclasses import dataclass, field
 
 import bpy
 
-import _scenes as scenes
+from scenes import builders as scenes
 
 U = 2.0 ** -24
 

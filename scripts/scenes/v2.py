@@ -6,7 +6,7 @@ import math
 import bpy
 import numpy as np
 
-import _scenes as scenes
+from scenes import builders as scenes
 
 
 def checker_codes(w=8, h=4):
