@@ -15,7 +15,7 @@ import zlib
 import numpy as np
 
 from .lighting import mesh_geometry as mg
-from .lighting.state import StateError
+from .lighting.state import SEPARATE_SPECULAR_COLOR, StateError
 from .lighting.vertex_lighting import light_points
 from .mesh_read import read_evaluated
 
@@ -297,7 +297,7 @@ def _plan_gouraud(bake, arrays, state, mats, slots, corner_slot, corner_normals,
     method = mats[slots[0]].classic_shading.vertex_normals
     per_vertex = single and (method != "BLENDER" or _normals_agree(arrays)) and \
         not _corner_colour_material(bake.obj, mats[slots[0]])
-    sep = state.light_model.color_control == "SEPARATE_SPECULAR_COLOR"
+    sep = state.light_model.color_control == SEPARATE_SPECULAR_COLOR
     two = state.light_model.two_side
     names = [GOURAUD] + ([GOURAUD_SPECULAR] if sep else []) + ([GOURAUD_BACK] if two else []) \
         + ([GOURAUD_BACK_SPECULAR] if sep and two else [])

@@ -10,7 +10,7 @@ import math
 import bpy
 from bpy.props import BoolProperty, EnumProperty, FloatProperty
 
-from . import live
+from . import live, refresh_guard
 from ..node_groups.node_backend import PREFIX
 from .lighting.conversion import (diffuse_to_classic, light_to_classic, principled_to_classic,
                                   rgb3)
@@ -216,7 +216,7 @@ def convert_materials(mats, ambient_factor=1.0, max_shininess=128.0, normalize_s
     """Set the classic values of ``mats`` from their Blender shading; returns {name: source}."""
     planned = [(mat, *material_classic_values(mat, ambient_factor, max_shininess,
                                               normalize_specular, warnings)) for mat in mats]
-    with live.suspended():
+    with refresh_guard.suspended():
         for mat, values, _ in planned:
             _set(mat.classic_shading, values)
     return {mat.name: source for mat, _, source in planned}
@@ -226,7 +226,7 @@ def convert_lights(lights, convention="CYCLES", factor=1.0, warnings=None):
     """Set the classic values of the light data ``lights``; returns their names."""
     planned = [(data, light_classic_values(data, convention, factor, warnings))
                for data in lights]
-    with live.suspended():
+    with refresh_guard.suspended():
         for data, values in planned:
             _set(data.classic_shading, values)
     return [data.name for data, _ in planned]
@@ -412,7 +412,7 @@ class CLASSIC_SHADING_OT_convert_scene(_LightOptions, _MaterialOptions, bpy.type
             _validate_scene(context, [])
             ambient = world_ambient(scene.world, warnings) if self.world else None
             convert_lights(lights, self.convention, self.factor, warnings)
-            with live.suspended():
+            with refresh_guard.suspended():
                 if ambient is not None:
                     scene.classic_shading.ambient = ambient
                 if self.convention == "CYCLES":

@@ -16,7 +16,7 @@ from . import light_linking
 from .lighting.state import (DIRECTIONAL, POINT, SPOT, Camera, ColorMaterial, Fog, Light,
                              LightingState, LightModel, Material, StateError, Texture)
 
-LIGHT_TYPES = {"SUN": DIRECTIONAL, "POINT": POINT, "SPOT": SPOT, "AREA": SPOT}
+CLASSIC_TYPE = {"SUN": DIRECTIONAL, "POINT": POINT, "SPOT": SPOT, "AREA": SPOT}
 
 
 @dataclass
@@ -58,7 +58,7 @@ def light_from_object(obj, camera_obj=None) -> Light:
         raise StateError(obj.name, "data", None, "is missing: a light object needs light data")
     data = obj.data
     cs = data.classic_shading
-    kind = LIGHT_TYPES.get(data.type)
+    kind = CLASSIC_TYPE.get(data.type)
     if kind is None:
         raise StateError(obj.name, "type", data.type, "is not a light type Classic Shading knows")
     M = obj.matrix_world

@@ -143,7 +143,7 @@ def read_file(path):
     try:
         size = os.path.getsize(path)
         if size > gl_import.MAX_BYTES:
-            raise gl_import.ImportError_("file", "size", f"{size} bytes",
+            raise gl_import.GLFileError("file", "size", f"{size} bytes",
                                          f"is larger than the {gl_import.MAX_BYTES} bytes a "
                                          "lighting file may have")
         with open(path, "rb") as f:
@@ -153,7 +153,7 @@ def read_file(path):
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError:
-        raise gl_import.ImportError_("file", "encoding", path, "is not UTF-8 text") from None
+        raise gl_import.GLFileError("file", "encoding", path, "is not UTF-8 text") from None
     doc = gl_import.parse(text)
     read_textures(doc, os.path.dirname(os.path.abspath(path)))
     return doc
@@ -162,7 +162,7 @@ def read_file(path):
 def read_textures(doc, folder):
     """Read and check every PNG a document's materials name (relative to ``folder``):
     ``doc["_textures"]`` maps each image path to its codes, ``doc["_texture_files"]`` to
-    the file. Raises ImportError_ naming the material, the path and what is wrong."""
+    the file. Raises GLFileError naming the material, the path and what is wrong."""
     doc["_textures"], doc["_texture_files"] = {}, {}
     for i, e in enumerate(doc["materials"]):
         t = e.get("texture")
@@ -172,21 +172,21 @@ def read_textures(doc, folder):
         file = os.path.join(folder, t["image"])
         try:
             if os.path.getsize(file) > MAX_PNG_BYTES:
-                raise gl_import.ImportError_("file", key, t["image"],
+                raise gl_import.GLFileError("file", key, t["image"],
                                              f"is larger than {MAX_PNG_BYTES} bytes")
             with open(file, "rb") as f:
                 data = f.read(MAX_PNG_BYTES + 1)
         except OSError as exc:
-            raise gl_import.ImportError_("file", key, t["image"],
+            raise gl_import.GLFileError("file", key, t["image"],
                                          f"cannot be read: {exc.strerror}") from None
         try:
             doc["_textures"][t["image"]] = png_codes.decode(data)
         except png_codes.PNGError as exc:
-            raise gl_import.ImportError_("file", key, t["image"], str(exc)) from None
+            raise gl_import.GLFileError("file", key, t["image"], str(exc)) from None
         doc["_texture_files"][t["image"]] = file
 
 
-LIGHT_TYPES = {"DIRECTIONAL": "SUN", "POINT": "POINT", "SPOT": "SPOT"}
+BLENDER_TYPE = {"DIRECTIONAL": "SUN", "POINT": "POINT", "SPOT": "SPOT"}
 
 
 def _orient(obj, axis_world, local_axis):
@@ -223,7 +223,7 @@ def apply_document(scene, doc, replace_lights=False, stem=""):
     images = texture_images(doc, stem)  # before anything changes: it may refuse
     for e in doc["lights"]:
         obj = bpy.data.objects.get(e["name"])
-        kind = LIGHT_TYPES[e["type"]]
+        kind = BLENDER_TYPE[e["type"]]
         if obj is None:
             data = bpy.data.lights.new(e["name"], kind)
             obj = bpy.data.objects.new(e["name"], data)
@@ -285,11 +285,11 @@ def apply_document(scene, doc, replace_lights=False, stem=""):
 
 def import_file(scene, path, replace_lights=False):
     """Validate ``path`` whole, then apply it; returns the warnings."""
-    from . import live, update
+    from . import refresh_guard, update
 
     doc = read_file(path)
     stem = os.path.splitext(os.path.basename(path))[0]
-    with live.suspended():
+    with refresh_guard.suspended():
         warnings = apply_document(scene, doc, replace_lights, stem)
     update.update_materials(scene)
     return warnings

@@ -17,7 +17,7 @@ import bpy
 import numpy as np
 from bpy.props import BoolProperty, EnumProperty
 
-from . import bake, gather, gather_mesh, live
+from . import bake, gather, gather_mesh, refresh_guard
 from .lighting import gouraud_advice, gouraud_error, reference
 from .lighting.state import StateError
 from .mesh_read import read_evaluated
@@ -163,7 +163,7 @@ class CLASSIC_SHADING_OT_gouraud_error(bpy.types.Operator):
         scene, layer = context.scene, context.view_layer
         budget = float(scene.classic_shading.gouraud_error_budget)
         try:
-            with live.suspended():
+            with refresh_guard.suspended():
                 layer.update()
             gathered = gather.gather(scene, layer)
             if gathered.state.camera is None:
@@ -177,7 +177,7 @@ class CLASSIC_SHADING_OT_gouraud_error(bpy.types.Operator):
         except StateError as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
-        with live.suspended():
+        with refresh_guard.suspended():
             for obj, r in zip(objects, results):
                 write(obj, r.faces)
                 if self.select:

@@ -28,7 +28,7 @@ from .lighting.equation import factors, light_part, rgb
 from .lighting.signature import (COLOR, FLOAT, LIVE_LIGHT_KEYS, VECTOR, fields_of, identity,
                                  inputs_of, outputs_of, trace, variant)
 from .lighting.state import DIRECTIONAL
-from .material_builder import DrivenSources
+from .driven_sources import DrivenSources
 
 OWNER_KEY = "classic_shading_shared"  # what the group is for (its identity)
 BUILD_KEY = "classic_shading_build"  # a fingerprint of what it was built from
@@ -58,16 +58,15 @@ SUM_DESCRIPTIONS = dict(
 def code_key() -> str:
     """A hash of the code the shared groups and the trees are built by: a group or tree made
     by other code is rebuilt, even under the same version number."""
-    import inspect
-    import sys
+    import os
 
-    from ..node_groups import node_backend
-    from . import fragment_nodes, material_builder
-    from .lighting import equation, signature
-
-    text = "".join(inspect.getsource(m) for m in (equation, signature, node_backend,
-                                                   material_builder, fragment_nodes,
-                                                   sys.modules[__name__]))
+    here = os.path.dirname(os.path.abspath(__file__))
+    files = ("lighting/equation.py", "lighting/signature.py", "../node_groups/node_backend.py",
+             "material_builder.py", "driven_sources.py", "fragment_nodes.py", "light_groups.py")
+    text = ""
+    for name in files:  # read, not imported: the builders import this module
+        with open(os.path.join(here, *name.split("/")), encoding="utf-8") as f:
+            text += f.read()
     return hashlib.sha1(text.encode()).hexdigest()[:12]
 
 

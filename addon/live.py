@@ -19,26 +19,15 @@ refreshes anyway).
 
 from __future__ import annotations
 
-import contextlib
 import sys
 
 import bpy
 from bpy.app.handlers import persistent
 
+from .refresh_guard import held, suspended  # noqa: F401  (live.suspended: scripts, tests)
+
 DEBOUNCE_S = 0.1
-_suspend = 0
 last_error = ""
-
-
-@contextlib.contextmanager
-def suspended():
-    """Changes made inside do not trigger a refresh (the caller is refreshing)."""
-    global _suspend
-    _suspend += 1
-    try:
-        yield
-    finally:
-        _suspend -= 1
 
 
 def refresh_now(scenes=None):
@@ -46,7 +35,7 @@ def refresh_now(scenes=None):
     from . import update
     from .lighting.state import StateError
 
-    if _suspend:
+    if held():
         return
     for scene in scenes or list(bpy.data.scenes):
         if not bpy.app.background and bpy.app.is_job_running("RENDER"):
@@ -91,7 +80,7 @@ def _schedule():
 
 
 def request_rebuild():
-    if _suspend:
+    if held():
         return
     from . import preferences
 
@@ -105,7 +94,7 @@ def request_rebuild():
 
 @persistent
 def _on_depsgraph_update(scene, depsgraph=None):
-    if _suspend:
+    if held():
         return
     if any(isinstance(u.id, (bpy.types.Light, bpy.types.Object, bpy.types.Scene,
                              bpy.types.Material, bpy.types.Mesh, bpy.types.Camera))
@@ -150,7 +139,7 @@ def _on_frame_change(scene, depsgraph=None):
     """Animations of what only Python can follow (``frame_jobs``: meshes left to the numpy
     bake, animated classic settings). In background mode (``blender -b -a``, farms) this
     runs before each frame renders; with no such job it does nothing."""
-    if _suspend or not frame_jobs(scene):
+    if held() or not frame_jobs(scene):
         return
     if bpy.app.background:
         refresh_now([scene])
@@ -163,7 +152,7 @@ def _on_render_pre(scene, *_args):
     """Background renders (scripts, farms) of a scene with a ``frame_jobs`` job: bring it up
     to date first. In the interface a render runs in a job thread, where data must not
     change; there the depsgraph handler has already refreshed."""
-    if bpy.app.background and not _suspend and frame_jobs(scene):
+    if bpy.app.background and not held() and frame_jobs(scene):
         # An animation render evaluates its own depsgraph: bring the scene's objects to this
         # frame first (matrix_world and all), or the bake would light the previous frame.
         with suspended():

@@ -29,7 +29,7 @@ from .lighting.equation import (BOUND_ROOM, CONST_LIMIT, Surface, _below, color_
                                 hdr_limit, shade)
 from .fragment_nodes import FACE_COLOR
 from .lighting.state import SEPARATE_SPECULAR_COLOR
-from .material_builder import DrivenSources
+from .driven_sources import DrivenSources
 
 # Every node inline (True, the default) evaluates about twice as fast as term node groups
 # (False; 0.099 s against 0.201 s, 8 lights, 1M points, bpy 4.2): the LEAN rewrites (shared

@@ -20,7 +20,7 @@ import bpy
 from bl_operators.presets import AddPresetBase
 from bpy.props import BoolProperty, EnumProperty, StringProperty
 
-from . import live
+from . import live, refresh_guard
 from .lighting.preset_tables import (LIGHT_KEYS, LIGHT_SUBDIR, MATERIAL_KEYS, MATERIAL_SUBDIR,
                                      shipped_files)
 
@@ -117,7 +117,7 @@ def apply_preset(path, settings, owner, keys):
     before = {key: getattr(settings, key) for key in values}
     before = {k: (tuple(v) if not isinstance(v, (int, float, str)) else v)
               for k, v in before.items()}
-    with live.suspended():
+    with refresh_guard.suspended():
         try:
             for key, value in values.items():
                 setattr(settings, key, value)
@@ -134,7 +134,7 @@ _menu_suspend = []
 
 
 def _preset_begin(context, filepath):
-    cm = live.suspended()
+    cm = refresh_guard.suspended()
     cm.__enter__()
     _menu_suspend.append(cm)
 

@@ -2,27 +2,17 @@
 viewport's sidebar (with a first step while the scene has no classic material, and the
 manifest's website)."""
 
-import os
-import tomllib
-
 import bpy
 
+from . import manifest as manifest_mod
+
 AREA_NOTE = "Area light: lit as a spot (cutoff 90, exponent 1)"
-MANIFEST = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
-                        "blender_manifest.toml")
-_website = {}
+MANIFEST = manifest_mod.PATH
 
 
 def website(manifest=None):
     """The manifest's ``website`` (the one place it is written), or None without one."""
-    manifest = manifest or MANIFEST
-    if manifest not in _website:
-        try:
-            with open(manifest, "rb") as f:
-                _website[manifest] = tomllib.load(f).get("website")
-        except (OSError, tomllib.TOMLDecodeError):
-            _website[manifest] = None
-    return _website[manifest]
+    return manifest_mod.read(manifest).get("website")
 
 
 def draw_website(layout):

@@ -11,14 +11,15 @@ import sys
 from . import bake as bake_mod
 from . import fragment_nodes
 from . import gather as gather_mod
-from . import heatmap_tree, live
+from . import heatmap_tree, manifest, refresh_guard
 from . import shading_modifier
 from .gather import renders  # noqa: F401  (operators select objects with it)
 from . import light_groups
 from .lighting.signature import material_key, structure_key
-from .material_builder import SIGNATURE_KEY, build_material_tree
+from .material_builder import build_material_tree
 
-VERSION = "0.1.0"
+TREE_KEY = "classic_shading_signature"  # the custom property holding a tree's key
+VERSION = manifest.version()  # the trees' and exported files' version
 
 
 def scene_materials(scene, view_layer=None, selected_only=False, context=None):
@@ -97,7 +98,7 @@ def update_materials(scene, targets=None, view_layer=None, warnings=None, refuse
     """
     if view_layer is None:
         view_layer = scene.view_layers[0] if scene != _context_scene() else _context_view_layer()
-    with live.suspended():
+    with refresh_guard.suspended():
         view_layer.update()  # matrix_world of objects moved since the last evaluation
     current = gather_mod.classic_materials(scene, view_layer)
     targets = list(current) if targets is None else list(targets)
@@ -120,7 +121,7 @@ def update_materials(scene, targets=None, view_layer=None, warnings=None, refuse
             mat.classic_shading.use = False
             mat.classic_shading.mode = before[mat.name]
 
-    with live.suspended():
+    with refresh_guard.suspended():
         for mat in changed:  # made classic now: in the preferred mode, unless one was chosen
             mat.classic_shading.use = True
             if mat.classic_shading.mode == "PIXEL":
@@ -142,7 +143,7 @@ def update_materials(scene, targets=None, view_layer=None, warnings=None, refuse
         for mat in targets:
             full = mat.classic_shading.full_tree
             build_material_tree(mat, gathered, VERSION, full=full, groups=groups)
-            mat.node_tree[SIGNATURE_KEY] = tree_key(gathered, mat.name, full, structure,
+            mat.node_tree[TREE_KEY] = tree_key(gathered, mat.name, full, structure,
                                                     heatmap_tree.key_of(mat))
         # the lights' shared groups that other materials use: current too; unused: removed
         light_groups.sync(gathered, mats, VERSION, groups, built=targets)
@@ -190,11 +191,11 @@ def bake_objects(scene, view_layer=None, objects=None, warnings=None, refused=No
     left as it was and reported (``refused`` receives (object, StateError); its message goes
     to ``warnings``, or stderr). Returns the objects baked."""
     view_layer = view_layer or _context_view_layer()
-    with live.suspended():
+    with refresh_guard.suspended():
         view_layer.update()
     gathered = gather_mod.gather(scene, view_layer)
     refused = [] if refused is None else refused
-    with live.suspended():
+    with refresh_guard.suspended():
         bakes = plan_bakes(scene, gathered, view_layer, objects=objects, force=True,
                            warnings=warnings, use_modifier=False, refused=refused)
         write_bakes(bakes)
@@ -218,7 +219,7 @@ def plan_bakes(scene, gathered, view_layer, objects=None, force=False, warnings=
     warning: it renders black in those modes."""
     depsgraph = view_layer.depsgraph
     if depsgraph is None:  # just after a file is loaded (load_post, background mode)
-        with live.suspended():
+        with refresh_guard.suspended():
             view_layer.update()
         depsgraph = view_layer.depsgraph
     out = []
@@ -282,7 +283,7 @@ def refresh(scene, view_layer=None):
     the messages of the objects refused (each left as it was; ``plan_bakes``)."""
     view_layer = view_layer or (scene.view_layers[0] if scene != _context_scene()
                                 else _context_view_layer())
-    with live.suspended():  # evaluated now: a file opened first thing has no depsgraph yet
+    with refresh_guard.suspended():  # evaluated now: a file opened first has no depsgraph yet
         view_layer.update()
     notes = []
     stale = stale_materials(scene, view_layer)
@@ -290,7 +291,7 @@ def refresh(scene, view_layer=None):
         update_materials(scene, stale, view_layer, warnings=notes)
     gathered = gather_mod.gather(scene, view_layer)
     refused = []
-    with live.suspended():
+    with refresh_guard.suspended():
         if not stale:  # a light's colours: its shared groups, not the trees
             light_groups.sync(gathered, gather_mod.classic_materials(scene, view_layer),
                               VERSION)
@@ -309,5 +310,5 @@ def stale_materials(scene, view_layer=None):
     gathered = gather_mod.gather(scene, view_layer, materials=mats)
     structure = structure_key(gathered.state)
     return [m for m in mats if m.library is None and (
-        m.node_tree is None or m.node_tree.get(SIGNATURE_KEY) != tree_key(
+        m.node_tree is None or m.node_tree.get(TREE_KEY) != tree_key(
             gathered, m.name, m.classic_shading.full_tree, structure, heatmap_tree.key_of(m)))]

@@ -176,7 +176,7 @@ def test_parse_fills_version_2_defaults_and_reads_version_1():
     assert parsed["fog"] == {"mode": "EXP", "density": 1.0, "start": 0.0, "end": 1.0,
                              "color": [0, 0, 0, 0], "distance": "EYE_PLANE_ABSOLUTE"}
     doc["version"] = 1
-    with pytest.raises(gl_import.ImportError_, match="version-2 key in a version-1 file"):
+    with pytest.raises(gl_import.GLFileError, match="version-2 key in a version-1 file"):
         gl_import.parse(json.dumps(doc))
 
 

@@ -150,7 +150,7 @@ def _parse_or_refuse(doc):
     text = json.dumps(doc)
     try:
         return gl_import.parse(text)
-    except gl_import.ImportError_ as exc:
+    except gl_import.GLFileError as exc:
         assert exc.key, str(exc)
         return None
     except Exception as exc:
@@ -178,7 +178,7 @@ def test_importer_refuses_garbage(data):
     _count("importer: random bytes")
     try:
         gl_import.parse(data)
-    except gl_import.ImportError_:
+    except gl_import.GLFileError:
         pass
     except Exception as exc:
         pytest.fail(f"{type(exc).__name__}: {exc} for {data!r}")

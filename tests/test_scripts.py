@@ -114,6 +114,66 @@ def test_pure_package_never_imports_bpy():
     assert r.returncode == 0 and r.stdout.strip() == "ok", r.stderr
 
 
+def _import_graph():
+    """{module: modules of the project it imports}, over addon/ (with addon/lighting/) and
+    node_groups/, read with ast: every import, at the top or inside a function, counts."""
+    import ast
+
+    paths = {}
+    for top in ("addon", "node_groups"):
+        for dirpath, _dirs, files in os.walk(os.path.join(ROOT, top)):
+            for f in files:
+                if f.endswith(".py"):
+                    rel = os.path.relpath(os.path.join(dirpath, f), ROOT)[:-3].split(os.sep)
+                    paths[".".join(rel[:-1] if rel[-1] == "__init__" else rel)] = \
+                        os.path.join(dirpath, f)
+    graph = {}
+    for name, path in paths.items():
+        package = name if path.endswith("__init__.py") else name.rpartition(".")[0]
+        with open(path, encoding="utf-8") as fh:
+            tree = ast.parse(fh.read(), path)
+        found = set()
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom):
+                if node.level:
+                    parts = package.split(".")
+                    base = ".".join(parts[:len(parts) - node.level + 1] + (
+                        [node.module] if node.module else []))
+                else:
+                    base = (node.module or "").removeprefix("classic_shading.")
+                found |= {f"{base}.{a.name}" if f"{base}.{a.name}" in paths else base
+                          for a in node.names}
+            elif isinstance(node, ast.Import):
+                found |= {a.name.removeprefix("classic_shading.") for a in node.names}
+        graph[name] = {m for m in found if m in paths and m != name}
+    return graph
+
+
+def test_no_module_imports_a_module_that_imports_it_back():
+    """No import cycle among the extension's modules (addon/, node_groups/), direct or
+    through others, counting imports inside functions too: each module can be read, and
+    tested, after the ones it uses."""
+    graph = _import_graph()
+    assert {"addon.live", "addon.update", "addon.lighting.equation",
+            "node_groups.node_backend"} <= set(graph)
+    assert "addon.refresh_guard" in graph["addon.update"]  # relative imports are resolved
+    cycles, done = [], set()
+
+    def visit(name, path):
+        if name in path:
+            cycles.append(path[path.index(name):] + [name])
+            return
+        if name in done:
+            return
+        for dep in sorted(graph[name]):
+            visit(dep, path + [name])
+        done.add(name)
+
+    for name in sorted(graph):
+        visit(name, [])
+    assert not cycles, "import cycles: " + "; ".join(" -> ".join(c) for c in cycles)
+
+
 def test_gouraud_error_py_writes_the_heatmap_the_table_and_the_advice(bpy_clean, tmp_path):
     scenes.highlight_sphere_scene(8, 4, resolution=(64, 64))
     bpy_clean.ops.classic_shading.update_materials()

@@ -8,7 +8,7 @@ import math
 
 from scenes import builders as scenes
 from classic_shading.addon import light_groups, live
-from classic_shading.addon.material_builder import SIGNATURE_KEY
+from classic_shading.addon.update import TREE_KEY
 from test_cycles_pixel import check
 
 # what each light's live values need, counted from the equation's inputs (not from the code):
@@ -135,13 +135,13 @@ def test_one_light_changed_touches_only_its_own_groups(bpy_clean):
     bpy = bpy_clean
     scene = build(bpy)
     mats = [bpy.data.materials[f"M{i}"] for i in range(3)]
-    before = {m.name: (pointers(m.node_tree), m.node_tree[SIGNATURE_KEY]) for m in mats}
+    before = {m.name: (pointers(m.node_tree), m.node_tree[TREE_KEY]) for m in mats}
     parts = shared(bpy, "light part|")
     rest = {k: v for k, v in shared(bpy, "").items() if not k.startswith("light part|")}
     # dimmer: no material's clamp changes (a brighter light could make one's colour able to
     # leave [0, 1], and that material's tree would gain its clamp)
     bpy.data.lights["Spot1"].classic_shading.diffuse = (0.1, 0.2, 0.3, 1.0)
-    assert {m.name: (pointers(m.node_tree), m.node_tree[SIGNATURE_KEY])
+    assert {m.name: (pointers(m.node_tree), m.node_tree[TREE_KEY])
             for m in mats} == before  # no material tree rebuilt
     now = shared(bpy, "light part|")
     assert now.keys() == parts.keys()
@@ -176,7 +176,7 @@ def state_of(bpy):
                                    for s in n.inputs if s.name == "I_d"])
     for m in bpy.data.materials:
         if m.node_tree:
-            out["mat:" + m.name] = (m.node_tree.get(SIGNATURE_KEY),
+            out["mat:" + m.name] = (m.node_tree.get(TREE_KEY),
                                     sorted(n.name for n in m.node_tree.nodes))
     for light in bpy.data.lights:
         out["light:" + light.name] = tuple(light.classic_shading.diffuse)

@@ -85,17 +85,17 @@ def test_a_new_texture_environment_rebuilds_that_tree_alone_and_renders_it(bpy_c
 
     from harness import measure
     from classic_shading.addon.lighting.metrics import figures
-    from classic_shading.addon.material_builder import SIGNATURE_KEY
+    from classic_shading.addon.update import TREE_KEY
 
     scene = scenes.fragment_scene("PIXEL")
     bpy.ops.classic_shading.update_materials()
     mat = bpy.data.materials["tex MODULATE"]
-    before = {m.name: m.node_tree[SIGNATURE_KEY] for m in bpy.data.materials if m.node_tree}
+    before = {m.name: m.node_tree[TREE_KEY] for m in bpy.data.materials if m.node_tree}
     assert "Classic Texture Modulate" in _labels(mat)
     assert update.stale_materials(scene) == []
 
     mat.classic_shading.texture.env_mode = "ADD"  # the property's update rebuilds it
-    after = {m.name: m.node_tree[SIGNATURE_KEY] for m in bpy.data.materials if m.node_tree}
+    after = {m.name: m.node_tree[TREE_KEY] for m in bpy.data.materials if m.node_tree}
     assert after["tex MODULATE"] != before["tex MODULATE"]
     assert {n for n in before if after[n] != before[n]} == {"tex MODULATE"}
     assert "Classic Texture Add" in _labels(mat) and "Classic Texture Modulate" not in _labels(mat)

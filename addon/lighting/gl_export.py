@@ -16,7 +16,8 @@ import re
 import numpy as np
 
 from .equation import plan_light
-from .state import DIRECTIONAL, SPOT, LightingState, StateError
+from .state import (DIRECTIONAL, SEPARATE_SPECULAR_COLOR, SPOT, LightingState,
+                    StateError)
 
 SCHEMA, VERSION = "classic-shading.gl-lighting", 1
 VERSION_2 = 2
@@ -352,7 +353,7 @@ def lighting_calls(doc):
         ("glLightModeli", ("GL_LIGHT_MODEL_TWO_SIDE", 1 if lm["two_side"] else 0)),
         ("glLightModeli", ("GL_LIGHT_MODEL_COLOR_CONTROL",
                            "GL_SEPARATE_SPECULAR_COLOR"
-                           if lm["color_control"] == "SEPARATE_SPECULAR_COLOR"
+                           if lm["color_control"] == SEPARATE_SPECULAR_COLOR
                            else "GL_SINGLE_COLOR")),
         ("glMatrixMode", ("GL_MODELVIEW",)),
     ]

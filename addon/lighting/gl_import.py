@@ -1,7 +1,7 @@
 """Reading a version-1 or version-2 lighting file (ours or hand-written): strict, whole or
 not at all.
 
-``parse`` checks everything (schema, keys, types, ranges, NaN) and raises ``ImportError_``
+``parse`` checks everything (schema, keys, types, ranges, NaN) and raises ``GLFileError``
 naming the key and the value; ``to_world`` turns the file's lights into Blender world space
 (Z up), whatever frame and axes the file uses. Pure Python and numpy: no bpy.
 """
@@ -15,8 +15,8 @@ import numpy as np
 
 from .gl_export import SCHEMA, TO_GL, V2_MATERIAL_KEYS, V2_TOP_KEYS, VERSION, VERSION_2
 from .state import (COLOR_MATERIAL_MODES, FOG_DISTANCES, FOG_MODES, MAX_COLOR, MAX_COORDINATE,
-                    TEXTURE_ENV_MODES, TEXTURE_FILTERS, TEXTURE_FORMATS, TEXTURE_WRAPS,
-                    StateError)
+                    SEPARATE_SPECULAR_COLOR, SINGLE_COLOR, TEXTURE_ENV_MODES, TEXTURE_FILTERS,
+                    TEXTURE_FORMATS, TEXTURE_WRAPS, StateError)
 
 MAX_BYTES = 16 * 1024 * 1024  # a lighting state is kilobytes; refuse anything absurd
 TOP_REQUIRED = ("schema", "version", "frame", "axes", "light_model", "lights", "materials")
@@ -41,12 +41,12 @@ MODEL_OPTIONAL = {"ambient": [0.2, 0.2, 0.2, 1.0], "local_viewer": False, "two_s
                   "color_control": "SINGLE_COLOR"}
 
 
-class ImportError_(StateError):
+class GLFileError(StateError):
     """A file that cannot be imported; the message names the key and the value."""
 
 
 def _fail(key, value, why):
-    raise ImportError_("file", key, value, why)
+    raise GLFileError("file", key, value, why)
 
 
 def _keys(obj, path, required, optional):
@@ -115,7 +115,7 @@ def parse(text, max_bytes=MAX_BYTES):
     try:
         doc = json.loads(text, parse_constant=lambda c: _fail("file", c, "is not JSON "
                                                               "(NaN and Infinity are not)"))
-    except ImportError_:
+    except GLFileError:
         raise
     except (ValueError, UnicodeDecodeError) as exc:
         _fail("file", type(exc).__name__, f"is not JSON: {exc}")
@@ -154,7 +154,7 @@ def parse(text, max_bytes=MAX_BYTES):
     _bool(lm["local_viewer"], "light_model.local_viewer")
     _bool(lm["two_side"], "light_model.two_side")
     _choice(lm["color_control"], "light_model.color_control",
-            ("SINGLE_COLOR", "SEPARATE_SPECULAR_COLOR"))
+            (SINGLE_COLOR, SEPARATE_SPECULAR_COLOR))
     if not isinstance(doc["lights"], list):
         _fail("lights", doc["lights"], "is not a list")
     names, indices = set(), set()

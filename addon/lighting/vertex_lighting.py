@@ -15,6 +15,7 @@ from . import nonfinite
 from .block_backend import Recorder
 from .equation import CONST_LIMIT, Surface, color_material_targets, shade
 from .nonfinite import NonFinite
+from .state import SEPARATE_SPECULAR_COLOR
 
 BLOCK = 32768
 
@@ -119,7 +120,7 @@ def light_points(state, material, P, n, dtype=np.float32, block=BLOCK,
     else:
         origin = origin_of(state, P)
     lm = state.light_model
-    separate = lm.color_control == "SEPARATE_SPECULAR_COLOR"
+    separate = lm.color_control == SEPARATE_SPECULAR_COLOR
     front = np.empty((N, 3), dtype=dtype) if front is None else front
     spec = np.empty((N, 3), dtype=dtype) if separate else None
     back = np.empty((N, 3), dtype=dtype) if lm.two_side else None
