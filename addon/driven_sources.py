@@ -105,9 +105,9 @@ class DrivenSources:
             var.targets[0].id = obj.data
             var.targets[0].data_path = "spot_size"
             node.inputs[1].default_value = 0.5
-            B.depth[node.name] = 0
+            B.place(node)
             half = NodeValue(node.outputs[0], "S")
-            return B._math("COSINE", half)
+            return B.math("COSINE", half)
         return self._once(("cos", light.name), make)
 
     def camera_position(self, B):

@@ -105,10 +105,10 @@ def texel(B, mat, texture):
                   interpolation="Closest" if texture.filter == "NEAREST" else "Linear",
                   extension="REPEAT" if texture.wrap == "REPEAT" else "EXTEND")
     node.image = codes_image(image)
-    B.depth[node.name] = 1
+    B.place(node, 1)
     if texture.uv_map:
         uv = B.node("ShaderNodeUVMap", label=f"UV {texture.uv_map}", uv_map=texture.uv_map)
-        B.depth[uv.name] = 0
+        B.place(uv)
         B.tree.links.new(socket_by_name(uv.outputs, "UV"), socket_by_name(node.inputs, "Vector"))
     color = NodeValue(socket_by_name(node.outputs, "Color"), "V")
     alpha = NodeValue(socket_by_name(node.outputs, "Alpha"), "S") \
@@ -123,7 +123,7 @@ def vertex_color(B, attribute):
     """The colour attribute, interpolated by the renderer (per-pixel colour material)."""
     node = B.node("ShaderNodeAttribute", label=f"vertex colour {attribute}",
                   attribute_type="GEOMETRY", attribute_name=attribute)
-    B.depth[node.name] = 0
+    B.place(node)
     return NodeValue(socket_by_name(node.outputs, "Color"), "V")
 
 
@@ -141,7 +141,7 @@ def fragment(B, state, material, mat):
     distance = None
     if fog is not None:
         geo = B.node("ShaderNodeNewGeometry", label="Geometry (fog)")
-        B.depth[geo.name] = 0
+        B.place(geo)
         P = NodeValue(socket_by_name(geo.outputs, "Position"), "V")
         distance = fog_coordinate(B, P, fog.distance)
     return Fragment(texel=None if texture is None else texel(B, mat, texture),
@@ -163,7 +163,7 @@ def light_switches(B, state, mat_name, object_names):
     for name in switched:
         node = B.node("ShaderNodeAttribute", label=f"{name} reaches this object",
                       attribute_type="OBJECT", attribute_name=unlit_property(name))
-        B.depth[node.name] = 0
+        B.place(node)
         names = [s.name for s in node.outputs]
         unlit = NodeValue(socket_by_name(node.outputs, "Fac" if "Fac" in names else "Factor"),
                           "S")  # renamed Factor in 5.x

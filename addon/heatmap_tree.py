@@ -35,9 +35,9 @@ def key_of(mat) -> str:
 
 def error_value(B, gouraud, pixel):
     """max(|pixel - gouraud|) over R, G, B: a scalar socket."""
-    d = B._vmath("ABSOLUTE", B.sub(pixel, gouraud))
+    d = B.vector_math("ABSOLUTE", B.sub(pixel, gouraud))
     sep = B.node("ShaderNodeSeparateXYZ", label="error per channel")
-    B._wire(sep, [(socket_by_name(sep.inputs, "Vector"), d)])
+    B.wire(sep, [(socket_by_name(sep.inputs, "Vector"), d)])
     x, y, z = (NodeValue(socket_by_name(sep.outputs, a), "S") for a in "XYZ")
     return B.maximum(B.maximum(x, y), z)
 
@@ -54,7 +54,7 @@ def ramp(B, value, scale):
     for position, color in RAMP[1:]:
         r.elements.new(position).color = color
     # the factor is the ramp's one input ("Fac" in 4.x, "Factor" in 5.x)
-    B._wire(node, [(node.inputs[0], B.mul(value, 1.0 / float(scale)))])
+    B.wire(node, [(node.inputs[0], B.mul(value, 1.0 / float(scale)))])
     return NodeValue(socket_by_name(node.outputs, "Color"), "V")
 
 

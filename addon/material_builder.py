@@ -35,7 +35,7 @@ def remove_generated(tree):
 
 def _geometry_surface(B, two_side):
     geo = B.node("ShaderNodeNewGeometry", label="Geometry")
-    B.depth[geo.name] = 0
+    B.place(geo)
     P = NodeValue(socket_by_name(geo.outputs, "Position"), "V")
     N = NodeValue(socket_by_name(geo.outputs, "Normal"), "V")
     v = NodeValue(socket_by_name(geo.outputs, "Incoming"), "V")
@@ -77,27 +77,27 @@ def _note_text():
 def _attribute(B, name, output="Vector", label=""):
     node = B.node("ShaderNodeAttribute", label=label or name, attribute_type="GEOMETRY",
                   attribute_name=name)
-    B.depth[node.name] = 0
+    B.place(node)
     return NodeValue(socket_by_name(node.outputs, output), "V")
 
 
 def _to_world(B, value, kind, label):
     node = B.node("ShaderNodeVectorTransform", label=label, vector_type=kind,
                   convert_from="OBJECT", convert_to="WORLD")
-    B._wire(node, [(socket_by_name(node.inputs, "Vector"), value)])
+    B.wire(node, [(socket_by_name(node.inputs, "Vector"), value)])
     return NodeValue(socket_by_name(node.outputs, "Vector"), "V")
 
 
 def _backfacing(B):
     geo = B.node("ShaderNodeNewGeometry", label="Geometry")
-    B.depth[geo.name] = 0
+    B.place(geo)
     return NodeValue(socket_by_name(geo.outputs, "Backfacing"), "S")
 
 
 def _attribute_normal_surface(B, two_side):
     """Per-pixel with recomputed vertex normals: the baked corner normals, interpolated."""
     geo = B.node("ShaderNodeNewGeometry", label="Geometry")
-    B.depth[geo.name] = 0
+    B.place(geo)
     n = B.normalize(_to_world(B, _attribute(B, bake.NORMAL, label="vertex normal"), "NORMAL",
                               "normal to world"))
     return Surface(P=NodeValue(socket_by_name(geo.outputs, "Position"), "V"), n=n,
@@ -205,14 +205,14 @@ def build_material_tree(mat, gathered, version, full=False, groups=None):
         note.width, note.height = 420.0, 160.0
 
     emission = B.node("ShaderNodeEmission", label="Classic Emission")
-    B._wire(emission, [(socket_by_name(emission.inputs, "Color"), color)])
+    B.wire(emission, [(socket_by_name(emission.inputs, "Color"), color)])
     socket_by_name(emission.inputs, "Strength").default_value = 1.0
     output = B.node("ShaderNodeOutputMaterial", label="Classic Output", target="ALL")
-    B._wire(output, [(socket_by_name(output.inputs, "Surface"),
-                      NodeValue(socket_by_name(emission.outputs, "Emission"), "V"))])
+    B.wire(output, [(socket_by_name(output.inputs, "Surface"),
+                     NodeValue(socket_by_name(emission.outputs, "Emission"), "V"))])
     for node in tree.nodes:
         if node.bl_idname == "ShaderNodeOutputMaterial" and node != output:
             node.is_active_output = False
     output.is_active_output = True
-    B.layout(x0=-200.0 * (max(B.depth.values(), default=0) + 1), y0=300.0)
+    B.layout(x0=-200.0 * B.columns(), y0=300.0)
     return len(B.made)

@@ -133,6 +133,29 @@ class NodeBackend(FoldingBackend):
                 depth = max(depth, self.depth.get(value.socket.node.name, 0) + 1)
         self.depth[node.name] = depth
 
+    # --- the public face for the tree builders (material_builder, fragment_nodes, ...) -----
+    # (the _ methods above are the backend's own, which subclasses override)
+    def math(self, op, a, b=None, clamp=False, c=None):
+        """A Math node of ``op`` (one the equation's operations lack: COSINE, ARCCOSINE)."""
+        return self._math(op, a, b, clamp, c)
+
+    def vector_math(self, op, a, b=None, s=None, out="Vector"):
+        """A Vector Math node of ``op`` (ABSOLUTE ...)."""
+        return self._vmath(op, a, b, s, out)
+
+    def wire(self, node, pairs):
+        """Feed ``pairs`` of (input socket, value) of ``node`` (made by ``node()``); the node
+        is laid out after the nodes that feed it."""
+        self._wire(node, pairs)
+
+    def place(self, node, column=0):
+        """Lay ``node`` out in ``column`` (0: a source such as Geometry, fed by nothing)."""
+        self.depth[node.name] = column
+
+    def columns(self):
+        """How many layout columns the nodes made so far take."""
+        return max(self.depth.values(), default=0) + 1
+
     def _binary(self, vop, sop, a, b):
         if kind_of(a) == "V" or kind_of(b) == "V":
             return self._vmath(vop, a, b)
