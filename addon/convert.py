@@ -430,8 +430,5 @@ class CLASSIC_SHADING_OT_convert_scene(_LightOptions, _MaterialOptions, bpy.type
         return {"FINISHED"}
 
 
-CLASSES = (CLASSIC_SHADING_OT_convert_materials, CLASSIC_SHADING_OT_convert_lights,
+classes = (CLASSIC_SHADING_OT_convert_materials, CLASSIC_SHADING_OT_convert_lights,
            CLASSIC_SHADING_OT_convert_scene)
-
-
-register, unregister = bpy.utils.register_classes_factory(CLASSES)

@@ -188,5 +188,4 @@ class CLASSIC_SHADING_OT_gouraud_error(bpy.types.Operator):
         return {"FINISHED"}
 
 
-CLASSES = (CLASSIC_SHADING_OT_gouraud_error,)
-register, unregister = bpy.utils.register_classes_factory(CLASSES)
+classes = (CLASSIC_SHADING_OT_gouraud_error,)

@@ -64,5 +64,4 @@ class CLASSIC_SHADING_PT_sidebar_gouraud_error(bpy.types.Panel):
                 layout.label(text=part)
 
 
-CLASSES = (CLASSIC_SHADING_PT_material_gouraud_error, CLASSIC_SHADING_PT_sidebar_gouraud_error)
-register, unregister = bpy.utils.register_classes_factory(CLASSES)
+classes = (CLASSIC_SHADING_PT_material_gouraud_error, CLASSIC_SHADING_PT_sidebar_gouraud_error)

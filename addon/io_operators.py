@@ -146,13 +146,11 @@ def _import_menu(self, context):
                          text="OpenGL Lighting (.json)")
 
 
-CLASSES = (EXPORT_SCENE_OT_classic_gl_lighting, IMPORT_SCENE_OT_classic_gl_lighting,
+classes = (EXPORT_SCENE_OT_classic_gl_lighting, IMPORT_SCENE_OT_classic_gl_lighting,
            CLASSIC_SHADING_FH_gl_lighting)
 
 
-def register():
-    for cls in CLASSES:
-        bpy.utils.register_class(cls)
+def register():  # after the classes (addon/__init__.py registers them)
     bpy.types.TOPBAR_MT_file_export.append(_export_menu)
     bpy.types.TOPBAR_MT_file_import.append(_import_menu)
 
@@ -160,5 +158,3 @@ def register():
 def unregister():
     bpy.types.TOPBAR_MT_file_import.remove(_import_menu)
     bpy.types.TOPBAR_MT_file_export.remove(_export_menu)
-    for cls in reversed(CLASSES):
-        bpy.utils.unregister_class(cls)

@@ -95,17 +95,13 @@ def _draw_submenu(self, context):
         self.layout.menu(NODE_MT_classic_shading_add.bl_idname)
 
 
-CLASSES = (CLASSIC_SHADING_OT_add_node_group, NODE_MT_classic_shading_add)
+classes = (CLASSIC_SHADING_OT_add_node_group, NODE_MT_classic_shading_add)
 HOST = "NODE_MT_shader_node_add_all"  # the shader part of Add (space_node.NODE_MT_add)
 
 
-def register():
-    for cls in CLASSES:
-        bpy.utils.register_class(cls)
+def register():  # after the classes (addon/__init__.py registers them)
     getattr(bpy.types, HOST).append(_draw_submenu)
 
 
 def unregister():
     getattr(bpy.types, HOST).remove(_draw_submenu)
-    for cls in reversed(CLASSES):
-        bpy.utils.unregister_class(cls)

@@ -55,4 +55,4 @@ class CLASSIC_SHADING_OT_report(bpy.types.Operator):
         return {"FINISHED"}
 
 
-CLASSES = (CLASSIC_SHADING_OT_report,)
+classes = (CLASSIC_SHADING_OT_report,)

@@ -3,7 +3,7 @@
 import bpy
 from bpy.props import EnumProperty
 
-from . import notify, update
+from . import update
 from .lighting.state import StateError
 
 
@@ -170,8 +170,6 @@ class CLASSIC_SHADING_OT_add_node_groups(bpy.types.Operator):
         return {"FINISHED"}
 
 
-CLASSES = (CLASSIC_SHADING_OT_update_materials, CLASSIC_SHADING_OT_bake_gouraud,
-           CLASSIC_SHADING_OT_add_node_groups, *notify.CLASSES)
+classes = (CLASSIC_SHADING_OT_update_materials, CLASSIC_SHADING_OT_bake_gouraud,
+           CLASSIC_SHADING_OT_add_node_groups)
 
-
-register, unregister = bpy.utils.register_classes_factory(CLASSES)

@@ -39,9 +39,4 @@ def get():
     return addon.preferences if addon is not None and addon.preferences else _Defaults
 
 
-def register():
-    bpy.utils.register_class(ClassicShadingPreferences)
-
-
-def unregister():
-    bpy.utils.unregister_class(ClassicShadingPreferences)
+classes = (ClassicShadingPreferences,)

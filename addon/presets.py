@@ -392,19 +392,15 @@ def draw_scene_tools(panel, context):
     row.operator("classic_shading.add_headlight", icon="LIGHT_POINT")
 
 
-CLASSES = (CLASSIC_SHADING_MT_material_presets, CLASSIC_SHADING_MT_light_presets,
+classes = (CLASSIC_SHADING_MT_material_presets, CLASSIC_SHADING_MT_light_presets,
            CLASSIC_SHADING_OT_material_preset_add, CLASSIC_SHADING_OT_light_preset_add,
            CLASSIC_SHADING_OT_apply_material_preset, CLASSIC_SHADING_OT_apply_light_preset,
            CLASSIC_SHADING_OT_add_headlight)
 
 
-def register():
-    for cls in CLASSES:
-        bpy.utils.register_class(cls)
+def register():  # after the classes (addon/__init__.py registers them)
     bpy.utils.register_preset_path(ROOT)
 
 
 def unregister():
     bpy.utils.unregister_preset_path(ROOT)
-    for cls in reversed(CLASSES):
-        bpy.utils.unregister_class(cls)

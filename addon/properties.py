@@ -227,15 +227,13 @@ class ClassicSceneSettings(bpy.types.PropertyGroup):
                     "above it are reported, with the subdivision that brings them under")
 
 
-CLASSES = (ClassicLightSettings, ClassicTextureSettings, ClassicColorMaterialSettings,
+classes = (ClassicLightSettings, ClassicTextureSettings, ClassicColorMaterialSettings,
            ClassicMaterialSettings, ClassicFogSettings, ClassicSceneSettings)
 OWNERS = ((bpy.types.Light, ClassicLightSettings), (bpy.types.Material, ClassicMaterialSettings),
           (bpy.types.Scene, ClassicSceneSettings))
 
 
-def register():
-    for cls in CLASSES:
-        bpy.utils.register_class(cls)
+def register():  # after the classes (addon/__init__.py registers them)
     for owner, cls in OWNERS:
         owner.classic_shading = PointerProperty(type=cls)
 
@@ -243,5 +241,3 @@ def register():
 def unregister():
     for owner, _ in OWNERS:
         del owner.classic_shading
-    for cls in reversed(CLASSES):
-        bpy.utils.unregister_class(cls)

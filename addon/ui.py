@@ -240,16 +240,6 @@ class CLASSIC_SHADING_PT_scene_fog(bpy.types.Panel):
         layout.prop(f, "distance")
 
 
-def register():
-    for cls in classes():
-        bpy.utils.register_class(cls)
-
-
-def unregister():
-    for cls in reversed(classes()):
-        bpy.utils.unregister_class(cls)
-
-
 class CLASSIC_SHADING_PT_sidebar(bpy.types.Panel):
     """One place to work: the scene's classic lights and materials, their modes, bake
     state and warnings, and the buttons."""
@@ -330,7 +320,6 @@ class CLASSIC_SHADING_PT_sidebar(bpy.types.Panel):
         draw_website(layout)
 
 
-def classes():
-    return (CLASSIC_SHADING_PT_light, CLASSIC_SHADING_PT_material,
-            CLASSIC_SHADING_PT_material_texture, CLASSIC_SHADING_PT_material_color,
-            CLASSIC_SHADING_PT_scene, CLASSIC_SHADING_PT_scene_fog, CLASSIC_SHADING_PT_sidebar)
+classes = (CLASSIC_SHADING_PT_light, CLASSIC_SHADING_PT_material,
+           CLASSIC_SHADING_PT_material_texture, CLASSIC_SHADING_PT_material_color,
+           CLASSIC_SHADING_PT_scene, CLASSIC_SHADING_PT_scene_fog, CLASSIC_SHADING_PT_sidebar)
