@@ -25,7 +25,7 @@ import hashlib
 from ..node_groups.node_backend import (NodeBackend, NodeValue, _interface_sockets, light_label,
                                         socket_by_id)
 from .lighting.equation import factors, light_part, rgb
-from .lighting.signature import (COLOR, FLOAT, LIVE_LIGHT_KEYS, VECTOR, fields_of, identity,
+from .lighting.tree_keys import (COLOR, FLOAT, LIVE_LIGHT_KEYS, VECTOR, fields_of, identity,
                                  inputs_of, outputs_of, trace, variant)
 from .lighting.state import DIRECTIONAL
 from .driven_sources import DrivenSources
@@ -61,7 +61,7 @@ def code_key() -> str:
     import os
 
     here = os.path.dirname(os.path.abspath(__file__))
-    files = ("lighting/equation.py", "lighting/signature.py", "../node_groups/node_backend.py",
+    files = ("lighting/equation.py", "lighting/tree_keys.py", "../node_groups/node_backend.py",
              "material_builder.py", "driven_sources.py", "fragment_nodes.py", "light_groups.py")
     text = ""
     for name in files:  # read, not imported: the builders import this module
@@ -447,7 +447,7 @@ def sync(gathered, materials, version, groups=None, built=()):
     lists what was rebuilt). ``built``: materials whose trees ``groups`` has just built (their
     groups are current already)."""
     from . import fragment_nodes
-    from .lighting.signature import structure_key
+    from .lighting.tree_keys import structure_key
 
     groups = groups or SharedGroups(gathered, version)
     state = gathered.state

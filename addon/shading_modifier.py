@@ -18,7 +18,7 @@ import hashlib
 
 from . import bake as bake_mod
 from . import fragment_nodes, modifier_tree
-from .lighting.signature import structure_key
+from .lighting.tree_keys import structure_key
 from .lighting.state import SEPARATE_SPECULAR_COLOR, StateError
 from .modifier_tree import build_tree, corner_normals_in_nodes
 

@@ -15,7 +15,7 @@ from . import heatmap_tree, manifest, refresh_guard
 from . import shading_modifier
 from .gather import renders  # noqa: F401  (operators select objects with it)
 from . import light_groups
-from .lighting.signature import material_key, structure_key
+from .lighting.tree_keys import material_key, structure_key
 from .material_builder import build_material_tree
 
 TREE_KEY = "classic_shading_signature"  # the custom property holding a tree's key
@@ -53,7 +53,7 @@ _keys = {}  # (state's structure key, material, full, heatmap) -> tree key: ligh
 
 
 def tree_key(gathered, name, full=False, structure=None, heatmap="") -> str:
-    """What material ``name``'s tree is built from (``signature.material_key``): a change to
+    """What material ``name``'s tree is built from (``tree_keys.material_key``): a change to
     another material, or to a light's colours, leaves it as it is. ``structure``: the
     state's ``structure_key``, when the caller has it (the keys are kept by it).
     ``heatmap``: heatmap_tree.key_of(material) ('' for every tree without one)."""

@@ -1,4 +1,6 @@
-"""The node backend and the named node groups users see in the shader editor.
+"""Blender's node trees from the equation (bpy): the node backend (node_backend.py, shader
+nodes; geometry_backend.py, Geometry Nodes), the named node groups users see in the shader
+editor (this module's TERMS, their sockets in group_sockets.py).
 
 Every group is built from the equation's own term functions (``addon/lighting/equation.py``),
 so a group can never disagree with the numpy backend about the model.

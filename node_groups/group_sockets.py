@@ -92,15 +92,17 @@ class Socket:
 
 
 @dataclass
-class Signature:
+class Interface:
+    """A named group's interface: its description and its input and output sockets."""
     description: str
     inputs: list
     outputs: list
 
 
-def signature(name: str, fn) -> Signature:
+def interface(name: str, fn) -> Interface:
+    """The interface of the group ``name`` built from the term function ``fn``."""
     params = list(inspect.signature(fn).parameters)[1:]  # skip the backend
     inputs = [Socket(p, *SYMBOLS[p]) for p in params]
     outputs = [Socket(o, t, None, d) for o, t, d in OUTPUTS[name]]
     doc = (inspect.getdoc(fn) or name).split("\n")[0]
-    return Signature(description=f"{doc} (Classic Shading)", inputs=inputs, outputs=outputs)
+    return Interface(description=f"{doc} (Classic Shading)", inputs=inputs, outputs=outputs)

@@ -12,7 +12,7 @@ from __future__ import annotations
 import functools
 
 from ..addon.lighting.backend import FoldingBackend, is_const, limited
-from . import signatures
+from . import group_sockets
 
 PREFIX = "Classic:"  # every node the extension makes is named so; the user's nodes are kept
 
@@ -362,7 +362,7 @@ def group_version(name, fn, version=""):
     import hashlib
     import inspect
 
-    sig = signatures.signature(name, fn)
+    sig = group_sockets.interface(name, fn)
     text = inspect.getsource(fn) + repr([(s.name, s.socket_type) for s in sig.inputs]) + \
         repr([(s.name, s.socket_type) for s in sig.outputs])
     return f"{version}+{hashlib.sha1(text.encode()).hexdigest()[:12]}"
@@ -383,7 +383,7 @@ def ensure_group(name, fn, version="", backend=None):
     else:
         tree.nodes.clear()
         tree.interface.clear()
-    sig = signatures.signature(name, fn)
+    sig = group_sockets.interface(name, fn)
     tree.description = sig.description
     for sock in sig.inputs:
         item = tree.interface.new_socket(sock.name, in_out="INPUT", socket_type=sock.socket_type)

@@ -36,7 +36,7 @@ OUT = os.path.join(ROOT, "out", "mutation")
 WORK = os.path.join(OUT, "work")
 PACKAGE = "classic_shading"
 
-# Where colour is computed (the exporters, metrics and signature are left to their tests).
+# Where colour is computed (the exporters, metrics and tree keys are left to their tests).
 MODULES = ("equation", "backend", "block_backend", "vertex_lighting", "mesh_geometry",
            "state", "texturing")  # reference.py (the ray caster, 924 mutants): --modules ... reference
 # The fast tests: pure numpy, no bpy, no rendering (about 10 s together).

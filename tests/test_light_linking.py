@@ -107,7 +107,7 @@ def test_no_linking_lists_no_objects(bpy_clean):
 
 def test_the_trees_fingerprint_sees_fog_and_light_links():
     """A change of fog or of which lights reach an object must regenerate the trees."""
-    from classic_shading.addon.lighting.signature import structure_key
+    from classic_shading.addon.lighting.tree_keys import structure_key
     from classic_shading.addon.lighting.state import Fog, LightingState, ObjectLights
 
     base = LightingState()

@@ -103,7 +103,7 @@ def test_pure_package_never_imports_bpy():
     blocked: listed from the folder, so a new module is checked without being named here."""
     folder = os.path.join(ROOT, "addon", "lighting")
     modules = sorted(f[:-3] for f in os.listdir(folder) if f.endswith(".py") and f != "__init__.py")
-    assert {"reference", "metrics", "signature", "gouraud_error", "gouraud_advice"} <= set(modules)
+    assert {"reference", "metrics", "tree_keys", "gouraud_error", "gouraud_advice"} <= set(modules)
     code = (
         "import sys; sys.modules['bpy'] = None; sys.modules['mathutils'] = None\n"
         f"sys.path.insert(0, {os.path.join(ROOT, 'scripts')!r})\n"

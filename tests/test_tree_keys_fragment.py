@@ -7,7 +7,7 @@ import dataclasses
 import numpy as np
 
 from scenes import builders as scenes
-from classic_shading.addon.lighting.signature import material_key
+from classic_shading.addon.lighting.tree_keys import material_key
 from classic_shading.addon.lighting.state import (Camera, ColorMaterial, Fog, Light,
                                                   LightingState, Material, ObjectLights,
                                                   Texture)
