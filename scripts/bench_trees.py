@@ -25,7 +25,6 @@ import statistics
 import subprocess
 import sys
 import tempfile
-import textwrap
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -277,23 +276,10 @@ def to_principled(scene):
     default_light_paths(scene)
 
 
-def emission_material(name):
-    """A material that is one constant Emission shader: next to nothing to compile or run."""
-    import bpy
-
-    mat = bpy.data.materials.new(name)
-    if bpy.app.version < (5, 0, 0):
-        mat.use_nodes = True
-    nodes = mat.node_tree.nodes
-    nodes.clear()
-    emission = nodes.new("ShaderNodeEmission")
-    output = nodes.new("ShaderNodeOutputMaterial")
-    mat.node_tree.links.new(emission.outputs[0], output.inputs[0])
-    return mat
-
-
 def to_constant_emission(scene):
     """Every material slot given one constant Emission material; returns what was there."""
+    from scenes.builders import emission_material
+
     constant = emission_material("Constant Emission")
     saved = []
     for obj in scene.objects:
@@ -318,74 +304,8 @@ def default_light_paths(scene):
 EEVEE_RESOLUTION = (32, 32)  # the smallest that works: the compile does not depend on it
 
 
-EEVEE_PROBE = textwrap.dedent("""
-    import os, sys, time
-    import bpy
-    blend, out, obj_name, mat_name, copies, scripts = sys.argv[1:7]
-    copies = int(copies)
-    sys.path.insert(0, scripts)
-    from bench_trees import emission_material
-    bpy.ops.wm.open_mainfile(filepath=blend, load_ui=False)
-    scene = bpy.context.scene
-    scene.render.engine = "BLENDER_EEVEE_NEXT" if bpy.app.version < (5, 0, 0) else "BLENDER_EEVEE"
-    scene.eevee.taa_render_samples = 1
-    # the engine's fixed costs per render made small and steady (they are no part of a
-    # material's compile): coarse shadow maps, one shadow ray and step, no ray tracing
-    scene.eevee.shadow_resolution_scale = 0.25
-    scene.eevee.shadow_ray_count = scene.eevee.shadow_step_count = 1
-    scene.eevee.use_raytracing = False
-    scene.render.filepath = out
-    source = bpy.data.objects[obj_name]
-    trivial = emission_material("Trivial")
-    classic = trivial if mat_name == "-" else bpy.data.materials[mat_name]  # "-": the floor
-
-    # ``copies`` small spheres in view, each to get its own copy of the classic material.
-    # EEVEE shares one compiled shader between materials whose code is the same, so copy k
-    # feeds its Emission strength through k + 1 Math nodes (1 + 0 + ...): a different code,
-    # a few nodes more, the same for every tree measured.
-    objs = []
-    for k in range(copies):
-        obj = source.copy()
-        obj.data = source.data.copy()
-        obj.location = (-1.5 + 3.0 * (k % 4) / 3, 0.0, 0.8 - 1.6 * (k // 4))
-        obj.scale = (0.3, 0.3, 0.3)
-        scene.collection.objects.link(obj)
-        obj.data.materials[0] = trivial
-        objs.append(obj)
-    scene.collection.objects.unlink(source)
-
-    def variant(k):
-        mat = classic.copy()
-        tree = mat.node_tree
-        out_node = tree.get_output_node("EEVEE")
-        emit = out_node.inputs["Surface"].links[0].from_node
-        value = None
-        for i in range(k + 1):
-            m = tree.nodes.new("ShaderNodeMath")
-            m.operation = "ADD"
-            m.inputs[1].default_value = 0.0
-            if value is None:
-                m.inputs[0].default_value = 1.0
-            else:
-                tree.links.new(value, m.inputs[0])
-            value = m.outputs[0]
-        tree.links.new(value, emit.inputs["Strength"])
-        return mat
-
-    def render():
-        t = time.perf_counter()
-        bpy.ops.render.render(write_still=True)
-        return time.perf_counter() - t
-
-    warm_engine = render()  # the engine, world, shadows, the trivial material, the objects
-    for k, obj in enumerate(objs):
-        obj.data.materials[0] = variant(k)
-    times = [warm_engine, render(), render()]  # compiles the copies, then warm
-    print("EEVEE_TIMES " + " ".join(str(t) for t in times))
-    sys.stdout.flush()
-    os._exit(0)
-""")
-
+EEVEE_PROBE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "harness",
+                           "eevee_probe.py")  # run as a file, in a fresh process
 EEVEE_COPIES = 8
 
 
@@ -398,7 +318,7 @@ def eevee_compile(blend, tmp, obj_name, mat_name, copies=EEVEE_COPIES):
     # Mesa keeps compiled shaders on disk by their source: the second process would find
     # them there and compile nothing
     env = dict(os.environ, MESA_SHADER_CACHE_DISABLE="true", MESA_GLSL_CACHE_DISABLE="true")
-    r = subprocess.run([sys.executable, "-c", EEVEE_PROBE, blend, os.path.join(tmp, "e.png"),
+    r = subprocess.run([sys.executable, EEVEE_PROBE, blend, os.path.join(tmp, "e.png"),
                         obj_name, mat_name, str(copies),
                         os.path.dirname(os.path.abspath(__file__))],
                        capture_output=True, text=True,

@@ -28,7 +28,6 @@ import argparse
 import csv
 import math
 import os
-import platform
 import statistics
 import sys
 import tempfile
@@ -37,6 +36,7 @@ from dataclasses import dataclass, field, replace
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from harness import classic_loader  # noqa: E402
+from harness.bench_host import machine  # noqa: E402
 
 import numpy as np  # noqa: E402
 
@@ -278,25 +278,6 @@ _T0 = time.perf_counter()
 def log(message):
     print(f"report.py: [{time.perf_counter() - _T0:5.0f} s] {message}", file=sys.stderr,
           flush=True)
-
-
-def machine():
-    import bpy
-
-    model = platform.processor() or platform.machine()
-    try:
-        with open("/proc/cpuinfo") as fh:
-            for line in fh:
-                key, _, value = line.partition(":")
-                if key.strip() == "model name":
-                    model = value.strip()
-                    break
-    except OSError:
-        pass
-    usable = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
-    return (f"{model}, {os.cpu_count()} cores ({usable} usable), {platform.system()}; "
-            f"bpy {bpy.app.version_string}, Python {platform.python_version()}, "
-            f"numpy {np.__version__}")
 
 
 def run_once(scene, engine, spp, path):

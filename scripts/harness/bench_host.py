@@ -1,5 +1,6 @@
-"""What both benchmarks (bench.py, bench_trees.py) say about the machine they ran on, and
-how they time a call: one description and one timer, so that their reports compare."""
+"""What the benchmarks and the report (bench.py, bench_trees.py, report.py) say about the
+machine they ran on, and how they time a call: one description and one timer, so that their
+reports compare."""
 
 import gc
 import os

@@ -328,3 +328,16 @@ def fragment_scene(mode="PIXEL", resolution=(200, 80)):
                                                    0.0), material=mat)
         _uv_and_colours(obj, seed=index)
     return scene
+
+
+def emission_material(name):
+    """A material that is one constant Emission shader: next to nothing to compile or run."""
+    mat = bpy.data.materials.new(name)
+    if bpy.app.version < (5, 0, 0):
+        mat.use_nodes = True
+    nodes = mat.node_tree.nodes
+    nodes.clear()
+    emission = nodes.new("ShaderNodeEmission")
+    output = nodes.new("ShaderNodeOutputMaterial")
+    mat.node_tree.links.new(emission.outputs[0], output.inputs[0])
+    return mat
