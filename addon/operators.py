@@ -56,12 +56,12 @@ def _report_warnings(op, warnings):
         op.report({"WARNING"}, w)
 
 
-class CLASSIC_SHADING_OT_bake_gouraud(bpy.types.Operator):
+class CLASSIC_SHADING_OT_bake_vertex_lighting(bpy.types.Operator):
     """Bake the Gouraud colours (glShadeModel(GL_SMOOTH): lit per vertex) and flat lighting
     points (GL_FLAT) of the selected objects, or of all objects with classic Gouraud or flat
     materials. Esc cancels a long bake; an object is written whole or not at all"""
 
-    bl_idname = "classic_shading.bake_gouraud"
+    bl_idname = "classic_shading.bake_gouraud"  # the id of 0.1.0 (it bakes flat too): kept
     bl_label = "Bake Classic Lighting"
     bl_options = {"REGISTER", "UNDO"}
 
@@ -170,6 +170,6 @@ class CLASSIC_SHADING_OT_add_node_groups(bpy.types.Operator):
         return {"FINISHED"}
 
 
-classes = (CLASSIC_SHADING_OT_update_materials, CLASSIC_SHADING_OT_bake_gouraud,
+classes = (CLASSIC_SHADING_OT_update_materials, CLASSIC_SHADING_OT_bake_vertex_lighting,
            CLASSIC_SHADING_OT_add_node_groups)
 

@@ -1,6 +1,6 @@
 """Blender (Cycles, the classic trees) against real OpenGL (Mesa, scripts/gl_replay.py) for
 version 2: texture environments, colour material, fog, per-object lights, Gouraud and flat
-(provoking vertex), on the scene of the replay's own tests (scripts/_v2scenes/builders.py).
+(provoking vertex), on the scene of the replay's own tests (scripts/scenes/v2.py).
 
 Compared where tests/test_gl_replay_v2.py compares Mesa with the specification: pixels off
 triangle edges and off texel boundaries (five rays on the same triangle and texel or 2x2
