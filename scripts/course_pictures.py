@@ -19,6 +19,7 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from harness import classic_loader  # noqa: E402
+from harness.plot import line as _line  # noqa: E402
 
 import numpy as np  # noqa: E402
 
@@ -35,7 +36,7 @@ AFFINE = np.array([0.1, 0.3, 0.9])
 DIFF_SCALE = 4.0
 
 
-# --- images: panels, layout and a tiny line plotter ----------------------------------------
+# --- images: panels, layout and plots (lines: harness.plot) ---------------------------------
 
 def _render_rgba(scene, size):
     """Cycles' float render of ``scene`` at ``size`` (W, H) through the extension (the trees
@@ -94,21 +95,6 @@ def _frame(panel, width=1, color=AXIS):
     p = np.array(panel, dtype=np.float64)
     p[:width], p[-width:], p[:, :width], p[:, -width:] = color, color, color, color
     return p
-
-
-def _line(img, x0, y0, x1, y1, color, thick=1):
-    """Draw a line from (x0, y0) to (x1, y1) (pixels, x right, y down) into ``img``."""
-    h, w = img.shape[:2]
-    n = int(max(abs(x1 - x0), abs(y1 - y0)) * 2) + 2
-    t = np.linspace(0.0, 1.0, n)
-    xs = np.round(x0 + (x1 - x0) * t).astype(int)
-    ys = np.round(y0 + (y1 - y0) * t).astype(int)
-    r = thick // 2
-    for dy in range(-r, thick - r):
-        for dx in range(-r, thick - r):
-            x, y = xs + dx, ys + dy
-            ok = (x >= 0) & (x < w) & (y >= 0) & (y < h)
-            img[y[ok], x[ok]] = color
 
 
 def _plot(width, height, series, y_max=1.0, marks=()):

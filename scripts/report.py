@@ -698,12 +698,9 @@ class Canvas:
             self.img[y0:y1, x0:x1] = c
 
     def line(self, x0, y0, x1, y1, c, r=1, dash=0):
-        n = max(int(math.hypot(x1 - x0, y1 - y0) * 2), 1)
-        for i in range(n + 1):
-            t = i / n
-            if dash and int(t * n / 2 / dash) % 2:
-                continue
-            self.dot(x0 + (x1 - x0) * t, y0 + (y1 - y0) * t, c, r)
+        from harness import plot
+
+        plot.line(self.img, x0, y0, x1, y1, c, thick=2 * r + 1, dash=dash)
 
     def square(self, x, y, c, r=4, hollow=False):
         self.dot(x, y, c, r)
