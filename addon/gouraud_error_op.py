@@ -17,8 +17,8 @@ import bpy
 import numpy as np
 from bpy.props import BoolProperty, EnumProperty
 
-from . import bake, gather, gather_mesh, live
-from .lighting import gouraud_advice, gouraud_error
+from . import bake, gather, gather_mesh, refresh_guard
+from .lighting import gouraud_advice, gouraud_error, reference
 from .lighting.state import StateError
 from .mesh_read import read_evaluated
 from .shading_modifier import MODIFIER
@@ -51,7 +51,7 @@ def measure_object(obj, gathered, depsgraph, budget=None, arrays=None,
     ``search``: triangle_errors' search settings (default: its own)."""
     arrays = read_evaluated(obj, depsgraph) if arrays is None else arrays
     slots = [gather_mesh._settings(s.material) for s in obj.material_slots]
-    mesh = gather_mesh.mesh_data_of(arrays, slots)
+    mesh = reference.mesh_data_of(arrays, slots)
     F = len(arrays.poly.loop_start)
     if mesh is None:
         empty = gouraud_error.TriangleErrors(np.zeros(0), np.zeros((0, 3)),
@@ -163,7 +163,7 @@ class CLASSIC_SHADING_OT_gouraud_error(bpy.types.Operator):
         scene, layer = context.scene, context.view_layer
         budget = float(scene.classic_shading.gouraud_error_budget)
         try:
-            with live.suspended():
+            with refresh_guard.suspended():
                 layer.update()
             gathered = gather.gather(scene, layer)
             if gathered.state.camera is None:
@@ -177,7 +177,7 @@ class CLASSIC_SHADING_OT_gouraud_error(bpy.types.Operator):
         except StateError as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
-        with live.suspended():
+        with refresh_guard.suspended():
             for obj, r in zip(objects, results):
                 write(obj, r.faces)
                 if self.select:
@@ -188,5 +188,4 @@ class CLASSIC_SHADING_OT_gouraud_error(bpy.types.Operator):
         return {"FINISHED"}
 
 
-CLASSES = (CLASSIC_SHADING_OT_gouraud_error,)
-register, unregister = bpy.utils.register_classes_factory(CLASSES)
+classes = (CLASSIC_SHADING_OT_gouraud_error,)

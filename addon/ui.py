@@ -2,27 +2,17 @@
 viewport's sidebar (with a first step while the scene has no classic material, and the
 manifest's website)."""
 
-import os
-import tomllib
-
 import bpy
 
+from . import manifest as manifest_mod
+
 AREA_NOTE = "Area light: lit as a spot (cutoff 90, exponent 1)"
-MANIFEST = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
-                        "blender_manifest.toml")
-_website = {}
+MANIFEST = manifest_mod.PATH
 
 
 def website(manifest=None):
     """The manifest's ``website`` (the one place it is written), or None without one."""
-    manifest = manifest or MANIFEST
-    if manifest not in _website:
-        try:
-            with open(manifest, "rb") as f:
-                _website[manifest] = tomllib.load(f).get("website")
-        except (OSError, tomllib.TOMLDecodeError):
-            _website[manifest] = None
-    return _website[manifest]
+    return manifest_mod.read(manifest).get("website")
 
 
 def draw_website(layout):
@@ -250,16 +240,6 @@ class CLASSIC_SHADING_PT_scene_fog(bpy.types.Panel):
         layout.prop(f, "distance")
 
 
-def register():
-    for cls in classes():
-        bpy.utils.register_class(cls)
-
-
-def unregister():
-    for cls in reversed(classes()):
-        bpy.utils.unregister_class(cls)
-
-
 class CLASSIC_SHADING_PT_sidebar(bpy.types.Panel):
     """One place to work: the scene's classic lights and materials, their modes, bake
     state and warnings, and the buttons."""
@@ -340,7 +320,6 @@ class CLASSIC_SHADING_PT_sidebar(bpy.types.Panel):
         draw_website(layout)
 
 
-def classes():
-    return (CLASSIC_SHADING_PT_light, CLASSIC_SHADING_PT_material,
-            CLASSIC_SHADING_PT_material_texture, CLASSIC_SHADING_PT_material_color,
-            CLASSIC_SHADING_PT_scene, CLASSIC_SHADING_PT_scene_fog, CLASSIC_SHADING_PT_sidebar)
+classes = (CLASSIC_SHADING_PT_light, CLASSIC_SHADING_PT_material,
+           CLASSIC_SHADING_PT_material_texture, CLASSIC_SHADING_PT_material_color,
+           CLASSIC_SHADING_PT_scene, CLASSIC_SHADING_PT_scene_fog, CLASSIC_SHADING_PT_sidebar)

@@ -12,7 +12,7 @@ from __future__ import annotations
 import functools
 
 from ..addon.lighting.backend import FoldingBackend, is_const, limited
-from . import signatures
+from . import group_sockets
 
 PREFIX = "Classic:"  # every node the extension makes is named so; the user's nodes are kept
 
@@ -132,6 +132,29 @@ class NodeBackend(FoldingBackend):
             if isinstance(value, NodeValue):
                 depth = max(depth, self.depth.get(value.socket.node.name, 0) + 1)
         self.depth[node.name] = depth
+
+    # --- the public face for the tree builders (material_builder, fragment_nodes, ...) -----
+    # (the _ methods above are the backend's own, which subclasses override)
+    def math(self, op, a, b=None, clamp=False, c=None):
+        """A Math node of ``op`` (one the equation's operations lack: COSINE, ARCCOSINE)."""
+        return self._math(op, a, b, clamp, c)
+
+    def vector_math(self, op, a, b=None, s=None, out="Vector"):
+        """A Vector Math node of ``op`` (ABSOLUTE ...)."""
+        return self._vmath(op, a, b, s, out)
+
+    def wire(self, node, pairs):
+        """Feed ``pairs`` of (input socket, value) of ``node`` (made by ``node()``); the node
+        is laid out after the nodes that feed it."""
+        self._wire(node, pairs)
+
+    def place(self, node, column=0):
+        """Lay ``node`` out in ``column`` (0: a source such as Geometry, fed by nothing)."""
+        self.depth[node.name] = column
+
+    def columns(self):
+        """How many layout columns the nodes made so far take."""
+        return max(self.depth.values(), default=0) + 1
 
     def _binary(self, vop, sop, a, b):
         if kind_of(a) == "V" or kind_of(b) == "V":
@@ -339,7 +362,7 @@ def group_version(name, fn, version=""):
     import hashlib
     import inspect
 
-    sig = signatures.signature(name, fn)
+    sig = group_sockets.interface(name, fn)
     text = inspect.getsource(fn) + repr([(s.name, s.socket_type) for s in sig.inputs]) + \
         repr([(s.name, s.socket_type) for s in sig.outputs])
     return f"{version}+{hashlib.sha1(text.encode()).hexdigest()[:12]}"
@@ -360,7 +383,7 @@ def ensure_group(name, fn, version="", backend=None):
     else:
         tree.nodes.clear()
         tree.interface.clear()
-    sig = signatures.signature(name, fn)
+    sig = group_sockets.interface(name, fn)
     tree.description = sig.description
     for sock in sig.inputs:
         item = tree.interface.new_socket(sock.name, in_out="INPUT", socket_type=sock.socket_type)

@@ -18,7 +18,8 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import _classic_loader as classic_loader  # noqa: E402
+from harness import classic_loader  # noqa: E402
+from harness.plot import line as _line  # noqa: E402
 
 import numpy as np  # noqa: E402
 
@@ -35,14 +36,14 @@ AFFINE = np.array([0.1, 0.3, 0.9])
 DIFF_SCALE = 4.0
 
 
-# --- images: panels, layout and a tiny line plotter ----------------------------------------
+# --- images: panels, layout and plots (lines: harness.plot) ---------------------------------
 
 def _render_rgba(scene, size):
     """Cycles' float render of ``scene`` at ``size`` (W, H) through the extension (the trees
     and bakes brought up to date first): (H, W, 4) float64, top row first."""
     import bpy
 
-    from classic_shading.addon import measure
+    from harness import measure
 
     bpy.ops.classic_shading.update_materials()
     image = measure.render_exr(scene, engine="cycles", resolution=size).astype(np.float64)
@@ -94,21 +95,6 @@ def _frame(panel, width=1, color=AXIS):
     p = np.array(panel, dtype=np.float64)
     p[:width], p[-width:], p[:, :width], p[:, -width:] = color, color, color, color
     return p
-
-
-def _line(img, x0, y0, x1, y1, color, thick=1):
-    """Draw a line from (x0, y0) to (x1, y1) (pixels, x right, y down) into ``img``."""
-    h, w = img.shape[:2]
-    n = int(max(abs(x1 - x0), abs(y1 - y0)) * 2) + 2
-    t = np.linspace(0.0, 1.0, n)
-    xs = np.round(x0 + (x1 - x0) * t).astype(int)
-    ys = np.round(y0 + (y1 - y0) * t).astype(int)
-    r = thick // 2
-    for dy in range(-r, thick - r):
-        for dx in range(-r, thick - r):
-            x, y = xs + dx, ys + dy
-            ok = (x >= 0) & (x < w) & (y >= 0) & (y < h)
-            img[y[ok], x[ok]] = color
 
 
 def _plot(width, height, series, y_max=1.0, marks=()):
@@ -166,7 +152,7 @@ def flat_gouraud_pixel(out_dir):
     """1. One coarse sphere, one light, one shiny material: flat | Gouraud | per-pixel. The
     light is placed for the highlight to peak at one vertex, so Gouraud shows it too (as a
     polygon spread over the facets around that vertex)."""
-    import _scenes as scenes
+    from scenes import builders as scenes
 
     scenes.clear()
     size = (240, 240)
@@ -202,7 +188,7 @@ def highlight_missed(out_dir):
     pool and the highlight; on 2 x 2 quads the centre vertex catches the highlight and
     smears it over the four quads; per-pixel lights every pixel."""
     import bpy
-    import _scenes as scenes
+    from scenes import builders as scenes
 
     scenes.clear()
     size = (256, 192)
@@ -235,7 +221,7 @@ def highlight_missed(out_dir):
 def mach_bands(out_dir):
     """3. A 12-sided cylinder under a sun, seen side-on (orthographic): flat, Gouraud and
     per-pixel, each with its intensity along the middle row plotted below it."""
-    import _scenes as scenes
+    from scenes import builders as scenes
 
     scenes.clear()
     size = (240, 160)
@@ -281,9 +267,9 @@ def perspective_vs_affine(out_dir):
     """4. One big rectangle (two triangles) on the floor at a grazing angle, Gouraud, vertex
     colours that differ strongly: Cycles' perspective-correct interpolation, the reference
     renderer's affine one, their difference x DIFF_SCALE, and a profile up the middle."""
-    import _scenes as scenes
+    from scenes import builders as scenes
 
-    from classic_shading.addon import measure
+    from harness import measure
 
     scenes.clear()
     size = (256, 144)
@@ -357,7 +343,7 @@ def vertex_normals(out_dir):
     """5. A low-poly cylinder (side quads, caps cut into triangle fans from one rim vertex)
     shaded per pixel with the vertex normals of Blender, the plain average, area and angle
     weights; its polygons drawn first."""
-    import _scenes as scenes
+    from scenes import builders as scenes
 
     scenes.clear()
     size = (200, 240)
@@ -397,8 +383,8 @@ def gouraud_error(out_dir):
     above the heatmap of |per-pixel - Gouraud| (the material's Show Gouraud Error, scale
     HEATMAP_SCALE), each with the worst face's error (the classic_shading.gouraud_error
     attribute) written below it, and the legend under all."""
-    import _font as font
-    import _scenes as scenes
+    from harness import font
+    from scenes import builders as scenes
     import gouraud_error as ge_script
 
     size = (160, 160)
@@ -432,7 +418,7 @@ def converted_texture(out_dir):
     import bmesh
     import bpy
 
-    import _scenes as scenes
+    from scenes import builders as scenes
 
     scenes.clear()
     size = (240, 180)
@@ -479,7 +465,7 @@ def converted_texture(out_dir):
     sun.data.energy = 3.0
     point = scenes.add_light("Point", "POINT", (-2.0, -2.5, 3.0))
     point.data.energy = 300.0
-    from classic_shading.addon import measure
+    from harness import measure
 
     blender = measure.render_exr(scene, engine="cycles", resolution=size, samples=64)
     panels = [blender[..., :3] + (1.0 - blender[..., 3:4]) * BACKGROUND]
@@ -503,7 +489,7 @@ def bpy_scene():
 
 
 def _write(out_dir, name, image):
-    import _png as png
+    from harness import png
 
     png.write_png(os.path.join(out_dir, name), image)
 
@@ -516,7 +502,7 @@ def make_all(out_dir):
     """Make every picture in ``out_dir``; returns [(file name, caption)] in course order.
     Clears the current Blender file (each picture builds its own scene)."""
     classic_loader.ensure_registered()
-    import _scenes as scenes
+    from scenes import builders as scenes
 
     os.makedirs(out_dir, exist_ok=True)
     made = [picture(out_dir) for picture in PICTURES]

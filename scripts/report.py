@@ -28,7 +28,6 @@ import argparse
 import csv
 import math
 import os
-import platform
 import statistics
 import sys
 import tempfile
@@ -36,7 +35,8 @@ import time
 from dataclasses import dataclass, field, replace
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import _classic_loader as classic_loader  # noqa: E402
+from harness import classic_loader  # noqa: E402
+from harness.bench_host import machine  # noqa: E402
 
 import numpy as np  # noqa: E402
 
@@ -99,7 +99,7 @@ SPECS = {
 def build_scene(spec, width):
     """Camera, lights and the material of ``spec`` (no surface yet); returns the scene."""
     import bpy
-    import _scenes as scenes
+    from scenes import builders as scenes
 
     scenes.clear()
     scenes.add_camera(location=spec.camera, rotation=(math.pi / 2, 0.0, 0.0), lens=spec.lens,
@@ -118,7 +118,7 @@ def set_surface(spec, segments, rings):
     """Replace the surface by a UV sphere of ``segments`` x ``rings``, scaled to the quadric;
     returns (object, triangles)."""
     import bpy
-    import _scenes as scenes
+    from scenes import builders as scenes
 
     old = bpy.data.objects.get("Surface")
     if old is not None:
@@ -154,8 +154,8 @@ def ideal_image(state, material_name, centre, radii, supersample=1, block=1 << 1
     ``supersample`` s: every pixel is the box average of an s x s grid of rays through the
     centres of its s x s sub-pixels (s = 1: the pixel-centre ray)."""
     from classic_shading.addon.lighting.backend import NumpyBackend
-    from classic_shading.addon.lighting.equation import Surface, finish, shade
-    from classic_shading.addon.lighting.reference import camera_rays
+    from classic_shading.addon.lighting.equation import Surface
+    from classic_shading.addon.lighting.reference import camera_rays, shade_finished
 
     state.validate()
     cam = state.camera
@@ -188,10 +188,7 @@ def ideal_image(state, material_name, centre, radii, supersample=1, block=1 << 1
         n = (P - c) / (r * r)  # the gradient of the quadric: the exact normal
         n /= np.linalg.norm(n, axis=1, keepdims=True)
         surface = Surface(P=P, n=n, v=-D[ok], backfacing=np.zeros(len(P)))
-        primary, secondary = shade(B, state, material, surface)
-        lit = finish(B, primary, secondary, state.light_model.clamp)
-        color[np.arange(start, sl.stop)[ok]] = np.broadcast_to(
-            np.asarray(lit, np.float64), (int(ok.sum()), 3))
+        color[np.arange(start, sl.stop)[ok]] = shade_finished(B, state, material, surface)
         hit[np.arange(start, sl.stop)[ok]] = True
     color = color.reshape(h, s, w, s, 3).mean(axis=(1, 3))
     coverage = hit.reshape(h, s, w, s).mean(axis=(1, 3))
@@ -283,30 +280,11 @@ def log(message):
           flush=True)
 
 
-def machine():
-    import bpy
-
-    model = platform.processor() or platform.machine()
-    try:
-        with open("/proc/cpuinfo") as fh:
-            for line in fh:
-                key, _, value = line.partition(":")
-                if key.strip() == "model name":
-                    model = value.strip()
-                    break
-    except OSError:
-        pass
-    usable = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
-    return (f"{model}, {os.cpu_count()} cores ({usable} usable), {platform.system()}; "
-            f"bpy {bpy.app.version_string}, Python {platform.python_version()}, "
-            f"numpy {np.__version__}")
-
-
 def run_once(scene, engine, spp, path):
     """One timed run: the extension's build + bake, then the render and its EXR read back."""
     import bpy
 
-    from classic_shading.addon import measure, render_setup
+    from harness import measure, render_setup
 
     t0 = time.perf_counter()
     with classic_loader.quiet_stdout():
@@ -705,25 +683,7 @@ def write_report(path, args, rows, specs, eevee_state, plot_name, seconds, load)
         fh.write("\n".join(lines))
 
 
-# --- the plot (numpy, scripts/_png.py: no imaging library) ----------------------------------
-
-FONT = {  # 3 x 5 glyphs, rows top to bottom
-    "0": "111101101101111", "1": "010110010010111", "2": "111001111100111",
-    "3": "111001111001111", "4": "101101111001001", "5": "111100111001111",
-    "6": "111100111101111", "7": "111001001001001", "8": "111101111101111",
-    "9": "111101111001111", ".": "000000000000010", "-": "000000111000000",
-    " ": "000000000000000", "A": "010101111101101", "B": "110101110101110",
-    "C": "011100100100011", "D": "110101101101110", "E": "111100110100111",
-    "F": "111100110100100", "G": "011100101101011", "H": "101101111101101",
-    "I": "111010010010111", "J": "001001001101010", "K": "101101110101101",
-    "L": "100100100100111", "M": "101111111101101", "N": "110101101101101",
-    "O": "010101101101010", "P": "110101110100100", "Q": "010101101110011",
-    "R": "110101110101101", "S": "011100010001110", "T": "111010010010010",
-    "U": "101101101101111", "V": "101101101101010", "W": "101101111111101",
-    "X": "101101010101101", "Y": "101101010010010", "Z": "111001010100111",
-    "(": "010100100100010", ")": "010001001001010", "/": "001001010100100",
-    "=": "000111000111000", ",": "000000000010100",
-}
+# --- the plot (numpy, harness.png and harness.font: no imaging library) ---------------------
 
 
 class Canvas:
@@ -738,12 +698,9 @@ class Canvas:
             self.img[y0:y1, x0:x1] = c
 
     def line(self, x0, y0, x1, y1, c, r=1, dash=0):
-        n = max(int(math.hypot(x1 - x0, y1 - y0) * 2), 1)
-        for i in range(n + 1):
-            t = i / n
-            if dash and int(t * n / 2 / dash) % 2:
-                continue
-            self.dot(x0 + (x1 - x0) * t, y0 + (y1 - y0) * t, c, r)
+        from harness import plot
+
+        plot.line(self.img, x0, y0, x1, y1, c, thick=2 * r + 1, dash=dash)
 
     def square(self, x, y, c, r=4, hollow=False):
         self.dot(x, y, c, r)
@@ -757,13 +714,10 @@ class Canvas:
                 self.dot(x + (r + dr) * math.cos(a), y + (r + dr) * math.sin(a), c, 0)
 
     def text(self, x, y, s, c=(0.0, 0.0, 0.0), scale=2):
-        for ch in s.upper():
-            g = FONT.get(ch, FONT[" "])
-            for k, bit in enumerate(g):
-                if bit == "1":
-                    yy, xx = y + (k // 3) * scale, x + (k % 3) * scale
-                    self.img[yy:yy + scale, xx:xx + scale] = c
-            x += 4 * scale
+        from harness import font
+
+        s = "".join(ch if ch in font.GLYPHS else " " for ch in s.upper())
+        font.draw(self.img, int(x), int(y), s, c, scale)
 
     def rect(self, x0, y0, x1, y1, c):
         self.line(x0, y0, x1, y0, c, 0)
@@ -786,7 +740,7 @@ def _tick_label(e, unit=""):
 
 def plot(path, rows, specs):
     """Error against time, log-log: a column per scene, a row per error figure."""
-    import _png as png
+    from harness import png
 
     pw, ph, ml, mr, mt, mb = 470, 330, 62, 16, 30, 40
     metrics = [("RMSE", lambda r: r.err.rmse, RMSE_LEVELS),

@@ -7,7 +7,7 @@ import subprocess
 import numpy as np
 import pytest
 
-import _v2_scenes as v2
+from scenes import v2
 import needs
 from classic_shading.addon import gl_io
 from classic_shading.addon.lighting import gl_import, gl_writers, png_codes
@@ -176,7 +176,7 @@ def test_parse_fills_version_2_defaults_and_reads_version_1():
     assert parsed["fog"] == {"mode": "EXP", "density": 1.0, "start": 0.0, "end": 1.0,
                              "color": [0, 0, 0, 0], "distance": "EYE_PLANE_ABSOLUTE"}
     doc["version"] = 1
-    with pytest.raises(gl_import.ImportError_, match="version-2 key in a version-1 file"):
+    with pytest.raises(gl_import.GLFileError, match="version-2 key in a version-1 file"):
         gl_import.parse(json.dumps(doc))
 
 

@@ -150,7 +150,7 @@ def _parse_or_refuse(doc):
     text = json.dumps(doc)
     try:
         return gl_import.parse(text)
-    except gl_import.ImportError_ as exc:
+    except gl_import.GLFileError as exc:
         assert exc.key, str(exc)
         return None
     except Exception as exc:
@@ -178,7 +178,7 @@ def test_importer_refuses_garbage(data):
     _count("importer: random bytes")
     try:
         gl_import.parse(data)
-    except gl_import.ImportError_:
+    except gl_import.GLFileError:
         pass
     except Exception as exc:
         pytest.fail(f"{type(exc).__name__}: {exc} for {data!r}")
@@ -245,7 +245,7 @@ def test_export_of_any_valid_state_is_finite_and_reimports(state, frame, axes):
 @given(path=st.sampled_from(ALL_PATHS), value=json_value)
 def test_hostile_files_through_the_import_operator_change_nothing(bpy_clean, tmp_path, path,
                                                                    value):
-    import _scenes as scenes
+    from scenes import builders as scenes
 
     _count("import operator: hostile files")
     bpy = bpy_clean

@@ -6,8 +6,9 @@ import math
 
 import pytest
 
-import _scenes as scenes
-from classic_shading.addon import gather, measure
+from scenes import builders as scenes
+from classic_shading.addon import gather
+from harness import measure
 
 OBJECTS = ["O1", "O2", "O3", "O4", "O5"]
 RESOLUTION = (120, 24)
@@ -106,7 +107,7 @@ def test_no_linking_lists_no_objects(bpy_clean):
 
 def test_the_trees_fingerprint_sees_fog_and_light_links():
     """A change of fog or of which lights reach an object must regenerate the trees."""
-    from classic_shading.addon.lighting.signature import structure_key
+    from classic_shading.addon.lighting.tree_keys import structure_key
     from classic_shading.addon.lighting.state import Fog, LightingState, ObjectLights
 
     base = LightingState()

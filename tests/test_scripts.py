@@ -7,8 +7,8 @@ import sys
 import numpy as np
 import pytest
 
-import _scenes as scenes
-from classic_shading.addon import measure
+from scenes import builders as scenes
+from harness import measure
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -87,10 +87,14 @@ def test_every_public_script_answers_help(script):
 
 
 def test_helpers_are_private():
-    """The modules scripts and tests import that are not tools: named _x.py (``png`` would
-    also shadow PyPI's pypng)."""
-    names = set(os.listdir(os.path.join(ROOT, "scripts")))
-    assert {"_png.py", "_classic_loader.py", "_scenes.py", "_stability_cases.py"} <= names
+    """The modules scripts and tests import that are not tools: in the packages
+    scripts/harness/ and scripts/scenes/, not beside the tools (``png`` there is
+    ``harness.png``: it cannot shadow PyPI's pypng)."""
+    scripts = os.path.join(ROOT, "scripts")
+    assert {"png.py", "classic_loader.py"} <= set(os.listdir(os.path.join(scripts, "harness")))
+    assert {"builders.py", "stability_cases.py"} <= set(os.listdir(os.path.join(scripts,
+                                                                                "scenes")))
+    names = set(os.listdir(scripts))
     assert not {"png.py", "classic_loader.py", "scenes.py", "stability_cases.py"} & names
 
 
@@ -99,15 +103,75 @@ def test_pure_package_never_imports_bpy():
     blocked: listed from the folder, so a new module is checked without being named here."""
     folder = os.path.join(ROOT, "addon", "lighting")
     modules = sorted(f[:-3] for f in os.listdir(folder) if f.endswith(".py") and f != "__init__.py")
-    assert {"reference", "metrics", "signature", "gouraud_error", "gouraud_advice"} <= set(modules)
+    assert {"reference", "metrics", "tree_keys", "gouraud_error", "gouraud_advice"} <= set(modules)
     code = (
         "import sys; sys.modules['bpy'] = None; sys.modules['mathutils'] = None\n"
         f"sys.path.insert(0, {os.path.join(ROOT, 'scripts')!r})\n"
-        "import _classic_loader; _classic_loader.load()\n"
+        "from harness import classic_loader; classic_loader.load()\n"
         + "".join(f"import classic_shading.addon.lighting.{m}\n" for m in modules)
         + "print('ok')\n")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert r.returncode == 0 and r.stdout.strip() == "ok", r.stderr
+
+
+def _import_graph():
+    """{module: modules of the project it imports}, over addon/ (with addon/lighting/) and
+    node_groups/, read with ast: every import, at the top or inside a function, counts."""
+    import ast
+
+    paths = {}
+    for top in ("addon", "node_groups"):
+        for dirpath, _dirs, files in os.walk(os.path.join(ROOT, top)):
+            for f in files:
+                if f.endswith(".py"):
+                    rel = os.path.relpath(os.path.join(dirpath, f), ROOT)[:-3].split(os.sep)
+                    paths[".".join(rel[:-1] if rel[-1] == "__init__" else rel)] = \
+                        os.path.join(dirpath, f)
+    graph = {}
+    for name, path in paths.items():
+        package = name if path.endswith("__init__.py") else name.rpartition(".")[0]
+        with open(path, encoding="utf-8") as fh:
+            tree = ast.parse(fh.read(), path)
+        found = set()
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom):
+                if node.level:
+                    parts = package.split(".")
+                    base = ".".join(parts[:len(parts) - node.level + 1] + (
+                        [node.module] if node.module else []))
+                else:
+                    base = (node.module or "").removeprefix("classic_shading.")
+                found |= {f"{base}.{a.name}" if f"{base}.{a.name}" in paths else base
+                          for a in node.names}
+            elif isinstance(node, ast.Import):
+                found |= {a.name.removeprefix("classic_shading.") for a in node.names}
+        graph[name] = {m for m in found if m in paths and m != name}
+    return graph
+
+
+def test_no_module_imports_a_module_that_imports_it_back():
+    """No import cycle among the extension's modules (addon/, node_groups/), direct or
+    through others, counting imports inside functions too: each module can be read, and
+    tested, after the ones it uses."""
+    graph = _import_graph()
+    assert {"addon.live", "addon.update", "addon.lighting.equation",
+            "node_groups.node_backend"} <= set(graph)
+    assert "addon.refresh_guard" in graph["addon.update"]  # relative imports are resolved
+    cycles, done = [], set()
+
+    def visit(name, path):
+        if name in path:
+            cycles.append(path[path.index(name):] + [name])
+            return
+        if name in done:
+            return
+        for dep in sorted(graph[name]):
+            visit(dep, path + [name])
+        done.add(name)
+
+    for name in sorted(graph):
+        visit(name, [])
+    assert not cycles, "import cycles: " + "; ".join(" -> ".join(c) for c in cycles)
 
 
 def test_gouraud_error_py_writes_the_heatmap_the_table_and_the_advice(bpy_clean, tmp_path):
