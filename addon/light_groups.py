@@ -93,7 +93,12 @@ def group_name(plan, var) -> str:
 # --- the registry: the groups of one update -------------------------------------------------
 
 class SharedGroups:
-    """The shared groups of one update (or refresh): each ensured once, by identity."""
+    """The shared groups of one update (or refresh): each ensured once, by identity.
+    ``TREE_TYPE``: the kind of tree they are (the modifier's registry makes Geometry Nodes
+    groups, ``modifier_tree.GeometryGroups``); ``PRUNE_LEVELS``: users before what they use."""
+
+    TREE_TYPE = "ShaderNodeTree"
+    PRUNE_LEVELS = ("lights|", "light part|", "")
 
     def __init__(self, gathered, version):
         import bpy
@@ -103,7 +108,7 @@ class SharedGroups:
         self.index = {}
         for tree in bpy.data.node_groups:
             owner = tree.get(OWNER_KEY)
-            if owner and tree.bl_idname == "ShaderNodeTree" and tree.library is None:
+            if owner and tree.bl_idname == self.TREE_TYPE and tree.library is None:
                 self.index.setdefault(owner, tree)
         self.ensured = {}
         self.fields = {}  # light name -> its fields that are constants of its groups
@@ -120,7 +125,7 @@ class SharedGroups:
         tree = self.index.get(ident)
         if tree is None or tree.get(BUILD_KEY) != build_key:
             if tree is None:
-                tree = bpy.data.node_groups.new(name, "ShaderNodeTree")
+                tree = bpy.data.node_groups.new(name, self.TREE_TYPE)
                 if tree.name != name:  # taken, perhaps by a group about to be pruned
                     self.renamed[ident] = name
                 tree[OWNER_KEY] = ident
@@ -251,7 +256,7 @@ class SharedGroups:
         use the lights' live values)."""
         import bpy
 
-        for level in ("lights|", "light part|", ""):
+        for level in self.PRUNE_LEVELS:
             for ident, tree in list(self.index.items()):
                 if level and not ident.startswith(level):
                     continue

@@ -22,11 +22,15 @@ saved file opened without the extension and with auto-exec off.
 
 from __future__ import annotations
 
+import functools
+
 from ..node_groups.geometry_backend import GeometryNodeBackend
-from ..node_groups.node_backend import NodeValue, socket_by_name
+from ..node_groups.node_backend import NodeValue, _interface_sockets, socket_by_id, socket_by_name
 from . import bake as bake_mod
+from . import light_groups
 from .lighting.equation import (BOUND_ROOM, CONST_LIMIT, Surface, _below, color_bounds,
-                                hdr_limit, shade)
+                                factors, hdr_limit, light_part, light_sum, rgb, shade)
+from .lighting.signature import COLOR, FLOAT, VECTOR, identity, inputs_of, outputs_of, variant
 from .fragment_nodes import FACE_COLOR
 from .lighting.state import SEPARATE_SPECULAR_COLOR
 from .material_builder import DrivenSources
@@ -38,6 +42,13 @@ from .material_builder import DrivenSources
 # tree's update, so a build grows with the square of the nodes. The tree is built once per
 # change of a classic setting and evaluated at every depsgraph update (bench.py section 4).
 INLINE = True
+
+# True: each light's part of a Gouraud colour is a Geometry Nodes group made once per light
+# and kind of material (``GeometryGroups``), every light's part summed in one group that the
+# modifier trees of the same needs share, so that a tree is a handful of nodes whatever the
+# number of lights (Geometry Nodes inlines groups when it evaluates: the same passes over the
+# mesh, the LEAN rewrites inside each light's group); False: every light inline in the tree.
+SHARED = True
 
 # True: the tree makes as few and as cheap passes over the mesh as the equation allows (one
 # node per distinct operation, colour terms summed as scalar fields, whole powers by
@@ -177,6 +188,194 @@ class GeometrySources(DrivenSources):
         info = self._info(B, None, "camera", "camera")
         return self._once(("eye",), lambda: B.normalize(self.transform_direction(
             B, self._matrix(info), (0.0, 0.0, 1.0), "camera axis (infinite viewer)")))
+
+
+# --- the groups the modifier trees share ----------------------------------------------------
+
+@functools.lru_cache(maxsize=None)
+def gn_code_key() -> str:
+    """A hash of the code the Geometry Nodes groups are built by (beside ``code_key``)."""
+    import hashlib
+    import inspect
+    import sys
+
+    from ..node_groups import geometry_backend
+
+    text = "".join(inspect.getsource(m) for m in (geometry_backend, sys.modules[__name__]))
+    return hashlib.sha1((light_groups.code_key() + text).encode()).hexdigest()[:12]
+
+
+class GeometryGroups(light_groups.SharedGroups):
+    """The modifier trees' shared groups (Geometry Nodes): ``Classic <light> (Geometry
+    Nodes)``, one light's part of a Gouraud colour (``equation.light_part``) per light and
+    kind of material, its live values read inside it (Object Info, the spot size driven once),
+    the light's colours and the shininess its constants (a whole exponent is squarings, not
+    a Power node), the material's colours its inputs; and ``Classic Lights (Geometry Nodes):
+    ...``, every light's part summed (``equation.light_sum``). A light's colours changed
+    rebuild its parts in place (the sums and trees keep their group nodes)."""
+
+    TREE_TYPE = "GeometryNodeTree"
+    PRUNE_LEVELS = ("gn lights|", "gn light part|", "")
+
+    def gn_part(self, plan, material, var, I_a, I_d, I_s, n_shiny):
+        light = plan.light
+        camera = self.gathered.camera_object is not None
+        ident = f"gn {identity(light, var)}|{float(n_shiny)!r}|camera={camera}"
+        if ident in self.ensured:
+            return self.ensured[ident]
+        fields = self.fields.get(light.name)
+        if fields is None:
+            fields = self.fields[light.name] = light_groups._light_fields(light)
+        obj = self.gathered.light_objects[light.name]
+        key = light_groups._hash(self.version, gn_code_key(), ident, fields, obj.name,
+                                 repr((I_a, I_d, I_s)))
+        ins = [(name, kind) for name, kind in inputs_of(light, var) if name != "n_shiny"]
+        outs = outputs_of(var)
+
+        def fill(tree):
+            B = GeometryNodeBackend(tree, sources=GeometrySources(self.gathered, "POINT"),
+                                    full=var[6], version=self.version, inline=True, lean=LEAN)
+            gin = tree.nodes.new("NodeGroupInput")
+            B.depth[gin.name] = 0
+            got = light_groups._inputs(tree, gin)
+            for name in ("k_a", "k_d", "k_s"):
+                if name in got:
+                    B.mark_colour(got[name])
+            unused = (0.0, 0.0, 0.0)
+            part, spec = light_part(
+                B, plan, material, var[5], var[6], got.get("P"), got.get("n"),
+                lambda: got["v"], got.get("k_a", unused), I_a, got.get("k_d", unused), I_d,
+                got.get("k_s", unused), I_s, float(n_shiny))
+            light_groups._finish(B, tree, [part] + ([spec] if len(outs) > 1 else []),
+                                 gin=gin)
+
+        name = light_groups.group_name(plan, var) + GeometryNodeBackend.GROUP_SUFFIX
+        return self._ensure(ident, name, key, ins, outs, fill,
+                            f"What light '{light.name}' gives a Gouraud colour at each point: "
+                            "att spot (ambient + diffuse + specular), the material's colours "
+                            "as inputs (Classic Shading)")
+
+    def gn_lights(self, plans, material, separate, full, variants, n_shiny, color_in=True):
+        camera = self.gathered.camera_object is not None
+        idents = [identity(plan.light, var) for plan, var in zip(plans, variants)]
+        ident = "gn lights|" + light_groups._hash(repr((idents, separate, full, color_in,
+                                                       float(n_shiny), camera)))
+        if ident in self.ensured:
+            return self.ensured[ident]
+        for plan, var in zip(plans, variants):  # its parts current, even where it is
+            light = plan.light
+            if any(name in ("P", "n") for name, _ in inputs_of(light, var)):
+                self.gn_part(plan, material, var, rgb(light.ambient), rgb(light.diffuse),
+                             rgb(light.specular), n_shiny)
+        key = light_groups._hash(self.version, gn_code_key(), ident)
+        needed = [name for plan, var in zip(plans, variants)
+                  for name, _ in inputs_of(plan.light, var)]
+        order = [("P", VECTOR), ("n", VECTOR), ("v", VECTOR), ("color", COLOR),
+                 ("k_a", COLOR), ("k_d", COLOR), ("k_s", COLOR)]
+        ins = [(name, kind) for name, kind in order
+               if name in needed or (name == "color" and color_in)]
+        outs = [("color", COLOR)] + ([("specular", COLOR)] if separate else [])
+
+        def fill(tree):
+            B = GeometryNodeBackend(tree, sources=_PartSources(self), full=full,
+                                    version=self.version, inline=True, lean=LEAN)
+            gin = tree.nodes.new("NodeGroupInput")
+            B.depth[gin.name] = 0
+            got = light_groups._inputs(tree, gin)
+            unused = (0.0, 0.0, 0.0)
+            primary, secondary = light_sum(
+                B, plans, material, separate, full, got.get("P"), got.get("n"),
+                lambda: got["v"], got.get("color", unused), unused, got.get("k_a", unused),
+                got.get("k_d", unused), got.get("k_s", unused), float(n_shiny))
+            light_groups._finish(B, tree, [primary] + ([secondary] if separate else []),
+                                 gin=gin)
+
+        names = ", ".join(plan.light.name for plan in plans)
+        return self._ensure(ident, f"Classic Lights (Geometry Nodes): {names}", key, ins, outs,
+                            fill, f"Every light's part added to a Gouraud colour ({names}); "
+                            "each light framed inside (Classic Shading)",
+                            light_groups.SUM_DESCRIPTIONS)
+
+
+def _group_node(B, tree, given, view):
+    """A Geometry Nodes group node of ``tree`` fed from ``given`` (``view()`` for v)."""
+    node = B.node("GeometryNodeGroup", label=tree.name)
+    node.node_tree = tree
+    B._wire(node, [(socket_by_id(node.inputs, item.identifier),
+                    view() if item.name == "v" else given[item.name])
+                   for item in _interface_sockets(tree, "INPUT")])
+    return [NodeValue(socket_by_id(node.outputs, item.identifier), "V")
+            for item in _interface_sockets(tree, "OUTPUT")]
+
+
+class _PartSources:
+    """Inside a ``Classic Lights`` sum: each light's part as its shared group (one node)."""
+
+    def __init__(self, groups):
+        self.groups = groups
+
+    def shared_light_part(self, B, fn, plan, material, separate, full, P, n, view, k_a, I_a,
+                          k_d, I_d, k_s, I_s, n_shiny):
+        if not full and isinstance(k_a, tuple):
+            k_a, I_a = factors(k_a, I_a)
+        var = variant(plan, material, separate, full, I_a, I_d, I_s)
+        if not any(name in ("P", "n") for name, _ in inputs_of(plan.light, var)):
+            return fn(B, plan, material, separate, full, P, n, view, k_a, I_a, k_d, I_d, k_s,
+                      I_s, n_shiny)  # nothing varies over the mesh: constants, folded here
+        tree = self.groups.gn_part(plan, material, var, I_a, I_d, I_s, n_shiny)
+        outs = _group_node(B, tree, {"P": P, "n": n, "k_a": k_a, "k_d": k_d, "k_s": k_s}, view)
+        return outs[0], (outs[1] if len(outs) > 1 else None)
+
+
+class SharedGeometrySources(GeometrySources):
+    """The modifier tree's sources where the lights are shared groups: every light's part
+    from one ``Classic Lights (Geometry Nodes)`` group node."""
+
+    def __init__(self, gathered, normals_domain, gouraud_domain, groups):
+        super().__init__(gathered, normals_domain, gouraud_domain)
+        self.groups = groups
+
+    def shared_light_sum(self, B, fn, plans, material, separate, full, P, n, view, primary,
+                         secondary, k_a, k_d, k_s, n_shiny, switches=None):
+        args = (plans, material, separate, full, P, n, view, primary, secondary, k_a, k_d, k_s,
+                n_shiny, switches)
+        variants = []
+        for plan in plans:
+            light = plan.light
+            pairs = [(k, rgb(c)) for k, c in ((k_a, light.ambient), (k_d, light.diffuse),
+                                               (k_s, light.specular))]
+            if any(isinstance(k, tuple) and factors(k, I) != (k, I) for k, I in pairs):
+                return fn(B, *args)  # a product folded: inline
+            variants.append(variant(plan, material, separate, full, *(I for _, I in pairs)))
+        if not plans or secondary != (0.0, 0.0, 0.0) or switches:
+            return fn(B, *args)
+        zero = isinstance(primary, tuple) and all(c == 0.0 for c in primary)
+        tree = self.groups.gn_lights(plans, material, separate, full, variants, n_shiny,
+                                     not zero)
+        outs = _group_node(B, tree, {"P": P, "n": n, "color": primary, "k_a": k_a,
+                                     "k_d": k_d, "k_s": k_s}, view)
+        return outs[0], (outs[1] if separate else secondary)
+
+
+_REGISTRY = {}
+
+
+def registry(gathered, version) -> GeometryGroups:
+    """The shared groups of this update (one registry per gathered scene)."""
+    if _REGISTRY.get("gathered") is not gathered or _REGISTRY.get("version") != version:
+        _REGISTRY.clear()
+        _REGISTRY.update(gathered=gathered, version=version,
+                         groups=GeometryGroups(gathered, version))
+    return _REGISTRY["groups"]
+
+
+def prune_groups():
+    """Remove the modifier's shared groups that no tree uses any more."""
+    groups = GeometryGroups(None, "")  # an index of what the file holds now
+    current = _REGISTRY.get("groups")
+    if current is not None:
+        groups.renamed = current.renamed  # names wanted once the old group is gone
+    groups.prune()
 
 
 def corner_normals_in_nodes() -> bool:
@@ -398,9 +597,10 @@ def build_tree(tree, obj, gathered, slots, gouraud_domain, normals_domain, versi
     tree.description = ("Classic Shading: Gouraud colours and flat lighting points, lit by "
                         "OpenGL's fixed-function equation (made by the extension; rebuilt "
                         "when a classic setting changes)")
-    B = GeometryNodeBackend(tree, sources=GeometrySources(gathered, normals_domain,
-                                                          gouraud_domain),
-                            version=version, inline=INLINE, lean=LEAN)
+    sources = GeometrySources(gathered, normals_domain, gouraud_domain) if not SHARED else \
+        SharedGeometrySources(gathered, normals_domain, gouraud_domain,
+                              registry(gathered, version))
+    B = GeometryNodeBackend(tree, sources=sources, version=version, inline=INLINE, lean=LEAN)
     sources = B.sources
     gin = B.node("NodeGroupInput", label="Group Input")
     B.depth[gin.name] = 0

@@ -47,7 +47,8 @@ class ModifierPlan:
         self.obj, self.gathered, self.slots = obj, gathered, slots
         self.gouraud_domain, self.normals_domain = gouraud_domain, normals_domain
         h = hashlib.sha1(structure_key(gathered.state, extra=f"{version} modifier {VERSION} "
-                                       f"inline={modifier_tree.INLINE} lean={modifier_tree.LEAN}").encode())
+                                       f"inline={modifier_tree.INLINE} lean={modifier_tree.LEAN} "
+                                       f"shared={modifier_tree.SHARED}").encode())
         h.update(repr([(m.name, m.classic_shading.mode, m.classic_shading.flat_rule,
                         m.classic_shading.vertex_normals, m.classic_shading.use) if m else None
                        for m in slots]).encode())
@@ -74,6 +75,9 @@ class ModifierPlan:
             build_tree(tree, self.obj, self.gathered, self.slots, self.gouraud_domain,
                        self.normals_domain, self.version)
             tree[BUILD_KEY] = self.key
+            built = True
+        else:
+            built = False
         mod = self.obj.modifiers.get(MODIFIER)
         if mod is None:
             mod = self.obj.modifiers.new(MODIFIER, "NODES")
@@ -88,6 +92,8 @@ class ModifierPlan:
         index = list(self.obj.modifiers).index(mod)
         if index != len(self.obj.modifiers) - 1:
             self.obj.modifiers.move(index, len(self.obj.modifiers) - 1)
+        if built:  # the shared light groups no tree uses any more: removed
+            modifier_tree.prune_groups()
 
 
 class RemovePlan:
@@ -146,6 +152,7 @@ def remove(obj):
         import bpy
 
         bpy.data.node_groups.remove(tree)
+        modifier_tree.prune_groups()
 
 
 def plan(obj, gathered, depsgraph, version):

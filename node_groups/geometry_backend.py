@@ -62,6 +62,18 @@ class GeometryNodeBackend(NodeBackend):
         self.inline, self.lean = inline, lean
         self._memo = {}  # (node type, operation, operands) -> the NodeValue made for them
         self.colour_nodes = 0  # vector Multiply Adds made from ColourSums (bench.py prints it)
+        self.colours = set()  # _key of values that may stand as a ColourSum's colour
+
+    def mark_colour(self, value):
+        """``value`` (a group's colour input: a material's colour) may be a ColourSum's colour
+        like a constant one: its products with fields are deferred and summed as scalars.
+        Exact for any value (the sum is the same); it saves passes where it is one value."""
+        self.colours.add(_key(value))
+        return value
+
+    def _colour(self, x) -> bool:
+        return isinstance(x, tuple) or (isinstance(x, NodeValue) and x.kind == "V"
+                                        and _key(x) in self.colours)
 
     def group(self, name, fn, *args):
         if self.inline:
@@ -75,7 +87,12 @@ class GeometryNodeBackend(NodeBackend):
         a, b, s = (self.materialize(x) for x in (a, b, s))
         key = ("V", op, _key(a), _key(b), _key(s), out)
         if key not in self._memo:
-            self._memo[key] = super()._vmath(op, a, b, s, out)
+            self._memo[key] = value = super()._vmath(op, a, b, s, out)
+            if out == "Vector" and op in ("MULTIPLY", "ADD", "SUBTRACT", "SCALE") and all(
+                    x is None or isinstance(x, (int, float)) or self._colour(x)
+                    for x in (a, b, s)) and (self._colour(a) or self._colour(b)) and not (
+                    isinstance(a, tuple) and (b is None or isinstance(b, tuple))):
+                self.colours.add(_key(value))  # a product of colours (k_d I_d): one too
         return self._memo[key]
 
     def _math(self, op, a, b=None, clamp=False, c=None):
@@ -125,11 +142,11 @@ class GeometryNodeBackend(NodeBackend):
             return x
         by_colour = {}
         for colour, field in x.terms:
-            by_colour.setdefault(colour, []).append(field)
+            by_colour.setdefault(_key(colour), (colour, []))[1].append(field)
         acc = x.base
         if any(x.const):
             acc = x.const if acc is None else self._vmath("ADD", acc, x.const)
-        for colour, fields in by_colour.items():
+        for colour, fields in by_colour.values():
             total = fields[0]
             for f in fields[1:]:
                 total = self._math("ADD", total, f)
@@ -165,18 +182,23 @@ class GeometryNodeBackend(NodeBackend):
     def _scale(self, v, s):
         if not self.lean:
             return super()._scale(v, s)
-        if isinstance(v, tuple) and _is_field(s):
+        if self._colour(v) and _is_field(s):
             return ColourSum((0.0, 0.0, 0.0), [(v, s)])
         if isinstance(v, ColourSum):
             if isinstance(s, (float, int)):
                 base = None if v.base is None else super()._scale(v.base, s)
                 return ColourSum(tuple(c * s for c in v.const),
-                                 [(tuple(c * s for c in k), f) for k, f in v.terms], base)
+                                 [(tuple(c * s for c in k), f) if isinstance(k, tuple) else
+                                  (k, self._math("MULTIPLY", f, s)) for k, f in v.terms], base)
             if _is_field(s):
                 terms = [(k, self._math("MULTIPLY", f, s)) for k, f in v.terms]
                 if any(v.const):
                     terms.append((v.const, s))
-                base = None if v.base is None else super()._scale(v.base, s)
+                base = v.base
+                if base is not None and self._colour(base):
+                    terms.append((base, s))  # (k_a I_a of a group's input): a term too
+                    base = None
+                base = None if base is None else super()._scale(base, s)
                 return ColourSum((0.0, 0.0, 0.0), terms, base)
             v = self.materialize(v)
         return super()._scale(v, s)
