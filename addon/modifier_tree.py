@@ -30,7 +30,8 @@ from . import bake as bake_mod
 from . import light_groups
 from .lighting.equation import (BOUND_ROOM, CONST_LIMIT, Surface, _below, color_bounds,
                                 factors, hdr_limit, light_part, light_sum, rgb, shade)
-from .lighting.signature import COLOR, FLOAT, VECTOR, identity, inputs_of, outputs_of, variant
+from .lighting.signature import (COLOR, FLOAT, LIVE_LIGHT_KEYS, VECTOR, identity, inputs_of,
+                                 variant)
 from .fragment_nodes import FACE_COLOR
 from .lighting.state import SEPARATE_SPECULAR_COLOR
 from .material_builder import DrivenSources
@@ -217,20 +218,19 @@ class GeometryGroups(light_groups.SharedGroups):
     TREE_TYPE = "GeometryNodeTree"
     PRUNE_LEVELS = ("gn lights|", "gn light part|", "")
 
-    def gn_part(self, plan, material, var, I_a, I_d, I_s, n_shiny):
+    def gn_part(self, plan, material, var, n_shiny):
         light = plan.light
         camera = self.gathered.camera_object is not None
         ident = f"gn {identity(light, var)}|{float(n_shiny)!r}|camera={camera}"
         if ident in self.ensured:
             return self.ensured[ident]
-        fields = self.fields.get(light.name)
-        if fields is None:
-            fields = self.fields[light.name] = light_groups._light_fields(light)
         obj = self.gathered.light_objects[light.name]
-        key = light_groups._hash(self.version, gn_code_key(), ident, fields, obj.name,
-                                 repr((I_a, I_d, I_s)))
-        ins = [(name, kind) for name, kind in inputs_of(light, var) if name != "n_shiny"]
-        outs = outputs_of(var)
+        key = light_groups._hash(self.version, gn_code_key(), ident, repr(
+            [(k, v) for k, v in light_groups.fields_of(light, LIVE_LIGHT_KEYS)
+             if k not in ("ambient", "diffuse", "specular")]), obj.name)
+        ins = [(name, kind) for name, kind in inputs_of(light, var)
+               if name in ("P", "n", "v")]
+        outs = [(name, FLOAT) for name in part_weights(plan, var)]
 
         def fill(tree):
             B = GeometryNodeBackend(tree, sources=GeometrySources(self.gathered, "POINT"),
@@ -238,22 +238,19 @@ class GeometryGroups(light_groups.SharedGroups):
             gin = tree.nodes.new("NodeGroupInput")
             B.depth[gin.name] = 0
             got = light_groups._inputs(tree, gin)
-            for name in ("k_a", "k_d", "k_s"):
-                if name in got:
-                    B.mark_colour(got[name])
-            unused = (0.0, 0.0, 0.0)
+            one = (1.0, 1.0, 1.0)
             part, spec = light_part(
                 B, plan, material, var[5], var[6], got.get("P"), got.get("n"),
-                lambda: got["v"], got.get("k_a", unused), I_a, got.get("k_d", unused), I_d,
-                got.get("k_s", unused), I_s, float(n_shiny))
-            light_groups._finish(B, tree, [part] + ([spec] if len(outs) > 1 else []),
-                                 gin=gin)
+                lambda: got["v"], _AXES["ambient"], one, _AXES["diffuse"], one,
+                _AXES["specular"], one, float(n_shiny))
+            weights = _weights(B, [part, spec])
+            light_groups._finish(B, tree, [weights[name] for name, _ in outs], gin=gin)
 
         name = light_groups.group_name(plan, var) + GeometryNodeBackend.GROUP_SUFFIX
         return self._ensure(ident, name, key, ins, outs, fill,
-                            f"What light '{light.name}' gives a Gouraud colour at each point: "
-                            "att spot (ambient + diffuse + specular), the material's colours "
-                            "as inputs (Classic Shading)")
+                            f"What light '{light.name}' gives a Gouraud colour at each point, "
+                            "per term: att spot, att spot max(n.l, 0), att spot times the "
+                            "specular lobe (the colours are the sum's: Classic Shading)")
 
     def gn_lights(self, plans, material, separate, full, variants, n_shiny, color_in=True):
         camera = self.gathered.camera_object is not None
@@ -263,11 +260,12 @@ class GeometryGroups(light_groups.SharedGroups):
         if ident in self.ensured:
             return self.ensured[ident]
         for plan, var in zip(plans, variants):  # its parts current, even where it is
-            light = plan.light
-            if any(name in ("P", "n") for name, _ in inputs_of(light, var)):
-                self.gn_part(plan, material, var, rgb(light.ambient), rgb(light.diffuse),
-                             rgb(light.specular), n_shiny)
-        key = light_groups._hash(self.version, gn_code_key(), ident)
+            if any(name in ("P", "n") for name, _ in inputs_of(plan.light, var)):
+                self.gn_part(plan, material, var, n_shiny)
+        # the lights' colours are the sum's constants: a colour changed rebuilds it in place
+        key = light_groups._hash(self.version, gn_code_key(), ident, repr(
+            [(rgb(p.light.ambient), rgb(p.light.diffuse), rgb(p.light.specular))
+             for p in plans]))
         needed = [name for plan, var in zip(plans, variants)
                   for name, _ in inputs_of(plan.light, var)]
         order = [("P", VECTOR), ("n", VECTOR), ("v", VECTOR), ("color", COLOR),
@@ -282,6 +280,9 @@ class GeometryGroups(light_groups.SharedGroups):
             gin = tree.nodes.new("NodeGroupInput")
             B.depth[gin.name] = 0
             got = light_groups._inputs(tree, gin)
+            for name in ("color", "k_a", "k_d", "k_s"):
+                if name in got:
+                    B.mark_colour(got[name])
             unused = (0.0, 0.0, 0.0)
             primary, secondary = light_sum(
                 B, plans, material, separate, full, got.get("P"), got.get("n"),
@@ -308,23 +309,82 @@ def _group_node(B, tree, given, view):
             for item in _interface_sockets(tree, "OUTPUT")]
 
 
+_AXES = {"ambient": (1.0, 0.0, 0.0), "diffuse": (0.0, 1.0, 0.0),
+         "specular": (0.0, 0.0, 1.0)}
+
+
+def part_weights(plan, var) -> list:
+    """The outputs of a light's part: the scalar field each of its terms scales its colour
+    (k I) by (ambient: att spot; diffuse: att spot max(n.l, 0); specular: att spot times the
+    lobe)."""
+    return [name for name, on in (("ambient", var[0]), ("diffuse", var[1]),
+                                  ("specular", var[2] is not None)) if on]
+
+
+def _weights(B, values):
+    """The scalar fields of ``light_part``'s result built with the colours k I replaced by
+    ``_AXES`` (one axis per term): each term's colour is a multiple of its axis, so its field
+    (times that multiple) is the term's weight. A weight that is a constant is a node too
+    (a group output)."""
+    from ..node_groups.geometry_backend import ColourSum
+
+    out = {}
+
+    def add(axis, field):
+        name = [n for n, a in _AXES.items() if a[axis]][0]
+        out[name] = field if name not in out else B.add(out[name], field)
+
+    for value in values:
+        if value is None or (isinstance(value, tuple) and not any(value)):
+            continue
+        if not isinstance(value, ColourSum) or value.base is not None:
+            raise RuntimeError(f"a light's part is not a sum of its terms: {value!r}")
+        for colour, field in value.terms + [(value.const, 1.0)]:
+            axes = [i for i, c in enumerate(colour) if c != 0.0]
+            if not axes:
+                continue
+            if len(axes) != 1 or not isinstance(colour, tuple):
+                raise RuntimeError(f"a light's term mixes colours: {colour!r}")
+            add(axes[0], B.mul(field, colour[axes[0]]))
+    for name, value in out.items():
+        if isinstance(value, (int, float)):  # (att spot = 1: the ambient weight)
+            out[name] = B._math("ADD", float(value), 0.0)
+    return out
+
+
 class _PartSources:
-    """Inside a ``Classic Lights`` sum: each light's part as its shared group (one node)."""
+    """Inside a ``Classic Lights`` sum: each light's part as its shared group (one node),
+    its weights times the colours k I (the light's colours: constants of the sum), kept as
+    a ``ColourSum`` so that lights of equal colours add their weights as scalars."""
 
     def __init__(self, groups):
         self.groups = groups
 
     def shared_light_part(self, B, fn, plan, material, separate, full, P, n, view, k_a, I_a,
                           k_d, I_d, k_s, I_s, n_shiny):
+        from ..node_groups.geometry_backend import ColourSum
+
         if not full and isinstance(k_a, tuple):
             k_a, I_a = factors(k_a, I_a)
         var = variant(plan, material, separate, full, I_a, I_d, I_s)
         if not any(name in ("P", "n") for name, _ in inputs_of(plan.light, var)):
             return fn(B, plan, material, separate, full, P, n, view, k_a, I_a, k_d, I_d, k_s,
                       I_s, n_shiny)  # nothing varies over the mesh: constants, folded here
-        tree = self.groups.gn_part(plan, material, var, I_a, I_d, I_s, n_shiny)
-        outs = _group_node(B, tree, {"P": P, "n": n, "k_a": k_a, "k_d": k_d, "k_s": k_s}, view)
-        return outs[0], (outs[1] if len(outs) > 1 else None)
+        tree = self.groups.gn_part(plan, material, var, n_shiny)
+        node = B.node("GeometryNodeGroup", label=tree.name)
+        node.node_tree = tree
+        B._wire(node, [(socket_by_id(node.inputs, item.identifier),
+                        view() if item.name == "v" else {"P": P, "n": n}[item.name])
+                       for item in _interface_sockets(tree, "INPUT")])
+        weights = {item.name: NodeValue(socket_by_id(node.outputs, item.identifier), "S")
+                   for item in _interface_sockets(tree, "OUTPUT")}
+        colours = {"ambient": (k_a, I_a), "diffuse": (k_d, I_d), "specular": (k_s, I_s)}
+        primary, spec = [], []
+        for name, w in weights.items():
+            k, I = colours[name]
+            (spec if name == "specular" and separate else primary).append((B.mul(k, I), w))
+        zero = (0.0, 0.0, 0.0)
+        return ColourSum(zero, primary), (ColourSum(zero, spec) if spec else None)
 
 
 class SharedGeometrySources(GeometrySources):

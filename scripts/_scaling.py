@@ -83,7 +83,7 @@ def _timed(fn):
     return time.perf_counter() - t
 
 
-def measure_cell(materials, lights, render=True, eevee=False, renders_dir=None, moves=5):
+def measure_cell(materials, lights, render=True, eevee=False, renders_dir=None, moves=15):
     """One scene of the grid: returns a dict of figures (seconds, counts)."""
     import bpy
 
@@ -138,6 +138,9 @@ def measure_cell(materials, lights, render=True, eevee=False, renders_dir=None, 
     mcs = mats[0].classic_shading
     row["one_material"] = _timed(lambda: setattr(mcs, "shininess", 77.0))
     row["one_gouraud"] = _timed(lambda: setattr(mcs, "mode", "GOURAUD"))
+    # then a light's colour again: the modifier's light groups change in place (a checkout
+    # from before the modifier's shared groups rebuilds its trees)
+    row["gouraud_light"] = _timed(lambda: setattr(lcs, "diffuse", (0.06, 0.05, 0.04, 1.0)))
     return row
 
 
@@ -146,6 +149,7 @@ COLUMNS = (("objects", "objects", "{:d}"), ("materials", "materials", "{:d}"),
            ("one_material", "one material's shininess s", "{:.3f}"),
            ("one_gouraud", "one material to Gouraud s", "{:.3f}"),
            ("one_light", "one light's colour s", "{:.3f}"),
+           ("gouraud_light", "one light's colour, a Gouraud material s", "{:.3f}"),
            ("move_eval", "light moved: evaluated s", "{:.4f}"),
            ("move_refresh", "light moved: evaluated + refresh s", "{:.4f}"),
            ("cycles", "Cycles first render s", "{:.2f}"),
