@@ -10,6 +10,13 @@ Shading modifier lights Gouraud and flat meshes from every evaluation. At a fram
 modifier cannot express on this Blender (split or custom normals on 4.x) and animated classic
 settings; a scene without either runs no Python per frame.
 
+A move (a light, the camera or an object: depsgraph updates of object transforms and of what
+they feed, nothing else) needs no refresh either: the fingerprints hold no transform, and
+the trees and the modifier read transforms live. The exception is the numpy bake: after each
+refresh ``refresh_now`` records, per scene, whether any object is left to it
+(``numpy_baked``); a move refreshes where one is, or where nothing was recorded (a file just
+opened, an update that was not a move since), or where the last refresh failed.
+
 Whether a refresh is pending is asked of Blender (``bpy.app.timers.is_registered``), never
 kept in a flag: opening a file drops non-persistent timers, and a flag left set then would
 stop every later change from scheduling one. The timer is persistent besides, so a refresh
@@ -20,6 +27,7 @@ refreshes anyway).
 from __future__ import annotations
 
 import contextlib
+import math
 import sys
 
 import bpy
@@ -52,11 +60,13 @@ def refresh_now(scenes=None):
         if not bpy.app.background and bpy.app.is_job_running("RENDER"):
             request_rebuild()  # never while a render reads the meshes: try again later
             return
+        _baked.pop(_scene_id(scene), None)
         try:
             notes = update.refresh(scene)
         except StateError as exc:
             _report(f"Classic Shading: not updated: {exc}", "ERROR")
             continue
+        _baked[_scene_id(scene)] = bool(numpy_baked(scene))
         if notes:  # objects refused one by one (the others were updated): listed, a warning
             _report("\n".join(notes), "WARNING")
         else:
@@ -93,6 +103,7 @@ def _schedule():
 def request_rebuild():
     if _suspend:
         return
+    forget_baked()  # recorded again by the refresh (none while the automatic one is off)
     from . import preferences
 
     if not bpy.app.background and not preferences.get().auto_refresh:
@@ -103,19 +114,72 @@ def request_rebuild():
         _schedule()
 
 
+_baked = {}  # scene -> whether its last refresh left an object to the numpy bake
+
+
+def _scene_id(scene):
+    return (scene.as_pointer(), scene.name)
+
+
+def is_move(updates) -> bool:
+    """Whether ``updates`` (a depsgraph's) are a move and what it fed alone: some object's
+    transform changed (finite: a NaN goes to the refresh, which names it), and everything
+    else updated is an object, mesh, material or node tree re-evaluated because of it (the
+    drivers, the modifier's Object Info). A relation (parenting, the scene's camera), light
+    or camera data, a mesh's geometry, a collection or the scene itself: not a move."""
+    moved = False
+    for u in updates:
+        idb = u.id
+        if isinstance(idb, bpy.types.Object):
+            if u.is_updated_transform:
+                if not all(math.isfinite(x) for row in idb.matrix_world for x in row):
+                    return False
+                moved = True
+        elif isinstance(idb, bpy.types.Mesh):
+            if u.is_updated_geometry or u.is_updated_transform:
+                return False  # edited (a move re-evaluates a mesh's shading only)
+        elif not isinstance(idb, (bpy.types.Material, bpy.types.NodeTree)):
+            return False
+    return moved
+
+
+def forget_baked():
+    """Something changed that may leave objects to the numpy bake, or take them from it: the
+    next move refreshes (and the refresh records again)."""
+    _baked.clear()
+
+
+def _needs_refresh(depsgraph) -> bool:
+    if not is_move(depsgraph.updates):
+        return True
+    # a move: only the numpy bake depends on it (of every scene, which may share objects)
+    return bool(last_error) or any(_baked.get(_scene_id(s), True) for s in bpy.data.scenes)
+
+
 @persistent
 def _on_depsgraph_update(scene, depsgraph=None):
     if _suspend:
         return
     if any(isinstance(u.id, (bpy.types.Light, bpy.types.Object, bpy.types.Scene,
                              bpy.types.Material, bpy.types.Mesh, bpy.types.Camera))
-           for u in depsgraph.updates):
+           for u in depsgraph.updates) and _needs_refresh(depsgraph):
         request_rebuild()
 
 
 @persistent
 def _on_load(*_args):
     request_rebuild()
+
+
+def numpy_baked(scene, view_layer=None):
+    """Names of the objects lit by the numpy bake in ``scene``: meshes the Classic Shading
+    modifier cannot express on this Blender (Blender's split or custom normals on 4.x,
+    ``shading_modifier.plan``). Moves and frames re-bake them."""
+    from . import bake, gather, shading_modifier
+
+    return [obj.name for obj in scene.objects if obj.type == "MESH" and
+            gather.renders(obj, view_layer) and bake.wants_bake(obj) and
+            not shading_modifier.ours(obj)]
 
 
 def frame_jobs(scene, view_layer=None):
@@ -125,13 +189,7 @@ def frame_jobs(scene, view_layer=None):
     materials and lights whose data is animated (an animated classic setting rebuilds
     trees). Everything else follows a frame by itself: transforms through drivers and the
     modifier, evaluated by Blender. Empty: the frame handlers do nothing."""
-    from . import bake, gather, shading_modifier
-
-    jobs = []
-    for obj in scene.objects:
-        if obj.type == "MESH" and gather.renders(obj, view_layer) and bake.wants_bake(obj) \
-                and not shading_modifier.ours(obj):
-            jobs.append(obj.name)
+    jobs = numpy_baked(scene, view_layer)
     for obj in scene.objects:
         if obj.type == "LIGHT" and obj.data is not None and obj.data.animation_data \
                 is not None and obj.data.classic_shading.use:

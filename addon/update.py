@@ -97,6 +97,7 @@ def update_materials(scene, targets=None, view_layer=None, warnings=None, refuse
     """
     if view_layer is None:
         view_layer = scene.view_layers[0] if scene != _context_scene() else _context_view_layer()
+    live.forget_baked()  # which objects the numpy bake lights may change
     with live.suspended():
         view_layer.update()  # matrix_world of objects moved since the last evaluation
     current = gather_mod.classic_materials(scene, view_layer)
@@ -190,6 +191,7 @@ def bake_objects(scene, view_layer=None, objects=None, warnings=None, refused=No
     left as it was and reported (``refused`` receives (object, StateError); its message goes
     to ``warnings``, or stderr). Returns the objects baked."""
     view_layer = view_layer or _context_view_layer()
+    live.forget_baked()  # baked for good: the next move refreshes (and records)
     with live.suspended():
         view_layer.update()
     gathered = gather_mod.gather(scene, view_layer)
