@@ -113,6 +113,7 @@ def measure_cell(materials, lights, render=True, eevee=False, renders_dir=None, 
                 return _timed(layer.update)
         return _timed(layer.update)
 
+    move(0, False)  # the first move after the update: a refresh records what is baked
     row["move_eval"] = statistics.median(move(i, True) for i in range(moves))
     row["move_refresh"] = statistics.median(move(i, False) for i in range(moves))
     light.location = home
@@ -141,6 +142,12 @@ def measure_cell(materials, lights, render=True, eevee=False, renders_dir=None, 
     # then a light's colour again: the modifier's light groups change in place (a checkout
     # from before the modifier's shared groups rebuilds its trees)
     row["gouraud_light"] = _timed(lambda: setattr(lcs, "diffuse", (0.06, 0.05, 0.04, 1.0)))
+    # a light moved with that Gouraud material's objects lit by the modifier (re-evaluated)
+    move(0, False)
+    row["gouraud_move"] = statistics.median(move(i, False) for i in range(moves))
+    light.location = home
+    with live.suspended():
+        layer.update()
     return row
 
 
@@ -152,6 +159,8 @@ COLUMNS = (("objects", "objects", "{:d}"), ("materials", "materials", "{:d}"),
            ("gouraud_light", "one light's colour, a Gouraud material s", "{:.3f}"),
            ("move_eval", "light moved: evaluated s", "{:.4f}"),
            ("move_refresh", "light moved: evaluated + refresh s", "{:.4f}"),
+           ("gouraud_move", "light moved, a Gouraud material: evaluated + refresh s",
+            "{:.4f}"),
            ("cycles", "Cycles first render s", "{:.2f}"),
            ("cycles_warm", "Cycles second render s", "{:.2f}"),
            ("eevee", "EEVEE first render s", "{:.2f}"),

@@ -583,7 +583,7 @@ def scaling(args, out_path):
     for m, l in args.grid:
         t = time.perf_counter()
         row = _scaling.measure_cell(m, l, render=not args.no_render, eevee=args.eevee,
-                                    renders_dir=args.renders, moves=1 if args.quick else 5)
+                                    renders_dir=args.renders, moves=5 if args.quick else 15)
         rows.append(row)
         print(f"{m} materials x {l} lights: update {row['update']:.2f} s "
               f"(scene {time.perf_counter() - t:.0f} s)", file=sys.stderr, flush=True)
@@ -596,7 +596,9 @@ def scaling(args, out_path):
              "`classic_shading.update_materials(scope='ALL')` on the fresh scene; a change = "
              "setting the property (background mode refreshes at once); light moved = "
              "`view_layer.update()` after moving one light, evaluated alone (the refresh "
-             "held back) and with the automatic refresh; medians of the moves. Cycles: 96x96, "
+             "held back) and with the automatic refresh; medians of the moves (15, 5 with "
+             "`--quick`), after one move unmeasured; then the same with one material "
+             "switched to Gouraud (its objects lit by the modifier). Cycles: 96x96, "
              "1 sample, the first render (scene sync, shader compile) and a second.", ""]
     lines += _scaling.table(rows)
     lines += ["", "Fitted exponents (least squares on log t):", ""] + _scaling.exponents(rows)
