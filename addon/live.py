@@ -126,21 +126,23 @@ def is_move(updates) -> bool:
     transform changed (finite: a NaN goes to the refresh, which names it), and everything
     else updated is an object, mesh, material or node tree re-evaluated because of it (the
     drivers, the modifier's Object Info). A relation (parenting, the scene's camera), light
-    or camera data, a mesh's geometry, a collection or the scene itself: not a move."""
-    moved = False
+    or camera data, a mesh's geometry, a collection or the scene itself: not a move. Runs
+    on every update (hundreds of entries a move in a big scene): types looked up once."""
+    obj_t, mesh_t, fed = bpy.types.Object, bpy.types.Mesh, (bpy.types.Material,
+                                                            bpy.types.NodeTree)
+    moved = []
     for u in updates:
         idb = u.id
-        if isinstance(idb, bpy.types.Object):
+        if isinstance(idb, obj_t):
             if u.is_updated_transform:
-                if not all(math.isfinite(x) for row in idb.matrix_world for x in row):
-                    return False
-                moved = True
-        elif isinstance(idb, bpy.types.Mesh):
+                moved.append(idb)
+        elif isinstance(idb, mesh_t):
             if u.is_updated_geometry or u.is_updated_transform:
                 return False  # edited (a move re-evaluates a mesh's shading only)
-        elif not isinstance(idb, (bpy.types.Material, bpy.types.NodeTree)):
+        elif not isinstance(idb, fed):
             return False
-    return moved
+    return bool(moved) and all(math.isfinite(x) for obj in moved
+                               for row in obj.matrix_world for x in row)
 
 
 def forget_baked():
