@@ -92,7 +92,12 @@ def group_name(plan, var) -> str:
 # --- the registry: the groups of one update -------------------------------------------------
 
 class SharedGroups:
-    """The shared groups of one update (or refresh): each ensured once, by identity."""
+    """The shared groups of one update (or refresh): each ensured once, by identity.
+    ``TREE_TYPE``: the kind of tree they are (the modifier's registry makes Geometry Nodes
+    groups, ``modifier_tree.GeometryGroups``); ``PRUNE_LEVELS``: users before what they use."""
+
+    TREE_TYPE = "ShaderNodeTree"
+    PRUNE_LEVELS = ("lights|", "light part|", "")
 
     def __init__(self, gathered, version):
         import bpy
@@ -102,7 +107,7 @@ class SharedGroups:
         self.index = {}
         for tree in bpy.data.node_groups:
             owner = tree.get(OWNER_KEY)
-            if owner and tree.bl_idname == "ShaderNodeTree" and tree.library is None:
+            if owner and tree.bl_idname == self.TREE_TYPE and tree.library is None:
                 self.index.setdefault(owner, tree)
         self.ensured = {}
         self.fields = {}  # light name -> its fields that are constants of its groups
@@ -119,7 +124,7 @@ class SharedGroups:
         tree = self.index.get(ident)
         if tree is None or tree.get(BUILD_KEY) != build_key:
             if tree is None:
-                tree = bpy.data.node_groups.new(name, "ShaderNodeTree")
+                tree = bpy.data.node_groups.new(name, self.TREE_TYPE)
                 if tree.name != name:  # taken, perhaps by a group about to be pruned
                     self.renamed[ident] = name
                 tree[OWNER_KEY] = ident
@@ -188,7 +193,7 @@ class SharedGroups:
             B = NodeBackend(tree, sources=LightSources(self, light), full=var[6],
                             version=self.version)
             gin = tree.nodes.new("NodeGroupInput")
-            B.depth[gin.name] = 0
+            B.place(gin, 0)
             got = _inputs(tree, gin)
             unused = (0.0, 0.0, 0.0)
             part, spec = light_part(
@@ -230,7 +235,7 @@ class SharedGroups:
 
             B = NodeBackend(tree, sources=PartSources(self), full=full, version=self.version)
             gin = tree.nodes.new("NodeGroupInput")
-            B.depth[gin.name] = 0
+            B.place(gin, 0)
             got = _inputs(tree, gin)
             unused = (0.0, 0.0, 0.0)
             primary, secondary = light_sum(
@@ -250,7 +255,7 @@ class SharedGroups:
         use the lights' live values)."""
         import bpy
 
-        for level in ("lights|", "light part|", ""):
+        for level in self.PRUNE_LEVELS:
             for ident, tree in list(self.index.items()):
                 if level and not ident.startswith(level):
                     continue
@@ -315,7 +320,7 @@ def _finish(B, tree, values, gin=None):
     B.layout(x0=220.0 if gin is not None else 0.0)
     if gin is not None:
         gin.location = (0.0, 0.0)
-    gout.location = (220.0 + (max(B.depth.values(), default=0) + 1) * 220.0, 0.0)
+    gout.location = (220.0 + B.columns() * 220.0, 0.0)
 
 
 class LightSources:
@@ -330,7 +335,7 @@ class LightSources:
             tree = self.groups.source(self.light)
             node = B.node("ShaderNodeGroup", label=f"Classic Light {self.light.name}")
             node.node_tree = tree
-            B.depth[node.name] = 0
+            B.place(node, 0)
             self.values = {item.name: NodeValue(socket_by_id(node.outputs, item.identifier),
                                                 "S" if item.socket_type == FLOAT else "V")
                            for item in _interface_sockets(tree, "OUTPUT")}
@@ -382,7 +387,7 @@ def _group_node(B, tree, given, view):
     for item in _interface_sockets(tree, "INPUT"):
         value = view() if item.name == "v" else given[item.name]
         pairs.append((socket_by_id(node.inputs, item.identifier), value))
-    B._wire(node, pairs)
+    B.wire(node, pairs)
     return [NodeValue(socket_by_id(node.outputs, item.identifier), "V")
             for item in _interface_sockets(tree, "OUTPUT")]
 
@@ -400,7 +405,7 @@ class MaterialSources(PartSources):
         if self.camera_values is None:
             node = B.node("ShaderNodeGroup", label="Classic Camera")
             node.node_tree = self.groups.camera()
-            B.depth[node.name] = 0
+            B.place(node, 0)
             self.camera_values = {o.name: NodeValue(o, "V") for o in node.outputs}
         return self.camera_values[name]
 

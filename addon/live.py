@@ -10,6 +10,13 @@ Shading modifier lights Gouraud and flat meshes from every evaluation. At a fram
 modifier cannot express on this Blender (split or custom normals on 4.x) and animated classic
 settings; a scene without either runs no Python per frame.
 
+A move (a light, the camera or an object: depsgraph updates of object transforms and of what
+they feed, nothing else) needs no refresh either: the fingerprints hold no transform, and
+the trees and the modifier read transforms live. The exception is the numpy bake: after each
+refresh ``refresh_now`` records, per scene, whether any object is left to it
+(``numpy_baked``); a move refreshes where one is, or where nothing was recorded (a file just
+opened, an update that was not a move since), or where the last refresh failed.
+
 Whether a refresh is pending is asked of Blender (``bpy.app.timers.is_registered``), never
 kept in a flag: opening a file drops non-persistent timers, and a flag left set then would
 stop every later change from scheduling one. The timer is persistent besides, so a refresh
@@ -19,12 +26,14 @@ refreshes anyway).
 
 from __future__ import annotations
 
+import math
 import sys
 
 import bpy
 from bpy.app.handlers import persistent
 
-from .refresh_guard import held, suspended  # noqa: F401  (live.suspended: scripts, tests)
+from .refresh_guard import forget_baked, held, may_be_baked, record_baked
+from .refresh_guard import suspended  # noqa: F401  (live.suspended: scripts, tests)
 
 DEBOUNCE_S = 0.1
 last_error = ""
@@ -41,11 +50,13 @@ def refresh_now(scenes=None):
         if not bpy.app.background and bpy.app.is_job_running("RENDER"):
             request_rebuild()  # never while a render reads the meshes: try again later
             return
+        record_baked(scene, None)
         try:
             notes = update.refresh(scene)
         except StateError as exc:
             _report(f"Classic Shading: not updated: {exc}", "ERROR")
             continue
+        record_baked(scene, numpy_baked(scene))
         if notes:  # objects refused one by one (the others were updated): listed, a warning
             _report("\n".join(notes), "WARNING")
         else:
@@ -82,6 +93,7 @@ def _schedule():
 def request_rebuild():
     if held():
         return
+    forget_baked()  # recorded again by the refresh (none while the automatic one is off)
     from . import preferences
 
     if not bpy.app.background and not preferences.get().auto_refresh:
@@ -92,19 +104,61 @@ def request_rebuild():
         _schedule()
 
 
+def is_move(updates) -> bool:
+    """Whether ``updates`` (a depsgraph's) are a move and what it fed alone: some object's
+    transform changed (finite: a NaN goes to the refresh, which names it), and everything
+    else updated is an object, mesh, material or node tree re-evaluated because of it (the
+    drivers, the modifier's Object Info). A relation (parenting, the scene's camera), light
+    or camera data, a mesh's geometry, a collection or the scene itself: not a move. Runs
+    on every update (hundreds of entries a move in a big scene): types looked up once."""
+    obj_t, mesh_t, fed = bpy.types.Object, bpy.types.Mesh, (bpy.types.Material,
+                                                            bpy.types.NodeTree)
+    moved = []
+    for u in updates:
+        idb = u.id
+        if isinstance(idb, obj_t):
+            if u.is_updated_transform:
+                moved.append(idb)
+        elif isinstance(idb, mesh_t):
+            if u.is_updated_geometry or u.is_updated_transform:
+                return False  # edited (a move re-evaluates a mesh's shading only)
+        elif not isinstance(idb, fed):
+            return False
+    return bool(moved) and all(math.isfinite(x) for obj in moved
+                               for row in obj.matrix_world for x in row)
+
+
+def _needs_refresh(depsgraph) -> bool:
+    if not is_move(depsgraph.updates):
+        return True
+    # a move: only the numpy bake depends on it (of every scene, which may share objects)
+    return bool(last_error) or may_be_baked(bpy.data.scenes)
+
+
 @persistent
 def _on_depsgraph_update(scene, depsgraph=None):
     if held():
         return
     if any(isinstance(u.id, (bpy.types.Light, bpy.types.Object, bpy.types.Scene,
                              bpy.types.Material, bpy.types.Mesh, bpy.types.Camera))
-           for u in depsgraph.updates):
+           for u in depsgraph.updates) and _needs_refresh(depsgraph):
         request_rebuild()
 
 
 @persistent
 def _on_load(*_args):
     request_rebuild()
+
+
+def numpy_baked(scene, view_layer=None):
+    """Names of the objects lit by the numpy bake in ``scene``: meshes the Classic Shading
+    modifier cannot express on this Blender (Blender's split or custom normals on 4.x,
+    ``shading_modifier.plan``). Moves and frames re-bake them."""
+    from . import bake, gather, shading_modifier
+
+    return [obj.name for obj in scene.objects if obj.type == "MESH" and
+            gather.renders(obj, view_layer) and bake.wants_bake(obj) and
+            not shading_modifier.ours(obj)]
 
 
 def frame_jobs(scene, view_layer=None):
@@ -114,13 +168,7 @@ def frame_jobs(scene, view_layer=None):
     materials and lights whose data is animated (an animated classic setting rebuilds
     trees). Everything else follows a frame by itself: transforms through drivers and the
     modifier, evaluated by Blender. Empty: the frame handlers do nothing."""
-    from . import bake, gather, shading_modifier
-
-    jobs = []
-    for obj in scene.objects:
-        if obj.type == "MESH" and gather.renders(obj, view_layer) and bake.wants_bake(obj) \
-                and not shading_modifier.ours(obj):
-            jobs.append(obj.name)
+    jobs = numpy_baked(scene, view_layer)
     for obj in scene.objects:
         if obj.type == "LIGHT" and obj.data is not None and obj.data.animation_data \
                 is not None and obj.data.classic_shading.use:

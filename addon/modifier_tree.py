@@ -22,11 +22,16 @@ saved file opened without the extension and with auto-exec off.
 
 from __future__ import annotations
 
+import functools
+
 from ..node_groups.geometry_backend import GeometryNodeBackend
-from ..node_groups.node_backend import NodeValue, socket_by_name
+from ..node_groups.node_backend import NodeValue, _interface_sockets, socket_by_id, socket_by_name
 from . import bake as bake_mod
+from . import light_groups
 from .lighting.equation import (BOUND_ROOM, CONST_LIMIT, Surface, _below, color_bounds,
-                                hdr_limit, shade)
+                                factors, hdr_limit, light_part, light_sum, rgb, shade)
+from .lighting.tree_keys import (COLOR, FLOAT, LIVE_LIGHT_KEYS, VECTOR, identity, inputs_of,
+                                 variant)
 from .fragment_nodes import FACE_COLOR
 from .lighting.state import SEPARATE_SPECULAR_COLOR
 from .driven_sources import DrivenSources
@@ -38,6 +43,13 @@ from .driven_sources import DrivenSources
 # tree's update, so a build grows with the square of the nodes. The tree is built once per
 # change of a classic setting and evaluated at every depsgraph update (bench.py section 4).
 INLINE = True
+
+# True: each light's part of a Gouraud colour is a Geometry Nodes group made once per light
+# and kind of material (``GeometryGroups``), every light's part summed in one group that the
+# modifier trees of the same needs share, so that a tree is a handful of nodes whatever the
+# number of lights (Geometry Nodes inlines groups when it evaluates: the same passes over the
+# mesh, the LEAN rewrites inside each light's group); False: every light inline in the tree.
+SHARED = True
 
 # True: the tree makes as few and as cheap passes over the mesh as the equation allows (one
 # node per distinct operation, colour terms summed as scalar fields, whole powers by
@@ -63,11 +75,11 @@ class GeometrySources(DrivenSources):
             if obj is None:  # the modifier's own object, or the active camera
                 src = B.node("GeometryNodeSelfObject" if key == "self" else
                              "GeometryNodeInputActiveCamera", label=key)
-                B.depth[src.name] = 0
+                B.place(src, 0)
                 B.tree.links.new(src.outputs[0], socket_by_name(node.inputs, "Object"))
             else:
                 socket_by_name(node.inputs, "Object").default_value = obj
-            B.depth[node.name] = 1
+            B.place(node, 1)
             return node
         return self._once(("info", key), make)
 
@@ -79,7 +91,7 @@ class GeometrySources(DrivenSources):
 
     def transform_direction(self, B, matrix, vector, label=""):
         node = B.node("FunctionNodeTransformDirection", label=label)
-        B._wire(node, [(socket_by_name(node.inputs, "Direction"), vector),
+        B.wire(node, [(socket_by_name(node.inputs, "Direction"), vector),
                        (socket_by_name(node.inputs, "Transform"), matrix)])
         return NodeValue(socket_by_name(node.outputs, "Direction"), "V")
 
@@ -96,7 +108,7 @@ class GeometrySources(DrivenSources):
         """P: world space, relative to the origin (the camera)."""
         def make():
             pos = B.node("GeometryNodeInputPosition", label="Position")
-            B.depth[pos.name] = 0
+            B.place(pos, 0)
             info = self.self_info(B)
             P = NodeValue(socket_by_name(pos.outputs, "Position"), "V")
             if LEAN:  # R p + (t - origin), R p as below
@@ -113,7 +125,7 @@ class GeometrySources(DrivenSources):
         point. Per million points on bpy 4.2 this costs about 7 ms (Separate XYZ, three
         Scales, two Adds), a Transform Direction of the field 28 ms, a Transform Point 17."""
         sep = B.node("ShaderNodeSeparateXYZ", label=f"{label} x, y, z")
-        B._wire(sep, [(sep.inputs[0], field)])
+        B.wire(sep, [(sep.inputs[0], field)])
         total = None
         for i, axis in enumerate("XYZ"):
             column = self.transform_direction(B, matrix, tuple(float(i == k) for k in range(3)),
@@ -125,10 +137,10 @@ class GeometrySources(DrivenSources):
     def normal_matrix(self, B):
         def make():
             inv = B.node("FunctionNodeInvertMatrix", label="inverse")
-            B._wire(inv, [(socket_by_name(inv.inputs, "Matrix"),
+            B.wire(inv, [(socket_by_name(inv.inputs, "Matrix"),
                            self._matrix(self.self_info(B)))])
             tr = B.node("FunctionNodeTransposeMatrix", label="normal matrix")
-            B._wire(tr, [(socket_by_name(tr.inputs, "Matrix"),
+            B.wire(tr, [(socket_by_name(tr.inputs, "Matrix"),
                           NodeValue(socket_by_name(inv.outputs, "Matrix"), "M"))])
             return NodeValue(socket_by_name(tr.outputs, "Matrix"), "M")
         return self._once(("normal matrix",), make)
@@ -179,6 +191,253 @@ class GeometrySources(DrivenSources):
             B, self._matrix(info), (0.0, 0.0, 1.0), "camera axis (infinite viewer)")))
 
 
+# --- the groups the modifier trees share ----------------------------------------------------
+
+@functools.lru_cache(maxsize=None)
+def gn_code_key() -> str:
+    """A hash of the code the Geometry Nodes groups are built by (beside ``code_key``)."""
+    import hashlib
+    import inspect
+    import sys
+
+    from ..node_groups import geometry_backend
+
+    text = "".join(inspect.getsource(m) for m in (geometry_backend, sys.modules[__name__]))
+    return hashlib.sha1((light_groups.code_key() + text).encode()).hexdigest()[:12]
+
+
+class GeometryGroups(light_groups.SharedGroups):
+    """The modifier trees' shared groups (Geometry Nodes): ``Classic <light> (Geometry
+    Nodes)``, one light's part of a Gouraud colour (``equation.light_part``) per light and
+    kind of material, its live values read inside it (Object Info, the spot size driven once),
+    the light's colours and the shininess its constants (a whole exponent is squarings, not
+    a Power node), the material's colours its inputs; and ``Classic Lights (Geometry Nodes):
+    ...``, every light's part summed (``equation.light_sum``). A light's colours changed
+    rebuild its parts in place (the sums and trees keep their group nodes)."""
+
+    TREE_TYPE = "GeometryNodeTree"
+    PRUNE_LEVELS = ("gn lights|", "gn light part|", "")
+
+    def gn_part(self, plan, material, var, n_shiny):
+        light = plan.light
+        camera = self.gathered.camera_object is not None
+        ident = f"gn {identity(light, var)}|{float(n_shiny)!r}|camera={camera}"
+        if ident in self.ensured:
+            return self.ensured[ident]
+        obj = self.gathered.light_objects[light.name]
+        key = light_groups._hash(self.version, gn_code_key(), ident, repr(
+            [(k, v) for k, v in light_groups.fields_of(light, LIVE_LIGHT_KEYS)
+             if k not in ("ambient", "diffuse", "specular")]), obj.name)
+        ins = [(name, kind) for name, kind in inputs_of(light, var)
+               if name in ("P", "n", "v")]
+        outs = [(name, FLOAT) for name in part_weights(plan, var)]
+
+        def fill(tree):
+            B = GeometryNodeBackend(tree, sources=GeometrySources(self.gathered, "POINT"),
+                                    full=var[6], version=self.version, inline=True, lean=LEAN)
+            gin = tree.nodes.new("NodeGroupInput")
+            B.place(gin, 0)
+            got = light_groups._inputs(tree, gin)
+            one = (1.0, 1.0, 1.0)
+            part, spec = light_part(
+                B, plan, material, var[5], var[6], got.get("P"), got.get("n"),
+                lambda: got["v"], _AXES["ambient"], one, _AXES["diffuse"], one,
+                _AXES["specular"], one, float(n_shiny))
+            weights = _weights(B, [part, spec])
+            light_groups._finish(B, tree, [weights[name] for name, _ in outs], gin=gin)
+
+        name = light_groups.group_name(plan, var) + GeometryNodeBackend.GROUP_SUFFIX
+        return self._ensure(ident, name, key, ins, outs, fill,
+                            f"What light '{light.name}' gives a Gouraud colour at each point, "
+                            "per term: att spot, att spot max(n.l, 0), att spot times the "
+                            "specular lobe (the colours are the sum's: Classic Shading)")
+
+    def gn_lights(self, plans, material, separate, full, variants, n_shiny, color_in=True):
+        camera = self.gathered.camera_object is not None
+        idents = [identity(plan.light, var) for plan, var in zip(plans, variants)]
+        ident = "gn lights|" + light_groups._hash(repr((idents, separate, full, color_in,
+                                                       float(n_shiny), camera)))
+        if ident in self.ensured:
+            return self.ensured[ident]
+        for plan, var in zip(plans, variants):  # its parts current, even where it is
+            if any(name in ("P", "n") for name, _ in inputs_of(plan.light, var)):
+                self.gn_part(plan, material, var, n_shiny)
+        # the lights' colours are the sum's constants: a colour changed rebuilds it in place
+        key = light_groups._hash(self.version, gn_code_key(), ident, repr(
+            [(rgb(p.light.ambient), rgb(p.light.diffuse), rgb(p.light.specular))
+             for p in plans]))
+        needed = [name for plan, var in zip(plans, variants)
+                  for name, _ in inputs_of(plan.light, var)]
+        order = [("P", VECTOR), ("n", VECTOR), ("v", VECTOR), ("color", COLOR),
+                 ("k_a", COLOR), ("k_d", COLOR), ("k_s", COLOR)]
+        ins = [(name, kind) for name, kind in order
+               if name in needed or (name == "color" and color_in)]
+        outs = [("color", COLOR)] + ([("specular", COLOR)] if separate else [])
+
+        def fill(tree):
+            B = GeometryNodeBackend(tree, sources=_PartSources(self), full=full,
+                                    version=self.version, inline=True, lean=LEAN)
+            gin = tree.nodes.new("NodeGroupInput")
+            B.place(gin, 0)
+            got = light_groups._inputs(tree, gin)
+            for name in ("color", "k_a", "k_d", "k_s"):
+                if name in got:
+                    B.mark_colour(got[name])
+            unused = (0.0, 0.0, 0.0)
+            primary, secondary = light_sum(
+                B, plans, material, separate, full, got.get("P"), got.get("n"),
+                lambda: got["v"], got.get("color", unused), unused, got.get("k_a", unused),
+                got.get("k_d", unused), got.get("k_s", unused), float(n_shiny))
+            light_groups._finish(B, tree, [primary] + ([secondary] if separate else []),
+                                 gin=gin)
+
+        names = ", ".join(plan.light.name for plan in plans)
+        return self._ensure(ident, f"Classic Lights (Geometry Nodes): {names}", key, ins, outs,
+                            fill, f"Every light's part added to a Gouraud colour ({names}); "
+                            "each light framed inside (Classic Shading)",
+                            light_groups.SUM_DESCRIPTIONS)
+
+
+def _group_node(B, tree, given, view):
+    """A Geometry Nodes group node of ``tree`` fed from ``given`` (``view()`` for v)."""
+    node = B.node("GeometryNodeGroup", label=tree.name)
+    node.node_tree = tree
+    B.wire(node, [(socket_by_id(node.inputs, item.identifier),
+                    view() if item.name == "v" else given[item.name])
+                   for item in _interface_sockets(tree, "INPUT")])
+    return [NodeValue(socket_by_id(node.outputs, item.identifier), "V")
+            for item in _interface_sockets(tree, "OUTPUT")]
+
+
+_AXES = {"ambient": (1.0, 0.0, 0.0), "diffuse": (0.0, 1.0, 0.0),
+         "specular": (0.0, 0.0, 1.0)}
+
+
+def part_weights(plan, var) -> list:
+    """The outputs of a light's part: the scalar field each of its terms scales its colour
+    (k I) by (ambient: att spot; diffuse: att spot max(n.l, 0); specular: att spot times the
+    lobe)."""
+    return [name for name, on in (("ambient", var[0]), ("diffuse", var[1]),
+                                  ("specular", var[2] is not None)) if on]
+
+
+def _weights(B, values):
+    """The scalar fields of ``light_part``'s result built with the colours k I replaced by
+    ``_AXES`` (one axis per term): each term's colour is a multiple of its axis, so its field
+    (times that multiple) is the term's weight. A weight that is a constant is a node too
+    (a group output)."""
+    from ..node_groups.geometry_backend import ColourSum
+
+    out = {}
+
+    def add(axis, field):
+        name = [n for n, a in _AXES.items() if a[axis]][0]
+        out[name] = field if name not in out else B.add(out[name], field)
+
+    for value in values:
+        if value is None or (isinstance(value, tuple) and not any(value)):
+            continue
+        if not isinstance(value, ColourSum) or value.base is not None:
+            raise RuntimeError(f"a light's part is not a sum of its terms: {value!r}")
+        for colour, field in value.terms + [(value.const, 1.0)]:
+            axes = [i for i, c in enumerate(colour) if c != 0.0]
+            if not axes:
+                continue
+            if len(axes) != 1 or not isinstance(colour, tuple):
+                raise RuntimeError(f"a light's term mixes colours: {colour!r}")
+            add(axes[0], B.mul(field, colour[axes[0]]))
+    for name, value in out.items():
+        if isinstance(value, (int, float)):  # (att spot = 1: the ambient weight)
+            out[name] = B.math("ADD", float(value), 0.0)
+    return out
+
+
+class _PartSources:
+    """Inside a ``Classic Lights`` sum: each light's part as its shared group (one node),
+    its weights times the colours k I (the light's colours: constants of the sum), kept as
+    a ``ColourSum`` so that lights of equal colours add their weights as scalars."""
+
+    def __init__(self, groups):
+        self.groups = groups
+
+    def shared_light_part(self, B, fn, plan, material, separate, full, P, n, view, k_a, I_a,
+                          k_d, I_d, k_s, I_s, n_shiny):
+        from ..node_groups.geometry_backend import ColourSum
+
+        if not full and isinstance(k_a, tuple):
+            k_a, I_a = factors(k_a, I_a)
+        var = variant(plan, material, separate, full, I_a, I_d, I_s)
+        if not any(name in ("P", "n") for name, _ in inputs_of(plan.light, var)):
+            return fn(B, plan, material, separate, full, P, n, view, k_a, I_a, k_d, I_d, k_s,
+                      I_s, n_shiny)  # nothing varies over the mesh: constants, folded here
+        tree = self.groups.gn_part(plan, material, var, n_shiny)
+        node = B.node("GeometryNodeGroup", label=tree.name)
+        node.node_tree = tree
+        B.wire(node, [(socket_by_id(node.inputs, item.identifier),
+                        view() if item.name == "v" else {"P": P, "n": n}[item.name])
+                       for item in _interface_sockets(tree, "INPUT")])
+        weights = {item.name: NodeValue(socket_by_id(node.outputs, item.identifier), "S")
+                   for item in _interface_sockets(tree, "OUTPUT")}
+        colours = {"ambient": (k_a, I_a), "diffuse": (k_d, I_d), "specular": (k_s, I_s)}
+        primary, spec = [], []
+        for name, w in weights.items():
+            k, I = colours[name]
+            (spec if name == "specular" and separate else primary).append((B.mul(k, I), w))
+        zero = (0.0, 0.0, 0.0)
+        return ColourSum(zero, primary), (ColourSum(zero, spec) if spec else None)
+
+
+class SharedGeometrySources(GeometrySources):
+    """The modifier tree's sources where the lights are shared groups: every light's part
+    from one ``Classic Lights (Geometry Nodes)`` group node."""
+
+    def __init__(self, gathered, normals_domain, gouraud_domain, groups):
+        super().__init__(gathered, normals_domain, gouraud_domain)
+        self.groups = groups
+
+    def shared_light_sum(self, B, fn, plans, material, separate, full, P, n, view, primary,
+                         secondary, k_a, k_d, k_s, n_shiny, switches=None):
+        args = (plans, material, separate, full, P, n, view, primary, secondary, k_a, k_d, k_s,
+                n_shiny, switches)
+        variants = []
+        for plan in plans:
+            light = plan.light
+            pairs = [(k, rgb(c)) for k, c in ((k_a, light.ambient), (k_d, light.diffuse),
+                                               (k_s, light.specular))]
+            if any(isinstance(k, tuple) and factors(k, I) != (k, I) for k, I in pairs):
+                return fn(B, *args)  # a product folded: inline
+            variants.append(variant(plan, material, separate, full, *(I for _, I in pairs)))
+        if not plans or secondary != (0.0, 0.0, 0.0) or switches:
+            return fn(B, *args)
+        zero = isinstance(primary, tuple) and all(c == 0.0 for c in primary)
+        tree = self.groups.gn_lights(plans, material, separate, full, variants, n_shiny,
+                                     not zero)
+        outs = _group_node(B, tree, {"P": P, "n": n, "color": primary, "k_a": k_a,
+                                     "k_d": k_d, "k_s": k_s}, view)
+        return outs[0], (outs[1] if separate else secondary)
+
+
+_REGISTRY = {}
+
+
+def registry(gathered, version) -> GeometryGroups:
+    """The shared groups of this update (one registry per gathered scene)."""
+    if _REGISTRY.get("gathered") is not gathered or _REGISTRY.get("version") != version:
+        _REGISTRY.clear()
+        _REGISTRY.update(gathered=gathered, version=version,
+                         groups=GeometryGroups(gathered, version))
+    return _REGISTRY["groups"]
+
+
+def prune_groups():
+    """Remove the modifier's shared groups that no tree uses any more."""
+    groups = GeometryGroups(None, "")  # an index of what the file holds now
+    current = _REGISTRY.get("groups")
+    if current is not None:
+        groups.renamed = current.renamed  # names wanted once the old group is gone
+    groups.prune()
+
+
 def corner_normals_in_nodes() -> bool:
     """Whether Geometry Nodes' Normal gives Blender's corner normals (split and custom) on
     the face-corner domain: from 4.5/5.x (its node has a True Normal output beside it); 4.2
@@ -199,13 +458,13 @@ def normal_field(B, normals_domain, on=None):
     one domain it will be evaluated on, where that is known; on its own domain the Normal
     input is those normals already (no Evaluate on Domain: a pass over the mesh less)."""
     nor = B.node("GeometryNodeInputNormal", label="Normal")
-    B.depth[nor.name] = 0
+    B.place(nor, 0)
     value = NodeValue(socket_by_name(nor.outputs, "Normal"), "V")
     if normals_domain == "CORNER" or on == normals_domain:
         return value
     node = B.node("GeometryNodeFieldOnDomain", label=f"{normals_domain.lower()} normal",
                   data_type="FLOAT_VECTOR", domain=normals_domain)
-    B._wire(node, [(socket_by_name(node.inputs, "Value"), value)])
+    B.wire(node, [(socket_by_name(node.inputs, "Value"), value)])
     return NodeValue(socket_by_name(node.outputs, "Value"), "V")
 
 
@@ -214,7 +473,7 @@ def _on(B, domain, value, data_type="FLOAT_VECTOR"):
     points is the mean of the vertex's corners; a point field on corners is the vertex's)."""
     node = B.node("GeometryNodeFieldOnDomain", label=f"on {domain.lower()}",
                   data_type=data_type, domain=domain)
-    B._wire(node, [(socket_by_name(node.inputs, "Value"), value)])
+    B.wire(node, [(socket_by_name(node.inputs, "Value"), value)])
     return NodeValue(socket_by_name(node.outputs, "Value"), "S" if data_type == "FLOAT" else "V")
 
 
@@ -223,12 +482,12 @@ def _vertex_position(B, offset):
     corner = B.node("GeometryNodeOffsetCornerInFace", label=f"corner {offset:+d}")
     socket_by_name(corner.inputs, "Offset").default_value = offset
     vertex = B.node("GeometryNodeVertexOfCorner", label="its vertex")
-    B._wire(vertex, [(socket_by_name(vertex.inputs, "Corner Index"),
+    B.wire(vertex, [(socket_by_name(vertex.inputs, "Corner Index"),
                       NodeValue(socket_by_name(corner.outputs, "Corner Index"), "S"))])
     pos = B.node("GeometryNodeInputPosition", label="Position")
     sample = B.node("GeometryNodeSampleIndex", label="its position", data_type="FLOAT_VECTOR",
                     domain="POINT")
-    B._wire(sample, [(socket_by_name(sample.inputs, "Geometry"), B.sources.geometry),
+    B.wire(sample, [(socket_by_name(sample.inputs, "Geometry"), B.sources.geometry),
                      (socket_by_name(sample.inputs, "Value"),
                       NodeValue(socket_by_name(pos.outputs, "Position"), "V")),
                      (socket_by_name(sample.inputs, "Index"),
@@ -244,7 +503,7 @@ def _corner_angle(B):
     a = B.normalize(B.sub(_vertex_position(B, 1), p))
     b = B.normalize(B.sub(_vertex_position(B, -1), p))
     cos = B.minimum(B.maximum(B.dot(a, b), -1.0), 1.0)
-    angle = B._math("ARCCOSINE", cos)
+    angle = B.math("ARCCOSINE", cos)
     both = B.mul(B.greater(B.length(a), 0.0), B.greater(B.length(b), 0.0))
     return B.mul(angle, both)
 
@@ -262,7 +521,7 @@ def vertex_normal_field(B, method, normals_domain):
         weight = B.greater(B.length(facet), 0.0)
     elif method == "AREA":
         area = B.node("GeometryNodeInputMeshFaceArea", label="face area")
-        B.depth[area.name] = 0
+        B.place(area, 0)
         weight = _on(B, "FACE", NodeValue(socket_by_name(area.outputs, "Area"), "S"), "FLOAT")
     elif method == "ANGLE":
         weight = _corner_angle(B)
@@ -291,7 +550,7 @@ def named_color(B, name):
     node = B.node("GeometryNodeInputNamedAttribute", label=f"colour {name}",
                   data_type="FLOAT_COLOR")
     socket_by_name(node.inputs, "Name").default_value = name
-    B.depth[node.name] = 0
+    B.place(node, 0)
     return NodeValue(socket_by_name(node.outputs, "Attribute"), "V")
 
 
@@ -327,7 +586,7 @@ def gouraud_fields(B, sources, state, material, lights=None):
 def _corner_value(B, geometry, field, index, label):
     node = B.node("GeometryNodeSampleIndex", label=label, data_type="FLOAT_VECTOR",
                   domain="CORNER")
-    B._wire(node, [(socket_by_name(node.inputs, "Geometry"), geometry),
+    B.wire(node, [(socket_by_name(node.inputs, "Geometry"), geometry),
                    (socket_by_name(node.inputs, "Value"), field),
                    (socket_by_name(node.inputs, "Index"), index)])
     return NodeValue(socket_by_name(node.outputs, "Value"), "V")
@@ -339,7 +598,7 @@ def flat_fields(B, geometry, rule, method, color_attribute=None):
     (OpenGL's provoking vertex); under colour material the face's colour by the same rule
     (the mean of its vertices' colours, or the last corner's)."""
     pos = B.node("GeometryNodeInputPosition", label="Position")
-    B.depth[pos.name] = 0
+    B.place(pos, 0)
     P = NodeValue(socket_by_name(pos.outputs, "Position"), "V")
     color = None if color_attribute is None else named_color(B, color_attribute)
     if str(rule).upper() == "CENTER":
@@ -351,7 +610,7 @@ def flat_fields(B, geometry, rule, method, color_attribute=None):
     corners = B.node("GeometryNodeCornersOfFace", label="first corner")
     socket_by_name(corners.inputs, "Sort Index").default_value = 0
     last = B.node("GeometryNodeOffsetCornerInFace", label="last corner")
-    B._wire(last, [(socket_by_name(last.inputs, "Corner Index"),
+    B.wire(last, [(socket_by_name(last.inputs, "Corner Index"),
                     NodeValue(socket_by_name(corners.outputs, "Corner Index"), "S"))])
     socket_by_name(last.inputs, "Offset").default_value = -1  # cyclic: the last corner
     index = NodeValue(socket_by_name(last.outputs, "Corner Index"), "S")
@@ -371,9 +630,9 @@ def _select(B, parts):
     for material, field in parts:
         sel = B.node("GeometryNodeMaterialSelection", label=material.name)
         socket_by_name(sel.inputs, "Material").default_value = material
-        B.depth[sel.name] = 0
+        B.place(sel, 0)
         switch = B.node("GeometryNodeSwitch", label=f"{material.name}?", input_type="VECTOR")
-        B._wire(switch, [(socket_by_name(switch.inputs, "Switch"),
+        B.wire(switch, [(socket_by_name(switch.inputs, "Switch"),
                           NodeValue(socket_by_name(sel.outputs, "Selection"), "S")),
                          (socket_by_name(switch.inputs, "False"), value),
                          (socket_by_name(switch.inputs, "True"), field)])
@@ -398,12 +657,13 @@ def build_tree(tree, obj, gathered, slots, gouraud_domain, normals_domain, versi
     tree.description = ("Classic Shading: Gouraud colours and flat lighting points, lit by "
                         "OpenGL's fixed-function equation (made by the extension; rebuilt "
                         "when a classic setting changes)")
-    B = GeometryNodeBackend(tree, sources=GeometrySources(gathered, normals_domain,
-                                                          gouraud_domain),
-                            version=version, inline=INLINE, lean=LEAN)
+    sources = GeometrySources(gathered, normals_domain, gouraud_domain) if not SHARED else \
+        SharedGeometrySources(gathered, normals_domain, gouraud_domain,
+                              registry(gathered, version))
+    B = GeometryNodeBackend(tree, sources=sources, version=version, inline=INLINE, lean=LEAN)
     sources = B.sources
     gin = B.node("NodeGroupInput", label="Group Input")
-    B.depth[gin.name] = 0
+    B.place(gin, 0)
     geometry = sources.geometry = NodeValue(gin.outputs[0], "G")
     state = gathered.state
     classic = [m for m in slots if m is not None and m.classic_shading.use]
@@ -440,10 +700,10 @@ def build_tree(tree, obj, gathered, slots, gouraud_domain, normals_domain, versi
         node = B.node("GeometryNodeStoreNamedAttribute", label=f"store {name}",
                       data_type=data_type, domain=domain)
         socket_by_name(node.inputs, "Name").default_value = name
-        B._wire(node, [(socket_by_name(node.inputs, "Geometry"), geometry),
+        B.wire(node, [(socket_by_name(node.inputs, "Geometry"), geometry),
                        (socket_by_name(node.inputs, "Value"), value)])
         geometry = NodeValue(socket_by_name(node.outputs, "Geometry"), "G")
     gout = B.node("NodeGroupOutput", label="Group Output")
-    B._wire(gout, [(gout.inputs[0], geometry)])
+    B.wire(gout, [(gout.inputs[0], geometry)])
     B.layout()
     return len(B.made)

@@ -14,7 +14,7 @@ the export of a big scene. Prints figures; asserts nothing.
    samples, on a lone sphere and on a sphere and a torus on a floor.
 3. Exporting a scene of 1,000 lights and 1,000 materials.
 
-``--scaling`` runs the scaling benchmark alone (``_scaling.py``): scenes of 10, 20, 40, 80
+``--scaling`` runs the scaling benchmark alone (``scenes/scaling.py``): scenes of 10, 20, 40, 80
 materials x 8, 16, 32, 64 lights (``--materials``, ``--lights``), 4 objects a material; the
 update, one material's and one light's change, a light moved, Cycles' render; a table in
 ``out/bench/scaling.md``, a log-log plot ``out/bench/scaling.png`` and the fitted exponents.
@@ -30,6 +30,7 @@ import time
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from harness import classic_loader  # noqa: E402
 from harness.bench_host import machine, timed  # noqa: E402
+from harness.tree_counts import compiled_nodes, node_count, per_pixel_count  # noqa: E402,F401
 
 
 def parse(argv):
@@ -100,80 +101,6 @@ def all_node_count(tree, seen=None):
 
 
 WRAPPERS = ("NodeGroupInput", "NodeGroupOutput", "ShaderNodeGroup", "NodeReroute", "NodeFrame")
-
-
-def _by_identifier(sockets, identifier):
-    return next(s for s in sockets if s.identifier == identifier)
-
-
-def _group_output(tree):
-    outs = [n for n in tree.nodes if n.bl_idname == "NodeGroupOutput"]
-    return next((n for n in outs if n.is_active_output), outs[0] if outs else None)
-
-
-PER_PIXEL_SOURCES = ("ShaderNodeNewGeometry", "ShaderNodeAttribute", "ShaderNodeTexCoord",
-                     "ShaderNodeVertexColor", "ShaderNodeLightPath", "ShaderNodeObjectInfo")
-# what Cycles constant-folds when every input is constant (nodes with a constant_fold); any
-# other node (Vector Rotate, Vector Transform, the shaders) runs at every sample
-FOLDED = ("ShaderNodeMath", "ShaderNodeVectorMath", "ShaderNodeCombineXYZ",
-          "ShaderNodeSeparateXYZ", "ShaderNodeValue", "ShaderNodeRGB", "ShaderNodeMix",
-          "ShaderNodeMixRGB", "ShaderNodeClamp", "ShaderNodeMapRange")
-
-
-def compiled_nodes(tree):
-    """The nodes a renderer compiles: those reached through (unmuted) links from the
-    material's active output, into the groups (a group used twice is inlined twice, so its
-    nodes count twice). Group nodes, Group Input / Output nodes, reroutes and frames are
-    wrappers that renderers dissolve: not counted. Returns (instance path, node, per_pixel)
-    triples; per_pixel: the node runs at every sample in Cycles (it reads the shading point,
-    an input depends on such a node, or Cycles cannot fold it); the others Cycles folds into
-    constants."""
-    found = {}
-
-    def feed(sock, path):  # what flows into input ``sock``: does it vary per pixel?
-        varying = False
-        for link in sock.links:
-            if not link.is_muted and link.is_valid:
-                varying |= source(link.from_socket, path)
-        return varying
-
-    def source(sock, path):  # output ``sock`` is used
-        node = sock.node
-        if node.bl_idname == "NodeReroute":
-            return feed(node.inputs[0], path)
-        if node.bl_idname == "NodeGroupInput":
-            group_node = path[-1]
-            return feed(_by_identifier(group_node.inputs, sock.identifier), path[:-1])
-        if node.bl_idname == "ShaderNodeGroup":
-            out = _group_output(node.node_tree) if node.node_tree else None
-            if out is None:
-                return False
-            return feed(_by_identifier(out.inputs, sock.identifier), path + (node,))
-        key = (tuple((g.id_data.name, g.name) for g in path), node.id_data.name, node.name)
-        if key not in found:
-            found[key] = None  # (links make no cycles)
-            varying = node.bl_idname in PER_PIXEL_SOURCES or node.bl_idname not in FOLDED
-            for inp in node.inputs:
-                if inp.enabled:
-                    varying |= feed(inp, path)
-            found[key] = (path, node, varying)
-        return found[key][2]
-
-    out = tree.get_output_node("CYCLES")
-    if out is not None:
-        source_varying = any([feed(inp, ()) for inp in out.inputs])
-        found[((), tree.name, out.name)] = ((), out, source_varying)
-    return list(found.values())
-
-
-def node_count(tree):
-    """What renderers compile (``compiled_nodes``)."""
-    return len(compiled_nodes(tree))
-
-
-def per_pixel_count(tree):
-    """The compiled nodes on the per-pixel data path (what Cycles' SVM runs per sample)."""
-    return sum(1 for _, _, varying in compiled_nodes(tree) if varying)
 
 
 def node_dump(tree):
@@ -495,9 +422,9 @@ def main(argv=None):
 
 
 def scaling(args, out_path):
-    """The scaling benchmark (``_scaling.py``): every scene of the grid, the table, the plot
+    """The scaling benchmark (``scenes/scaling.py``): every scene of the grid, the table, the plot
     beside the report, the fitted exponents."""
-    import _scaling
+    from scenes import scaling as _scaling
 
     rows = []
     if args.renders:
@@ -505,7 +432,7 @@ def scaling(args, out_path):
     for m, l in args.grid:
         t = time.perf_counter()
         row = _scaling.measure_cell(m, l, render=not args.no_render, eevee=args.eevee,
-                                    renders_dir=args.renders, moves=1 if args.quick else 5)
+                                    renders_dir=args.renders, moves=5 if args.quick else 15)
         rows.append(row)
         print(f"{m} materials x {l} lights: update {row['update']:.2f} s "
               f"(scene {time.perf_counter() - t:.0f} s)", file=sys.stderr, flush=True)
@@ -518,7 +445,9 @@ def scaling(args, out_path):
              "`classic_shading.update_materials(scope='ALL')` on the fresh scene; a change = "
              "setting the property (background mode refreshes at once); light moved = "
              "`view_layer.update()` after moving one light, evaluated alone (the refresh "
-             "held back) and with the automatic refresh; medians of the moves. Cycles: 96x96, "
+             "held back) and with the automatic refresh; medians of the moves (15, 5 with "
+             "`--quick`), after one move unmeasured; then the same with one material "
+             "switched to Gouraud (its objects lit by the modifier). Cycles: 96x96, "
              "1 sample, the first render (scene sync, shader compile) and a second.", ""]
     lines += _scaling.table(rows)
     lines += ["", "Fitted exponents (least squares on log t):", ""] + _scaling.exponents(rows)

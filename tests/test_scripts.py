@@ -120,11 +120,15 @@ def _import_graph():
     import ast
 
     paths = {}
-    for top in ("addon", "node_groups"):
-        for dirpath, _dirs, files in os.walk(os.path.join(ROOT, top)):
+    # the extension's modules by their names in the package, the scripts' by theirs with
+    # scripts/ on sys.path (bench_trees, harness.png, scenes.scaling): the two do not collide
+    scripts = os.path.join(ROOT, "scripts")
+    for top, base in ((os.path.join(ROOT, "addon"), ROOT),
+                      (os.path.join(ROOT, "node_groups"), ROOT), (scripts, scripts)):
+        for dirpath, _dirs, files in os.walk(top):
             for f in files:
                 if f.endswith(".py"):
-                    rel = os.path.relpath(os.path.join(dirpath, f), ROOT)[:-3].split(os.sep)
+                    rel = os.path.relpath(os.path.join(dirpath, f), base)[:-3].split(os.sep)
                     paths[".".join(rel[:-1] if rel[-1] == "__init__" else rel)] = \
                         os.path.join(dirpath, f)
     graph = {}
@@ -150,13 +154,15 @@ def _import_graph():
 
 
 def test_no_module_imports_a_module_that_imports_it_back():
-    """No import cycle among the extension's modules (addon/, node_groups/), direct or
-    through others, counting imports inside functions too: each module can be read, and
+    """No import cycle among the extension's modules (addon/, node_groups/) and the scripts'
+    (scripts/, its harness/ and scenes/), direct or through others, counting imports inside functions too: each module can be read, and
     tested, after the ones it uses."""
     graph = _import_graph()
     assert {"addon.live", "addon.update", "addon.lighting.equation",
-            "node_groups.node_backend"} <= set(graph)
+            "node_groups.node_backend", "bench_trees", "harness.tree_counts",
+            "scenes.scaling"} <= set(graph)
     assert "addon.refresh_guard" in graph["addon.update"]  # relative imports are resolved
+    assert "harness.tree_counts" in graph["scenes.scaling"]  # imports inside functions too
     cycles, done = [], set()
 
     def visit(name, path):

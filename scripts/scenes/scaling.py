@@ -4,7 +4,8 @@ plot and fitted exponents.
 
 Only the extension's public interface is used (the update operator, property changes, moving
 an object, rendering), so the same scenes can be measured on an older checkout: copy this
-file and ``bench_trees.py`` into its ``scripts/`` and run it there.
+file, ``bench_trees.py`` and ``harness/tree_counts.py`` into its ``scripts/`` and run
+it there.
 """
 
 import math
@@ -83,15 +84,14 @@ def _timed(fn):
     return time.perf_counter() - t
 
 
-def measure_cell(materials, lights, render=True, eevee=False, renders_dir=None, moves=5):
+def measure_cell(materials, lights, render=True, eevee=False, renders_dir=None, moves=15):
     """One scene of the grid: returns a dict of figures (seconds, counts)."""
     import bpy
 
     from classic_shading.addon import live
 
     from harness import render_setup
-
-    import bench_trees
+    from harness.tree_counts import node_count, per_pixel_count
 
     with live.suspended():
         scene = build(materials, lights)
@@ -101,8 +101,8 @@ def measure_cell(materials, lights, render=True, eevee=False, renders_dir=None, 
     row["drivers"] = drivers(bpy)
     mats = [bpy.data.materials[f"M{i:03d}"] for i in range(materials)]
     row["nodes_tree"] = statistics.mean(len(m.node_tree.nodes) for m in mats)
-    row["nodes_compiled"] = bench_trees.node_count(mats[0].node_tree)
-    row["nodes_per_pixel"] = bench_trees.per_pixel_count(mats[0].node_tree)
+    row["nodes_compiled"] = node_count(mats[0].node_tree)
+    row["nodes_per_pixel"] = per_pixel_count(mats[0].node_tree)
 
     light = bpy.data.objects["L000"]
     home = tuple(light.location)
@@ -115,6 +115,7 @@ def measure_cell(materials, lights, render=True, eevee=False, renders_dir=None, 
                 return _timed(layer.update)
         return _timed(layer.update)
 
+    move(0, False)  # the first move after the update: a refresh records what is baked
     row["move_eval"] = statistics.median(move(i, True) for i in range(moves))
     row["move_refresh"] = statistics.median(move(i, False) for i in range(moves))
     light.location = home
@@ -140,6 +141,15 @@ def measure_cell(materials, lights, render=True, eevee=False, renders_dir=None, 
     mcs = mats[0].classic_shading
     row["one_material"] = _timed(lambda: setattr(mcs, "shininess", 77.0))
     row["one_gouraud"] = _timed(lambda: setattr(mcs, "mode", "GOURAUD"))
+    # then a light's colour again: the modifier's light groups change in place (a checkout
+    # from before the modifier's shared groups rebuilds its trees)
+    row["gouraud_light"] = _timed(lambda: setattr(lcs, "diffuse", (0.06, 0.05, 0.04, 1.0)))
+    # a light moved with that Gouraud material's objects lit by the modifier (re-evaluated)
+    move(0, False)
+    row["gouraud_move"] = statistics.median(move(i, False) for i in range(moves))
+    light.location = home
+    with live.suspended():
+        layer.update()
     return row
 
 
@@ -148,8 +158,11 @@ COLUMNS = (("objects", "objects", "{:d}"), ("materials", "materials", "{:d}"),
            ("one_material", "one material's shininess s", "{:.3f}"),
            ("one_gouraud", "one material to Gouraud s", "{:.3f}"),
            ("one_light", "one light's colour s", "{:.3f}"),
-           ("move_eval", "light moved: evaluated s", "{:.4f}"),
-           ("move_refresh", "light moved: evaluated + refresh s", "{:.4f}"),
+           ("gouraud_light", "one light's colour, a Gouraud material s", "{:.3f}"),
+           ("move_eval", "light moved: evaluated s", "{:.5f}"),
+           ("move_refresh", "light moved: evaluated + refresh s", "{:.5f}"),
+           ("gouraud_move", "light moved, a Gouraud material: evaluated + refresh s",
+            "{:.4f}"),
            ("cycles", "Cycles first render s", "{:.2f}"),
            ("cycles_warm", "Cycles second render s", "{:.2f}"),
            ("eevee", "EEVEE first render s", "{:.2f}"),
