@@ -11,6 +11,7 @@ import bpy
 from bpy.props import BoolProperty, EnumProperty, FloatProperty
 
 from . import live, refresh_guard
+from .op_scope import run_reported
 from ..node_groups.node_backend import PREFIX
 from .lighting.conversion import (diffuse_to_classic, light_to_classic, principled_to_classic,
                                   rgb3)
@@ -322,7 +323,28 @@ def _validate_scene(context, mats):
     gather.gather(context.scene, context.view_layer, materials=mats)
 
 
-class CLASSIC_SHADING_OT_convert_materials(_MaterialOptions, bpy.types.Operator):
+class _ScopedConversion:
+    """What the two scoped conversions share: the poll and the run of ``_convert`` over the
+    local (not linked) data of ``_targets``, with its reports."""
+
+    noun = ""
+
+    @classmethod
+    def poll(cls, context):
+        return context.scene is not None
+
+    def execute(self, context):
+        targets = [t for t in self._targets(context) if t.library is None]
+        if not targets:
+            self.report({"WARNING"}, f"Classic Shading: no {self.noun}s to convert")
+            return {"CANCELLED"}
+        return run_reported(
+            self, lambda warnings, _refused: self._convert(context, targets, warnings),
+            lambda done: f"Classic Shading: converted {len(done)} {self.noun}(s)")
+
+
+class CLASSIC_SHADING_OT_convert_materials(_ScopedConversion, _MaterialOptions,
+                                           bpy.types.Operator):
     """Set the classic values of materials from their Principled BSDF (or Diffuse BSDF, or
     viewport display values) and make them classic"""
 
@@ -332,33 +354,20 @@ class CLASSIC_SHADING_OT_convert_materials(_MaterialOptions, bpy.types.Operator)
 
     scope: EnumProperty(name="Materials", default="SELECTED", items=SCOPES)
 
-    @classmethod
-    def poll(cls, context):
-        return context.scene is not None
+    noun = "material"
 
-    def execute(self, context):
-        from .lighting.state import StateError
+    def _targets(self, context):
+        return _target_materials(context, self.scope)
 
-        mats = [m for m in _target_materials(context, self.scope) if m.library is None]
-        if not mats:
-            self.report({"WARNING"}, "Classic Shading: no materials to convert")
-            return {"CANCELLED"}
-        warnings = []
-        try:
-            _validate_scene(context, [])
-            done = convert_materials(mats, self.ambient_factor, self.max_shininess,
-                                     self.normalize_specular, warnings)
-            _finish_materials(self, context, mats, warnings)
-        except StateError as exc:
-            self.report({"ERROR"}, str(exc))
-            return {"CANCELLED"}
-        for w in warnings:
-            self.report({"WARNING"}, w)
-        self.report({"INFO"}, f"Classic Shading: converted {len(done)} material(s)")
-        return {"FINISHED"}
+    def _convert(self, context, mats, warnings):
+        _validate_scene(context, [])
+        done = convert_materials(mats, self.ambient_factor, self.max_shininess,
+                                 self.normalize_specular, warnings)
+        _finish_materials(self, context, mats, warnings)
+        return done
 
 
-class CLASSIC_SHADING_OT_convert_lights(_LightOptions, bpy.types.Operator):
+class CLASSIC_SHADING_OT_convert_lights(_ScopedConversion, _LightOptions, bpy.types.Operator):
     """Set the classic intensities and attenuation of lights from their colour and power"""
 
     bl_idname = "classic_shading.convert_lights"
@@ -367,22 +376,15 @@ class CLASSIC_SHADING_OT_convert_lights(_LightOptions, bpy.types.Operator):
 
     scope: EnumProperty(name="Lights", default="SELECTED", items=SCOPES)
 
-    @classmethod
-    def poll(cls, context):
-        return context.scene is not None
+    noun = "light"
 
-    def execute(self, context):
-        lights = [d for d in _target_lights(context, self.scope) if d.library is None]
-        if not lights:
-            self.report({"WARNING"}, "Classic Shading: no lights to convert")
-            return {"CANCELLED"}
-        warnings = []
+    def _targets(self, context):
+        return _target_lights(context, self.scope)
+
+    def _convert(self, context, lights, warnings):
         done = convert_lights(lights, self.convention, self.factor, warnings)
         live.request_rebuild()
-        for w in warnings:
-            self.report({"WARNING"}, w)
-        self.report({"INFO"}, f"Classic Shading: converted {len(done)} light(s)")
-        return {"FINISHED"}
+        return done
 
 
 class CLASSIC_SHADING_OT_convert_scene(_LightOptions, _MaterialOptions, bpy.types.Operator):
@@ -402,13 +404,11 @@ class CLASSIC_SHADING_OT_convert_scene(_LightOptions, _MaterialOptions, bpy.type
         return context.scene is not None
 
     def execute(self, context):
-        from .lighting.state import StateError
-
         scene = context.scene
-        warnings = []
         lights = [d for d in _target_lights(context, "ALL") if d.library is None]
         mats = [m for m in _target_materials(context, "ALL") if m.library is None]
-        try:
+
+        def work(warnings, _refused):
             _validate_scene(context, [])
             ambient = world_ambient(scene.world, warnings) if self.world else None
             convert_lights(lights, self.convention, self.factor, warnings)
@@ -420,14 +420,11 @@ class CLASSIC_SHADING_OT_convert_scene(_LightOptions, _MaterialOptions, bpy.type
             convert_materials(mats, self.ambient_factor, self.max_shininess,
                               self.normalize_specular, warnings)
             _finish_materials(self, context, mats, warnings)
-        except StateError as exc:
-            self.report({"ERROR"}, str(exc))
-            return {"CANCELLED"}
-        for w in warnings:
-            self.report({"WARNING"}, w)
-        self.report({"INFO"}, f"Classic Shading: converted {len(lights)} light(s), "
-                              f"{len(mats)} material(s)")
-        return {"FINISHED"}
+            return lights + mats
+
+        return run_reported(self, work, lambda _done: f"Classic Shading: converted "
+                                                      f"{len(lights)} light(s), "
+                                                      f"{len(mats)} material(s)")
 
 
 classes = (CLASSIC_SHADING_OT_convert_materials, CLASSIC_SHADING_OT_convert_lights,

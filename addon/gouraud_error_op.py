@@ -15,12 +15,13 @@ from dataclasses import dataclass
 
 import bpy
 import numpy as np
-from bpy.props import BoolProperty, EnumProperty
+from bpy.props import BoolProperty
 
 from . import bake, gather, gather_mesh, refresh_guard
 from .lighting import gouraud_advice, gouraud_error, reference
 from .lighting.state import StateError
 from .mesh_read import read_evaluated
+from .op_scope import object_scope, objects_in_scope
 from .shading_modifier import MODIFIER
 
 ATTRIBUTE = "classic_shading_gouraud_error"
@@ -137,11 +138,7 @@ class CLASSIC_SHADING_OT_gouraud_error(bpy.types.Operator):
     bl_label = "Measure Gouraud Error"
     bl_options = {"REGISTER", "UNDO"}
 
-    scope: EnumProperty(
-        name="Objects", default="AUTO",
-        items=[("AUTO", "Selected or All", "The selected objects with a classic material, or all"),
-               ("SELECTED", "Selected", "Only the selected objects"),
-               ("ALL", "All", "Every object with a classic material")])
+    scope: object_scope("with a classic material", "Every object with a classic material")
     select: BoolProperty(
         name="Select Faces over Budget", default=False,
         description="Select the faces whose error exceeds the budget (and no others), for "
@@ -152,12 +149,9 @@ class CLASSIC_SHADING_OT_gouraud_error(bpy.types.Operator):
         return context.scene is not None and context.mode == "OBJECT"
 
     def _objects(self, context):
-        scene, layer = context.scene, context.view_layer
-        wanted = [o for o in scene.objects if has_classic(o) and gather.renders(o, layer)]
-        selected = [o for o in wanted if o.select_get(view_layer=layer)]
-        if self.scope == "SELECTED" or (self.scope == "AUTO" and selected):
-            return selected
-        return wanted
+        layer = context.view_layer
+        wanted = [o for o in context.scene.objects if has_classic(o) and gather.renders(o, layer)]
+        return objects_in_scope(context, self.scope, wanted)
 
     def execute(self, context):
         scene, layer = context.scene, context.view_layer

@@ -5,6 +5,7 @@ from bpy.props import EnumProperty
 
 from . import update
 from .lighting.state import StateError
+from .op_scope import object_scope, objects_in_scope, report_warnings, run_reported
 
 
 class CLASSIC_SHADING_OT_update_materials(bpy.types.Operator):
@@ -34,26 +35,10 @@ class CLASSIC_SHADING_OT_update_materials(bpy.types.Operator):
             targets = update.scene_materials(scene, context.view_layer,
                                              selected_only=self.scope == "SELECTED",
                                              context=context)
-        warnings, refused = [], []
-        try:
-            done = update.update_materials(scene, targets, context.view_layer, warnings,
-                                           refused)
-        except StateError as exc:
-            self.report({"ERROR"}, str(exc))
-            return {"CANCELLED"}
-        if refused and not done:  # nothing could be updated: an error, naming each object
-            self.report({"ERROR"}, "\n".join(warnings))
-            return {"CANCELLED"}
-        _report_warnings(self, warnings)
-        self.report({"INFO"}, f"Classic Shading: {len(done)} material(s) updated")
-        return {"FINISHED"}
-
-
-def _report_warnings(op, warnings):
-    """Each warning (an object refused, a curve skipped) as a WARNING report: the status bar
-    shows the last, the Info log lists them all."""
-    for w in warnings:
-        op.report({"WARNING"}, w)
+        return run_reported(
+            self, lambda warnings, refused: update.update_materials(
+                scene, targets, context.view_layer, warnings, refused),
+            lambda done: f"Classic Shading: {len(done)} material(s) updated")
 
 
 class CLASSIC_SHADING_OT_bake_vertex_lighting(bpy.types.Operator):
@@ -65,11 +50,7 @@ class CLASSIC_SHADING_OT_bake_vertex_lighting(bpy.types.Operator):
     bl_label = "Bake Classic Lighting"
     bl_options = {"REGISTER", "UNDO"}
 
-    scope: EnumProperty(
-        name="Objects", default="AUTO",
-        items=[("AUTO", "Selected or All", "The selected objects that need a bake, or all"),
-               ("SELECTED", "Selected", "Only the selected objects"),
-               ("ALL", "All", "Every object with a classic Gouraud or flat material")])
+    scope: object_scope("that need a bake", "Every object with a classic Gouraud or flat material")
 
     _timer = None
 
@@ -80,27 +61,17 @@ class CLASSIC_SHADING_OT_bake_vertex_lighting(bpy.types.Operator):
     def _objects(self, context):
         from . import bake
 
-        scene, layer = context.scene, context.view_layer
-        wanted = [o for o in scene.objects if bake.wants_bake(o) and update.renders(o, layer)]
-        selected = [o for o in wanted if o.select_get(view_layer=layer)]
-        if self.scope == "SELECTED" or (self.scope == "AUTO" and selected):
-            return selected
-        return wanted
+        layer = context.view_layer
+        wanted = [o for o in context.scene.objects
+                  if bake.wants_bake(o) and update.renders(o, layer)]
+        return objects_in_scope(context, self.scope, wanted)
 
     def execute(self, context):
-        warnings, refused = [], []
-        try:
-            done = update.bake_objects(context.scene, context.view_layer,
-                                       self._objects(context), warnings, refused)
-        except StateError as exc:
-            self.report({"ERROR"}, str(exc))
-            return {"CANCELLED"}
-        if refused and not done:  # nothing could be baked: an error, naming each object
-            self.report({"ERROR"}, "\n".join(warnings))
-            return {"CANCELLED"}
-        _report_warnings(self, warnings)
-        self.report({"INFO"}, f"Classic Shading: baked {len(done)} object(s)")
-        return {"FINISHED"}
+        objects = self._objects(context)
+        return run_reported(
+            self, lambda warnings, refused: update.bake_objects(
+                context.scene, context.view_layer, objects, warnings, refused),
+            lambda done: f"Classic Shading: baked {len(done)} object(s)")
 
     def invoke(self, context, event):
         """Interactively: one object per step, with progress in the status bar."""
@@ -133,7 +104,7 @@ class CLASSIC_SHADING_OT_bake_vertex_lighting(bpy.types.Operator):
             self._finish(context)
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
-        _report_warnings(self, warnings)  # a refused object: the next one is baked
+        report_warnings(self, warnings)  # a refused object: the next one is baked
         wm.progress_update(self._count - len(self._queue))
         context.workspace.status_text_set(
             f"Classic Shading: baked {len(self._done)} of {self._count} (Esc to cancel)")
