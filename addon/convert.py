@@ -325,8 +325,9 @@ def _validate_scene(context, mats):
 
 class _ScopedConversion:
     """What the two scoped conversions share: the poll and the run of ``_convert`` over the
-    local (not linked) data of ``_targets``, with its reports."""
+    local (not linked) data that ``targets(context, scope)`` finds, with its reports."""
 
+    bl_options = {"REGISTER", "UNDO"}
     noun = ""
 
     @classmethod
@@ -334,7 +335,7 @@ class _ScopedConversion:
         return context.scene is not None
 
     def execute(self, context):
-        targets = [t for t in self._targets(context) if t.library is None]
+        targets = [t for t in self.targets(context, self.scope) if t.library is None]
         if not targets:
             self.report({"WARNING"}, f"Classic Shading: no {self.noun}s to convert")
             return {"CANCELLED"}
@@ -350,14 +351,11 @@ class CLASSIC_SHADING_OT_convert_materials(_ScopedConversion, _MaterialOptions,
 
     bl_idname = "classic_shading.convert_materials"
     bl_label = "Convert Materials to Classic"
-    bl_options = {"REGISTER", "UNDO"}
 
     scope: EnumProperty(name="Materials", default="SELECTED", items=SCOPES)
 
     noun = "material"
-
-    def _targets(self, context):
-        return _target_materials(context, self.scope)
+    targets = staticmethod(_target_materials)
 
     def _convert(self, context, mats, warnings):
         _validate_scene(context, [])
@@ -372,14 +370,11 @@ class CLASSIC_SHADING_OT_convert_lights(_ScopedConversion, _LightOptions, bpy.ty
 
     bl_idname = "classic_shading.convert_lights"
     bl_label = "Convert Lights to Classic"
-    bl_options = {"REGISTER", "UNDO"}
 
     scope: EnumProperty(name="Lights", default="SELECTED", items=SCOPES)
 
     noun = "light"
-
-    def _targets(self, context):
-        return _target_lights(context, self.scope)
+    targets = staticmethod(_target_lights)
 
     def _convert(self, context, lights, warnings):
         done = convert_lights(lights, self.convention, self.factor, warnings)

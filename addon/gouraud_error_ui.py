@@ -3,7 +3,7 @@ Shading panel, and the measurement, budget and advice line in the sidebar."""
 
 import bpy
 
-from .ui import MaterialSubpanel
+from .ui import MaterialSubpanel, SidebarPanel
 
 UNITS = "colour units: 1 = a channel's range (255 levels)"
 
@@ -40,11 +40,8 @@ class CLASSIC_SHADING_PT_material_gouraud_error(MaterialSubpanel, bpy.types.Pane
             col.label(text="Compared with per-pixel on Blender's normals", icon="ERROR")
 
 
-class CLASSIC_SHADING_PT_sidebar_gouraud_error(bpy.types.Panel):
+class CLASSIC_SHADING_PT_sidebar_gouraud_error(SidebarPanel, bpy.types.Panel):
     bl_label = "Gouraud Error"
-    bl_space_type = "VIEW_3D"
-    bl_region_type = "UI"
-    bl_category = "Classic"
     bl_parent_id = "CLASSIC_SHADING_PT_sidebar"
     bl_options = {"DEFAULT_CLOSED"}
 

@@ -40,25 +40,52 @@ def getting_started(scene):
 PRESS_UPDATE = "Press Update Classic Materials"
 
 
-class CLASSIC_SHADING_PT_light(bpy.types.Panel):
-    bl_label = "Classic Shading"
+class PropertiesPanel:
+    """Mixin of the panels in the Properties editor (Blender reads the bl_ settings and poll
+    through the bases)."""
+
     bl_space_type = "PROPERTIES"
     bl_region_type = "WINDOW"
-    bl_context = "data"
+
+
+class SidebarPanel:
+    """Mixin of the panels in the 3D viewport's sidebar, under its Classic tab."""
+
+    bl_space_type = "VIEW_3D"
+    bl_region_type = "UI"
+    bl_category = "Classic"
+
+
+class _SettingsPanel(PropertiesPanel):
+    """Mixin of the Light and Material panels: the classic settings of ``context.<id_name>``,
+    switched on in the header."""
+
+    bl_label = "Classic Shading"
+    id_name = ""
 
     @classmethod
     def poll(cls, context):
-        return context.light is not None
+        return getattr(context, cls.id_name) is not None
 
     def draw_header(self, context):
-        self.layout.prop(context.light.classic_shading, "use", text="")
+        self.layout.prop(getattr(context, self.id_name).classic_shading, "use", text="")
+
+
+def _settings_layout(layout, cs):
+    """The layout of a Light or Material panel, greyed out while its settings are off."""
+    layout.use_property_split = True
+    layout.active = cs.use
+    return layout
+
+
+class CLASSIC_SHADING_PT_light(_SettingsPanel, bpy.types.Panel):
+    bl_context = "data"
+    id_name = "light"
 
     def draw(self, context):
         light = context.light
         cs = light.classic_shading
-        layout = self.layout
-        layout.use_property_split = True
-        layout.active = cs.use
+        layout = _settings_layout(self.layout, cs)
         if light.type == "AREA":
             layout.label(text=AREA_NOTE, icon="INFO")
         col = layout.column()
@@ -78,24 +105,13 @@ class CLASSIC_SHADING_PT_light(bpy.types.Panel):
         presets.draw_light_presets(self, context)
 
 
-class CLASSIC_SHADING_PT_material(bpy.types.Panel):
-    bl_label = "Classic Shading"
-    bl_space_type = "PROPERTIES"
-    bl_region_type = "WINDOW"
+class CLASSIC_SHADING_PT_material(_SettingsPanel, bpy.types.Panel):
     bl_context = "material"
-
-    @classmethod
-    def poll(cls, context):
-        return context.material is not None
-
-    def draw_header(self, context):
-        self.layout.prop(context.material.classic_shading, "use", text="")
+    id_name = "material"
 
     def draw(self, context):
         cs = context.material.classic_shading
-        layout = self.layout
-        layout.use_property_split = True
-        layout.active = cs.use
+        layout = _settings_layout(self.layout, cs)
         layout.prop(cs, "mode")
         if cs.mode == "FLAT":
             layout.prop(cs, "flat_rule")
@@ -125,12 +141,9 @@ def _prop_from_mesh(layout, context, data, key, collection):
         layout.prop(data, key)
 
 
-class MaterialSubpanel:
-    """Mixin of the folded panels under the material's Classic Shading panel (Blender reads
-    the bl_ settings and poll through the bases)."""
+class MaterialSubpanel(PropertiesPanel):
+    """Mixin of the folded panels under the material's Classic Shading panel."""
 
-    bl_space_type = "PROPERTIES"
-    bl_region_type = "WINDOW"
     bl_context = "material"
     bl_parent_id = "CLASSIC_SHADING_PT_material"
     bl_options = {"DEFAULT_CLOSED"}
@@ -140,26 +153,35 @@ class MaterialSubpanel:
         return context.material is not None
 
 
-def _part_layout(layout, cs, part):
-    """The layout of a material part's sub-panel, greyed out unless both the material and
-    the part (its own ``use``, toggled in the header) are on."""
-    layout.use_property_split = True
-    layout.active = cs.use and part.use
-    return layout
+class _PartSubpanel(MaterialSubpanel):
+    """Mixin of the sub-panels of a material part (``part_name`` of its classic settings),
+    with its own ``use`` toggled in the header."""
+
+    part_name = ""
+
+    def draw_header(self, context):
+        part = getattr(context.material.classic_shading, self.part_name)
+        self.layout.prop(part, "use", text="")
+
+    def _part_layout(self, context):
+        """The part and its layout, greyed out unless both the material and the part are
+        on."""
+        cs = context.material.classic_shading
+        part = getattr(cs, self.part_name)
+        layout = self.layout
+        layout.use_property_split = True
+        layout.active = cs.use and part.use
+        return part, layout
 
 
-class CLASSIC_SHADING_PT_material_texture(MaterialSubpanel, bpy.types.Panel):
+class CLASSIC_SHADING_PT_material_texture(_PartSubpanel, bpy.types.Panel):
     """glTexImage2D + glTexEnvi: the texture combined with the lit colour per fragment."""
 
     bl_label = "Texture"
-
-    def draw_header(self, context):
-        self.layout.prop(context.material.classic_shading.texture, "use", text="")
+    part_name = "texture"
 
     def draw(self, context):
-        cs = context.material.classic_shading
-        t = cs.texture
-        layout = _part_layout(self.layout, cs, t)
+        t, layout = self._part_layout(context)
         layout.prop(t, "image")
         _prop_from_mesh(layout, context, t, "uv_map", "uv_layers")
         layout.prop(t, "env_mode")
@@ -169,26 +191,20 @@ class CLASSIC_SHADING_PT_material_texture(MaterialSubpanel, bpy.types.Panel):
             layout.prop(t, key)
 
 
-class CLASSIC_SHADING_PT_material_color(MaterialSubpanel, bpy.types.Panel):
+class CLASSIC_SHADING_PT_material_color(_PartSubpanel, bpy.types.Panel):
     """glColorMaterial: a colour attribute of the mesh as the per-vertex colour."""
 
     bl_label = "Colour Material"
-
-    def draw_header(self, context):
-        self.layout.prop(context.material.classic_shading.color_material, "use", text="")
+    part_name = "color_material"
 
     def draw(self, context):
-        cs = context.material.classic_shading
-        cm = cs.color_material
-        layout = _part_layout(self.layout, cs, cm)
+        cm, layout = self._part_layout(context)
         _prop_from_mesh(layout, context, cm, "attribute", "color_attributes")
         layout.prop(cm, "mode")
 
 
-class CLASSIC_SHADING_PT_scene(bpy.types.Panel):
+class CLASSIC_SHADING_PT_scene(PropertiesPanel, bpy.types.Panel):
     bl_label = "Classic Shading"
-    bl_space_type = "PROPERTIES"
-    bl_region_type = "WINDOW"
     bl_context = "scene"
 
     def draw(self, context):
@@ -211,12 +227,10 @@ class CLASSIC_SHADING_PT_scene(bpy.types.Panel):
         draw_website(layout)
 
 
-class CLASSIC_SHADING_PT_scene_fog(bpy.types.Panel):
+class CLASSIC_SHADING_PT_scene_fog(PropertiesPanel, bpy.types.Panel):
     """glFog: the scene's fog, applied per fragment after texturing and the colour sum."""
 
     bl_label = "Fog"
-    bl_space_type = "PROPERTIES"
-    bl_region_type = "WINDOW"
     bl_context = "scene"
     bl_parent_id = "CLASSIC_SHADING_PT_scene"
     bl_options = {"DEFAULT_CLOSED"}
@@ -240,14 +254,11 @@ class CLASSIC_SHADING_PT_scene_fog(bpy.types.Panel):
         layout.prop(f, "distance")
 
 
-class CLASSIC_SHADING_PT_sidebar(bpy.types.Panel):
+class CLASSIC_SHADING_PT_sidebar(SidebarPanel, bpy.types.Panel):
     """One place to work: the scene's classic lights and materials, their modes, bake
     state and warnings, and the buttons."""
 
     bl_label = "Classic Shading"
-    bl_space_type = "VIEW_3D"
-    bl_region_type = "UI"
-    bl_category = "Classic"
 
     def draw(self, context):
         from . import bake, live

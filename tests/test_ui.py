@@ -34,13 +34,25 @@ class Layout:
         return method
 
 
+class Panel:
+    """Stands in for the panel Blender makes itself: the recording layout, and the class's
+    settings and methods (its own or a mixin's) bound to it."""
+
+    def __init__(self, panel_cls, layout):
+        self.panel_cls, self.layout = panel_cls, layout
+
+    def __getattr__(self, name):
+        value = getattr(self.panel_cls, name)
+        return value.__get__(self) if isinstance(value, types.FunctionType) else value
+
+
 def draw(panel_cls, **context):
     log = []
-    panel = types.SimpleNamespace(layout=Layout(log))  # Blender makes panels itself
+    panel = Panel(panel_cls, Layout(log))
     ctx = types.SimpleNamespace(**context)
     if hasattr(panel_cls, "poll") and not panel_cls.poll(ctx):  # its own or a mixin's
         return None
-    if "draw_header" in panel_cls.__dict__:
+    if hasattr(panel_cls, "draw_header"):  # its own or a mixin's (bpy.types.Panel has none)
         panel_cls.draw_header(panel, ctx)
     panel_cls.draw(panel, ctx)
     return log
