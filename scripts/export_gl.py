@@ -17,7 +17,7 @@ from harness import classic_loader  # noqa: E402
 
 def parse(argv):
     p = classic_loader.ArgumentParser(prog="export_gl.py", description=__doc__.split("\n\n")[0])
-    p.add_argument("scene", nargs="?", help="the .blend file (omit under blender -b FILE)")
+    p.add_scene()
     p.add_argument("--output", required=True, help="the file to write")
     p.add_argument("--form", choices=("json", "c", "glsl"),
                    help="default: from the output's extension (.json, .c, .glsl), else json")

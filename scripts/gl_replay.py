@@ -30,11 +30,10 @@ def parse(argv):
     p.add_argument("scene", help="the .blend file whose meshes are drawn")
     p.add_argument("state", help="the exported lighting state (JSON)")
     p.add_argument("--output", required=True, help="OUT.exr (float) or OUT.png (8-bit)")
-    p.add_argument("--resolution", nargs=2, type=int, metavar=("W", "H"),
-                   help="default: the file's camera resolution")
+    p.add_resolution(help="default: the file's camera resolution")
     args = p.parse_args(argv)
-    if os.path.splitext(args.output)[1].lower() not in (".exr", ".png"):
-        p.error("--output must end in .exr or .png")
+    p.check_ending(args, (".exr", ".png"))
+    p.check_resolution(args)
     return args
 
 

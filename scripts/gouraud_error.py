@@ -196,41 +196,35 @@ def check_advice(scene, results, level):
 def parse(argv):
     p = classic_loader.ArgumentParser(prog="gouraud_error.py",
                                       description=__doc__.split("\n\n")[0])
-    p.add_argument("scene", nargs="?", help="the .blend file (omit under blender -b FILE)")
+    p.add_scene()
     p.add_argument("--output", required=True, help="OUT.png; the table goes to OUT.csv")
     p.add_argument("--budget", type=float, help="the error budget, colour units (default: "
                    "the scene's Error Budget, 0.01 in a new scene)")
     p.add_argument("--scale", type=float, default=0.1,
                    help="the error shown red, the legend's top (default 0.1)")
-    p.add_argument("--resolution", nargs=2, type=int, metavar=("W", "H"))
+    p.add_resolution()
     p.add_argument("--check-advice", action="store_true",
                    help="subdivide at the advised level and print the measured worst error")
     args = p.parse_args(argv)
-    if not args.output.lower().endswith(".png"):
-        p.error(f"--output must end in .png, not {os.path.splitext(args.output)[1] or 'nothing'!r}")
+    p.check_ending(args, (".png",))
     for name in ("budget", "scale"):
         value = getattr(args, name)
         if value is not None and not (np.isfinite(value) and value > 0):
             p.error(f"--{name} must be a positive number, not {value}")
-    if args.resolution and min(args.resolution) < 1:
-        p.error(f"--resolution must be positive, not {args.resolution}")
+    p.check_resolution(args)
     return args
 
 
 def main(argv=None):
     args = parse(classic_loader.script_args(argv))
     output = classic_loader.check_output(args.output, "gouraud_error.py")  # before any work
-    import bpy
-
     from harness import png
 
-    classic_loader.open_scene(args.scene, "gouraud_error.py")
+    scene = classic_loader.open_camera_scene(args.scene, "gouraud_error.py")
     from classic_shading.addon import gouraud_error_op
     from classic_shading.addon.lighting.gouraud_advice import MAX_LEVEL
     from classic_shading.addon.lighting.state import StateError
 
-    scene = bpy.context.scene
-    classic_loader.require_camera(scene, "gouraud_error.py")
     budget = args.budget or float(scene.classic_shading.gouraud_error_budget)
     size = tuple(args.resolution) if args.resolution else None
     try:

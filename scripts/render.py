@@ -21,10 +21,10 @@ MODES = ("pixel", "flat", "gouraud")
 
 def parse(argv):
     p = classic_loader.ArgumentParser(prog="render.py", description=__doc__.split("\n\n")[0])
-    p.add_argument("scene", nargs="?", help="the .blend file (omit under blender -b FILE)")
+    p.add_scene()
     p.add_argument("--mode", choices=MODES, help="override every classic material's mode")
     p.add_argument("--engine", choices=("cycles", "eevee"), default="cycles")
-    p.add_argument("--resolution", nargs=2, type=int, metavar=("W", "H"))
+    p.add_resolution()
     p.add_argument("--samples", type=int, default=1, help="samples per pixel (default 1)")
     p.add_argument("--output", required=True, help="OUT.exr (float) or OUT.png (8-bit)")
     p.add_argument("--look", choices=("opengl", "blender", "file"), default="opengl",
@@ -34,13 +34,10 @@ def parse(argv):
     p.add_argument("--lighting", metavar="STATE.json",
                    help="apply an OpenGL lighting file first (replacing the scene's lights)")
     args = p.parse_args(argv)
-    ext = os.path.splitext(args.output)[1].lower()
-    if ext not in (".exr", ".png"):
-        p.error(f"--output must end in .exr or .png, not {ext or 'nothing'!r}")
+    p.check_ending(args, (".exr", ".png"))
     if args.samples < 1:
         p.error(f"--samples must be at least 1, not {args.samples}")
-    if args.resolution and min(args.resolution) < 1:
-        p.error(f"--resolution must be positive, not {args.resolution}")
+    p.check_resolution(args)
     return args
 
 
@@ -49,13 +46,11 @@ def main(argv=None):
     output = classic_loader.check_output(args.output, "render.py")  # before any work
     import bpy
 
-    classic_loader.open_scene(args.scene, "render.py")
+    scene = classic_loader.open_camera_scene(args.scene, "render.py")
     from classic_shading.addon import update
     from harness import render_setup
     from classic_shading.addon.lighting.state import StateError
 
-    scene = bpy.context.scene
-    classic_loader.require_camera(scene, "render.py")
     saved_look = scene.classic_shading.opengl_look
     try:
         if args.lighting:

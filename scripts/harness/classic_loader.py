@@ -59,6 +59,17 @@ def open_scene(path, prog):
     return ensure_registered()
 
 
+def open_camera_scene(path, prog):
+    """``open_scene``, then its scene, which must have a camera (``require_camera``): what a
+    script that renders or measures a view starts with."""
+    import bpy
+
+    open_scene(path, prog)
+    scene = bpy.context.scene
+    require_camera(scene, prog)
+    return scene
+
+
 BLEND_MAGIC = (b"BLENDER", b"\x1f\x8b", b"\x28\xb5\x2f\xfd")  # plain, gzip, zstd
 
 
@@ -156,6 +167,24 @@ class ArgumentParser(argparse.ArgumentParser):
 
     def error(self, message):
         self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
+
+    def add_scene(self):
+        """The optional SCENE.blend (``open_scene``: omitted under ``blender -b FILE``)."""
+        self.add_argument("scene", nargs="?", help="the .blend file (omit under blender -b FILE)")
+
+    def add_resolution(self, **kwargs):
+        """``--resolution W H``; ``check_resolution`` refuses a size under one pixel."""
+        self.add_argument("--resolution", nargs=2, type=int, metavar=("W", "H"), **kwargs)
+
+    def check_resolution(self, args):
+        if args.resolution and min(args.resolution) < 1:
+            self.error(f"--resolution must be positive, not {args.resolution}")
+
+    def check_ending(self, args, endings):
+        """Refuse an ``--output`` whose extension is none of ``endings`` (lower case)."""
+        ext = os.path.splitext(args.output)[1]
+        if ext.lower() not in endings:
+            self.error(f"--output must end in {' or '.join(endings)}, not {ext or 'nothing'!r}")
 
 
 @contextlib.contextmanager
