@@ -81,12 +81,7 @@ class NodeBackend(FoldingBackend):
             node.label = label
         for key, value in props.items():
             setattr(node, key, value)
-        depth = 0
-        for sock, value in inputs:
-            self.feed(sock, value)
-            if isinstance(value, NodeValue):
-                depth = max(depth, self.depth.get(value.socket.node.name, 0) + 1)
-        self.depth[node.name] = depth
+        self._wire(node, inputs)
         self.made.append(node)
         if self._frame is not None:
             self._frame[1].append(node)
@@ -102,30 +97,30 @@ class NodeBackend(FoldingBackend):
         else:
             sock.default_value = limited(value)
 
-    def _vmath(self, op, a, b=None, s=None, out="Vector"):
-        node = self.node("ShaderNodeVectorMath", operation=op)
+    def _operation(self, idname, op, inputs, **props):
+        """A (Vector) Math node of ``op``, labelled for the reader, with ``inputs`` (socket
+        id, value) wired in; a None value leaves its socket unused."""
+        node = self.node(idname, operation=op, **props)
         node.label = MATH_LABELS.get(op, "")
-        pairs = [(socket_by_id(node.inputs, "Vector"), a)]
-        if b is not None:
-            pairs.append((socket_by_id(node.inputs, "Vector_001"), b))
-        if s is not None:
-            pairs.append((socket_by_id(node.inputs, "Scale"), s))
-        self._wire(node, pairs)
+        self._wire(node, [(socket_by_id(node.inputs, key), value) for key, value in inputs
+                          if value is not None])
+        return node
+
+    def _vmath(self, op, a, b=None, s=None, out="Vector"):
+        node = self._operation("ShaderNodeVectorMath", op,
+                               (("Vector", a), ("Vector_001", b), ("Scale", s)))
         return NodeValue(socket_by_id(node.outputs, out), "V" if out == "Vector" else "S")
 
     def _math(self, op, a, b=None, clamp=False, c=None):
-        node = self.node("ShaderNodeMath", operation=op, **({"use_clamp": True} if clamp else {}))
         # (a property set re-runs the tree's update: only what differs from the default)
-        node.label = MATH_LABELS.get(op, "")
-        pairs = [(socket_by_id(node.inputs, "Value"), a)]
-        if b is not None:
-            pairs.append((socket_by_id(node.inputs, "Value_001"), b))
-        if c is not None:
-            pairs.append((socket_by_id(node.inputs, "Value_002"), c))
-        self._wire(node, pairs)
+        node = self._operation("ShaderNodeMath", op,
+                               (("Value", a), ("Value_001", b), ("Value_002", c)),
+                               **({"use_clamp": True} if clamp else {}))
         return NodeValue(socket_by_id(node.outputs, "Value"), "S")
 
     def _wire(self, node, pairs):
+        """Feed each (socket, value) of ``pairs``; the node's depth: one past its deepest
+        input's."""
         depth = 0
         for sock, value in pairs:
             self.feed(sock, value)

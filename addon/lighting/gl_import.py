@@ -188,15 +188,21 @@ def parse(text, max_bytes=MAX_BYTES):
     return doc
 
 
-def _light(e, p, names, indices):
-    _keys(e, p, LIGHT_KEYS, LIGHT_OPTIONAL)
-    for k, v in LIGHT_OPTIONAL.items():
+def _named_entry(e, p, names, keys, optional, kind):
+    """Check an entry's keys (filling in the optional ones' defaults) and its name, unique
+    among ``names`` (which it joins); ``p`` with the name, the path its values are named by."""
+    _keys(e, p, keys, optional)
+    for k, v in optional.items():
         e.setdefault(k, v)
     _name(e["name"], f"{p}.name")
     if e["name"] in names:
-        _fail(f"{p}.name", e["name"], "is used by two lights")
+        _fail(f"{p}.name", e["name"], f"is used by two {kind}")
     names.add(e["name"])
-    p = f"{p} ({e['name']})"
+    return f"{p} ({e['name']})"
+
+
+def _light(e, p, names, indices):
+    p = _named_entry(e, p, names, LIGHT_KEYS, LIGHT_OPTIONAL, "lights")
     _choice(e["type"], f"{p}.type", ("DIRECTIONAL", "POINT", "SPOT"))
     if e["gl_light"] is not None:
         if isinstance(e["gl_light"], bool) or not isinstance(e["gl_light"], int) or \
@@ -235,14 +241,7 @@ def _light(e, p, names, indices):
 
 
 def _material(e, p, names):
-    _keys(e, p, MATERIAL_KEYS, MATERIAL_OPTIONAL)
-    for k, v in MATERIAL_OPTIONAL.items():
-        e.setdefault(k, v)
-    _name(e["name"], f"{p}.name")
-    if e["name"] in names:
-        _fail(f"{p}.name", e["name"], "is used by two materials")
-    names.add(e["name"])
-    p = f"{p} ({e['name']})"
+    p = _named_entry(e, p, names, MATERIAL_KEYS, MATERIAL_OPTIONAL, "materials")
     for k in ("ambient", "diffuse", "specular", "emission"):
         e[k] = _vector(e[k], f"{p}.{k}", 4, -MAX_COLOR, MAX_COLOR)
     e["shininess"] = _number(e["shininess"], f"{p}.shininess", 0.0, 3.4e38)
