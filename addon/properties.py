@@ -33,6 +33,12 @@ def _rgba(name, default, description):
         soft_min=0.0, soft_max=1.0, update=_changed)
 
 
+def _attenuation(name, default, description):
+    """An attenuation coefficient: any k >= 0 (OpenGL's range), slid up to 10."""
+    return FloatProperty(name=name, default=default, min=0.0, soft_max=10.0, update=_changed,
+                         description=description)
+
+
 class ClassicLightSettings(bpy.types.PropertyGroup):
     """glLightfv: the light's ambient, diffuse and specular intensities and attenuation."""
 
@@ -42,15 +48,10 @@ class ClassicLightSettings(bpy.types.PropertyGroup):
     diffuse: _rgba("Diffuse", (1.0, 1.0, 1.0, 1.0), "GL_DIFFUSE: light's diffuse intensity I_d")
     specular: _rgba("Specular", (1.0, 1.0, 1.0, 1.0),
                     "GL_SPECULAR: light's specular intensity I_s")
-    constant_attenuation: FloatProperty(
-        name="Constant", default=1.0, min=0.0, soft_max=10.0, update=_changed,
-        description="GL_CONSTANT_ATTENUATION k_c in 1 / (k_c + k_l d + k_q d^2)")
-    linear_attenuation: FloatProperty(
-        name="Linear", default=0.0, min=0.0, soft_max=10.0, update=_changed,
-        description="GL_LINEAR_ATTENUATION k_l")
-    quadratic_attenuation: FloatProperty(
-        name="Quadratic", default=0.0, min=0.0, soft_max=10.0, update=_changed,
-        description="GL_QUADRATIC_ATTENUATION k_q")
+    constant_attenuation: _attenuation(
+        "Constant", 1.0, "GL_CONSTANT_ATTENUATION k_c in 1 / (k_c + k_l d + k_q d^2)")
+    linear_attenuation: _attenuation("Linear", 0.0, "GL_LINEAR_ATTENUATION k_l")
+    quadratic_attenuation: _attenuation("Quadratic", 0.0, "GL_QUADRATIC_ATTENUATION k_q")
     spot_exponent: FloatProperty(
         name="Spot Exponent", default=0.0, min=0.0, soft_max=128.0, update=_changed,
         description="GL_SPOT_EXPONENT: falloff towards the cone's edge (OpenGL accepts 0..128)")
