@@ -8,7 +8,7 @@ import pytest
 
 from scenes import builders as scenes
 from classic_shading.addon import io_operators
-from test_export import _valid, scene_snapshot
+from test_export import _valid, bad_file_beside_a_scene, scene_snapshot
 
 FH = io_operators.CLASSIC_SHADING_FH_gl_lighting
 
@@ -64,11 +64,7 @@ def test_a_dropped_file_is_imported(bpy_clean, tmp_path, split):
 ])
 def test_a_dropped_bad_file_is_refused_and_changes_nothing(bpy_clean, tmp_path, text,
                                                            fragment):
-    scenes.three_lights_scene()
-    bpy_clean.ops.classic_shading.update_materials()
-    path = tmp_path / "bad.json"
-    path.write_text(text)
-    before = scene_snapshot(bpy_clean)
+    path, before = bad_file_beside_a_scene(bpy_clean, tmp_path, text)
     with pytest.raises(RuntimeError) as info:
         _drop(bpy_clean, path)
     assert "Nothing changed" in str(info.value) and fragment in str(info.value)

@@ -264,6 +264,16 @@ def test_round_trip_of_a_hand_written_file(bpy_clean, tmp_path):
     assert m["shininess"] == 32.0 and m["shade_model"] == "FLAT"
 
 
+def bad_file_beside_a_scene(bpy, tmp_path, text):
+    """The classic three-lights scene, and ``text`` written to bad.json: its path and the
+    scene's snapshot, which refusing the file must leave as it is."""
+    scenes.three_lights_scene()
+    bpy.ops.classic_shading.update_materials()
+    path = tmp_path / "bad.json"
+    path.write_text(text)
+    return path, scene_snapshot(bpy)
+
+
 def scene_snapshot(bpy):
     out = {}
     for obj in bpy.data.objects:
@@ -320,11 +330,7 @@ BAD_FILES = [
 
 @pytest.mark.parametrize("label, text, fragment", BAD_FILES, ids=[b[0] for b in BAD_FILES])
 def test_bad_files_are_refused_and_change_nothing(bpy_clean, tmp_path, label, text, fragment):
-    scenes.three_lights_scene()
-    bpy_clean.ops.classic_shading.update_materials()
-    path = tmp_path / "bad.json"
-    path.write_text(text)
-    before = scene_snapshot(bpy_clean)
+    path, before = bad_file_beside_a_scene(bpy_clean, tmp_path, text)
     with pytest.raises(RuntimeError) as info:
         bpy_clean.ops.import_scene.classic_gl_lighting(filepath=str(path), replace_lights=True)
     print(f"\n{label}: {info.value}")

@@ -157,18 +157,23 @@ def _parse_or_refuse(doc):
         pytest.fail(f"{type(exc).__name__}: {exc}\n{text}")
 
 
+def _mutated_and_parsed(doc, path, action, value):
+    """``doc`` mutated at ``path``, then read (None where refused naming a key); whatever the
+    importer accepts is finite."""
+    _mutate(doc, path, action, value)
+    parsed = _parse_or_refuse(doc)
+    if parsed is not None:
+        gl_export.check_finite(parsed)
+    return parsed
+
+
 @tried("importer: mutated files", 1500)
 @FAST
 @given(path=st.sampled_from(ALL_PATHS), action=st.sampled_from(["replace", "delete", "add"]),
        value=json_value)
 def test_importer_refuses_mutated_files_by_key(path, action, value):
     _count("importer: mutated files")
-    doc = _valid_doc()
-    _mutate(doc, path, action, value)
-    parsed = _parse_or_refuse(doc)
-    if parsed is None:
-        return
-    gl_export.check_finite(parsed)  # whatever it accepts is finite
+    _mutated_and_parsed(_valid_doc(), path, action, value)
 
 
 @tried("importer: random bytes", 1500)
@@ -296,12 +301,9 @@ ALL_PATHS_V2 = list(_paths(_valid_doc_v2()))
        action=st.sampled_from(["replace", "delete", "add"]), value=json_value)
 def test_importer_refuses_mutated_v2_files_by_key(path, action, value):
     _count("importer: mutated version-2 files")
-    doc = _valid_doc_v2()
-    _mutate(doc, path, action, value)
-    parsed = _parse_or_refuse(doc)
+    parsed = _mutated_and_parsed(_valid_doc_v2(), path, action, value)
     if parsed is None:
         return
-    gl_export.check_finite(parsed)
     for m in parsed["materials"]:  # an accepted texture path stays inside the file's folder
         if m.get("texture"):
             assert not m["texture"]["image"].startswith("/") and \

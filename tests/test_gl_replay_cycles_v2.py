@@ -17,7 +17,7 @@ import needs
 from scenes import v2
 from classic_shading.addon import gl_io
 from harness import measure
-from test_gl_replay_v2 import reference
+from test_gl_replay_v2 import COLOR_MATERIALS, FOG_COLOR, FOG_IDS, FOGS, reference
 
 OK, WHY = gl_offscreen.available()
 pytestmark = needs.mark(OK, needs.MESA, WHY)
@@ -55,19 +55,15 @@ def test_texture_environments(bpy_clean, tmp_path, env, mode):
 
 
 @pytest.mark.parametrize("mode", ["GOURAUD", "FLAT"])
-@pytest.mark.parametrize("cm", ["AMBIENT_AND_DIFFUSE", "AMBIENT", "DIFFUSE", "SPECULAR",
-                                "EMISSION"])
+@pytest.mark.parametrize("cm", COLOR_MATERIALS)
 def test_color_material(bpy_clean, tmp_path, cm, mode):
     compare(tmp_path, f"colour material {cm}, {mode}", color_material=cm, mode=mode)
 
 
 @pytest.mark.parametrize("mode", ["GOURAUD", "FLAT"])
-@pytest.mark.parametrize("fog", [{"mode": "LINEAR", "start": 4.0, "end": 9.0},
-                                 {"mode": "EXP", "density": 0.12},
-                                 {"mode": "EXP2", "density": 0.15}],
-                         ids=["LINEAR", "EXP", "EXP2"])
+@pytest.mark.parametrize("fog", FOGS, ids=FOG_IDS)
 def test_fog(bpy_clean, tmp_path, fog, mode):
-    fog = dict(fog, color=(0.6, 0.65, 0.8, 1.0))
+    fog = dict(fog, color=FOG_COLOR)
     compare(tmp_path, f"fog {fog['mode']}, texture MODULATE nearest, {mode}", fog=fog,
             mode=mode)
 
@@ -88,18 +84,12 @@ def test_opengl_look_png_is_the_framebuffer(bpy_clean, tmp_path, mode):
     float, the framebuffer Mesa's; they differ by 0.002/255 before rounding)."""
     import bpy
 
-    from harness import render_setup
-    from test_look import read_png_bytes
+    from test_look import render_look_png
 
     scene = v2.textured_scene(resolution=(128, 128), mode=mode, color_material="DIFFUSE",
                               fog={"mode": "EXP", "density": 0.12,
                                    "color": (0.6, 0.65, 0.8, 1.0)})
-    scene.view_settings.view_transform = "Standard"  # what the look must undo
-    scene.classic_shading.opengl_look = True
-    bpy.ops.classic_shading.update_materials()
-    render_setup.configure(scene, "cycles", exr=False)
-    render_setup.render_to(scene, str(tmp_path / "blender.png"))
-    png = read_png_bytes(bpy, tmp_path / "blender.png")
+    png = render_look_png(bpy, scene, tmp_path)
     path = tmp_path / "v2.json"
     gl_io.export_file(scene, str(path))
     doc = gl_io.read_file(str(path))

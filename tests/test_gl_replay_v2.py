@@ -218,21 +218,26 @@ def test_filters_and_wraps(bpy_clean, tmp_path, filt, wrap, mode):
             mode=mode, uv_scale=1.6)
 
 
+# glColorMaterial's modes, and a fog of each mode seen through the scene's depth range
+# (these tests and the Cycles ones of test_gl_replay_cycles_v2 run the same cases)
+COLOR_MATERIALS = ["AMBIENT_AND_DIFFUSE", "AMBIENT", "DIFFUSE", "SPECULAR", "EMISSION"]
+FOGS = [{"mode": "LINEAR", "start": 4.0, "end": 9.0}, {"mode": "EXP", "density": 0.12},
+        {"mode": "EXP2", "density": 0.15}]
+FOG_IDS = [f["mode"] for f in FOGS]
+FOG_COLOR = (0.6, 0.65, 0.8, 1.0)
+
+
 @pytest.mark.parametrize("mode", ["GOURAUD", "FLAT"])
-@pytest.mark.parametrize("cm", ["AMBIENT_AND_DIFFUSE", "AMBIENT", "DIFFUSE", "SPECULAR",
-                                "EMISSION"])
+@pytest.mark.parametrize("cm", COLOR_MATERIALS)
 def test_color_material(bpy_clean, tmp_path, cm, mode):
     compare(tmp_path, f"colour material {cm}, {mode} (provoking vertex)", color_material=cm,
             mode=mode)
 
 
 @pytest.mark.parametrize("distance", ["EYE_PLANE_ABSOLUTE", "EYE_RADIAL"])
-@pytest.mark.parametrize("fog", [{"mode": "LINEAR", "start": 4.0, "end": 9.0},
-                                 {"mode": "EXP", "density": 0.12},
-                                 {"mode": "EXP2", "density": 0.15}],
-                         ids=["LINEAR", "EXP", "EXP2"])
+@pytest.mark.parametrize("fog", FOGS, ids=FOG_IDS)
 def test_fog(bpy_clean, tmp_path, fog, distance):
-    fog = dict(fog, color=(0.6, 0.65, 0.8, 1.0), distance=distance)
+    fog = dict(fog, color=FOG_COLOR, distance=distance)
     compare(tmp_path, f"fog {fog['mode']} {distance}, texture MODULATE, Gouraud", fog=fog)
 
 

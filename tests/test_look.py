@@ -24,16 +24,22 @@ def read_png_bytes(bpy, path):
     return np.round(px.reshape(h, w, 4)[::-1] * 255.0)  # Blender's rows start at the bottom
 
 
+def render_look_png(bpy, scene, tmp_path):
+    """``scene`` made classic and rendered by Cycles to an 8-bit PNG through the OpenGL look
+    (over Standard, which the look must undo): its bytes, rows from the top."""
+    scene.view_settings.view_transform = "Standard"  # what the look must undo
+    scene.classic_shading.opengl_look = True
+    bpy.ops.classic_shading.update_materials()
+    render_setup.configure(scene, "cycles", exr=False)
+    render_setup.render_to(scene, str(tmp_path / "blender.png"))
+    return read_png_bytes(bpy, tmp_path / "blender.png")
+
+
 @needs.mark(OK, needs.MESA, WHY)  # in CI a missing Mesa fails
 @pytest.mark.parametrize("mode", ["GOURAUD", "FLAT"])
 def test_opengl_look_png_matches_opengl_within_one_level(bpy_clean, tmp_path, mode):
     scene = scenes.coarse_sphere_scene(mode, flat_rule="PROVOKING")
-    scene.view_settings.view_transform = "Standard"  # what the look must undo
-    scene.classic_shading.opengl_look = True
-    bpy_clean.ops.classic_shading.update_materials()
-    render_setup.configure(scene, "cycles", exr=False)
-    render_setup.render_to(scene, str(tmp_path / "blender.png"))
-    blender = read_png_bytes(bpy_clean, tmp_path / "blender.png")
+    blender = render_look_png(bpy_clean, scene, tmp_path)
     text, _ = gl_io.export_text(scene)
     doc = gl_import.parse(text)
     gl = gl_replay.replay(doc, gl_replay.scene_draws(scene, doc), 128, 128)

@@ -59,16 +59,37 @@ def _manifest():
         return tomllib.load(f)
 
 
-@pytest.fixture(scope="module")
-def package(tmp_path_factory):
-    """The zip built from the checkout into a temporary folder (never into the repo)."""
-    out = tmp_path_factory.mktemp("dist")
+def build_package(out):
+    """The zip that Blender's extension tool builds from the checkout into ``out``."""
     proc, output = _run([sys.executable, _blender_ext(), "build",
                          "--source-dir", ROOT, "--output-dir", str(out)])
     assert proc.returncode == 0, output
     zips = sorted(out.glob("*.zip"))
     assert len(zips) == 1, f"expected one zip in {out}, found {zips}\n{output}"
     return zips[0]
+
+
+@pytest.fixture(scope="module")
+def package(tmp_path_factory):
+    """The zip built from the checkout into a temporary folder (never into the repo)."""
+    return build_package(tmp_path_factory.mktemp("dist"))
+
+
+def installed_facts(script_text, package, tmp_path, resources):
+    """Run ``script_text`` (it installs ``package``, then prints one ``FACTS=`` JSON line) in
+    a fresh Python whose Blender user folder is ``resources``: the facts, and the run's
+    output for the assertions' messages."""
+    resources.mkdir()
+    script = tmp_path / "install_check.py"
+    script.write_text(script_text)
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "PYTHONSTARTUP")}
+    env["BLENDER_USER_RESOURCES"] = str(resources)
+    proc, output = _run([sys.executable, str(script), str(package), str(resources)],
+                        cwd=tmp_path, env=env)
+    assert proc.returncode == 0, output
+    lines = [ln for ln in proc.stdout.splitlines() if ln.startswith("FACTS=")]
+    assert len(lines) == 1, output
+    return json.loads(lines[0][len("FACTS="):]), output
 
 
 def _names(zip_path):
@@ -199,17 +220,7 @@ print("FACTS=" + json.dumps(facts))
 
 def test_installs_enables_and_disables(package, tmp_path):
     resources = tmp_path / "blender_user"
-    resources.mkdir()
-    script = tmp_path / "install_check.py"
-    script.write_text(INSTALL_SCRIPT)
-    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "PYTHONSTARTUP")}
-    env["BLENDER_USER_RESOURCES"] = str(resources)
-    proc, output = _run([sys.executable, str(script), str(package), str(resources)],
-                        cwd=tmp_path, env=env)
-    assert proc.returncode == 0, output
-    lines = [ln for ln in proc.stdout.splitlines() if ln.startswith("FACTS=")]
-    assert len(lines) == 1, output
-    facts = json.loads(lines[0][len("FACTS="):])
+    facts, output = installed_facts(INSTALL_SCRIPT, package, tmp_path, resources)
     key = "bl_ext.user_default." + EXT_ID
     idle = {"enabled": False, "operators": [], "owners": [], "handlers": [], "menus": [],
             "add_menu_entries": []}

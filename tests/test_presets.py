@@ -5,11 +5,8 @@ they are applied by the menu's own operator (``script.execute_preset``) and, hea
 ``classic_shading.apply_material_preset`` / ``apply_light_preset``.
 """
 
-import json
 import math
 import os
-import subprocess
-import sys
 import types
 import zipfile
 
@@ -23,7 +20,6 @@ from classic_shading.addon.lighting import preset_tables
 
 pytestmark = pytest.mark.bpy
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 # Devernay's table as published (name: ambient, diffuse, specular, shininess x 128),
 # copied by hand a second time for a few rows, and pewter from McReynolds & Blythe.
@@ -383,35 +379,17 @@ os._exit(0)
 def test_installed_extension_ships_and_finds_its_presets(tmp_path):
     """The zip built by Blender's extension tool holds presets/, and the installed
     extension finds and applies them (register_preset_path on the installed folder)."""
-    import glob
-    import importlib.util
+    from test_packaging import build_package, installed_facts
 
-    spec = importlib.util.find_spec("bpy")
-    tool = [p for loc in spec.submodule_search_locations for p in glob.glob(os.path.join(
-        loc, "[0-9]*.[0-9]*", "scripts", "addons_core", "bl_pkg", "cli", "blender_ext.py"))]
-    assert len(tool) == 1
     dist = tmp_path / "dist"
     dist.mkdir()
-    proc = subprocess.run([sys.executable, tool[0], "build", "--source-dir", ROOT,
-                           "--output-dir", str(dist)], capture_output=True, text=True,
-                          timeout=120)
-    assert proc.returncode == 0, proc.stdout + proc.stderr
-    (package,) = dist.glob("*.zip")
+    package = build_package(dist)
     with zipfile.ZipFile(package) as z:
         names = set(z.namelist())
     for rel in preset_tables.shipped_files():
         assert f"presets/{rel}" in names
     resources = tmp_path / "user"
-    resources.mkdir()
-    script = tmp_path / "installed.py"
-    script.write_text(INSTALLED_SCRIPT)
-    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "PYTHONSTARTUP")}
-    env["BLENDER_USER_RESOURCES"] = str(resources)
-    proc = subprocess.run([sys.executable, str(script), str(package), str(resources)],
-                          capture_output=True, text=True, timeout=120, cwd=tmp_path, env=env)
-    lines = [ln for ln in proc.stdout.splitlines() if ln.startswith("FACTS=")]
-    assert proc.returncode == 0 and len(lines) == 1, proc.stdout + proc.stderr
-    facts = json.loads(lines[0][len("FACTS="):])
+    facts, _ = installed_facts(INSTALLED_SCRIPT, package, tmp_path, resources)
     installed = os.path.join(os.path.realpath(resources), "extensions", "user_default",
                              "classic_shading", "presets", "classic_shading", "material")
     assert [os.path.realpath(p) for p in facts["paths"]] == [installed]
