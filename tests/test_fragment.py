@@ -89,15 +89,23 @@ def _case(rng, color_control, cm_mode=None, env_mode=None, fmt="RGBA", fog_mode=
 CONTROLS = ["SINGLE_COLOR", "SEPARATE_SPECULAR_COLOR"]
 
 
+def _worst_difference(params, make_case, fog=False):
+    """The largest |ours - gl_spec| over 20 random cases ``make_case(rng)``, seeded by the
+    test's ``params`` (each parameter set has its own fixed cases)."""
+    rng = random.Random(zlib.crc32(repr(params).encode()))
+    worst = 0.0
+    for _ in range(20):
+        state, mat, P, n, vc, texel = make_case(rng)
+        got = _ours(state, mat, P, n, vc, texel, fog)
+        worst = max(worst, np.abs(got - _spec(state, mat, P, n, vc, texel)).max())
+    return worst
+
+
 @pytest.mark.parametrize("mode", COLOR_MATERIAL_MODES)
 @pytest.mark.parametrize("color_control", CONTROLS)
 def test_color_material_against_gl_spec(mode, color_control):
-    rng = random.Random(zlib.crc32(repr((mode, color_control)).encode()))
-    worst = 0.0
-    for _ in range(20):
-        state, mat, P, n, vc, _t = _case(rng, color_control, cm_mode=mode)
-        got = _ours(state, mat, P, n, vc, None, False)
-        worst = max(worst, np.abs(got - _spec(state, mat, P, n, vc, None)).max())
+    worst = _worst_difference((mode, color_control),
+                              lambda rng: _case(rng, color_control, cm_mode=mode))
     assert worst < TOL, worst
 
 
@@ -105,29 +113,25 @@ def test_color_material_against_gl_spec(mode, color_control):
 @pytest.mark.parametrize("fmt", ["RGB", "RGBA"])
 @pytest.mark.parametrize("color_control", CONTROLS)
 def test_texture_environment_and_color_sum_against_gl_spec(env_mode, fmt, color_control):
-    rng = random.Random(zlib.crc32(repr((env_mode, fmt, color_control)).encode()))
-    worst = 0.0
-    for _ in range(20):
+    def case(rng):
         state, mat, P, n, vc, texel = _case(rng, color_control, env_mode=env_mode, fmt=fmt)
         if fmt == "RGB":
             texel[:, 3] = 1.0  # an RGB texture's alpha is 1 (what the sampler gives)
-        got = _ours(state, mat, P, n, vc, texel, False)
-        worst = max(worst, np.abs(got - _spec(state, mat, P, n, vc, texel)).max())
+        return state, mat, P, n, vc, texel
+
+    worst = _worst_difference((env_mode, fmt, color_control), case)
     assert worst < TOL, worst
 
 
 @pytest.mark.parametrize("fog_mode", FOG_MODES)
 @pytest.mark.parametrize("distance", FOG_DISTANCES)
 def test_fog_after_texture_and_color_sum_against_gl_spec(fog_mode, distance):
-    rng = random.Random(zlib.crc32(repr((fog_mode, distance)).encode()))
-    worst = 0.0
-    for _ in range(20):
-        state, mat, P, n, vc, texel = _case(
-            rng, rng.choice(CONTROLS), cm_mode=rng.choice([None, "DIFFUSE"]),
-            env_mode=rng.choice([None, "MODULATE", "ADD"]), fog_mode=fog_mode,
-            fog_distance=distance)
-        got = _ours(state, mat, P, n, vc, texel, True)
-        worst = max(worst, np.abs(got - _spec(state, mat, P, n, vc, texel)).max())
+    worst = _worst_difference(
+        (fog_mode, distance),
+        lambda rng: _case(rng, rng.choice(CONTROLS), cm_mode=rng.choice([None, "DIFFUSE"]),
+                          env_mode=rng.choice([None, "MODULATE", "ADD"]), fog_mode=fog_mode,
+                          fog_distance=distance),
+        fog=True)
     assert worst < TOL, worst
 
 
@@ -157,20 +161,20 @@ def test_fog_pruning_rules():
     assert equation.fog_needed(Fog("LINEAR", start=20.0, end=10.0), max_distance=5.0)
 
 
+def _refused_without(what, call, **options):
+    """``call`` (an equation entry point) raises naming ``what`` for a material whose
+    ``options`` need it, on a surface given none."""
+    state, mat, P, n, vc, _ = _case(random.Random(2), "SINGLE_COLOR", **options)
+    with pytest.raises(ValueError, match=what):
+        call(NumpyBackend(state, np.float64), state, mat, equation.Surface(P=P, n=n, v=n))
+
+
 def test_a_textured_material_needs_its_texel():
-    rng = random.Random(2)
-    state, mat, P, n, vc, _ = _case(rng, "SINGLE_COLOR", env_mode="MODULATE")
-    B = NumpyBackend(state, np.float64)
-    with pytest.raises(ValueError, match="texel"):
-        equation.lit_color(B, state, mat, equation.Surface(P=P, n=n, v=n))
+    _refused_without("texel", equation.lit_color, env_mode="MODULATE")
 
 
 def test_color_material_needs_the_vertex_colour():
-    rng = random.Random(2)
-    state, mat, P, n, vc, _ = _case(rng, "SINGLE_COLOR", cm_mode="DIFFUSE")
-    B = NumpyBackend(state, np.float64)
-    with pytest.raises(ValueError, match="vertex colour"):
-        equation.shade(B, state, mat, equation.Surface(P=P, n=n, v=n))
+    _refused_without("vertex colour", equation.shade, cm_mode="DIFFUSE")
 
 
 def test_color_material_keeps_terms_a_zero_material_colour_would_prune():
