@@ -26,7 +26,7 @@ from ..node_groups.node_backend import (NodeBackend, NodeValue, _interface_socke
                                         socket_by_id)
 from .lighting.equation import factors, light_part, rgb
 from .lighting.tree_keys import (COLOR, FLOAT, LIVE_LIGHT_KEYS, VECTOR, fields_of, identity,
-                                 inputs_of, outputs_of, trace, variant)
+                                 inputs_of, light_variants, outputs_of, trace, variant)
 from .lighting.state import DIRECTIONAL
 from .driven_sources import DrivenSources
 
@@ -421,15 +421,9 @@ class MaterialSources(PartSources):
                          secondary, k_a, k_d, k_s, n_shiny, switches=None):
         args = (plans, material, separate, full, P, n, view, primary, secondary, k_a, k_d, k_s,
                 n_shiny, switches)
-        variants = []
-        for plan in plans:
-            light = plan.light
-            pairs = [(k, rgb(c)) for k, c in ((k_a, light.ambient), (k_d, light.diffuse),
-                                               (k_s, light.specular))]
-            # a per-point k (colour material) is never folded: it is the group's input
-            if any(isinstance(k, tuple) and factors(k, I) != (k, I) for k, I in pairs):
-                return fn(B, *args)  # a product folded: this material's own parts, each shared
-            variants.append(variant(plan, material, separate, full, *(I for _, I in pairs)))
+        variants = light_variants(plans, material, separate, full, k_a, k_d, k_s)
+        if variants is None:
+            return fn(B, *args)  # a product folded: this material's own parts, each shared
         if not plans or secondary != (0.0, 0.0, 0.0):
             return fn(B, *args)
         # the colour so far is an input only if it can be other than 0 (as a constant 0 the

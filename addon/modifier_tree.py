@@ -31,7 +31,7 @@ from . import light_groups
 from .lighting.equation import (BOUND_ROOM, CONST_LIMIT, Surface, _below, color_bounds,
                                 factors, hdr_limit, light_part, light_sum, rgb, shade)
 from .lighting.tree_keys import (COLOR, FLOAT, LIVE_LIGHT_KEYS, VECTOR, identity, inputs_of,
-                                 variant)
+                                 light_variants, variant)
 from .fragment_nodes import FACE_COLOR
 from .lighting.state import SEPARATE_SPECULAR_COLOR
 from .driven_sources import DrivenSources
@@ -399,14 +399,9 @@ class SharedGeometrySources(GeometrySources):
                          secondary, k_a, k_d, k_s, n_shiny, switches=None):
         args = (plans, material, separate, full, P, n, view, primary, secondary, k_a, k_d, k_s,
                 n_shiny, switches)
-        variants = []
-        for plan in plans:
-            light = plan.light
-            pairs = [(k, rgb(c)) for k, c in ((k_a, light.ambient), (k_d, light.diffuse),
-                                               (k_s, light.specular))]
-            if any(isinstance(k, tuple) and factors(k, I) != (k, I) for k, I in pairs):
-                return fn(B, *args)  # a product folded: inline
-            variants.append(variant(plan, material, separate, full, *(I for _, I in pairs)))
+        variants = light_variants(plans, material, separate, full, k_a, k_d, k_s)
+        if variants is None:
+            return fn(B, *args)  # a product folded: inline
         if not plans or secondary != (0.0, 0.0, 0.0) or switches:
             return fn(B, *args)
         zero = isinstance(primary, tuple) and all(c == 0.0 for c in primary)

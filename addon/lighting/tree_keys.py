@@ -59,6 +59,21 @@ def variant(plan, material, separate, full, I_a, I_d, I_s) -> tuple:
             plan.attenuated, plan.cone, separate, full, folded)
 
 
+
+def light_variants(plans, material, separate, full, k_a, k_d, k_s):
+    """Each light's ``variant`` for a material of colours ``k_a``, ``k_d``, ``k_s``, or None
+    where a material colour times a light's folds into another product (that part cannot be
+    shared: the caller builds it inline). A per-point k (colour material) is never folded."""
+    variants = []
+    for plan in plans:
+        light = plan.light
+        pairs = [(k, rgb(c)) for k, c in ((k_a, light.ambient), (k_d, light.diffuse),
+                                           (k_s, light.specular))]
+        if any(isinstance(k, tuple) and factors(k, I) != (k, I) for k, I in pairs):
+            return None
+        variants.append(variant(plan, material, separate, full, *(I for _, I in pairs)))
+    return variants
+
 def inputs_of(light, var) -> list:
     """The group's inputs for ``var``: only what its terms read."""
     ambient, diffuse, lobe = var[0], var[1], var[2]
