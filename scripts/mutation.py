@@ -41,7 +41,7 @@ MODULES = ("equation", "backend", "block_backend", "vertex_lighting", "mesh_geom
            "state", "texturing")  # reference.py (the ray caster, 924 mutants): --modules ... reference
 # The fast tests: pure numpy, no bpy, no rendering (about 10 s together).
 TESTS = ("test_equation.py", "test_block_backend.py", "test_vertex_normals.py",
-         "test_nonfinite.py", "test_core_mutants.py", "test_fragment.py")
+         "test_nonfinite.py", "test_core_mutants.py", "test_fragment.py", "test_state_v2.py")
 HELPERS = ("gl_spec.py", "core_reference.py")  # imported by the tests, not tests themselves
 
 # Survivors judged equivalent (no colour, error or result can tell them from the original),

@@ -366,18 +366,28 @@ def validate_texture(o: str, t: Texture) -> None:
     _one_of(o, "texture.format", t.format, TEXTURE_FORMATS)
     if t.texels is not None:
         shape = getattr(t.texels, "shape", None)
-        if shape is None or len(shape) != 3 or shape[2] != 4:
+        if shape is None:  # name what it is (None itself means "not read yet", and passes)
+            raise StateError(o, "texture.texels", type(t.texels).__name__,
+                             "is not an (height, width, 4) array")
+        if len(shape) != 3 or shape[2] != 4:
             raise StateError(o, "texture.texels", shape, "is not an (height, width, 4) array")
         if shape[0] < 1 or shape[1] < 1:
             raise StateError(o, f"texture {t.image!r}", f"{shape[1]}x{shape[0]}",
                              "has no pixels")
 
 
+# The importer's bound (gl_import._fog): a float32 glFogf can take, written and read back alike
+MAX_FOG = 3.4e38
+
+
 def validate_fog(f: Fog) -> None:
     _one_of("fog", "mode", f.mode, FOG_MODES)
     _one_of("fog", "distance", f.distance, FOG_DISTANCES)
     for key in ("density", "start", "end"):
-        _finite("fog", key, getattr(f, key))
+        value = getattr(f, key)
+        _finite("fog", key, value)
+        if abs(float(value)) > MAX_FOG:
+            raise StateError("fog", key, value, f"is beyond +-{MAX_FOG:g} (glFogf takes a float32)")
     if f.density < 0:
         raise StateError("fog", "density", f.density, "is negative")
     if f.mode == "LINEAR" and _float32(f.end) == _float32(f.start):
@@ -387,10 +397,8 @@ def validate_fog(f: Fog) -> None:
 
 
 def _float32(x) -> float:
-    try:
-        return struct.unpack("f", struct.pack("f", float(x)))[0]
-    except OverflowError:  # beyond float32: OpenGL would get an infinity
-        return math.copysign(math.inf, float(x))
+    """x rounded to float32; |x| <= MAX_FOG, so it never overflows."""
+    return struct.unpack("f", struct.pack("f", float(x)))[0]
 
 
 def validate_light_model(lm: LightModel) -> None:
