@@ -1,4 +1,5 @@
-"""scripts/report.py: its analytic reference of the ideal surface, and a quick run."""
+"""scripts/report.py: its analytic reference of the ideal surface, a quick run, and its page
+(harness/report_page.py) written from given figures."""
 
 import csv
 import os
@@ -9,7 +10,7 @@ import numpy as np
 
 import report
 from classic_shading.addon import gather
-from harness import measure
+from harness import measure, report_page
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -89,3 +90,45 @@ def test_quick_report_writes_the_table_the_csv_and_the_plot(tmp_path):
     assert "## Conclusions" in md and "![error against time](report.png)" in md
     assert "EEVEE: not run" in md
     assert md.count("\n| flat | 8x4 | 1 | cycles |") == 2
+
+
+def _row(mode, segments, time_s, rmse, max_abs):
+    err = report.Errors(pixels=500, rmse=rmse, max_abs=max_abs, peak_value=0.01,
+                        peak_position=0.5, coverage=3.0, rmse_area=2 * rmse)
+    return report.Row("sphere", "cycles", mode, segments, segments // 2, 6 * segments, 1, 48,
+                      48, 1, build_s=0.02, render_s=time_s - 0.02, time_s=time_s,
+                      first_s=time_s, min_s=time_s, err=err)
+
+
+def test_report_page_is_written_from_the_given_figures(tmp_path):
+    rows = [_row("flat", 8, 0.10, 5e-2, 2e-1), _row("gouraud", 8, 0.12, 2e-2, 8e-2),
+            _row("pixel", 8, 0.15, 5e-3, 2e-2), _row("flat", 32, 0.20, 1.5e-2, 5e-2),
+            _row("gouraud", 32, 0.25, 2e-3, 9e-3), _row("pixel", 32, 0.30, 5e-4, 2e-3)]
+    run = report_page.Run(machine="TEST MACHINE", bpy="9.9.9", command="python x --quick",
+                          repeat=1, supersample=8, seconds=12.0, load=(1.5, 2.25),
+                          eevee=False)
+    report_page.write(str(tmp_path), run, rows, [report.SPECS["sphere"]])
+    md = (tmp_path / "report.md").read_text()
+    lines = md.splitlines()
+    assert lines[0] == "# Classic Shading: accuracy against cost"
+    assert "Machine: TEST MACHINE. Load average 1.50 at the start, 2.25 at the end" in md
+    assert "the whole sweep took 12 s" in md and "EEVEE: not run" in md
+    # the numbers, worked out by hand from the rows above (the cheapest row under a level)
+    assert "| 0.1 | flat 8x4: 0.100 s | Gouraud 8x4: 0.120 s | flat 8x4: 0.100 s | " \
+           "Gouraud 8x4: 0.120 s |" in lines
+    assert "| 0.003 | Gouraud 32x16: 0.250 s | Gouraud 32x16: 0.250 s | not reached | " \
+           "per-pixel 32x16, 1 spp: 0.300 s |" in lines
+    assert "| 0.0003 | not reached | not reached | not reached | not reached |" in lines
+    assert "| flat | 8x4 | 1 | cycles | 48 | 0.100 | 0.020 | 0.080 | 5.00e-02 | 2.00e-01 | " \
+           "+0.0100 | 0.50 | 3.0 |" in lines
+    assert "- RMSE below 0.03: the cheapest is Gouraud 8x4: 0.120 s; flat needs 32x16 " \
+           "(0.200 s)." in lines
+    assert "## sphere: semi-axes 1 x 1 x 1, shininess 40, 48x48 px" in lines
+    assert lines[-1] == "CSV: `report.csv` (the same rows). Made by `python x --quick` on " \
+                        "bpy 9.9.9."
+    with open(tmp_path / "report.csv") as fh:
+        got = list(csv.DictReader(fh))
+    assert [(r["mode"], r["segments"], r["time_s"]) for r in got] == [
+        ("flat", "8", "0.1000"), ("gouraud", "8", "0.1200"), ("pixel", "8", "0.1500"),
+        ("flat", "32", "0.2000"), ("gouraud", "32", "0.2500"), ("pixel", "32", "0.3000")]
+    assert (tmp_path / "report.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
