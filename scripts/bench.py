@@ -22,11 +22,13 @@
    the limit, the modifier, the numpy bake and Cycles' bake (seconds, CPU seconds, the ratio
    of each to the limit, peak memory beside the mesh). ``--no-limit`` leaves it out.
 
-Figures only (medians of repeated runs): nothing is asserted. The tables are printed and
-written to out/bench/bench.md; progress goes to stderr. On two busy cores (load 5) the
-default run took about four minutes and --quick about 80 s, a third to a half of it Cycles'
-bake; --no-cycles leaves that out. Section 4's memory table adds three fresh processes
-(about 30 s, and Cycles' bake of the 1M mesh in the third; --no-memory leaves them out).
+Figures only (medians of repeated runs): nothing is asserted. This script measures (the
+``Bench.measure_*`` methods return each section's figures as a dict);
+``harness/bench_page.py`` writes the tables from them, printed and written to
+out/bench/bench.md; progress goes to stderr. On two busy cores (load 5) the default run took
+about four minutes and --quick about 80 s, a third to a half of it Cycles' bake; --no-cycles
+leaves that out. Section 4's memory table adds three fresh processes (about 30 s, and Cycles'
+bake of the 1M mesh in the third; --no-memory leaves them out).
 """
 
 import argparse
@@ -43,7 +45,7 @@ import time
 import tracemalloc
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from harness import classic_loader
+from harness import bench_page, classic_loader
 from harness.bench_host import machine, timed
 
 SIZES = {"10k": 100, "100k": 316, "1M": 1000, "4M": 2000}  # grid side: side**2 vertices
@@ -56,7 +58,6 @@ CYCLES_ATTRIBUTE = "bench_cycles"
 # vertices): Cycles shades each vertex in float32 with its own stored normal (16-bit on 5.x).
 # tests/test_cycles_bake.py holds it on a small grid; section 2 shows it beside its figure.
 CYCLES_BAKE_BOUND = 1e-4
-OWN_BYTES = 24  # per vertex: V x 3 float32 positions + V x 3 float32 normals
 MEMORY_BACKENDS = ("modifier", "numpy", "cycles")
 
 _T0 = time.perf_counter()
@@ -181,9 +182,9 @@ class Splits:
         self.seen = {}  # label -> names of the functions that ran under it
         self.light_input = None  # dtype of the points the bake lit
 
-    def shown(self, label):
-        names = self.seen.get(label) or [n for lb, _, _, n in self.targets if lb == label]
-        return ", ".join(f"`{n}`" for n in names) or "(none)"
+    def names(self, label):
+        """The functions that ran under ``label`` (those wrapped, if none ran)."""
+        return self.seen.get(label) or [n for lb, _, _, n in self.targets if lb == label]
 
     @contextlib.contextmanager
     def installed(self, acc, traced):
@@ -465,29 +466,43 @@ def read_colors(mesh, name):
     return out.reshape(-1, 4), attr.domain
 
 
-# --- formatting ---------------------------------------------------------------------------
-
-def fmt_s(s):
-    return f"{s:.3f}" if s < 10 else f"{s:.2f}"
-
-
-def fmt_mb(b):
-    return "n/a" if b is None else f"{b / 2**20:.1f}"
-
-
-def fmt_runs(times):
-    return ", ".join(f"{t:.2f}" for t in times)
-
-
-def table(header, rows):
-    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    out += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
-    return out
-
 
 # --- the benchmark ------------------------------------------------------------------------
 
+def step_figures(splits):
+    """Section 1's steps: {step: {"s", "cpu", "peak"}}, medians over the timed runs, the
+    peak from the traced run (None where it did not run). "plan" is the plan besides the
+    lighting, "rest" the total less every wrapped step."""
+    def get(r, key, c):
+        return r.get(key + c, 0.0)
+
+    def prep(r, c=""):
+        return get(r, "plan", c) - get(r, "light", c)
+
+    def other(r, c=""):
+        return get(r, "total", c) - sum(get(r, k, c) for k in ("gather", "read", "key",
+                                                                "plan", "write"))
+
+    out = {key: {"s": splits.median(key), "cpu": splits.median(key + " cpu"),
+                 "peak": splits.peaks.get(key)}
+           for key in ("total", "gather", "read", "key", "light", "agree", "write")}
+    out["plan"] = {"s": splits.median_of(prep), "cpu": splits.median_of(lambda r: prep(r, " cpu")),
+                   "peak": splits.peaks.get("plan")}
+    out["rest"] = {"s": splits.median_of(other),
+                   "cpu": splits.median_of(lambda r: other(r, " cpu")), "peak": None}
+    return out
+
+
+def time_figures(fn, repeat):
+    """{"s": median wall clock, "best", "cpu": median CPU, "runs": every run} of ``fn``."""
+    med, times, cpu = timed(fn, repeat)
+    return {"s": med, "best": min(times), "cpu": cpu, "runs": times}
+
+
 class Bench:
+    """The benchmark's scene and its measurements: each ``measure_*`` returns one section's
+    figures as a plain dict (what ``harness/bench_page.py`` writes the page from)."""
+
     def __init__(self, args):
         import bpy
 
@@ -500,14 +515,13 @@ class Bench:
         self.render_setup, self.update = render_setup, update
         self.mg, self.vl = mesh_geometry, vertex_lighting
         self.main_cell = None  # (median s, runs, traced peak, median CPU s) of section 1
-        self.figures = {}  # backend -> (median s, median CPU s): section 5 sets them beside
-        self.memory = {}  # backend -> memory_child's figures (section 4's memory table)
 
     def bake(self):
         self.update.bake_objects(self.scene, self.view_layer, objects=[self.obj])
 
-    def setup(self):
-        side = SIZES[MAIN_SIZE]
+    def setup(self, side=SIZES[MAIN_SIZE]):
+        """The scene with a ``side`` x ``side`` grid (the benchmark's 1M; a test's smaller),
+        lit once by the numpy bake."""
         log(f"building the {side * side:,}-vertex grid")
         t0 = time.perf_counter()
         self.scene, self.obj, self.mat, self.lights = build_scene(side)
@@ -544,183 +558,10 @@ class Bench:
         return (self.mg.transform_points(M, co.astype(np.float64)),
                 self.mg.transform_normals(M, vn.astype(np.float64)))
 
-    # --- 5. against the limit -------------------------------------------------------------
-    def section_limit(self):
-        """The compiled loop (harness/limit.py) on the grid's world-space float32 arrays,
-        and every backend measured above as a ratio of it."""
-        import numpy as np
-
-        from harness import limit
-
-        side = SIZES[MAIN_SIZE]
-        if len(self.obj.data.vertices) != side * side:  # section 3 left another size
-            replace_mesh(self.obj, self.mat, side)
-        use_lights(self.lights, MAIN_LIGHTS)
-        V, own = side * side, OWN_BYTES * side * side
-        head = [f"## 5. Against the limit: {V:,} vertices, {MAIN_LIGHTS} point lights", ""]
-        try:
-            loop = limit.Limit()
-            gathered = self.gather_mod.gather(self.scene, self.view_layer)
-            params = limit.parameters(gathered.state, gathered.state.material(self.mat.name))
-        except limit.LimitError as e:
-            log(f"section 5: no limit: {e}")
-            return head + [f"No limit: {e}.", ""]
-        world, world_n = self.world_arrays()
-        P32, n32 = world.astype(np.float32), world_n.astype(np.float32)
-        del world, world_n
-        got = loop.light(P32, n32, params)  # first call: warm (pages, threads)
-        numpy32 = self.vl.light_points(gathered.state, gathered.state.material(self.mat.name),
-                                       P32, n32, dtype=np.float32).front
-        diff = float(np.abs(got - numpy32).max())
-        del numpy32
-        log(f"section 5: the limit x {self.R}")
-        med, times, cpu = timed(lambda: loop.light(P32, n32, params, out=got), self.R)
-        peak = peak_memory(lambda: loop.light(P32, n32, params))
-        what = {"limit": f"the compiled loop (`cc {loop.flags}`, {loop.threads} thread(s)) "
-                         "on the world-space float32 arrays, colours out",
-                "modifier": "the Classic Shading modifier: a light moved -> evaluated (sec. 4)",
-                "numpy": "the numpy bake of the same change (`bake_objects`, section 4)",
-                "cycles": "Cycles' bake (`object.bake` EMIT, section 2)"}
-        figures = {"limit": (med, cpu), **self.figures}
-        rows = []
-        for backend in ("limit", "modifier", "numpy", "cycles"):
-            if backend not in figures:
-                continue
-            s, c = figures[backend]
-            if backend == "limit":
-                mem = (fmt_mb(peak), f"{peak / own:.1f}x")
-            elif backend in self.memory:
-                m = self.memory[backend]["peak"]
-                mem = (fmt_mb(m), f"{m / own:.1f}x")
-            else:
-                mem = ("n/a", "")
-            rows.append((what[backend], fmt_s(s), fmt_s(c), f"**{s / med:.1f}x**",
-                         f"{c / cpu:.1f}x", *mem))
-        return head + [
-            "The same equation (attenuated point lights, Blinn-Phong, infinite viewer, "
-            "clamped) in float32 as a compiled loop vectorized over the points and spread "
-            "over every core (`scripts/harness/limit_loop.c`), called through ctypes on the "
-            f"arrays as numpy holds them: what the machine can do. Median of {self.R} "
-            f"({fmt_runs(times)} s); the loop's colours differ from the float32 numpy "
-            f"bake's by at most {diff:.1e}. Peak memory: the limit's by tracemalloc (its "
-            "output array; the loop allocates nothing else), the others' from section 4's "
-            "fresh processes (n/a without them).", ""] + table(
-            ("backend", "median wall s", "CPU s", "ratio to the limit (wall)", "(CPU)",
-             "peak beside the mesh, MB", "x position+normal"), rows) + [""]
-
-    # --- 4. the Geometry Nodes modifier ---------------------------------------------------
-    def section_modifier(self):
-        import numpy as np
-
-        from classic_shading.addon import shading_modifier
-
-        R = self.R
-        light = self.lights[0]
-        use_lights(self.lights, MAIN_LIGHTS)
-        mod = self.use_modifier(True)  # built and evaluated once
-        assert mod is not None, "the Classic Shading modifier was not added"
-        V = len(self.obj.data.vertices)
-        step = [0]
-
-        def move():
-            step[0] += 1
-            light.location.x += 1e-3 if step[0] % 2 else -1e-3
-
-        def evaluate():
-            move()
-            self.view_layer.update()  # the depsgraph re-evaluates the modifier
-        log(f"section 4: modifier, light moved -> evaluated x {R}")
-        rows = []
-        gathered = self.gather_mod.gather(self.scene, self.view_layer)
-        plan = shading_modifier.plan(self.obj, gathered, self.view_layer.depsgraph,
-                                     self.update.VERSION)
-        tree = mod.node_group
-        if tree is not None and shading_modifier.BUILD_KEY in tree:
-            del tree[shading_modifier.BUILD_KEY]  # build it now, timed
-        t0 = time.perf_counter()
-        plan.write()
-        build_s, build_nodes = time.perf_counter() - t0, len(mod.node_group.nodes)
-        self.view_layer.update()  # first evaluation (compiles the tree)
-        med, times, cpu = timed(evaluate, R)
-        rows.append(("**modifier**", fmt_s(med), fmt_s(min(times)), fmt_s(cpu),
-                     fmt_runs(times)))
-        self.figures["modifier"] = (med, cpu)  # section 5 sets it beside the limit
-        ours = mod.node_group
-        mod.node_group = overhead_tree(light)
-        self.view_layer.update()
-        med, times, cpu = timed(evaluate, R)
-        rows.append(("a Nodes modifier storing one colour field that reads the light "
-                     "(the cost around the equation)", fmt_s(med), fmt_s(min(times)),
-                     fmt_s(cpu), fmt_runs(times)))
-        self.bpy.data.node_groups.remove(mod.node_group)
-        mod.node_group = ours
-        self.view_layer.update()
-        evaluated = self.obj.evaluated_get(self.view_layer.depsgraph).data
-        got, domain = read_colors(evaluated, self.bake_mod.GOURAUD)
-        got = got.copy()
-        del evaluated
-        where = tuple(light.location)
-
-        self.use_modifier(False)
-
-        def numpy_bake():
-            move()
-            self.bake()
-        log(f"section 4: numpy bake of the same change x {R}")
-        med, times, cpu = timed(numpy_bake, R)
-        self.figures["numpy"] = (med, cpu)
-        rows.append(("numpy bake (`bake_objects`, no modifier)", fmt_s(med),
-                     fmt_s(min(times)), fmt_s(cpu), fmt_runs(times)))
-        light.location = where  # where the modifier lit it
-        self.bake()
-        baked, _ = read_colors(self.obj.data, self.bake_mod.GOURAUD)
-        diff = float(np.abs(got[:, :3] - baked[:, :3]).max())
-        finite = bool(np.isfinite(got).all())
-        self.use_modifier(True)
-        out = ["## 4. The Classic Shading modifier (Geometry Nodes)", "",
-               f"{V:,} vertices, {MAIN_LIGHTS} attenuated point lights with specular: a light "
-               "moved by 1e-3, then `view_layer.update()` (the depsgraph evaluates the "
-               "modifier, the colours land in the evaluated mesh) against the numpy bake of "
-               f"the same change. Median of {R}; CPU time is the process's, all threads "
-               "(on a busy machine the wall clock waits for other processes: compare CPU "
-               "seconds there).", ""]
-        out += table(("what", "median wall s", "best wall s", "CPU s", "runs (s)"), rows)
-        out += ["", f"The tree (built once per change of the classic settings): {build_s:.3f} "
-                f"s, {build_nodes} nodes. Modifier against numpy bake, per vertex ({domain} "
-                f"domain): max |difference| {diff:.2g}; all finite: {finite}.", ""]
-        if not self.args.no_memory:
-            out += self.memory_table()
-        return out
-
-    def memory_table(self):
-        backends = [b for b in MEMORY_BACKENDS if not (b == "cycles" and self.args.no_cycles)]
-        mem = self.memory = measure_memory(backends)
-        V, own = SIZES[MAIN_SIZE] ** 2, OWN_BYTES * SIZES[MAIN_SIZE] ** 2
-        names = {"modifier": "the Classic Shading modifier (added, built, evaluated; then a "
-                             "light moved, evaluated again)",
-                 "numpy": "the numpy bake (`update_materials`, then `bake_objects` after a "
-                          "light moved)",
-                 "cycles": "Cycles' bake (`object.bake` EMIT to a colour attribute, once: "
-                           "its first in the process)"}
-        rows = [(names[b], fmt_mb(m["peak"]), f"{m['peak'] / V:.0f}",
-                 f"{m['peak'] / own:.1f}x", fmt_mb(m["after"]), fmt_mb(m["rss"]))
-                for b, m in mem.items()]
-        return ["Peak memory beside the mesh: each backend in a fresh process of its own "
-                f"(`bench.py --memory-child`): the {V:,}-vertex grid built, its trees made "
-                "and the scene evaluated once in per-pixel mode, then the peak resident "
-                "memory reset (Linux `/proc/self/clear_refs`); the figure is the peak "
-                "(`VmHWM`) above what was resident then, everything the process allocated "
-                "included (Blender's evaluated meshes, attributes, field buffers; Cycles' "
-                "scene, BVH and kernels).", ""] + table(
-            ("backend", "peak beside the mesh, MB", "B/vertex", "x position+normal",
-             "resident after, above before, MB", "resident before, MB"), rows) + [
-                "", "(Resident after: what the process still holds, freed memory the "
-                "allocator keeps included.)", ""]
-
     # --- 1. our bake, split ---------------------------------------------------------------
-    def section_bake(self):
-        import numpy as np
-
+    def measure_bake(self):
+        """Section 1: the bake split into its steps (timed, and traced for peak memory), the
+        lighting alone, and the automatic refresh with nothing stale."""
         R, V, C = self.R, len(self.obj.data.vertices), len(self.obj.data.loops)
         log(f"section 1: bake_objects x {R}, {V:,} vertices, {MAIN_LIGHTS} lights")
         splits = Splits({"bake": self.bake_mod, "gather": self.gather_mod,
@@ -729,137 +570,97 @@ class Bench:
             splits.run(self.bake)
         log("section 1: one traced run (tracemalloc) for the peak memory")
         peak = splits.traced_run(self.bake)
-        self.main_cell = (splits.median("total"), [r["total"] for r in splits.runs], peak,
-                          splits.median("total cpu"))
+        runs = [r["total"] for r in splits.runs]
+        self.main_cell = (splits.median("total"), runs, peak, splits.median("total cpu"))
+        lighting, block_diff = self.measure_lighting(R)
+        log(f"section 1: the automatic refresh with nothing stale x {R}")
+        refresh_s, _, _ = timed(lambda: self.update.refresh(self.scene, self.view_layer), R)
+        return {"vertices": V, "corners": C, "repeat": R, "runs": runs, "peak": peak,
+                "steps": step_figures(splits),
+                "names": {label: splits.names(label) for label, *_ in Splits.STEPS},
+                "agree_ran": "agree" in splits.seen,
+                "light_input": getattr(splits.light_input, "name", "?"),
+                "lighting": lighting, "lighting_repeat": R, "block": self.vl.BLOCK,
+                "block_diff": block_diff, "build_s": self.build_s, "op_s": self.op_s,
+                "refresh_s": refresh_s, "refresh_repeat": R}
 
-        # the lighting alone, on the world-space positions and vertex normals of the mesh
+    def measure_lighting(self, repeat):
+        """The lighting alone on the grid's world-space positions and vertex normals:
+        ({variant: {"s", "cpu", "runs", "peak"}}, how far the blocked colours are from the
+        straightforward ones)."""
+        import numpy as np
+
+        from classic_shading.addon.lighting.backend import NumpyBackend
+
         world, world_n = self.world_arrays()
         P32, n32 = world.astype(np.float32), world_n.astype(np.float32)
         gathered = self.gather_mod.gather(self.scene, self.view_layer)
         state, material = gathered.state, gathered.state.material(self.mat.name)
         light, vl = self.vl.light_points, self.vl
-        from classic_shading.addon.lighting.backend import NumpyBackend
 
         def straightforward():
             B = NumpyBackend(state, np.float32)
             return vl.evaluate(B, state, material, P32, n32, None, state.light_model.clamp)[0]
 
-        variants = [
-            ("blocked, float32 in", f"`light_points`, float32 arrays in, blocks of {vl.BLOCK:,}",
-             lambda: light(state, material, P32, n32, dtype=np.float32)),
-            ("blocked, float64 in", f"`light_points`, float64 arrays in, blocks of {vl.BLOCK:,}",
-             lambda: light(state, material, world, world_n, dtype=np.float32)),
-            ("straightforward", "**straightforward float32 numpy**: `equation.shade` on the "
-             "plain `NumpyBackend`, float32 (N, 3) arrays, all N points at once",
-             lambda: straightforward()),
-        ]
-        lit_rows, n_lit = [], R
-        for short, label, fn in variants:
-            log(f"section 1: light_points {short} x {n_lit}, and one traced run")
-            med, times, cpu = timed(fn, n_lit)
-            lit_rows.append((label, med, cpu, times, peak_memory(fn)))
+        variants = {
+            "blocked, float32 in": lambda: light(state, material, P32, n32, dtype=np.float32),
+            "blocked, float64 in": lambda: light(state, material, world, world_n,
+                                                 dtype=np.float32),
+            "straightforward": straightforward,
+        }
+        out = {}
+        for name, fn in variants.items():
+            log(f"section 1: light_points {name} x {repeat}, and one traced run")
+            med, times, cpu = timed(fn, repeat)
+            out[name] = {"s": med, "cpu": cpu, "runs": times, "peak": peak_memory(fn)}
         blocked = light(state, material, P32, n32, dtype=np.float32).front
-        whole = straightforward()
-        block_diff = float(np.abs(blocked - whole).max())
-        del blocked, whole
-        P32 = n32 = world = world_n = None  # the arrays freed (the closures above hold them)
-
-        n_refresh = R
-        log(f"section 1: the automatic refresh with nothing stale x {n_refresh}")
-        refresh_s, _, _ = timed(lambda: self.update.refresh(self.scene, self.view_layer),
-                                n_refresh)
-
-        total = splits.median("total")
-        peaks = splits.peaks
-
-        def get(r, key, c):
-            return r.get(key + c, 0.0)
-
-        def prep(r, c=""):
-            return get(r, "plan", c) - get(r, "light", c)
-
-        def other(r, c=""):
-            return get(r, "total", c) - sum(get(r, k, c) for k in ("gather", "read", "key",
-                                                                    "plan", "write"))
-
-        def row(label, key=None, f=None):
-            s = splits.median_of(f) if f else splits.median(key)
-            cpu = splits.median_of(lambda r: f(r, " cpu")) if f else splits.median(key + " cpu")
-            p = fmt_mb(peaks[key]) if key in peaks else ("n/a" if key else "")
-            return (label, fmt_s(s), fmt_s(cpu), f"{100.0 * s / total:.0f}%", p)
-
-        lit_in = getattr(splits.light_input, "name", "?")
-        out = [f"## 1. Gouraud bake: {V:,} vertices ({C:,} corners), {MAIN_LIGHTS} point "
-               "lights", "",
-               f"`update.bake_objects(scene, view_layer, objects=[obj])`: median of {R} runs "
-               f"({fmt_runs(self.main_cell[1])} s). The steps are timed by wrapping the "
-               "functions the bake calls (those that ran are named); their peak memory comes "
-               "from one more, untimed run under tracemalloc (the highest bytes allocated "
-               "during the step above those at its start; a step's own result counts).", ""]
-        rows = [
-            row("**total** (`update.bake_objects`)", "total"),
-            row(f"gather the scene state ({splits.shown('gather')})", "gather"),
-            row(f"read the evaluated mesh ({splits.shown('read')})", "read"),
-            row(f"bake key: hash of state + mesh ({splits.shown('key')})", "key"),
-            row(f"lighting ({splits.shown('light')}, {lit_in} points in, float32 out)",
-                "light"),
-            row(f"the plan besides the lighting: transforms, normals, RGBA "
-                f"({splits.shown('plan')})", "plan", prep),
-        ]
-        if "agree" in splits.seen:
-            rows.append(row(f"... of which {splits.shown('agree')}", "agree"))
-        rows += [
-            row(f"write the colour attribute ({splits.shown('write')}: `foreach_set`)",
-                "write"),
-            row("the rest (`view_layer.update`, checks)", None, other),
-        ]
-        out += table(("step", "median s", "CPU s", "share", "peak extra MB"), rows)
-        out += ["", "(The plan row's peak is of the whole plan, lighting included.)", ""]
-        own = OWN_BYTES * V
-        out += [f"**Peak extra memory of the bake: {fmt_mb(peak)} MB = {peak / V:.0f} B per "
-                f"vertex = {peak / own:.1f}x the mesh's own position + normal arrays** (V x 3 "
-                f"float32 each, 24 B/vertex = {fmt_mb(own)} MB). Measured with tracemalloc "
-                "(numpy arrays and Python objects allocated during the bake); Blender's own "
-                "allocations (the evaluated mesh, the attribute's storage) are not in it.", ""]
-        out += [f"The lighting alone on the same {V:,} world-space points and vertex normals "
-                f"(median of {n_lit}; peak: tracemalloc, one more run):", ""]
-        out += table(("variant", "median s", "CPU s", "runs s", "peak extra MB"),
-                     [(label, fmt_s(med), fmt_s(cpu), fmt_runs(times), fmt_mb(p))
-                      for label, med, cpu, times, p in lit_rows])
-        out += ["", f"Blocked (recorded, replayed) and straightforward colours differ by at most "
-                f"{block_diff:.1e}. "
-                f"Set-up, 1 run each: building the grid {self.build_s:.2f} s; the "
-                f"`update_materials` operator (tree + one bake) {self.op_s:.2f} s. The "
-                "automatic refresh with nothing stale (`update.refresh`: the mesh read and "
-                "fingerprinted for the bake key, the tree signatures checked), which runs on "
-                f"every depsgraph update: {fmt_s(refresh_s)} s (median of {n_refresh}).", ""]
-        return out
+        return out, float(np.abs(blocked - straightforward()).max())
 
     # --- 2. Cycles' bake ------------------------------------------------------------------
-    def section_cycles(self):
+    def cycles_target(self, target):
+        """``target`` selected and active, with the float colour attribute Cycles bakes into
+        made and active."""
+        m = target.data
+        attr = m.color_attributes.get(CYCLES_ATTRIBUTE) or \
+            m.color_attributes.new(CYCLES_ATTRIBUTE, "FLOAT_COLOR", "POINT")
+        m.color_attributes.active_color = attr
+        if hasattr(m.color_attributes, "active"):
+            m.color_attributes.active = attr
+        for o in self.view_layer.objects:
+            o.select_set(False)
+        target.select_set(True)
+        self.view_layer.objects.active = target
+
+    def cycles_warm_up(self, bake):
+        """Seconds of Cycles' first bake, on a small object with the big one hidden."""
+        bpy, scene, mat = self.bpy, self.scene, self.mat
+        log("section 2: Cycles' first bake (a small warm-up object, the big one hidden)")
+        small = bpy.data.objects.new("Warm-up", grid_mesh("Warm-up", WARMUP_SIDE))
+        small.data.materials.append(mat)
+        scene.collection.objects.link(small)
+        self.cycles_target(small)
+        self.obj.hide_render = True  # else Cycles syncs (and builds the BVH of) the big mesh
+        warm_s, _, _ = timed(bake, 1)
+        self.obj.hide_render = False
+        small_mesh = small.data
+        bpy.data.objects.remove(small)
+        bpy.data.meshes.remove(small_mesh)
+        return warm_s
+
+    def measure_cycles(self):
+        """Section 2: Cycles' bake of the per-pixel tree on the same mesh, its time beside
+        section 1's and how far its colours are from ours."""
         import numpy as np
 
-        bpy, scene, obj, mat = self.bpy, self.scene, self.obj, self.mat
+        bpy, obj, mat = self.bpy, self.obj, self.mat
         mesh = obj.data
         V, n = len(mesh.vertices), self.args.cycles_repeat
         ours, domain = read_colors(mesh, self.bake_mod.GOURAUD)  # section 1's last bake
         mat.classic_shading.mode = "PIXEL"
         log("section 2: the per-pixel tree (update_materials operator)")
         bpy.ops.classic_shading.update_materials()  # no bake: pixel mode needs none
-        self.render_setup.configure(scene, "cycles", None, 1, exr=True)
-        scene.render.bake.target = "VERTEX_COLORS"
-
-        def prepare(target):
-            m = target.data
-            attr = m.color_attributes.get(CYCLES_ATTRIBUTE) or \
-                m.color_attributes.new(CYCLES_ATTRIBUTE, "FLOAT_COLOR", "POINT")
-            m.color_attributes.active_color = attr
-            if hasattr(m.color_attributes, "active"):
-                m.color_attributes.active = attr
-            for o in self.view_layer.objects:
-                o.select_set(False)
-            target.select_set(True)
-            self.view_layer.objects.active = target
+        self.render_setup.configure(self.scene, "cycles", None, 1, exr=True)
+        self.scene.render.bake.target = "VERTEX_COLORS"
 
         def cycles_bake():
             with classic_loader.quiet_stdout():
@@ -867,22 +668,10 @@ class Bench:
             if result != {"FINISHED"}:
                 raise SystemExit(f"bench.py: error: Cycles' bake returned {result}")
 
-        log("section 2: Cycles' first bake (a small warm-up object, the big one hidden)")
-        small = bpy.data.objects.new("Warm-up", grid_mesh("Warm-up", WARMUP_SIDE))
-        small.data.materials.append(mat)
-        scene.collection.objects.link(small)
-        prepare(small)
-        obj.hide_render = True  # else Cycles syncs (and builds the BVH of) the big mesh too
-        warm_s, _, _ = timed(cycles_bake, 1)
-        obj.hide_render = False
-        small_mesh = small.data
-        bpy.data.objects.remove(small)
-        bpy.data.meshes.remove(small_mesh)
-
-        prepare(obj)
+        warm_s = self.cycles_warm_up(cycles_bake)
+        self.cycles_target(obj)
         log(f"section 2: Cycles' bake x {n}, {V:,} vertices")
         cyc_s, cyc_times, cyc_cpu = timed(cycles_bake, n)
-        self.figures["cycles"] = (cyc_s, cyc_cpu)
         theirs, _ = read_colors(mesh, CYCLES_ATTRIBUTE)
         if domain == "CORNER":
             corner_vert = np.empty(len(mesh.loops), dtype=np.int32)
@@ -891,40 +680,17 @@ class Bench:
         diff = np.abs(ours[:, :3] - theirs[:, :3])
         mesh.attributes.remove(mesh.attributes[CYCLES_ATTRIBUTE])
         mat.classic_shading.mode = "GOURAUD"  # what the bake path reads (tree left stale)
-        ours_s, ours_cpu = self.main_cell[0], self.main_cell[3]
-        runs = f"{n} run" if n == 1 else f"median of {n} runs"
-        why = " (not --repeat: one run takes tens of seconds; --cycles-repeat N for more)" \
-            if n == 1 else ""
-        rows = [
-            (f"Cycles' bake, {V:,} vertices, {runs}{why}", f"{fmt_s(cyc_s)} s",
-             f"{fmt_s(cyc_cpu)} s", fmt_runs(cyc_times)),
-            (f"our bake (section 1, median of {self.R})", f"{fmt_s(ours_s)} s",
-             f"{fmt_s(ours_cpu)} s", ""),
-            ("**ratio Cycles / ours**", f"**{cyc_s / ours_s:.1f}x**",
-             f"{cyc_cpu / ours_cpu:.1f}x", ""),
-            (f"Cycles' bake of a {WARMUP_SIDE ** 2}-vertex object with the big one hidden "
-             "(the process's first bake, a warm-up; its fixed cost)", f"{fmt_s(warm_s)} s",
-             "", ""),
-            (f"**max abs difference of the colours at the vertices** ({domain.lower()} "
-             f"domain, RGB; `tests/test_cycles_bake.py` holds it under {CYCLES_BAKE_BOUND:.2g})",
-             f"**{diff.max():.2e}**", "", ""),
-            ("mean abs difference", f"{diff.mean():.2e}", "", ""),
-            ("our colours: range; share clamped at 1",
-             f"{ours[:, :3].min():.3f} .. {ours[:, :3].max():.3f}; "
-             f"{100.0 * (ours[:, :3] >= 1.0).mean():.1f}%", "", ""),
-        ]
-        return ["## 2. Cycles' own bake of the per-pixel tree, same mesh", "",
-                "`bpy.ops.object.bake(type='EMIT', target='VERTEX_COLORS')` of the classic "
-                "per-pixel (mode PIXEL) emission tree into a FLOAT_COLOR point attribute: "
-                "Cycles, CPU, 1 sample, the object selected and active, the attribute active. "
-                "Cycles shades every corner at its vertex, where the per-pixel tree gives "
-                "the Gouraud colour of the vertex up to float32 (both clamped). Cycles "
-                "renders on every core; our bake runs numpy on up to 4 threads in blocks of "
-                f"{self.vl.BLOCK:,} points.", ""] + \
-            table(("figure", "wall clock", "CPU (all threads)", "runs s"), rows) + [""]
+        return {"vertices": V, "repeat": n, "s": cyc_s, "cpu": cyc_cpu, "runs": cyc_times,
+                "ours_s": self.main_cell[0], "ours_cpu": self.main_cell[3],
+                "ours_repeat": self.R, "warmup_vertices": WARMUP_SIDE ** 2, "warmup_s": warm_s,
+                "domain": domain, "diff_max": float(diff.max()), "diff_mean": float(diff.mean()),
+                "bound": CYCLES_BAKE_BOUND, "ours_min": float(ours[:, :3].min()),
+                "ours_max": float(ours[:, :3].max()),
+                "clamped": float((ours[:, :3] >= 1.0).mean()), "block": self.vl.BLOCK}
 
     # --- 3. scaling -----------------------------------------------------------------------
-    def section_scaling(self):
+    def measure_scaling(self):
+        """Section 3: bake time for every size x light count, peak memory for every size."""
         args, main_V = self.args, SIZES[MAIN_SIZE] ** 2
         results, sizes = {}, {}
         # the main size first: its mesh is there and warm, its 8-light cell is section 1's
@@ -956,28 +722,137 @@ class Bench:
                 peak = results.get((size, count), (None, None, None))[2]
                 results[size, count] = (med, runs, peak, cpu)
         use_lights(self.lights, len(self.lights))
+        rows = [{"size": size, "vertices": sizes[size],
+                 "cells": {k: dict(zip(("s", "runs", "peak", "cpu"), results[size, k]))
+                           for k in LIGHT_COUNTS}}
+                for size in args.sizes]
+        return {"sizes": rows, "light_counts": LIGHT_COUNTS, "main_size": MAIN_SIZE,
+                "reused": MAIN_SIZE in args.sizes}
 
-        reused = f"; the {MAIN_LIGHTS}-light {MAIN_SIZE} cell is section 1's" \
-            if MAIN_SIZE in args.sizes else ""
-        out = ["## 3. Scaling: bake time and peak extra memory", "",
-               "`update.bake_objects` of the grid: median wall clock s / median CPU s "
-               f"(the number of runs in brackets){reused}. Peak extra memory "
-               f"(tracemalloc, one untimed {MAIN_LIGHTS}-light run per size, which also warms "
-               "the mesh up; the lights are lit in blocks, so the peak hardly depends on their "
-               "number).", ""]
-        header = ("vertices",) + tuple(f"{k} light{'s' * (k > 1)}" for k in LIGHT_COUNTS) + \
-            (f"ns/vertex, {MAIN_LIGHTS} lights (wall / CPU)", "peak extra MB", "B/vertex",
-             "x position+normal")
-        rows = []
-        for size in args.sizes:
-            V = sizes[size]
-            cells = [f"{fmt_s(results[size, k][0])} / {fmt_s(results[size, k][3])} "
-                     f"({results[size, k][1]})" for k in LIGHT_COUNTS]
-            peak = results[size, MAIN_LIGHTS][2]
-            mem = (fmt_mb(peak), f"{peak / V:.0f}", f"{peak / (OWN_BYTES * V):.1f}x")
-            wall, cpu = results[size, MAIN_LIGHTS][0], results[size, MAIN_LIGHTS][3]
-            rows.append((f"{V:,}", *cells, f"{1e9 * wall / V:.0f} / {1e9 * cpu / V:.0f}", *mem))
-        return out + table(header, rows) + [""]
+    # --- 4. the Geometry Nodes modifier ---------------------------------------------------
+    def measure_modifier(self):
+        """Section 4: a light moved -> the modifier evaluated, beside a modifier that only
+        reads the light and beside the numpy bake of the same change; the tree's build time;
+        how far the modifier's colours are from the bake's; the peak memory of each backend
+        (fresh processes, unless --no-memory)."""
+        import numpy as np
+
+        from classic_shading.addon import shading_modifier
+
+        R, light = self.R, self.lights[0]
+        use_lights(self.lights, MAIN_LIGHTS)
+        mod = self.use_modifier(True)  # built and evaluated once
+        assert mod is not None, "the Classic Shading modifier was not added"
+        V = len(self.obj.data.vertices)
+        step = [0]
+
+        def move():
+            step[0] += 1
+            light.location.x += 1e-3 if step[0] % 2 else -1e-3
+
+        def evaluate():
+            move()
+            self.view_layer.update()  # the depsgraph re-evaluates the modifier
+        log(f"section 4: modifier, light moved -> evaluated x {R}")
+        gathered = self.gather_mod.gather(self.scene, self.view_layer)
+        plan = shading_modifier.plan(self.obj, gathered, self.view_layer.depsgraph,
+                                     self.update.VERSION)
+        tree = mod.node_group
+        if tree is not None and shading_modifier.BUILD_KEY in tree:
+            del tree[shading_modifier.BUILD_KEY]  # build it now, timed
+        t0 = time.perf_counter()
+        plan.write()
+        build_s, build_nodes = time.perf_counter() - t0, len(mod.node_group.nodes)
+        self.view_layer.update()  # first evaluation (compiles the tree)
+        figures = {"vertices": V, "repeat": R, "build_s": build_s, "build_nodes": build_nodes,
+                   "modifier": time_figures(evaluate, R)}
+        ours = mod.node_group
+        mod.node_group = overhead_tree(light)
+        self.view_layer.update()
+        figures["overhead"] = time_figures(evaluate, R)
+        self.bpy.data.node_groups.remove(mod.node_group)
+        mod.node_group = ours
+        self.view_layer.update()
+        evaluated = self.obj.evaluated_get(self.view_layer.depsgraph).data
+        got, domain = read_colors(evaluated, self.bake_mod.GOURAUD)
+        got = got.copy()
+        del evaluated
+        where = tuple(light.location)
+
+        self.use_modifier(False)
+
+        def numpy_bake():
+            move()
+            self.bake()
+        log(f"section 4: numpy bake of the same change x {R}")
+        figures["numpy"] = time_figures(numpy_bake, R)
+        light.location = where  # where the modifier lit it
+        self.bake()
+        baked, _ = read_colors(self.obj.data, self.bake_mod.GOURAUD)
+        figures.update(domain=domain, diff=float(np.abs(got[:, :3] - baked[:, :3]).max()),
+                       finite=bool(np.isfinite(got).all()))
+        self.use_modifier(True)
+        figures["memory"] = None
+        if not self.args.no_memory:
+            figures["memory"] = measure_memory([b for b in MEMORY_BACKENDS
+                                                if not (b == "cycles" and self.args.no_cycles)])
+            figures["memory_vertices"] = SIZES[MAIN_SIZE] ** 2
+        return figures
+
+    # --- 5. against the limit -------------------------------------------------------------
+    def measure_limit(self):
+        """Section 5: the compiled loop (harness/limit.py) on the grid's world-space float32
+        arrays ("error" says why not, where it cannot be built)."""
+        import numpy as np
+
+        from harness import limit
+
+        side = SIZES[MAIN_SIZE]
+        if len(self.obj.data.vertices) != side * side:  # section 3 left another size
+            replace_mesh(self.obj, self.mat, side)
+        use_lights(self.lights, MAIN_LIGHTS)
+        figures = {"vertices": side * side, "error": None}
+        try:
+            loop = limit.Limit()
+            gathered = self.gather_mod.gather(self.scene, self.view_layer)
+            params = limit.parameters(gathered.state, gathered.state.material(self.mat.name))
+        except limit.LimitError as e:
+            log(f"section 5: no limit: {e}")
+            return dict(figures, error=str(e))
+        world, world_n = self.world_arrays()
+        P32, n32 = world.astype(np.float32), world_n.astype(np.float32)
+        del world, world_n
+        got = loop.light(P32, n32, params)  # first call: warm (pages, threads)
+        numpy32 = self.vl.light_points(gathered.state, gathered.state.material(self.mat.name),
+                                       P32, n32, dtype=np.float32).front
+        diff = float(np.abs(got - numpy32).max())
+        del numpy32
+        log(f"section 5: the limit x {self.R}")
+        med, times, cpu = timed(lambda: loop.light(P32, n32, params, out=got), self.R)
+        peak = peak_memory(lambda: loop.light(P32, n32, params))
+        return dict(figures, flags=loop.flags, threads=loop.threads, repeat=self.R, s=med,
+                    cpu=cpu, runs=times, diff=diff, peak=peak)
+
+
+def measure(args, bench):
+    """Every section asked for, measured in the benchmark's order: {section: figures}."""
+    from classic_shading.addon import live
+
+    figures = {}
+    # Everything under live.suspended(): in background mode every depsgraph update would
+    # otherwise run the automatic refresh at once (a read + hash of the mesh, or a bake).
+    with live.suspended():
+        bench.setup()
+        if not args.modifier_only:
+            figures["bake"] = bench.measure_bake()
+            if not args.no_cycles:
+                figures["cycles"] = bench.measure_cycles()
+            figures["scaling"] = bench.measure_scaling()
+        if not args.no_modifier:
+            figures["modifier"] = bench.measure_modifier()
+        if not args.no_limit:
+            figures["limit"] = bench.measure_limit()
+    return figures
 
 
 def main(argv=None):
@@ -987,38 +862,14 @@ def main(argv=None):
         return memory_child(args.memory_child)
     out = classic_loader.check_output(args.out, "bench.py")  # before any work
     classic_loader.ensure_registered()
-    from classic_shading.addon import live
 
     started = time.perf_counter()
     load0 = load_average()
-    bench = Bench(args)
-    report = ["# Classic Shading: bake benchmark", "", f"Machine: {machine()}.", "",
-              "Scene: an n x n grid of smooth quads over 4 x 4 units, curved into a shallow "
-              f"cap so that the normals vary; {MAIN_LIGHTS} point lights (attenuation 1, 0.2, "
-              "0.1; diffuse and specular); one material (ambient, diffuse, Blinn-Phong "
-              "specular, shininess 30); infinite viewer, single colour, clamped. Times: wall "
-              "clock (`time.perf_counter`). The automatic refresh is suspended "
-              "(`live.suspended()`) throughout, so only what is timed runs.", ""]
-    # Everything under live.suspended(): in background mode every depsgraph update would
-    # otherwise run the automatic refresh at once (a read + hash of the mesh, or a bake).
-    with live.suspended():
-        bench.setup()
-        if not args.modifier_only:
-            report += bench.section_bake()
-            if not args.no_cycles:
-                report += bench.section_cycles()
-            report += bench.section_scaling()
-        if not args.no_modifier:
-            report += bench.section_modifier()
-        if not args.no_limit:
-            report += bench.section_limit()
-
-    shown = " ".join(classic_loader.script_args(argv))
-    report += [f"Whole benchmark: {time.perf_counter() - started:.0f} s "
-               f"(`scripts/bench.py{' ' + shown if shown else ''}`); load average (1 min) "
-               f"{load0} at the start, {load_average()} at the end: other work on the "
-               "machine slows the figures down.", ""]
-    text = "\n".join(report)
+    figures = {"machine": machine(), "lights": MAIN_LIGHTS}
+    figures.update(measure(args, Bench(args)))
+    figures.update(seconds=time.perf_counter() - started, load=(load0, load_average()),
+                   command=" ".join(classic_loader.script_args(argv)))
+    text = bench_page.markdown(figures)
     with classic_loader.atomic_output(out) as partial:
         with open(partial, "w") as fh:
             fh.write(text)

@@ -201,3 +201,110 @@ def test_gouraud_error_py_writes_the_heatmap_the_table_and_the_advice(bpy_clean,
     assert "Subdivision level" in r.stdout
     bad = run("gouraud_error.py", str(path), "--output", str(out), "--budget", "0")
     assert bad.returncode != 0 and "--budget must be a positive number, not 0.0" in bad.stderr
+
+
+def _bench_figures():
+    """A bench.py run's figures as ``bench.Bench`` returns them, with round numbers."""
+    MB = 2 ** 20
+    step = {"s": 0.5, "cpu": 0.5, "peak": MB}
+    steps = {k: dict(step) for k in ("gather", "read", "key", "light", "agree", "write",
+                                      "plan", "rest")}
+    steps["total"] = {"s": 2.0, "cpu": 3.0, "peak": 48 * MB}
+    names = {k: [f"bake.{k}"] for k in ("gather", "read", "key", "plan", "agree", "light",
+                                         "write")}
+    lit = {"s": 0.25, "cpu": 0.5, "runs": [0.25], "peak": 8 * MB}
+    cell = {"s": 0.01, "cpu": 0.02, "runs": 3, "peak": 480000}
+    timing = {"s": 0.5, "best": 0.4, "cpu": 1.6, "runs": [0.5, 0.4]}
+    return {
+        "machine": "TEST MACHINE", "lights": 8, "seconds": 99.4, "command": "--quick",
+        "load": ("1.00", "2.00"),
+        "bake": {"vertices": 1_000_000, "corners": 3_992_004, "repeat": 2, "runs": [2.0, 2.1],
+                 "peak": 48 * MB, "steps": steps, "names": names, "agree_ran": False,
+                 "light_input": "float32", "lighting": {"straightforward": lit},
+                 "lighting_repeat": 2, "block": 65536, "block_diff": 0.0, "build_s": 1.0,
+                 "op_s": 2.0, "refresh_s": 0.001, "refresh_repeat": 2},
+        "cycles": {"vertices": 1_000_000, "repeat": 1, "s": 30.0, "cpu": 60.0, "runs": [30.0],
+                   "ours_s": 2.0, "ours_cpu": 3.0, "ours_repeat": 2, "warmup_vertices": 900,
+                   "warmup_s": 1.0, "domain": "POINT", "diff_max": 2.6e-5, "diff_mean": 1e-6,
+                   "bound": 1e-4, "ours_min": 0.2, "ours_max": 1.0, "clamped": 0.125,
+                   "block": 65536},
+        "scaling": {"sizes": [{"size": "10k", "vertices": 10_000,
+                               "cells": {k: dict(cell) for k in (1, 2, 4, 8)}}],
+                    "light_counts": (1, 2, 4, 8), "main_size": "1M", "reused": False},
+        "modifier": {"vertices": 1_000_000, "repeat": 2, "build_s": 0.05, "build_nodes": 300,
+                     "modifier": timing, "overhead": timing,
+                     "numpy": dict(timing, s=1.0), "domain": "POINT", "diff": 3e-7,
+                     "finite": True, "memory": {"modifier": {"peak": 96 * MB, "after": MB,
+                                                             "rss": 500 * MB}},
+                     "memory_vertices": 1_000_000},
+        "limit": {"vertices": 1_000_000, "error": None, "flags": "-O3", "threads": 2,
+                  "repeat": 2, "s": 0.1, "cpu": 0.8, "runs": [0.1, 0.1], "diff": 1e-7,
+                  "peak": 12 * MB},
+    }
+
+
+def test_bench_page_is_written_from_the_given_figures():
+    from harness import bench_page
+
+    lines = bench_page.markdown(_bench_figures()).splitlines()
+    assert lines[0] == "# Classic Shading: bake benchmark" and "Machine: TEST MACHINE." in lines
+    # every cell below worked out by hand from the figures above
+    assert "| **total** (`update.bake_objects`) | 2.000 | 3.000 | 100% | 48.0 |" in lines
+    assert "| gather the scene state (`bake.gather`) | 0.500 | 0.500 | 25% | 1.0 |" in lines
+    assert "| the rest (`view_layer.update`, checks) | 0.500 | 0.500 | 25% |  |" in lines
+    assert not any(line.startswith("| ... of which") for line in lines)  # agree did not run
+    assert any(line.startswith("**Peak extra memory of the bake: 48.0 MB = 50 B per vertex = "
+                               "2.1x the mesh's own") for line in lines)
+    assert "| **ratio Cycles / ours** | **15.0x** | 20.0x |  |" in lines
+    assert "| our colours: range; share clamped at 1 | 0.200 .. 1.000; 12.5% |  |  |" in lines
+    assert "| 10,000 | 0.010 / 0.020 (3) | 0.010 / 0.020 (3) | 0.010 / 0.020 (3) | " \
+           "0.010 / 0.020 (3) | 1000 / 2000 | 0.5 | 48 | 2.0x |" in lines
+    assert "| numpy bake (`bake_objects`, no modifier) | 1.000 | 0.400 | 1.600 | 0.50, 0.40 |" \
+        in lines
+    i = next(i for i, line in enumerate(lines) if line.startswith("| backend | median wall s"))
+    assert [line.split(" | ")[1:] for line in lines[i + 2:i + 6]] == [  # limit ... Cycles
+        ["0.100", "0.800", "**1.0x**", "1.0x", "12.0", "0.5x |"],
+        ["0.500", "1.600", "**5.0x**", "2.0x", "96.0", "4.2x |"],
+        ["1.000", "1.600", "**10.0x**", "2.0x", "n/a", " |"],
+        ["30.00", "60.00", "**300.0x**", "75.0x", "n/a", " |"]]
+    assert lines[-1].startswith("Whole benchmark: 99 s (`scripts/bench.py --quick`); load "
+                                "average (1 min) 1.00 at the start, 2.00 at the end")
+
+
+def test_bench_measures_finite_figures_on_a_small_grid(bpy_clean):
+    """bench.py's section 1 and 3 measurements on a 20 x 20 grid (the benchmark's 1M
+    replaced), their figures all there and finite, and the page's sections made of them."""
+    import math
+
+    import bench
+    from classic_shading.addon import live
+    from harness import bench_page
+
+    b = bench.Bench(bench.parse(["--repeat", "1", "--sizes", "10k"]))
+    with live.suspended():
+        b.setup(side=20)
+        bake = b.measure_bake()
+        scaling = b.measure_scaling()
+    assert bake["vertices"] == 400 and bake["repeat"] == 1
+    assert set(bake["steps"]) == {"total", "gather", "read", "key", "light", "agree", "plan",
+                                  "write", "rest"}
+    for step in bake["steps"].values():
+        assert math.isfinite(step["s"]) and step["s"] >= 0 and math.isfinite(step["cpu"])
+    assert bake["steps"]["total"]["s"] > 0 and bake["peak"] > 0
+    assert set(bake["lighting"]) == {"blocked, float32 in", "blocked, float64 in",
+                                     "straightforward"}
+    for variant in bake["lighting"].values():
+        assert variant["s"] > 0 and variant["peak"] > 0 and len(variant["runs"]) == 1
+    # both lit in float32 from the same arrays: they agree to float32 rounding
+    assert 0 <= bake["block_diff"] <= 1e-5
+    assert all(math.isfinite(bake[k]) and bake[k] > 0 for k in ("build_s", "op_s",
+                                                                  "refresh_s"))
+    [row] = scaling["sizes"]
+    assert row["vertices"] == 10_000 and set(row["cells"]) == set(bench.LIGHT_COUNTS)
+    for cell in row["cells"].values():
+        assert cell["s"] > 0 and math.isfinite(cell["cpu"]) and cell["runs"] == 1
+    assert row["cells"][bench.MAIN_LIGHTS]["peak"] > 0
+    page = bench_page.section_bake(bake, bench.MAIN_LIGHTS) + \
+        bench_page.section_scaling(scaling, bench.MAIN_LIGHTS)
+    assert page[0] == "## 1. Gouraud bake: 400 vertices (1,444 corners), 8 point lights"
+    assert "| 10,000 |" in "\n".join(page)
