@@ -58,6 +58,7 @@ CYCLES_ATTRIBUTE = "bench_cycles"
 # vertices): Cycles shades each vertex in float32 with its own stored normal (16-bit on 5.x).
 # tests/test_cycles_bake.py holds it on a small grid; section 2 shows it beside its figure.
 CYCLES_BAKE_BOUND = 1e-4
+OWN_BYTES = 24  # per vertex: V x 3 float32 positions + V x 3 float32 normals
 MEMORY_BACKENDS = ("modifier", "numpy", "cycles")
 
 _T0 = time.perf_counter()
@@ -558,6 +559,110 @@ class Bench:
         return (self.mg.transform_points(M, co.astype(np.float64)),
                 self.mg.transform_normals(M, vn.astype(np.float64)))
 
+    # --- 5. against the limit -------------------------------------------------------------
+    def measure_limit(self):
+        """Section 5: the compiled loop (harness/limit.py) on the grid's world-space float32
+        arrays ("error" says why not, where it cannot be built)."""
+        import numpy as np
+
+        from harness import limit
+
+        side = SIZES[MAIN_SIZE]
+        if len(self.obj.data.vertices) != side * side:  # section 3 left another size
+            replace_mesh(self.obj, self.mat, side)
+        use_lights(self.lights, MAIN_LIGHTS)
+        figures = {"vertices": side * side, "error": None}
+        try:
+            loop = limit.Limit()
+            gathered = self.gather_mod.gather(self.scene, self.view_layer)
+            params = limit.parameters(gathered.state, gathered.state.material(self.mat.name))
+        except limit.LimitError as e:
+            log(f"section 5: no limit: {e}")
+            return dict(figures, error=str(e))
+        world, world_n = self.world_arrays()
+        P32, n32 = world.astype(np.float32), world_n.astype(np.float32)
+        del world, world_n
+        got = loop.light(P32, n32, params)  # first call: warm (pages, threads)
+        numpy32 = self.vl.light_points(gathered.state, gathered.state.material(self.mat.name),
+                                       P32, n32, dtype=np.float32).front
+        diff = float(np.abs(got - numpy32).max())
+        del numpy32
+        log(f"section 5: the limit x {self.R}")
+        med, times, cpu = timed(lambda: loop.light(P32, n32, params, out=got), self.R)
+        peak = peak_memory(lambda: loop.light(P32, n32, params))
+        return dict(figures, flags=loop.flags, threads=loop.threads, repeat=self.R, s=med,
+                    cpu=cpu, runs=times, diff=diff, peak=peak)
+
+    # --- 4. the Geometry Nodes modifier ---------------------------------------------------
+    def measure_modifier(self):
+        """Section 4: a light moved -> the modifier evaluated, beside a modifier that only
+        reads the light and beside the numpy bake of the same change; the tree's build time;
+        how far the modifier's colours are from the bake's; the peak memory of each backend
+        (fresh processes, unless --no-memory)."""
+        import numpy as np
+
+        from classic_shading.addon import shading_modifier
+
+        R, light = self.R, self.lights[0]
+        use_lights(self.lights, MAIN_LIGHTS)
+        mod = self.use_modifier(True)  # built and evaluated once
+        assert mod is not None, "the Classic Shading modifier was not added"
+        V = len(self.obj.data.vertices)
+        step = [0]
+
+        def move():
+            step[0] += 1
+            light.location.x += 1e-3 if step[0] % 2 else -1e-3
+
+        def evaluate():
+            move()
+            self.view_layer.update()  # the depsgraph re-evaluates the modifier
+        log(f"section 4: modifier, light moved -> evaluated x {R}")
+        gathered = self.gather_mod.gather(self.scene, self.view_layer)
+        plan = shading_modifier.plan(self.obj, gathered, self.view_layer.depsgraph,
+                                     self.update.VERSION)
+        tree = mod.node_group
+        if tree is not None and shading_modifier.BUILD_KEY in tree:
+            del tree[shading_modifier.BUILD_KEY]  # build it now, timed
+        t0 = time.perf_counter()
+        plan.write()
+        build_s, build_nodes = time.perf_counter() - t0, len(mod.node_group.nodes)
+        self.view_layer.update()  # first evaluation (compiles the tree)
+        figures = {"vertices": V, "repeat": R, "build_s": build_s, "build_nodes": build_nodes,
+                   "modifier": time_figures(evaluate, R)}
+        ours = mod.node_group
+        mod.node_group = overhead_tree(light)
+        self.view_layer.update()
+        figures["overhead"] = time_figures(evaluate, R)
+        self.bpy.data.node_groups.remove(mod.node_group)
+        mod.node_group = ours
+        self.view_layer.update()
+        evaluated = self.obj.evaluated_get(self.view_layer.depsgraph).data
+        got, domain = read_colors(evaluated, self.bake_mod.GOURAUD)
+        got = got.copy()
+        del evaluated
+        where = tuple(light.location)
+
+        self.use_modifier(False)
+
+        def numpy_bake():
+            move()
+            self.bake()
+        log(f"section 4: numpy bake of the same change x {R}")
+        figures["numpy"] = time_figures(numpy_bake, R)
+        light.location = where  # where the modifier lit it
+        self.bake()
+        baked, _ = read_colors(self.obj.data, self.bake_mod.GOURAUD)
+        figures.update(domain=domain, diff=float(np.abs(got[:, :3] - baked[:, :3]).max()),
+                       finite=bool(np.isfinite(got).all()))
+        self.use_modifier(True)
+        figures["memory"] = None
+        if not self.args.no_memory:
+            figures["memory"] = measure_memory([b for b in MEMORY_BACKENDS
+                                                if not (b == "cycles" and self.args.no_cycles)])
+            figures["memory_vertices"] = SIZES[MAIN_SIZE] ** 2
+        return figures
+
     # --- 1. our bake, split ---------------------------------------------------------------
     def measure_bake(self):
         """Section 1: the bake split into its steps (timed, and traced for peak memory), the
@@ -729,129 +834,22 @@ class Bench:
         return {"sizes": rows, "light_counts": LIGHT_COUNTS, "main_size": MAIN_SIZE,
                 "reused": MAIN_SIZE in args.sizes}
 
-    # --- 4. the Geometry Nodes modifier ---------------------------------------------------
-    def measure_modifier(self):
-        """Section 4: a light moved -> the modifier evaluated, beside a modifier that only
-        reads the light and beside the numpy bake of the same change; the tree's build time;
-        how far the modifier's colours are from the bake's; the peak memory of each backend
-        (fresh processes, unless --no-memory)."""
-        import numpy as np
-
-        from classic_shading.addon import shading_modifier
-
-        R, light = self.R, self.lights[0]
-        use_lights(self.lights, MAIN_LIGHTS)
-        mod = self.use_modifier(True)  # built and evaluated once
-        assert mod is not None, "the Classic Shading modifier was not added"
-        V = len(self.obj.data.vertices)
-        step = [0]
-
-        def move():
-            step[0] += 1
-            light.location.x += 1e-3 if step[0] % 2 else -1e-3
-
-        def evaluate():
-            move()
-            self.view_layer.update()  # the depsgraph re-evaluates the modifier
-        log(f"section 4: modifier, light moved -> evaluated x {R}")
-        gathered = self.gather_mod.gather(self.scene, self.view_layer)
-        plan = shading_modifier.plan(self.obj, gathered, self.view_layer.depsgraph,
-                                     self.update.VERSION)
-        tree = mod.node_group
-        if tree is not None and shading_modifier.BUILD_KEY in tree:
-            del tree[shading_modifier.BUILD_KEY]  # build it now, timed
-        t0 = time.perf_counter()
-        plan.write()
-        build_s, build_nodes = time.perf_counter() - t0, len(mod.node_group.nodes)
-        self.view_layer.update()  # first evaluation (compiles the tree)
-        figures = {"vertices": V, "repeat": R, "build_s": build_s, "build_nodes": build_nodes,
-                   "modifier": time_figures(evaluate, R)}
-        ours = mod.node_group
-        mod.node_group = overhead_tree(light)
-        self.view_layer.update()
-        figures["overhead"] = time_figures(evaluate, R)
-        self.bpy.data.node_groups.remove(mod.node_group)
-        mod.node_group = ours
-        self.view_layer.update()
-        evaluated = self.obj.evaluated_get(self.view_layer.depsgraph).data
-        got, domain = read_colors(evaluated, self.bake_mod.GOURAUD)
-        got = got.copy()
-        del evaluated
-        where = tuple(light.location)
-
-        self.use_modifier(False)
-
-        def numpy_bake():
-            move()
-            self.bake()
-        log(f"section 4: numpy bake of the same change x {R}")
-        figures["numpy"] = time_figures(numpy_bake, R)
-        light.location = where  # where the modifier lit it
-        self.bake()
-        baked, _ = read_colors(self.obj.data, self.bake_mod.GOURAUD)
-        figures.update(domain=domain, diff=float(np.abs(got[:, :3] - baked[:, :3]).max()),
-                       finite=bool(np.isfinite(got).all()))
-        self.use_modifier(True)
-        figures["memory"] = None
-        if not self.args.no_memory:
-            figures["memory"] = measure_memory([b for b in MEMORY_BACKENDS
-                                                if not (b == "cycles" and self.args.no_cycles)])
-            figures["memory_vertices"] = SIZES[MAIN_SIZE] ** 2
-        return figures
-
-    # --- 5. against the limit -------------------------------------------------------------
-    def measure_limit(self):
-        """Section 5: the compiled loop (harness/limit.py) on the grid's world-space float32
-        arrays ("error" says why not, where it cannot be built)."""
-        import numpy as np
-
-        from harness import limit
-
-        side = SIZES[MAIN_SIZE]
-        if len(self.obj.data.vertices) != side * side:  # section 3 left another size
-            replace_mesh(self.obj, self.mat, side)
-        use_lights(self.lights, MAIN_LIGHTS)
-        figures = {"vertices": side * side, "error": None}
-        try:
-            loop = limit.Limit()
-            gathered = self.gather_mod.gather(self.scene, self.view_layer)
-            params = limit.parameters(gathered.state, gathered.state.material(self.mat.name))
-        except limit.LimitError as e:
-            log(f"section 5: no limit: {e}")
-            return dict(figures, error=str(e))
-        world, world_n = self.world_arrays()
-        P32, n32 = world.astype(np.float32), world_n.astype(np.float32)
-        del world, world_n
-        got = loop.light(P32, n32, params)  # first call: warm (pages, threads)
-        numpy32 = self.vl.light_points(gathered.state, gathered.state.material(self.mat.name),
-                                       P32, n32, dtype=np.float32).front
-        diff = float(np.abs(got - numpy32).max())
-        del numpy32
-        log(f"section 5: the limit x {self.R}")
-        med, times, cpu = timed(lambda: loop.light(P32, n32, params, out=got), self.R)
-        peak = peak_memory(lambda: loop.light(P32, n32, params))
-        return dict(figures, flags=loop.flags, threads=loop.threads, repeat=self.R, s=med,
-                    cpu=cpu, runs=times, diff=diff, peak=peak)
-
 
 def measure(args, bench):
-    """Every section asked for, measured in the benchmark's order: {section: figures}."""
-    from classic_shading.addon import live
-
+    """Every section asked for, measured in the benchmark's order: {section: figures}. Run
+    it under ``live.suspended()``: in background mode every depsgraph update would otherwise
+    run the automatic refresh at once (a read + hash of the mesh, or a bake)."""
     figures = {}
-    # Everything under live.suspended(): in background mode every depsgraph update would
-    # otherwise run the automatic refresh at once (a read + hash of the mesh, or a bake).
-    with live.suspended():
-        bench.setup()
-        if not args.modifier_only:
-            figures["bake"] = bench.measure_bake()
-            if not args.no_cycles:
-                figures["cycles"] = bench.measure_cycles()
-            figures["scaling"] = bench.measure_scaling()
-        if not args.no_modifier:
-            figures["modifier"] = bench.measure_modifier()
-        if not args.no_limit:
-            figures["limit"] = bench.measure_limit()
+    bench.setup()
+    if not args.modifier_only:
+        figures["bake"] = bench.measure_bake()
+        if not args.no_cycles:
+            figures["cycles"] = bench.measure_cycles()
+        figures["scaling"] = bench.measure_scaling()
+    if not args.no_modifier:
+        figures["modifier"] = bench.measure_modifier()
+    if not args.no_limit:
+        figures["limit"] = bench.measure_limit()
     return figures
 
 
@@ -862,11 +860,14 @@ def main(argv=None):
         return memory_child(args.memory_child)
     out = classic_loader.check_output(args.out, "bench.py")  # before any work
     classic_loader.ensure_registered()
+    from classic_shading.addon import live
 
     started = time.perf_counter()
     load0 = load_average()
-    figures = {"machine": machine(), "lights": MAIN_LIGHTS}
-    figures.update(measure(args, Bench(args)))
+    bench = Bench(args)
+    figures = {"machine": machine(), "lights": MAIN_LIGHTS, "own_bytes": OWN_BYTES}
+    with live.suspended():
+        figures.update(measure(args, bench))
     figures.update(seconds=time.perf_counter() - started, load=(load0, load_average()),
                    command=" ".join(classic_loader.script_args(argv)))
     text = bench_page.markdown(figures)

@@ -10,7 +10,7 @@ import numpy as np
 
 import report
 from classic_shading.addon import gather
-from harness import measure, report_page
+from harness import measure
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -101,6 +101,8 @@ def _row(mode, segments, time_s, rmse, max_abs):
 
 
 def test_report_page_is_written_from_the_given_figures(tmp_path):
+    from harness import report_page
+
     rows = [_row("flat", 8, 0.10, 5e-2, 2e-1), _row("gouraud", 8, 0.12, 2e-2, 8e-2),
             _row("pixel", 8, 0.15, 5e-3, 2e-2), _row("flat", 32, 0.20, 1.5e-2, 5e-2),
             _row("gouraud", 32, 0.25, 2e-3, 9e-3), _row("pixel", 32, 0.30, 5e-4, 2e-3)]

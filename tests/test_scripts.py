@@ -216,8 +216,8 @@ def _bench_figures():
     cell = {"s": 0.01, "cpu": 0.02, "runs": 3, "peak": 480000}
     timing = {"s": 0.5, "best": 0.4, "cpu": 1.6, "runs": [0.5, 0.4]}
     return {
-        "machine": "TEST MACHINE", "lights": 8, "seconds": 99.4, "command": "--quick",
-        "load": ("1.00", "2.00"),
+        "machine": "TEST MACHINE", "lights": 8, "own_bytes": 24, "seconds": 99.4,
+        "command": "--quick", "load": ("1.00", "2.00"),
         "bake": {"vertices": 1_000_000, "corners": 3_992_004, "repeat": 2, "runs": [2.0, 2.1],
                  "peak": 48 * MB, "steps": steps, "names": names, "agree_ran": False,
                  "light_input": "float32", "lighting": {"straightforward": lit},
@@ -304,7 +304,7 @@ def test_bench_measures_finite_figures_on_a_small_grid(bpy_clean):
     for cell in row["cells"].values():
         assert cell["s"] > 0 and math.isfinite(cell["cpu"]) and cell["runs"] == 1
     assert row["cells"][bench.MAIN_LIGHTS]["peak"] > 0
-    page = bench_page.section_bake(bake, bench.MAIN_LIGHTS) + \
-        bench_page.section_scaling(scaling, bench.MAIN_LIGHTS)
+    facts = {"lights": bench.MAIN_LIGHTS, "own_bytes": bench.OWN_BYTES}
+    page = bench_page.section_bake(bake, facts) + bench_page.section_scaling(scaling, facts)
     assert page[0] == "## 1. Gouraud bake: 400 vertices (1,444 corners), 8 point lights"
     assert "| 10,000 |" in "\n".join(page)

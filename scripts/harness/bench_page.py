@@ -4,7 +4,6 @@
 this turns them into the Markdown tables and sentences, so that a page can be made (and
 tested) from any set of figures, and the measuring holds no prose."""
 
-OWN_BYTES = 24  # per vertex: V x 3 float32 positions + V x 3 float32 normals
 BACKENDS = ("limit", "modifier", "numpy", "cycles")  # the order of section 5's rows
 
 
@@ -70,8 +69,8 @@ def _step_rows(f):
     return rows
 
 
-def section_bake(f, lights):
-    V, R, peak = f["vertices"], f["repeat"], f["peak"]
+def section_bake(f, page):
+    lights, V, R, peak = page["lights"], f["vertices"], f["repeat"], f["peak"]
     out = [f"## 1. Gouraud bake: {V:,} vertices ({f['corners']:,} corners), {lights} point "
            "lights", "",
            f"`update.bake_objects(scene, view_layer, objects=[obj])`: median of {R} runs "
@@ -81,12 +80,13 @@ def section_bake(f, lights):
            "during the step above those at its start; a step's own result counts).", ""]
     out += table(("step", "median s", "CPU s", "share", "peak extra MB"), _step_rows(f))
     out += ["", "(The plan row's peak is of the whole plan, lighting included.)", ""]
-    own = OWN_BYTES * V
+    own = page["own_bytes"] * V
     out += [f"**Peak extra memory of the bake: {fmt_mb(peak)} MB = {peak / V:.0f} B per "
             f"vertex = {peak / own:.1f}x the mesh's own position + normal arrays** (V x 3 "
-            f"float32 each, 24 B/vertex = {fmt_mb(own)} MB). Measured with tracemalloc "
-            "(numpy arrays and Python objects allocated during the bake); Blender's own "
-            "allocations (the evaluated mesh, the attribute's storage) are not in it.", ""]
+            f"float32 each, {page['own_bytes']} B/vertex = {fmt_mb(own)} MB). Measured with "
+            "tracemalloc (numpy arrays and Python objects allocated during the bake); "
+            "Blender's own allocations (the evaluated mesh, the attribute's storage) are not "
+            "in it.", ""]
     out += [f"The lighting alone on the same {V:,} world-space points and vertex normals "
             f"(median of {f['lighting_repeat']}; peak: tracemalloc, one more run):", ""]
     out += table(("variant", "median s", "CPU s", "runs s", "peak extra MB"),
@@ -142,8 +142,8 @@ def section_cycles(f):
 
 # --- 3. scaling ---------------------------------------------------------------------------
 
-def section_scaling(f, lights):
-    counts = f["light_counts"]
+def section_scaling(f, page):
+    lights, counts = page["lights"], f["light_counts"]
     reused = f"; the {lights}-light {f['main_size']} cell is section 1's" if f["reused"] else ""
     out = ["## 3. Scaling: bake time and peak extra memory", "",
            "`update.bake_objects` of the grid: median wall clock s / median CPU s "
@@ -161,7 +161,7 @@ def section_scaling(f, lights):
                  for k in counts]
         main = cells[lights]
         peak = main["peak"]
-        mem = (fmt_mb(peak), f"{peak / V:.0f}", f"{peak / (OWN_BYTES * V):.1f}x")
+        mem = (fmt_mb(peak), f"{peak / V:.0f}", f"{peak / (page['own_bytes'] * V):.1f}x")
         rows.append((f"{V:,}", *shown, f"{1e9 * main['s'] / V:.0f} / {1e9 * main['cpu'] / V:.0f}",
                      *mem))
     return out + table(header, rows) + [""]
@@ -178,8 +178,8 @@ MEMORY_NAMES = {
 }
 
 
-def memory_table(memory, V):
-    own = OWN_BYTES * V
+def memory_table(memory, V, own_bytes):
+    own = own_bytes * V
     rows = [(MEMORY_NAMES[b], fmt_mb(m["peak"]), f"{m['peak'] / V:.0f}",
              f"{m['peak'] / own:.1f}x", fmt_mb(m["after"]), fmt_mb(m["rss"]))
             for b, m in memory.items()]
@@ -196,7 +196,7 @@ def memory_table(memory, V):
             "allocator keeps included.)", ""]
 
 
-def section_modifier(f, lights):
+def section_modifier(f, page):
     def row(label, t):
         return (label, fmt_s(t["s"]), fmt_s(t["best"]), fmt_s(t["cpu"]), fmt_runs(t["runs"]))
 
@@ -205,10 +205,10 @@ def section_modifier(f, lights):
                 "(the cost around the equation)", f["overhead"]),
             row("numpy bake (`bake_objects`, no modifier)", f["numpy"])]
     out = ["## 4. The Classic Shading modifier (Geometry Nodes)", "",
-           f"{f['vertices']:,} vertices, {lights} attenuated point lights with specular: a "
-           "light moved by 1e-3, then `view_layer.update()` (the depsgraph evaluates the "
-           "modifier, the colours land in the evaluated mesh) against the numpy bake of "
-           f"the same change. Median of {f['repeat']}; CPU time is the process's, all "
+           f"{f['vertices']:,} vertices, {page['lights']} attenuated point lights with "
+           "specular: a light moved by 1e-3, then `view_layer.update()` (the depsgraph "
+           "evaluates the modifier, the colours land in the evaluated mesh) against the numpy "
+           f"bake of the same change. Median of {f['repeat']}; CPU time is the process's, all "
            "threads (on a busy machine the wall clock waits for other processes: compare CPU "
            "seconds there).", ""]
     out += table(("what", "median wall s", "best wall s", "CPU s", "runs (s)"), rows)
@@ -217,7 +217,7 @@ def section_modifier(f, lights):
             f"per vertex ({f['domain']} domain): max |difference| {f['diff']:.2g}; all "
             f"finite: {f['finite']}.", ""]
     if f["memory"] is not None:
-        out += memory_table(f["memory"], f["memory_vertices"])
+        out += memory_table(f["memory"], f["memory_vertices"], page["own_bytes"])
     return out
 
 
@@ -231,12 +231,13 @@ LIMIT_WHAT = {
 
 
 def section_limit(f, figures):
-    """Section 5: the limit, and every backend that ``figures`` measured as a ratio of it."""
+    """Section 5: the limit, and every backend that ``figures`` (the whole page's) measured as
+    a ratio of it."""
     head = [f"## 5. Against the limit: {f['vertices']:,} vertices, {figures['lights']} point "
             "lights", ""]
     if f["error"] is not None:
         return head + [f"No limit: {f['error']}.", ""]
-    own, med, cpu = OWN_BYTES * f["vertices"], f["s"], f["cpu"]
+    own, med, cpu = figures["own_bytes"] * f["vertices"], f["s"], f["cpu"]
     seconds = {"limit": (med, cpu)}
     memory = {"limit": f["peak"]}
     if "modifier" in figures:
@@ -273,9 +274,10 @@ def section_limit(f, figures):
 # --- the page -----------------------------------------------------------------------------
 
 def markdown(figures):
-    """The page from ``figures``: {"machine", "lights", "seconds", "command", "load": (start,
-    end)} and, for each section that ran, "bake", "cycles", "scaling", "modifier", "limit"
-    (``bench.Bench``'s ``measure_*`` dicts)."""
+    """The page from ``figures``: {"machine", "lights", "own_bytes" (per vertex, of the mesh's
+    positions and normals), "seconds", "command", "load": (start, end)} and, for each section
+    that ran, "bake", "cycles", "scaling", "modifier", "limit" (``bench.Bench``'s
+    ``measure_*`` dicts)."""
     lights = figures["lights"]
     out = ["# Classic Shading: bake benchmark", "", f"Machine: {figures['machine']}.", "",
            "Scene: an n x n grid of smooth quads over 4 x 4 units, curved into a shallow "
@@ -285,13 +287,13 @@ def markdown(figures):
            "clock (`time.perf_counter`). The automatic refresh is suspended "
            "(`live.suspended()`) throughout, so only what is timed runs.", ""]
     if "bake" in figures:
-        out += section_bake(figures["bake"], lights)
+        out += section_bake(figures["bake"], figures)
     if "cycles" in figures:
         out += section_cycles(figures["cycles"])
     if "scaling" in figures:
-        out += section_scaling(figures["scaling"], lights)
+        out += section_scaling(figures["scaling"], figures)
     if "modifier" in figures:
-        out += section_modifier(figures["modifier"], lights)
+        out += section_modifier(figures["modifier"], figures)
     if "limit" in figures:
         out += section_limit(figures["limit"], figures)
     command = figures["command"]
