@@ -32,6 +32,10 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from harness import classic_loader
 from harness.bench_host import counts_at_least_one, machine, out_option, write_report
 
+# the three materials rendered, by the names the report gives them
+CLASSIC, FLOOR, PRINCIPLED = "classic per-pixel", "constant Emission (the floor)", \
+    "Principled BSDF"
+
 
 def parse(argv):
     p = classic_loader.ArgumentParser(prog="bench_pixel.py",
@@ -88,13 +92,10 @@ def cycles_summary(material_name):
     return (int(m.group(1)), dedup) if m else None
 
 
-def main(argv=None):
-    args = parse(classic_loader.script_args(argv))
-    if args.svm_child:
-        classic_loader.ensure_registered()
-        return svm_child(args)
-    out_path = classic_loader.check_output(args.out, "bench_pixel.py")
-    classic_loader.ensure_registered()
+def measure(args):
+    """The lone sphere's per-pixel tree counted (compiled nodes, per-sample nodes, Cycles' SVM
+    summary) and rendered with the classic material, a constant Emission (the floor) and a
+    Principled BSDF in alternating runs: a dict of figures (``page`` writes them)."""
     import bench
     import bench_trees
     from harness import render_setup
@@ -129,8 +130,7 @@ def main(argv=None):
         render_setup.configure(scene, "cycles", res, args.samples)
         bench_trees.default_light_paths(scene)
 
-    variants = (("classic per-pixel", classic), ("constant Emission (the floor)", floor),
-                ("Principled BSDF", physical))
+    variants = ((CLASSIC, classic), (FLOOR, floor), (PRINCIPLED, physical))
     times = {label: [] for label, _ in variants}
     with tempfile.TemporaryDirectory() as tmp:
         path = os.path.join(tmp, "p.exr")
@@ -143,36 +143,53 @@ def main(argv=None):
                 t0 = time.perf_counter()
                 render_setup.render_to(scene, path)
                 times[label].append(time.perf_counter() - t0)
-    med = {k: statistics.median(v) for k, v in times.items()}
-    base = med["constant Emission (the floor)"]
+    return {"machine": machine(), "load": (load0, bench.load_average()), "lights": lights,
+            "nodes": len(nodes), "per_sample": per_sample, "summary": summary,
+            "resolution": res, "samples": args.samples, "repeat": args.repeat,
+            "times": times, "median": {k: statistics.median(v) for k, v in times.items()}}
 
+
+def page(f):
+    """The report's Markdown lines from ``measure``'s figures."""
+    res, med, lights, per_sample = f["resolution"], f["median"], f["lights"], f["per_sample"]
+    base = med[FLOOR]
     lines = ["# Classic Shading: per-pixel nodes per sample", "",
-             f"Machine: {machine()}. Load average (1 min) {load0} at the start, "
-             f"{bench.load_average()} at the end.", "",
+             f"Machine: {f['machine']}. Load average (1 min) {f['load'][0]} at the start, "
+             f"{f['load'][1]} at the end.", "",
              f"The lone sphere of `bench_trees.py` under {lights} lights, per-pixel. See the "
              "docstring of `scripts/bench_pixel.py`.", "",
              "| nodes | count |", "|---|---|",
-             f"| compiled (groups inlined, wrappers dissolved) | {len(nodes)} |",
+             f"| compiled (groups inlined, wrappers dissolved) | {f['nodes']} |",
              f"| on the per-sample path (Cycles cannot fold them) | {per_sample} |",
              f"| ... per light | {per_sample / lights:.1f} |"]
-    if summary:
+    if f["summary"]:
         lines += [f"| Cycles' SVM program of the material (words; its compilation summary) | "
-                  f"{summary[0]} |",
-                  f"| nodes Cycles merged as duplicates (its log) | {summary[1]} |"]
+                  f"{f['summary'][0]} |",
+                  f"| nodes Cycles merged as duplicates (its log) | {f['summary'][1]} |"]
     else:
         lines += ["| Cycles' SVM program | n/a (Blender 5.x: Cycles' log is not read) |"]
-    lines += ["", f"Cycles CPU, {res[0]}x{res[1]}, {args.samples} samples, median of "
-              f"{args.repeat} alternating runs:", "",
+    lines += ["", f"Cycles CPU, {res[0]}x{res[1]}, {f['samples']} samples, median of "
+              f"{f['repeat']} alternating runs:", "",
               "| material | median s | runs s | ratio to the floor |", "|---|---|---|---|"]
-    for label, _ in variants:
+    for label in (CLASSIC, FLOOR, PRINCIPLED):
         lines.append(f"| {label} | {med[label]:.3f} | "
-                     f"{', '.join(f'{t:.3f}' for t in times[label])} | "
+                     f"{', '.join(f'{t:.3f}' for t in f['times'][label])} | "
                      f"**{med[label] / base:.2f}x** |")
-    c, p = med["classic per-pixel"], med["Principled BSDF"]
+    c, p = med[CLASSIC], med[PRINCIPLED]
     lines += ["", f"Classic above the floor: {c - base:.3f} s, "
-              f"{1e6 * (c - base) / (res[0] * res[1] * args.samples):.3f} us a sample of "
+              f"{1e6 * (c - base) / (res[0] * res[1] * f['samples']):.3f} us a sample of "
               f"a pixel (every pixel counted); Principled / classic {p / c:.2f}x.", ""]
-    write_report(lines, out_path)
+    return lines
+
+
+def main(argv=None):
+    args = parse(classic_loader.script_args(argv))
+    if args.svm_child:
+        classic_loader.ensure_registered()
+        return svm_child(args)
+    out_path = classic_loader.check_output(args.out, "bench_pixel.py")
+    classic_loader.ensure_registered()
+    write_report(page(measure(args)), out_path)
 
 
 if __name__ == "__main__":

@@ -308,3 +308,20 @@ def test_bench_measures_finite_figures_on_a_small_grid(bpy_clean):
     page = bench_page.section_bake(bake, facts) + bench_page.section_scaling(scaling, facts)
     assert page[0] == "## 1. Gouraud bake: 400 vertices (1,444 corners), 8 point lights"
     assert "| 10,000 |" in "\n".join(page)
+
+
+def test_bench_pixel_page_is_written_from_the_given_figures():
+    import bench_pixel
+
+    times = {bench_pixel.CLASSIC: [0.3], bench_pixel.FLOOR: [0.2],
+             bench_pixel.PRINCIPLED: [0.9]}
+    lines = bench_pixel.page({
+        "machine": "TEST MACHINE", "load": ("1.00", "2.00"), "lights": 8, "nodes": 120,
+        "per_sample": 40, "summary": None, "resolution": (100, 100), "samples": 10,
+        "repeat": 1, "times": times, "median": {k: v[0] for k, v in times.items()}})
+    # worked out by hand: 0.3 / 0.2, 0.9 / 0.2; (0.3 - 0.2) s over 100 x 100 x 10 samples
+    assert "| ... per light | 5.0 |" in lines
+    assert "| classic per-pixel | 0.300 | 0.300 | **1.50x** |" in lines
+    assert "| Principled BSDF | 0.900 | 0.900 | **4.50x** |" in lines
+    assert "Classic above the floor: 0.100 s, 1.000 us a sample of a pixel (every pixel " \
+           "counted); Principled / classic 3.00x." in lines
