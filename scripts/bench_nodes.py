@@ -226,15 +226,26 @@ def main(argv=None):
         mod.node_group = ours
         layer.update()
 
+    write_report(page({"machine": machine(), "load": (load0, bench.load_average()),
+                       "vertices": V, "lights": len(lights), "chain": args.chain,
+                       "repeat": args.repeat, "costs": costs, "counts": counts,
+                       "modifier_s": modifier_s}), out_path)
+
+
+def page(f):
+    """The report's Markdown lines from the figures ``main`` measured: {(node idname,
+    operation): seconds per node per point} in "costs", {(idname, operation): nodes in the
+    modifier's tree} in "counts", the modifier's evaluation in "modifier_s"."""
+    V, costs, counts = f["vertices"], f["costs"], f["counts"]
     per_m = 1e6 / V
     short = {"ShaderNodeMath": "Math", "ShaderNodeVectorMath": "Vector Math"}
     lines = ["# Classic Shading: the modifier node by node", "",
-             f"Machine: {machine()}. Load average (1 min) {load0} at the start, "
-             f"{bench.load_average()} at the end.", "",
-             f"bench.py's scene: {V:,} vertices, {len(lights)} attenuated point lights, "
+             f"Machine: {f['machine']}. Load average (1 min) {f['load'][0]} at the start, "
+             f"{f['load'][1]} at the end.", "",
+             f"bench.py's scene: {V:,} vertices, {f['lights']} attenuated point lights, "
              "Blinn-Phong (shininess 30). A kind's cost: a chain of "
-             f"{args.chain} of its nodes on the same grid against none (medians of "
-             f"{args.repeat}, alternating; see the docstring), per million points.", ""]
+             f"{f['chain']} of its nodes on the same grid against none (medians of "
+             f"{f['repeat']}, alternating; see the docstring), per million points.", ""]
     lines += ["| node kind | cost per node, ms per 1M points | in the modifier's tree "
               "(per point) | their estimated share, ms |", "|---|---|---|---|"]
     total, unknown = 0.0, 0
@@ -250,9 +261,9 @@ def main(argv=None):
                      f"{'n/a' if c is None else f'{1e3 * c * per_m:.2f}'} | {n} | {share} |")
     lines += ["", f"Field nodes in the modifier's tree: {sum(counts.values())} "
               f"({unknown} of kinds not measured). Their estimated sum: {1e3 * total:.1f} ms; "
-              f"the modifier's evaluation after a light moved: {1e3 * modifier_s:.1f} ms "
-              f"(median of {args.repeat}).", ""]
-    write_report(lines, out_path)
+              f"the modifier's evaluation after a light moved: {1e3 * f['modifier_s']:.1f} ms "
+              f"(median of {f['repeat']}).", ""]
+    return lines
 
 
 if __name__ == "__main__":

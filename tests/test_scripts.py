@@ -325,3 +325,20 @@ def test_bench_pixel_page_is_written_from_the_given_figures():
     assert "| Principled BSDF | 0.900 | 0.900 | **4.50x** |" in lines
     assert "Classic above the floor: 0.100 s, 1.000 us a sample of a pixel (every pixel " \
            "counted); Principled / classic 3.00x." in lines
+
+
+def test_bench_nodes_page_is_written_from_the_given_figures():
+    import bench_nodes
+
+    lines = bench_nodes.page({
+        "machine": "TEST MACHINE", "load": ("1.00", "2.00"), "vertices": 500_000, "lights": 8,
+        "chain": 16, "repeat": 3, "modifier_s": 0.02,
+        "costs": {("ShaderNodeMath", "ADD"): 0.002, ("ShaderNodeVectorMath", "SCALE"): 0.001},
+        "counts": {("ShaderNodeMath", "ADD"): 3, ("GeometryNodeStoreNamedAttribute", ""): 1}})
+    # worked out by hand: 2 ms a node on 0.5M points is 4 ms per 1M; 3 of them 6 ms
+    assert "| Math ADD | 4.00 | 3 | 6.0 |" in lines
+    assert "| Vector Math SCALE | 2.00 | 0 |  |" in lines
+    assert "| GeometryNodeStoreNamedAttribute  | n/a | 1 |  |" in lines
+    assert "Field nodes in the modifier's tree: 4 (1 of kinds not measured). Their estimated " \
+           "sum: 6.0 ms; the modifier's evaluation after a light moved: 20.0 ms (median of " \
+           "3)." in lines
