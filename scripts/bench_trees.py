@@ -271,7 +271,6 @@ def main(argv=None):
     from harness import measure, render_setup
 
     repeat = 1 if args.quick else args.repeat
-    lines = ["# Classic Shading: tree benchmarks", "", f"Machine: {machine()}.", ""]
     tmp = tempfile.mkdtemp(prefix="classic_bench_")
 
     # 1. pruned against full
@@ -300,7 +299,6 @@ def main(argv=None):
     # EEVEE: a fresh process per measurement, the trees taken in turn so that the machine's
     # other work falls on all of them alike; medians. The floor: copies of a constant
     # Emission material instead (what any material costs to compile)
-    FLOOR = ("a constant Emission material (the floor)", "-")
     if blends:
         blends[FLOOR] = (blends[("one sun, diffuse only", "pruned")][0], "-")
         rows[FLOOR] = [None, None, []]
@@ -309,72 +307,13 @@ def main(argv=None):
             e = eevee_compile(blend, tmp, "Sphere", mat_name)
             if e is not None:
                 rows[key][2].append(e)
-
-    def eevee(key):
-        runs = rows[key][2]
-        if not runs:
-            return None
-        return tuple(statistics.median(r[i] for r in runs) for i in range(4)) + \
-            (min(r[3] for r in runs), max(r[3] for r in runs), len(runs))
-
-    lines += ["## Pruned against full trees", "",
-              "Nodes: **compiled** = reached through links from the material's active output, "
-              "into its groups (each use of a group inlined, as renderers do), group nodes, "
-              "Group Input/Output nodes, reroutes and frames not counted; **per-pixel** = those "
-              "of them Cycles runs at every sample (they read the shading point, depend on a "
-              "node that does, or are of a kind Cycles never folds, like Vector Rotate; it folds "
-              "the rest into constants); "
-              "**all** = every node incl. group wrappers and the user's kept nodes, each group's "
-              "nodes once (this benchmark's first count).", "",
-              f"Cycles: 128x128, 1 sample, median of {repeat}. EEVEE (software GL here): "
-              f"{EEVEE_RESOLUTION[0]}x{EEVEE_RESOLUTION[1]}, 1 sample, a fresh process per "
-              "measurement: a render with a trivial Emission material on "
-              f"{EEVEE_COPIES} small spheres first (the engine, world, shadows and objects), "
-              f"then the first render with {EEVEE_COPIES} copies of the classic material on "
-              "them (EEVEE shares one shader between materials of the same code, so copy k "
-              "feeds its Emission strength through k + 1 Math nodes), then a warm one; "
-              f"**compile = (first - warm) / {EEVEE_COPIES}**, per material; medians of "
-              f"{args.eevee_repeat} processes per tree (min..max of the compile beside it).", "",
-              "| scene | tree | compiled nodes | per-pixel nodes | all nodes incl. group "
-              "wrappers and kept user nodes | Cycles render s | EEVEE trivial render s | "
-              "EEVEE first classic render s | EEVEE warm render s | EEVEE compile s |",
-              "|---|---|---|---|---|---|---|---|---|---|"]
-    for (label, kind), (counts, cycles, _) in rows.items():
-        e = eevee((label, kind))
-        e = ("not run (--quick)",) * 4 if e is None else \
-            tuple(f"{x:.2f}" for x in e[:3]) + (f"**{e[3]:.2f}** ({e[4]:.2f}..{e[5]:.2f})",)
-        c = ("2 (Emission, Output)",) + ("",) * 3 if counts is None else \
-            (counts[0], counts[1], counts[2], f"{cycles:.3f}")
-        lines.append(f"| {label} | {kind} | {' | '.join(str(x) for x in c)} | "
-                     f"{' | '.join(e)} |")
-    for label in ("one sun, diffuse only", "eight lights, specular"):
-        pruned, full = rows[(label, "pruned")][0], rows[(label, "full")][0]
-        ep, ef = eevee((label, "pruned")), eevee((label, "full"))
-        ratio = f"EEVEE compile {ep[3]:.2f} s against {ef[3]:.2f} s: " \
-            f"{ef[3] / max(ep[3], 1e-9):.2f}x faster" if ep and ef else "EEVEE not run"
-        floor = eevee(FLOOR) if ep and ef else None
-        if floor:
-            ratio += f" (above the constant Emission material's {floor[3]:.2f} s: " \
-                f"{ef[3] - floor[3]:.2f} s against {ep[3] - floor[3]:.2f} s)"
-        lines.append(f"\n{label}: pruned / full compiled nodes {pruned[0]} / {full[0]} = "
-                     f"**{pruned[0] / full[0]:.2f}**; per-pixel {pruned[1]} / {full[1]} = "
-                     f"{pruned[1] / full[1]:.2f}; all nodes {pruned[2]} / {full[2]} = "
-                     f"{pruned[2] / full[2]:.2f}; {ratio}.")
-    lines.append("")
+    figures = {"machine": machine(), "repeat": repeat, "eevee_repeat": args.eevee_repeat,
+               "trees": {key: (counts, cycles, eevee_medians(runs))
+                         for key, (counts, cycles, runs) in rows.items()}}
 
     # 2. classic against Principled
     res, samples = (256, 256), 16
-    lines += ["## Per-pixel classic material against a Principled BSDF", "",
-              f"{res[0]}x{res[1]}, {samples} samples, Cycles CPU, median of {repeat}; the "
-              "Principled BSDFs with Cycles' default light paths (12 bounces, 4 diffuse, "
-              "4 glossy), the classic materials with none (they are emission). Eight lights "
-              "(3 points, 3 spots, 2 suns); Principled lights of 100 W (suns 2).", "",
-              "The last two columns are the floor: every material a constant Emission shader "
-              "(Cycles' fixed costs: scene sync, BVH, camera rays, film, the EXR), and the "
-              "most any classic tree could gain against Principled.", "",
-              "| scene | classic per-pixel s | Principled BSDF s | classic faster by | "
-              "constant Emission s | Principled / constant Emission |",
-              "|---|---|---|---|---|---|"]
+    figures["principled"] = {"resolution": res, "samples": samples, "scenes": []}
     for label, build in (("a lone 48x24 sphere", eight_light_scene),
                          ("the sphere, a torus and a floor", floor_scene)):
         with live.suspended():
@@ -393,10 +332,7 @@ def main(argv=None):
         render_setup.configure(scene, "cycles", res, samples)
         default_light_paths(scene)
         physical = median_time(functools.partial(render_setup.render_to, scene, path), repeat)
-        lines.append(f"| {label} | {classic:.3f} | {physical:.3f} | "
-                     f"**{physical / classic:.1f}x** | {constant:.3f} | "
-                     f"{physical / constant:.1f}x |")
-    lines.append("")
+        figures["principled"]["scenes"].append((label, classic, physical, constant))
 
     # 3. export of a big scene
     from scenes import builders as scenes
@@ -414,11 +350,103 @@ def main(argv=None):
         out = os.path.join(tmp, "big.json")
         export = median_time(lambda: gl_io.export_file(bpy.context.scene, out), repeat)
         size = os.path.getsize(out)
+    figures["export"] = {"s": export, "bytes": size}
+    _write_report(page(figures), out_path)
+
+
+# the EEVEE floor's row: copies of a constant Emission material instead of the classic one
+FLOOR = ("a constant Emission material (the floor)", "-")
+
+
+def eevee_medians(runs):
+    """EEVEE's figures of one tree over its processes: the medians of (trivial render, first
+    classic render, warm render, compile), then the compile's min and max, the processes;
+    None where EEVEE did not run."""
+    if not runs:
+        return None
+    return tuple(statistics.median(r[i] for r in runs) for i in range(4)) + \
+        (min(r[3] for r in runs), max(r[3] for r in runs), len(runs))
+
+
+def _trees_section(f):
+    lines = ["## Pruned against full trees", "",
+             "Nodes: **compiled** = reached through links from the material's active output, "
+             "into its groups (each use of a group inlined, as renderers do), group nodes, "
+             "Group Input/Output nodes, reroutes and frames not counted; **per-pixel** = those "
+             "of them Cycles runs at every sample (they read the shading point, depend on a "
+             "node that does, or are of a kind Cycles never folds, like Vector Rotate; it folds "
+             "the rest into constants); "
+             "**all** = every node incl. group wrappers and the user's kept nodes, each group's "
+             "nodes once (this benchmark's first count).", "",
+             f"Cycles: 128x128, 1 sample, median of {f['repeat']}. EEVEE (software GL here): "
+             f"{EEVEE_RESOLUTION[0]}x{EEVEE_RESOLUTION[1]}, 1 sample, a fresh process per "
+             "measurement: a render with a trivial Emission material on "
+             f"{EEVEE_COPIES} small spheres first (the engine, world, shadows and objects), "
+             f"then the first render with {EEVEE_COPIES} copies of the classic material on "
+             "them (EEVEE shares one shader between materials of the same code, so copy k "
+             "feeds its Emission strength through k + 1 Math nodes), then a warm one; "
+             f"**compile = (first - warm) / {EEVEE_COPIES}**, per material; medians of "
+             f"{f['eevee_repeat']} processes per tree (min..max of the compile beside it).", "",
+             "| scene | tree | compiled nodes | per-pixel nodes | all nodes incl. group "
+             "wrappers and kept user nodes | Cycles render s | EEVEE trivial render s | "
+             "EEVEE first classic render s | EEVEE warm render s | EEVEE compile s |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    trees = f["trees"]
+    for (label, kind), (counts, cycles, e) in trees.items():
+        e = ("not run (--quick)",) * 4 if e is None else \
+            tuple(f"{x:.2f}" for x in e[:3]) + (f"**{e[3]:.2f}** ({e[4]:.2f}..{e[5]:.2f})",)
+        c = ("2 (Emission, Output)",) + ("",) * 3 if counts is None else \
+            (counts[0], counts[1], counts[2], f"{cycles:.3f}")
+        lines.append(f"| {label} | {kind} | {' | '.join(str(x) for x in c)} | "
+                     f"{' | '.join(e)} |")
+    for label in ("one sun, diffuse only", "eight lights, specular"):
+        pruned, full = trees[(label, "pruned")][0], trees[(label, "full")][0]
+        ep, ef = trees[(label, "pruned")][2], trees[(label, "full")][2]
+        ratio = f"EEVEE compile {ep[3]:.2f} s against {ef[3]:.2f} s: " \
+            f"{ef[3] / max(ep[3], 1e-9):.2f}x faster" if ep and ef else "EEVEE not run"
+        floor = trees[FLOOR][2] if ep and ef else None
+        if floor:
+            ratio += f" (above the constant Emission material's {floor[3]:.2f} s: " \
+                f"{ef[3] - floor[3]:.2f} s against {ep[3] - floor[3]:.2f} s)"
+        lines.append(f"\n{label}: pruned / full compiled nodes {pruned[0]} / {full[0]} = "
+                     f"**{pruned[0] / full[0]:.2f}**; per-pixel {pruned[1]} / {full[1]} = "
+                     f"{pruned[1] / full[1]:.2f}; all nodes {pruned[2]} / {full[2]} = "
+                     f"{pruned[2] / full[2]:.2f}; {ratio}.")
+    return lines + [""]
+
+
+def _principled_section(f):
+    res, samples = f["resolution"], f["samples"]
+    lines = ["## Per-pixel classic material against a Principled BSDF", "",
+             f"{res[0]}x{res[1]}, {samples} samples, Cycles CPU, median of {f['repeat']}; the "
+             "Principled BSDFs with Cycles' default light paths (12 bounces, 4 diffuse, "
+             "4 glossy), the classic materials with none (they are emission). Eight lights "
+             "(3 points, 3 spots, 2 suns); Principled lights of 100 W (suns 2).", "",
+             "The last two columns are the floor: every material a constant Emission shader "
+             "(Cycles' fixed costs: scene sync, BVH, camera rays, film, the EXR), and the "
+             "most any classic tree could gain against Principled.", "",
+             "| scene | classic per-pixel s | Principled BSDF s | classic faster by | "
+             "constant Emission s | Principled / constant Emission |",
+             "|---|---|---|---|---|---|"]
+    for label, classic, physical, constant in f["scenes"]:
+        lines.append(f"| {label} | {classic:.3f} | {physical:.3f} | "
+                     f"**{physical / classic:.1f}x** | {constant:.3f} | "
+                     f"{physical / constant:.1f}x |")
+    return lines + [""]
+
+
+def page(f):
+    """The report's Markdown lines from the figures ``main`` measured: "trees" {(scene,
+    pruned or full): (node counts, Cycles s, ``eevee_medians``)}, "principled" (each scene's
+    classic, Principled and constant Emission seconds), "export" (seconds, bytes)."""
+    lines = ["# Classic Shading: tree benchmarks", "", f"Machine: {f['machine']}.", ""]
+    lines += _trees_section(f)
+    lines += _principled_section(dict(f["principled"], repeat=f["repeat"]))
     lines += ["## Export of 1,000 lights and 1,000 materials", "",
               f"`gl_io.export_file` (gather, validate, document, JSON, atomic write): "
-              f"**{export:.2f} s** (median of {repeat}), {size / 1e6:.1f} MB.", ""]
-
-    _write_report(lines, out_path)
+              f"**{f['export']['s']:.2f} s** (median of {f['repeat']}), "
+              f"{f['export']['bytes'] / 1e6:.1f} MB.", ""]
+    return lines
 
 
 def scaling(args, out_path):

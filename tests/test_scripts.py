@@ -342,3 +342,33 @@ def test_bench_nodes_page_is_written_from_the_given_figures():
     assert "Field nodes in the modifier's tree: 4 (1 of kinds not measured). Their estimated " \
            "sum: 6.0 ms; the modifier's evaluation after a light moved: 20.0 ms (median of " \
            "3)." in lines
+
+
+def test_bench_trees_page_is_written_from_the_given_figures():
+    import bench_trees
+
+    one, eight = "one sun, diffuse only", "eight lights, specular"
+    pruned_e, full_e = (0.5, 1.0, 0.6, 0.05, 0.04, 0.06, 3), (0.5, 1.2, 0.6, 0.1, 0.09, 0.11, 3)
+    trees = {(one, "pruned"): ((10, 5, 20), 0.1, pruned_e),
+             (one, "full"): ((40, 20, 60), 0.2, full_e),
+             (eight, "pruned"): ((30, 15, 50), 0.3, None),
+             (eight, "full"): ((60, 30, 90), 0.4, None),
+             bench_trees.FLOOR: (None, None, (0.5, 0.6, 0.55, 0.02, 0.01, 0.03, 3))}
+    text = "\n".join(bench_trees.page({
+        "machine": "TEST MACHINE", "repeat": 3, "eevee_repeat": 3, "trees": trees,
+        "principled": {"resolution": (256, 256), "samples": 16,
+                       "scenes": [("a lone 48x24 sphere", 0.5, 2.0, 0.25)]},
+        "export": {"s": 1.5, "bytes": 2_500_000}}))
+    # worked out by hand from the figures above
+    assert "| one sun, diffuse only | pruned | 10 | 5 | 20 | 0.100 | 0.50 | 1.00 | 0.60 | " \
+           "**0.05** (0.04..0.06) |" in text
+    assert "| a constant Emission material (the floor) | - | 2 (Emission, Output) |  |  |  | " \
+           "0.50 | 0.60 | 0.55 | **0.02** (0.01..0.03) |" in text
+    assert "one sun, diffuse only: pruned / full compiled nodes 10 / 40 = **0.25**; per-pixel " \
+           "5 / 20 = 0.25; all nodes 20 / 60 = 0.33; EEVEE compile 0.05 s against 0.10 s: " \
+           "2.00x faster (above the constant Emission material's 0.02 s: 0.08 s against " \
+           "0.03 s)." in text
+    assert "eight lights, specular: pruned / full compiled nodes 30 / 60 = **0.50**; " \
+           "per-pixel 15 / 30 = 0.50; all nodes 50 / 90 = 0.56; EEVEE not run." in text
+    assert "| a lone 48x24 sphere | 0.500 | 2.000 | **4.0x** | 0.250 | 8.0x |" in text
+    assert "**1.50 s** (median of 3), 2.5 MB." in text
