@@ -101,15 +101,24 @@ def stored_normals(vertices, repeat):
     from classic_shading.node_groups.node_backend import PREFIX
 
     tree_nodes = [n for n in mat.node_tree.nodes if n.name.startswith(PREFIX)]
-    print(f"\n1. Per-pixel on stored normals: {len(mesh.vertices):,} vertices, "
-          f"{len(mesh.loops):,} corners")
-    print(f"   a mesh edit re-evaluated: {with_modifier[0] * 1e3:.1f} ms (CPU "
-          f"{with_modifier[1] * 1e3:.1f}) with the modifier, {without[0] * 1e3:.1f} ms (CPU "
-          f"{without[1] * 1e3:.1f}) without it (medians of {repeat})")
-    print(f"   stored: {attr.domain.lower()} domain, {len(attr.data):,} x 12 bytes = "
-          f"{len(attr.data) * 12 / 2 ** 20:.1f} MiB")
-    print(f"   nodes: material tree {len(tree_nodes)} (11 of them the stored normal and its "
-          f"fallback), modifier tree {len(mod.node_group.nodes)}")
+    return {"vertices": len(mesh.vertices), "corners": len(mesh.loops), "repeat": repeat,
+            "with_modifier": with_modifier, "without": without, "domain": attr.domain,
+            "stored": len(attr.data), "tree_nodes": len(tree_nodes),
+            "modifier_nodes": len(mod.node_group.nodes)}
+
+
+def print_stored_normals(f):
+    """Section 1 printed from ``stored_normals``' figures."""
+    w, wo = f["with_modifier"], f["without"]
+    print(f"\n1. Per-pixel on stored normals: {f['vertices']:,} vertices, "
+          f"{f['corners']:,} corners")
+    print(f"   a mesh edit re-evaluated: {w[0] * 1e3:.1f} ms (CPU {w[1] * 1e3:.1f}) with the "
+          f"modifier, {wo[0] * 1e3:.1f} ms (CPU {wo[1] * 1e3:.1f}) without it (medians of "
+          f"{f['repeat']})")
+    print(f"   stored: {f['domain'].lower()} domain, {f['stored']:,} x 12 bytes = "
+          f"{f['stored'] * 12 / 2 ** 20:.1f} MiB")
+    print(f"   nodes: material tree {f['tree_nodes']} (11 of them the stored normal and its "
+          f"fallback), modifier tree {f['modifier_nodes']}")
 
 
 def instanced(counts, repeat):
@@ -121,10 +130,7 @@ def instanced(counts, repeat):
     from classic_shading.addon import instances, refresh_guard, update
     from scenes import builders
 
-    print("\n2. Collection instances of a Gouraud mesh (helpers) against real copies")
-    print("   | drawn | helpers: update s | light moved, CPU ms | realized vertices | copies: "
-          "update s | light moved, CPU ms |")
-    print("   |---|---|---|---|---|---|")
+    rows = []
     for count in counts:
         row = []
         for kind in ("helpers", "copies"):
@@ -165,6 +171,18 @@ def instanced(counts, repeat):
             realized = sum(len(o.evaluated_get(dg).data.vertices) for o in scene.objects
                            if instances.is_helper(o))
             row += [made, moved * 1e3] + ([realized] if kind == "helpers" else [])
+        rows.append((count, *row))
+    return rows
+
+
+def print_instanced(rows):
+    """Section 2 printed from ``instanced``' rows: (drawn, helpers' update s, light moved CPU
+    ms, realized vertices, copies' update s, light moved CPU ms)."""
+    print("\n2. Collection instances of a Gouraud mesh (helpers) against real copies")
+    print("   | drawn | helpers: update s | light moved, CPU ms | realized vertices | copies: "
+          "update s | light moved, CPU ms |")
+    print("   |---|---|---|---|---|---|")
+    for count, *row in rows:
         print(f"   | {count} | {row[0]:.2f} | {row[1]:.1f} | {row[2]:,} | {row[3]:.2f} | "
               f"{row[4]:.1f} |")
 
@@ -173,8 +191,8 @@ def main(argv=None):
     args = parse(classic_loader.script_args(argv))
     classic_loader.ensure_registered()
     print(f"Machine: {machine()}")
-    stored_normals(args.vertices, args.repeat)
-    instanced([int(c) for c in args.instances.split(",")], args.repeat)
+    print_stored_normals(stored_normals(args.vertices, args.repeat))
+    print_instanced(instanced([int(c) for c in args.instances.split(",")], args.repeat))
 
 
 if __name__ == "__main__":
