@@ -56,9 +56,11 @@ def read_object(obj, depsgraph):
     return arrays, reference.mesh_data_of(arrays, slots)
 
 
-def measure_steps(name, arrays, mesh, state, budget=None, search=None):
+def measure_steps(name, arrays, mesh, state, budget=None, search=None, whole_advice=True):
     """``measure_object`` stepped (``lighting/steps.py``), on what ``read_object`` read: no
-    bpy. Yields Progress ("<name>: triangles", then "<name>: advice, level L")."""
+    bpy. Yields Progress ("<name>: triangles", then "<name>: advice, level L"). Without
+    ``whole_advice`` the advice is computed only as far as ``summary``'s line needs it
+    (``gouraud_advice.uniform_level_steps``: the same line)."""
     F = len(arrays.poly.loop_start)
     if mesh is None:
         empty = gouraud_error.TriangleErrors(np.zeros(0), np.zeros((0, 3)),
@@ -69,8 +71,10 @@ def measure_steps(name, arrays, mesh, state, budget=None, search=None):
     faces = gouraud_error.face_errors(tri.error, arrays.tri_poly, F)
     advice = None
     if budget is not None:
-        advice = yield from gouraud_advice.advise_steps(
-            state, mesh, arrays.tri_poly, F, budget, level0=tri.error, stage=f"{name}: advice")
+        advise = gouraud_advice.advise_steps if whole_advice else \
+            gouraud_advice.uniform_level_steps
+        advice = yield from advise(state, mesh, arrays.tri_poly, F, budget, level0=tri.error,
+                                   stage=f"{name}: advice")
     return ObjectError(name, faces, advice, tri, arrays, mesh)
 
 
@@ -195,7 +199,8 @@ class CLASSIC_SHADING_OT_gouraud_error(ModalSteps, bpy.types.Operator):
     def _measure(read, state, budget, scene):
         results = []
         for name, arrays, mesh in read:
-            results.append((yield from measure_steps(name, arrays, mesh, state, budget)))
+            results.append((yield from measure_steps(name, arrays, mesh, state, budget,
+                                                     whole_advice=False)))
         return scene, budget, results
 
     def finish_steps(self, context, result):

@@ -410,3 +410,55 @@ def test_advice_first_samples_change_no_decision(monkeypatch):
         assert (f_err[~under] > 0.07).all() and (f_err[~under] <= w_err[~under]).all()
         decided += int((f_err[~under] < w_err[~under]).sum())
     assert decided > 0  # the first samples did decide faces
+
+
+def _advice_sphere(light):
+    """An 8x4 sphere (two triangles a face) under ``light``, a shiny material, local viewer:
+    (state, mesh, tri_poly, faces)."""
+    from types import SimpleNamespace
+
+    P, N = sphere_mesh(8, 4)
+    cam = camera_at((0.0, -6.0, 0.0))
+    mat = Material("Shiny", ambient=(0.2, 0.2, 0.2, 1), diffuse=(0.7, 0.25, 0.15, 1),
+                   specular=(0.9, 0.9, 0.9, 1), shininess=40.0)
+    state = LightingState([light], [mat], LightModel(local_viewer=True), cam)
+    mesh = SimpleNamespace(corners=P, normals=N, material=np.zeros(len(P), int),
+                           material_names=["Shiny"])
+    return state, mesh, np.arange(len(P)) // 2, len(P) // 2
+
+
+@pytest.mark.parametrize("cone", [180.0, 6.0])
+def test_uniform_level_is_the_whole_advice_s(cone):
+    """The operator's advice (``uniform_level_steps``) against the whole advice: where a level
+    brings every face under (no spot cone) it is the whole advice, every figure the same;
+    where a spot cone's edge crosses faces (a step no subdivision resolves) it stops at the
+    first faces shown beyond level 4, each of which the whole advice also finds beyond, with
+    the same uniform level and a predicted error over the budget and no more than the whole
+    advice's."""
+    from classic_shading.addon.lighting import gouraud_advice, steps
+
+    light = Light("Light", "SPOT" if cone < 180 else "POINT", position=(-3.0, -5.0, 3.0),
+                  diffuse=(0.9, 0.9, 0.9, 1), specular=(1, 1, 1, 1),
+                  spot_direction=tuple(unit((3.0, 5.0, -3.0))), spot_cutoff=cone)
+    state, mesh, tri_poly, faces = _advice_sphere(light)
+    budget = 0.07
+    level0 = ge.mesh_triangle_errors(state, mesh).error
+    whole = gouraud_advice.advise(state, mesh, tri_poly, faces, budget, level0=level0)
+    line = steps.run(gouraud_advice.uniform_level_steps(state, mesh, tri_poly, faces, budget,
+                                                        level0=level0))
+    beyond = line.face_level > gouraud_advice.MAX_LEVEL
+    print(f"\ncone {cone}: whole advice level {whole.level}, predicted {whole.predicted:.6g}, "
+          f"{(whole.face_level > gouraud_advice.MAX_LEVEL).sum()} faces beyond; the line's: "
+          f"level {line.level}, predicted {line.predicted:.6g}, complete {line.complete}, "
+          f"{beyond.sum()} faces shown beyond")
+    assert line.level == whole.level and len(whole.over) > 4
+    if cone == 180.0:
+        assert line.complete and 2 <= line.level <= gouraud_advice.MAX_LEVEL
+        assert line.predicted == whole.predicted
+        assert (line.face_level == whole.face_level).all()
+        assert all((a == b).all() for a, b in zip(line.errors, whole.errors))
+    else:
+        assert not line.complete and line.level == gouraud_advice.MAX_LEVEL + 1
+        assert beyond.any() and (whole.face_level[beyond] == line.level).all()
+        assert (line.face_level[~beyond] == -1).all()
+        assert budget < line.predicted <= whole.predicted

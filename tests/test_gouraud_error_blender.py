@@ -388,8 +388,11 @@ def test_modal_measurement_to_the_end_writes_what_execute_writes(bpy_clean, monk
     stages = [re.fullmatch(r"Measure Gouraud Error: (.+) ([0-9,]+) of ([0-9,]+) \(Esc to "
                            r"cancel\)", t).groups() for t in context.workspace.texts if t]
     names = list(dict.fromkeys(name for name, _, _ in stages))
-    assert names[:3] == ["Sphere: triangles", "Sphere: advice, level 1, first samples",
-                         "Sphere: advice, level 1"]
+    # the triangles, then the advice: first the worst faces sampled ahead
+    # (uniform_level_steps; here they show a face beyond level 4, which decides the line)
+    assert names[:2] == ["Sphere: triangles", "Sphere: advice, ahead for the worst faces, "
+                                              "level 1"]
+    assert all(n.startswith("Sphere: advice, ") for n in names[1:])
     for name in names:
         done = [int(d.replace(",", "")) for n, d, _ in stages if n == name]
         (total,) = {int(t.replace(",", "")) for n, _, t in stages if n == name}

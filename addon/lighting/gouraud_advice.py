@@ -64,13 +64,20 @@ class Advice:
     ``face_level`` (F,): the fewest subdivisions that bring each face under ``budget``
     (MAX_LEVEL + 1 where none up to MAX_LEVEL does); ``level``: the uniform level for the
     whole mesh (its worst face's); ``predicted``: the worst face's error at ``level`` (at
-    least that, when no level up to MAX_LEVEL brings every face under)."""
+    least that, when no level up to MAX_LEVEL brings every face under).
+
+    An advice that is not ``complete`` (``uniform_level_steps`` stopped once a face was shown
+    to need more than MAX_LEVEL) decides ``level`` (MAX_LEVEL + 1) and nothing per face:
+    ``errors`` holds level 0's only, ``face_level`` is -1 but for the faces shown beyond, and
+    ``predicted`` is the largest first sample of those at MAX_LEVEL (the error there is at
+    least that)."""
 
     budget: float
     errors: list
     face_level: np.ndarray
     level: int
     predicted: float
+    complete: bool = True  # False: only ``level`` decided (``uniform_level_steps``)
 
     @property
     def over(self) -> np.ndarray:
@@ -155,6 +162,61 @@ def advise_steps(state, mesh, tri_poly, faces: int, budget: float,
     elif faces:
         predicted = float(errors[-1].max())
     return Advice(budget, errors, level_of, level, predicted)
+
+
+AHEAD_FIRST = 64  # faces sampled ahead first (the worst), before all the others over the budget
+
+
+def _beyond_steps(state, mesh, by_name, tri_poly, faces, budget, max_level, over, stage):
+    """Stepped: the faces among ``over`` (a face mask) whose pieces' first samples exceed the
+    budget at every level from 1 to ``max_level`` (at each level only the faces still in
+    question are sampled), and their largest first sample at ``max_level``."""
+    tri_poly = np.asarray(tri_poly)
+    left, first = over.copy(), np.zeros(faces)
+    for level in range(1, max_level + 1):
+        tri = np.nonzero(left[tri_poly])[0]
+        if not len(tri):
+            break
+        worst = yield from _worst_pieces(state, mesh, by_name, tri, level, FIRST_SAMPLES,
+                                         f"{stage}, level {level}")
+        first = face_errors(worst, tri_poly[tri], faces)
+        left &= first > budget
+    return left, np.where(left, first, -1.0)
+
+
+def uniform_level_steps(state, mesh, tri_poly, faces: int, budget: float,
+                        max_level: int = MAX_LEVEL, level0=None, stage="advice", **search):
+    """The advice as far as the uniform level and the error predicted there decide it (the
+    operator's line): the same ``level`` and ``predicted`` as ``advise_steps``, at less cost
+    where no level brings every face under. Stepped (``steps.py``).
+
+    With ``level0``, the faces over the budget are first sampled ahead, on their pieces'
+    first samples only, level after level (``_beyond_steps``; the ``AHEAD_FIRST`` worst
+    faces, then the others). A face with a first sample over the budget at every level up
+    to ``max_level`` is over at every level in ``advise_steps`` too (there that sample
+    decides it), so it needs more than ``max_level`` and so does the uniform level: the
+    advice stops there (not ``complete``). Otherwise (no face shown beyond, or no
+    ``level0``) the whole ``advise_steps`` runs and its Advice is returned."""
+    if not budget > 0:
+        raise ValueError(f"the error budget must be positive, not {budget!r}")
+    if level0 is not None and faces:
+        errors0 = face_errors(level0, tri_poly, faces)
+        by_name = {m.name: m for m in state.materials}
+        over = errors0 > budget
+        worst = np.zeros(faces, bool)  # first the worst faces: the likeliest to be beyond
+        worst[np.argsort(-errors0, kind="stable")[:AHEAD_FIRST]] = True
+        for ahead, which in ((over & worst, "worst"), (over & ~worst, "other")):
+            if not ahead.any():
+                continue
+            beyond, first = yield from _beyond_steps(
+                state, mesh, by_name, tri_poly, faces, budget, max_level, ahead,
+                f"{stage}, ahead for the {which} faces")
+            if beyond.any():
+                face_level = np.where(beyond, max_level + 1, -1)
+                return Advice(budget, [errors0], face_level, max_level + 1,
+                              float(first.max()), complete=False)
+    return (yield from advise_steps(state, mesh, tri_poly, faces, budget, max_level, level0,
+                                    stage, **search))
 
 
 def advise(state, mesh, tri_poly, faces: int, budget: float, max_level: int = MAX_LEVEL,
