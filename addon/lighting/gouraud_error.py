@@ -131,13 +131,19 @@ def backfacing(state, corners: np.ndarray) -> np.ndarray:
     return (np.einsum("ti,ti->t", ng, corners[:, 0] - eye) > 0).astype(np.float64)
 
 
-def _unit_rows(a, sign=1.0):
-    """Rows (3, N) normalized (one reciprocal, three products), times ``sign``; a zero
-    vector stays 0."""
-    length = np.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
+def _unit_rows(a, sign=1.0, out=None):
+    """Rows (3, N) normalized (one reciprocal, three products), times ``sign``, into ``out``
+    (``a`` itself may be given: it is read first); a zero vector stays 0. The sums of
+    squares in place: the search spends a tenth of its time here."""
+    length = np.multiply(a[0], a[0])
+    square = np.multiply(a[1], a[1])
+    length += square
+    np.multiply(a[2], a[2], out=square)
+    length += square
+    np.sqrt(length, out=length)
     inv = np.zeros_like(length)
     np.divide(sign, length, out=inv, where=length > 0)
-    return a * inv
+    return np.multiply(a, inv, out=out)
 
 
 class _Triangles:
@@ -209,7 +215,7 @@ class _Triangles:
             at = np.ascontiguousarray(at.transpose(2, 0, 1, 3)).reshape(C, T * K, 3)
             rows = np.matmul(at, grid.T).reshape(C, -1)
             P = rows[0:3]
-            inputs = [P, _unit_rows(rows[3:6])]
+            inputs = [P, _unit_rows(rows[3:6], out=rows[3:6])]
             if self.local:
                 inputs.append(np.broadcast_to(self._view(P), P.shape))
             if self.two_side:
@@ -220,10 +226,11 @@ class _Triangles:
                 pixel = pixel[:, None]
             g = rows[6:9]
             if self.separate:
-                g = g + rows[9:12]
+                g += rows[9:12]
                 if self.clamp:
                     np.clip(g, 0.0, 1.0, out=g)
-            d = np.abs(pixel - g).max(axis=0).reshape(T, K, -1)
+            diff = pixel - g
+            d = np.abs(diff, out=diff).max(axis=0).reshape(T, K, -1)
         found = nonfinite.count(d)
         if found.total:
             d = np.nan_to_num(d, nan=0.0, posinf=CONST_LIMIT)
