@@ -347,7 +347,11 @@ def test_steps_report_progress_and_return_the_result():
         except StopIteration as stop:
             result = stop.value
             break
-    assert [p.done for p in seen] == [200, 400, 528]  # two chunks a round, then the last
+    # chunks of 100 of the lit triangles, then of the unlit ones (``unlit``), two a round
+    dark = int(ge.unlit(state, mat, P, N).sum())
+    sizes = [min(100, n - i) for n in (528 - dark, dark) for i in range(0, n, 100)]
+    assert 0 < dark < 528 and sizes[-1] < 100
+    assert [p.done for p in seen] == [sum(sizes[:i + 2]) for i in range(0, len(sizes), 2)]
     assert {(p.stage, p.total) for p in seen} == {("tris", 528)}
     whole = ge.triangle_errors(state, mat, P, N)
     assert (result.error == whole.error).all()
@@ -370,10 +374,13 @@ def test_the_search_spends_the_evaluations_it_counts(monkeypatch):
         return real(self, sl, cells, grid)
 
     monkeypatch.setattr(ge._Triangles, "error", counting)
+    dark = int(ge.unlit(state, mat, P, N).sum())  # sampled on the first grid only
+    assert 0 < dark < len(P)
     for search in ({}, piece_search(1), piece_search(4)):
         counted.clear()
         ge.triangle_errors(state, mat, P, N, **search)
-        assert sum(counted) == len(P) * ge.evaluations(**search), search
+        assert sum(counted) == ((len(P) - dark) * ge.evaluations(**search)
+                                + dark * ge.evaluations(**{**search, "levels": 0})), search
     assert ge.evaluations() == 66 + 28 + 4 * 18 + 14 * 6 * 18
 
 
@@ -462,3 +469,32 @@ def test_uniform_level_is_the_whole_advice_s(cone):
         assert beyond.any() and (whole.face_level[beyond] == line.level).all()
         assert (line.face_level[~beyond] == -1).all()
         assert budget < line.predicted <= whole.predicted
+
+
+def test_triangles_no_light_reaches_are_proven_and_have_no_error():
+    """``unlit`` claims a triangle only where every light's n.l is below 0 on all of it: on
+    the sphere under a sun and a point light, the claimed ones (the side turned away from
+    both) have no error in the dense float64 evaluation (rounding only), and the search
+    (first grid only there) says so; the triangles beside them, which a light reaches, are
+    not claimed and keep the whole search. A light whose ambient part varies (attenuated),
+    or two-sided lighting, claims nothing."""
+    import dataclasses
+
+    P, N = sphere_mesh(10, 5)
+    state, mat = _sphere_state()
+    dark = ge.unlit(state, mat, P, N)
+    r = ge.triangle_errors(state, mat, P, N)
+    dense = np.array([dense_max(state, mat, P[t], N[t], m=60, fine=600)
+                      for t in range(len(P))])
+    print(f"\nsphere 10x5: {dark.sum()} of {len(P)} triangles unlit; dense maximum there "
+          f"{dense[dark].max():.3g}, estimate {r.error[dark].max():.3g}; elsewhere the "
+          f"smallest dense maximum {dense[~dark].min():.3g}")
+    assert 10 <= dark.sum() <= len(P) - 10
+    assert dense[dark].max() <= 1e-15 and r.error[dark].max() <= 1e-15
+    assert (r.error[~dark] == ge.triangle_errors(state, mat, P[~dark], N[~dark]).error).all()
+    ambient = dataclasses.replace(state.lights[1], ambient=(0.1, 0.1, 0.1, 1.0))
+    varying = dataclasses.replace(state, lights=[state.lights[0], ambient])
+    assert not ge.unlit(varying, mat, P, N).any()
+    two_sided = dataclasses.replace(state, light_model=LightModel(local_viewer=True,
+                                                                   two_side=True))
+    assert not ge.unlit(two_sided, mat, P, N).any()

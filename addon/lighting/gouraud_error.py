@@ -42,7 +42,8 @@ import numpy as np
 
 from . import nonfinite, steps
 from .block_backend import Recorder
-from .equation import CONST_LIMIT, Surface, finish, shade
+from .equation import CONST_LIMIT, Surface, color_material_targets, finish, is_zero, rgb, shade
+from .state import DIRECTIONAL, POINT
 from .vertex_lighting import light_points
 
 GRID = 10  # intervals per edge of the first grid: 66 points a triangle
@@ -144,6 +145,50 @@ def _unit_rows(a, sign=1.0, out=None):
     inv = np.zeros_like(length)
     np.divide(sign, length, out=inv, where=length > 0)
     return np.multiply(a, inv, out=out)
+
+
+# How far below 0 every light's n.l must be proven, relative to |N| |l|, for ``unlit``: far
+# above float64 rounding, so that no evaluation's n.l can round to above 0 (the gate's side)
+UNLIT_MARGIN = 1e-9
+
+
+def unlit(state, material, corners, normals) -> np.ndarray:
+    """(T,) True where no light reaches any point of the triangle, proven: per-pixel's colour
+    is then the same constant everywhere on it (emission and ambient), Gouraud's too, and the
+    error is 0 up to rounding, so the search needs no refinement there (a scan's side turned
+    away from every light: 42 % of the bunny's triangles).
+
+    Each light's diffuse and specular terms are gated by n.l > 0 (``equation.py``); n.l <= 0
+    at every point is proven from the corners: n is normalize(sum b_k N_k), so for a
+    directional light l n.l has the sign of sum b_k N_k.l, at most max_k N_k.l; for a
+    positional one l is along L - sum b_j P_j, and (sum b_k N_k).(L - sum b_j P_j) = sum_kj
+    b_k b_j N_k.(L - P_j) is at most the largest of the 9 products (the weights b_k b_j sum
+    to 1). Required below -UNLIT_MARGIN |N| |L - P|; the light's ambient part must be
+    constant too (nothing, or a light neither attenuated nor a spot). Not claimed under
+    two-sided lighting (the back's n is -n) or colour material (per-vertex colours)."""
+    corners = np.asarray(corners, dtype=np.float64)
+    normals = np.asarray(normals, dtype=np.float64)
+    dark = np.ones(len(corners), bool)
+    if state.light_model.two_side or color_material_targets(material):
+        return dark & False
+    for light in state.lights:
+        ambient = np.multiply(rgb(material.ambient), rgb(light.ambient))
+        if not (is_zero(tuple(ambient)) or light.type == DIRECTIONAL
+                or (light.type == POINT and not light.attenuated)):
+            return dark & False
+        size = np.linalg.norm(normals, axis=2)  # (T, 3): |N_k|
+        if light.type == DIRECTIONAL:
+            d = np.asarray(light.direction, dtype=np.float64)
+            d = d / np.linalg.norm(d)
+            bound = np.einsum("tki,i->tk", normals, d) + UNLIT_MARGIN * size
+        else:
+            to_light = np.asarray(light.position, dtype=np.float64) - corners  # (T, 3 j, 3)
+            far = np.linalg.norm(to_light, axis=2)  # (T, 3 j)
+            bound = (np.einsum("tki,tji->tkj", normals, to_light)
+                     + UNLIT_MARGIN * size[:, :, None] * far[:, None, :])
+        with np.errstate(invalid="ignore"):
+            dark &= (bound.reshape(len(corners), -1) <= 0).all(axis=1)
+    return dark
 
 
 class _Triangles:
@@ -307,10 +352,15 @@ def triangle_error_steps(state, material, corners, normals, grid=GRID, keep=KEEP
     if T == 0:
         return TriangleErrors(np.zeros(0), np.zeros((0, 3)), nonfinite.NonFinite())
     _allocator_headroom()
-    tris = _Triangles(state, material, corners, normals)
-    slices = [slice(i, min(i + chunk, T)) for i in range(0, T, chunk)]
+    # the triangles no light reaches last, sampled on the first grid only (``unlit``)
+    dark = unlit(state, material, corners, normals)
+    order = np.argsort(dark, kind="stable")
+    tris = _Triangles(state, material, corners[order], normals[order])
+    lit = T - int(dark.sum())
+    work = [(slice(i, min(i + chunk, lit)), levels) for i in range(0, lit, chunk)]
+    work += [(slice(i, min(i + chunk, T)), 0) for i in range(lit, T, chunk)]
     parts, done = [], 0
-    for results in steps.rounds(lambda sl: _search(tris, sl, grid, keep, levels), slices,
+    for results in steps.rounds(lambda w: _search(tris, w[0], grid, keep, w[1]), work,
                                 threads):
         parts += results
         done += sum(len(r.error) for r in results)
@@ -318,8 +368,10 @@ def triangle_error_steps(state, material, corners, normals, grid=GRID, keep=KEEP
     found = sum((p.nonfinite for p in parts), tris.found)
     nonfinite.report(found, f"{material.name} (Gouraud error)",
                      "taken as 0 (NaN) or the colour's limit (infinity)")
-    return TriangleErrors(np.concatenate([p.error for p in parts]),
-                          np.concatenate([p.bary for p in parts]), found)
+    error, bary = np.empty(T), np.empty((T, 3))
+    error[order] = np.concatenate([p.error for p in parts])
+    bary[order] = np.concatenate([p.bary for p in parts])
+    return TriangleErrors(error, bary, found)
 
 
 def triangle_errors(state, material, corners, normals, grid=GRID, keep=KEEP,
