@@ -29,9 +29,11 @@ rounding); how close it comes is measured against a dense float64 evaluation in
 Cost: the 4 children's grids of a cell are its own 6-interval grid (28 points), 10 of which
 are its own 3-interval grid, sampled at the level before: 18 new points a kept cell, so 66 +
 28 + 4 x 18 + 14 x 6 x 18 = 1678 evaluations a triangle (``evaluations``; 3906 if each
-child's grid were sampled whole). Triangles are searched together, ``chunk`` at a time, the
-chunks over threads, and the search is stepped (``triangle_error_steps``, ``steps.py``) so
-that an operator can show its progress and stop it.
+child's grid were sampled whole); a triangle no light reaches (``unlit``: the error is 0 up
+to rounding there, proven from its corners) is sampled on the first grid only. Triangles are
+searched together, ``chunk`` at a time, the chunks over threads, and the search is stepped
+(``triangle_error_steps``, ``steps.py``) so that an operator can show its progress and stop
+it.
 """
 
 from __future__ import annotations
@@ -177,16 +179,16 @@ def unlit(state, material, corners, normals) -> np.ndarray:
                 or (light.type == POINT and not light.attenuated)):
             return dark & False
         size = np.linalg.norm(normals, axis=2)  # (T, 3): |N_k|
-        if light.type == DIRECTIONAL:
-            d = np.asarray(light.direction, dtype=np.float64)
-            d = d / np.linalg.norm(d)
-            bound = np.einsum("tki,i->tk", normals, d) + UNLIT_MARGIN * size
-        else:
-            to_light = np.asarray(light.position, dtype=np.float64) - corners  # (T, 3 j, 3)
-            far = np.linalg.norm(to_light, axis=2)  # (T, 3 j)
-            bound = (np.einsum("tki,tji->tkj", normals, to_light)
-                     + UNLIT_MARGIN * size[:, :, None] * far[:, None, :])
-        with np.errstate(invalid="ignore"):
+        with np.errstate(all="ignore"):  # a NaN (a zero direction, a bad corner) claims nothing
+            if light.type == DIRECTIONAL:
+                d = np.asarray(light.direction, dtype=np.float64)
+                d = d / np.linalg.norm(d)
+                bound = np.einsum("tki,i->tk", normals, d) + UNLIT_MARGIN * size
+            else:
+                to_light = np.asarray(light.position, dtype=np.float64) - corners  # (T, 3 j, 3)
+                far = np.linalg.norm(to_light, axis=2)  # (T, 3 j)
+                bound = (np.einsum("tki,tji->tkj", normals, to_light)
+                         + UNLIT_MARGIN * size[:, :, None] * far[:, None, :])
             dark &= (bound.reshape(len(corners), -1) <= 0).all(axis=1)
     return dark
 
