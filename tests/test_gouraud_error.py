@@ -498,3 +498,23 @@ def test_triangles_no_light_reaches_are_proven_and_have_no_error():
     two_sided = dataclasses.replace(state, light_model=LightModel(local_viewer=True,
                                                                    two_side=True))
     assert not ge.unlit(two_sided, mat, P, N).any()
+
+
+def test_threads_follow_the_idle_cores(monkeypatch):
+    """``steps.workers``: the cores the load average leaves idle (at least 1, at most 4);
+    a number given is kept; no load average (Windows): every core up to 4."""
+    from classic_shading.addon.lighting import steps
+
+    monkeypatch.setattr(steps.os, "cpu_count", lambda: 2)
+    for load, want in ((0.2, 2), (0.6, 1), (3.9, 1)):
+        monkeypatch.setattr(steps.os, "getloadavg", lambda load=load: (load, load, load))
+        assert steps.workers() == want, load
+    assert steps.workers(3) == 3
+    monkeypatch.setattr(steps.os, "cpu_count", lambda: 16)
+    assert steps.workers() == 4  # load 3.9: 12 idle, at most 4
+
+    def no_load():
+        raise OSError("no load average")
+
+    monkeypatch.setattr(steps.os, "getloadavg", no_load)
+    assert steps.workers() == 4

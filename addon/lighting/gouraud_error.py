@@ -382,7 +382,7 @@ def triangle_errors(state, material, corners, normals, grid=GRID, keep=KEEP,
     ``corners`` and ``normals`` (T, 3, 3) in world space, normals unit, counter-clockwise
     seen from the front. See the module's docstring for the search; ``chunk`` triangles are
     searched at a time (about 3 MB of temporaries each), on ``threads`` threads (default: the
-    cores, at most 4)."""
+    idle cores, ``steps.workers``)."""
     return steps.run(triangle_error_steps(state, material, corners, normals, grid, keep,
                                           levels, chunk, threads))
 

@@ -45,8 +45,20 @@ def relabel(steps, stage: str, base: int, total: int):
 
 
 def workers(threads=None) -> int:
-    """Threads for ``rounds``: ``threads``, else the machine's cores, at most 4."""
-    return threads or min(os.cpu_count() or 1, 4)
+    """Threads for ``rounds``: ``threads``, else the cores that other work leaves idle (the
+    1-minute load average taken off the machine's cores), at least 1, at most 4. Threads on
+    busy cores cost more than they give: numpy's loops let go of the GIL, but the Python
+    between them passes it from thread to thread only while both have a core (measured on a
+    2-core machine at load 3.9, the bunny's search: 13.5-16.1 s on 1 thread, 19.0-19.6 s on
+    2, and 17-20 % more CPU)."""
+    if threads:
+        return threads
+    cores = os.cpu_count() or 1
+    try:
+        busy = int(round(os.getloadavg()[0]))
+    except (AttributeError, OSError):  # no load average (Windows): assume none
+        busy = 0
+    return max(1, min(cores - busy, 4))
 
 
 def rounds(fn, items, threads=None):
