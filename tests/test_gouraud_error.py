@@ -435,7 +435,7 @@ def _advice_sphere(light):
 
 
 @pytest.mark.parametrize("cone", [180.0, 6.0])
-def test_uniform_level_is_the_whole_advice_s(cone):
+def test_operator_advice_has_the_level_of_the_whole_advice(cone):
     """The operator's advice (``uniform_level_steps``) against the whole advice: where a level
     brings every face under (no spot cone) it is the whole advice, every figure the same;
     where a spot cone's edge crosses faces (a step no subdivision resolves) it stops at the
