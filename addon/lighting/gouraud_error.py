@@ -29,9 +29,11 @@ rounding); how close it comes is measured against a dense float64 evaluation in
 Cost: the 4 children's grids of a cell are its own 6-interval grid (28 points), 10 of which
 are its own 3-interval grid, sampled at the level before: 18 new points a kept cell, so 66 +
 28 + 4 x 18 + 14 x 6 x 18 = 1678 evaluations a triangle (``evaluations``; 3906 if each
-child's grid were sampled whole). Triangles are searched together, ``chunk`` at a time, the
-chunks over threads, and the search is stepped (``triangle_error_steps``, ``steps.py``) so
-that an operator can show its progress and stop it.
+child's grid were sampled whole); a triangle no light reaches (``unlit``: the error is 0 up
+to rounding there, proven from its corners) is sampled on the first grid only. Triangles are
+searched together, ``chunk`` at a time, the chunks over threads, and the search is stepped
+(``triangle_error_steps``, ``steps.py``) so that an operator can show its progress and stop
+it.
 """
 
 from __future__ import annotations
@@ -42,7 +44,8 @@ import numpy as np
 
 from . import nonfinite, steps
 from .block_backend import Recorder
-from .equation import CONST_LIMIT, Surface, finish, shade
+from .equation import CONST_LIMIT, Surface, color_material_targets, finish, is_zero, rgb, shade
+from .state import DIRECTIONAL, POINT
 from .vertex_lighting import light_points
 
 GRID = 10  # intervals per edge of the first grid: 66 points a triangle
@@ -131,13 +134,63 @@ def backfacing(state, corners: np.ndarray) -> np.ndarray:
     return (np.einsum("ti,ti->t", ng, corners[:, 0] - eye) > 0).astype(np.float64)
 
 
-def _unit_rows(a, sign=1.0):
-    """Rows (3, N) normalized (one reciprocal, three products), times ``sign``; a zero
-    vector stays 0."""
-    length = np.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
+def _unit_rows(a, sign=1.0, out=None):
+    """Rows (3, N) normalized (one reciprocal, three products), times ``sign``, into ``out``
+    (``a`` itself may be given: it is read first); a zero vector stays 0. The sums of
+    squares in place: the search spends a tenth of its time here."""
+    length = np.multiply(a[0], a[0])
+    square = np.multiply(a[1], a[1])
+    length += square
+    np.multiply(a[2], a[2], out=square)
+    length += square
+    np.sqrt(length, out=length)
     inv = np.zeros_like(length)
     np.divide(sign, length, out=inv, where=length > 0)
-    return a * inv
+    return np.multiply(a, inv, out=out)
+
+
+# How far below 0 every light's n.l must be proven, relative to |N| |l|, for ``unlit``: far
+# above float64 rounding, so that no evaluation's n.l can round to above 0 (the gate's side)
+UNLIT_MARGIN = 1e-9
+
+
+def unlit(state, material, corners, normals) -> np.ndarray:
+    """(T,) True where no light reaches any point of the triangle, proven: per-pixel's colour
+    is then the same constant everywhere on it (emission and ambient), Gouraud's too, and the
+    error is 0 up to rounding, so the search needs no refinement there (a scan's side turned
+    away from every light: 42 % of the bunny's triangles).
+
+    Each light's diffuse and specular terms are gated by n.l > 0 (``equation.py``); n.l <= 0
+    at every point is proven from the corners: n is normalize(sum b_k N_k), so for a
+    directional light l n.l has the sign of sum b_k N_k.l, at most max_k N_k.l; for a
+    positional one l is along L - sum b_j P_j, and (sum b_k N_k).(L - sum b_j P_j) = sum_kj
+    b_k b_j N_k.(L - P_j) is at most the largest of the 9 products (the weights b_k b_j sum
+    to 1). Required below -UNLIT_MARGIN |N| |L - P|; the light's ambient part must be
+    constant too (nothing, or a light neither attenuated nor a spot). Not claimed under
+    two-sided lighting (the back's n is -n) or colour material (per-vertex colours)."""
+    corners = np.asarray(corners, dtype=np.float64)
+    normals = np.asarray(normals, dtype=np.float64)
+    dark = np.ones(len(corners), bool)
+    if state.light_model.two_side or color_material_targets(material):
+        return dark & False
+    for light in state.lights:
+        ambient = np.multiply(rgb(material.ambient), rgb(light.ambient))
+        if not (is_zero(tuple(ambient)) or light.type == DIRECTIONAL
+                or (light.type == POINT and not light.attenuated)):
+            return dark & False
+        size = np.linalg.norm(normals, axis=2)  # (T, 3): |N_k|
+        with np.errstate(all="ignore"):  # a NaN (a zero direction, a bad corner) claims nothing
+            if light.type == DIRECTIONAL:
+                d = np.asarray(light.direction, dtype=np.float64)
+                d = d / np.linalg.norm(d)
+                bound = np.einsum("tki,i->tk", normals, d) + UNLIT_MARGIN * size
+            else:
+                to_light = np.asarray(light.position, dtype=np.float64) - corners  # (T, 3 j, 3)
+                far = np.linalg.norm(to_light, axis=2)  # (T, 3 j)
+                bound = (np.einsum("tki,tji->tkj", normals, to_light)
+                         + UNLIT_MARGIN * size[:, :, None] * far[:, None, :])
+            dark &= (bound.reshape(len(corners), -1) <= 0).all(axis=1)
+    return dark
 
 
 class _Triangles:
@@ -209,7 +262,7 @@ class _Triangles:
             at = np.ascontiguousarray(at.transpose(2, 0, 1, 3)).reshape(C, T * K, 3)
             rows = np.matmul(at, grid.T).reshape(C, -1)
             P = rows[0:3]
-            inputs = [P, _unit_rows(rows[3:6])]
+            inputs = [P, _unit_rows(rows[3:6], out=rows[3:6])]
             if self.local:
                 inputs.append(np.broadcast_to(self._view(P), P.shape))
             if self.two_side:
@@ -220,10 +273,11 @@ class _Triangles:
                 pixel = pixel[:, None]
             g = rows[6:9]
             if self.separate:
-                g = g + rows[9:12]
+                g += rows[9:12]
                 if self.clamp:
                     np.clip(g, 0.0, 1.0, out=g)
-            d = np.abs(pixel - g).max(axis=0).reshape(T, K, -1)
+            diff = pixel - g
+            d = np.abs(diff, out=diff).max(axis=0).reshape(T, K, -1)
         found = nonfinite.count(d)
         if found.total:
             d = np.nan_to_num(d, nan=0.0, posinf=CONST_LIMIT)
@@ -300,10 +354,15 @@ def triangle_error_steps(state, material, corners, normals, grid=GRID, keep=KEEP
     if T == 0:
         return TriangleErrors(np.zeros(0), np.zeros((0, 3)), nonfinite.NonFinite())
     _allocator_headroom()
-    tris = _Triangles(state, material, corners, normals)
-    slices = [slice(i, min(i + chunk, T)) for i in range(0, T, chunk)]
+    # the triangles no light reaches last, sampled on the first grid only (``unlit``)
+    dark = unlit(state, material, corners, normals)
+    order = np.argsort(dark, kind="stable")
+    tris = _Triangles(state, material, corners[order], normals[order])
+    lit = T - int(dark.sum())
+    work = [(slice(i, min(i + chunk, lit)), levels) for i in range(0, lit, chunk)]
+    work += [(slice(i, min(i + chunk, T)), 0) for i in range(lit, T, chunk)]
     parts, done = [], 0
-    for results in steps.rounds(lambda sl: _search(tris, sl, grid, keep, levels), slices,
+    for results in steps.rounds(lambda w: _search(tris, w[0], grid, keep, w[1]), work,
                                 threads):
         parts += results
         done += sum(len(r.error) for r in results)
@@ -311,8 +370,10 @@ def triangle_error_steps(state, material, corners, normals, grid=GRID, keep=KEEP
     found = sum((p.nonfinite for p in parts), tris.found)
     nonfinite.report(found, f"{material.name} (Gouraud error)",
                      "taken as 0 (NaN) or the colour's limit (infinity)")
-    return TriangleErrors(np.concatenate([p.error for p in parts]),
-                          np.concatenate([p.bary for p in parts]), found)
+    error, bary = np.empty(T), np.empty((T, 3))
+    error[order] = np.concatenate([p.error for p in parts])
+    bary[order] = np.concatenate([p.bary for p in parts])
+    return TriangleErrors(error, bary, found)
 
 
 def triangle_errors(state, material, corners, normals, grid=GRID, keep=KEEP,
@@ -321,7 +382,7 @@ def triangle_errors(state, material, corners, normals, grid=GRID, keep=KEEP,
     ``corners`` and ``normals`` (T, 3, 3) in world space, normals unit, counter-clockwise
     seen from the front. See the module's docstring for the search; ``chunk`` triangles are
     searched at a time (about 3 MB of temporaries each), on ``threads`` threads (default: the
-    cores, at most 4)."""
+    idle cores, ``steps.workers``)."""
     return steps.run(triangle_error_steps(state, material, corners, normals, grid, keep,
                                           levels, chunk, threads))
 
