@@ -1,8 +1,10 @@
-"""The extension's Python. ``lighting/`` is the pure core (numpy only, never bpy: the state,
-the equation, its backends, the reference renderer, the conversions and the preset tables);
-every other module here is Blender's side: settings, operators, panels, the trees' builders
-and the automatic refresh. The node group builders are beside this folder, in
-``node_groups/``.
+"""The extension's Python, in rooms, each importing only the rooms below it (bottom to top):
+``lighting/`` the pure core (numpy only, never bpy: the state, the equation, its backends,
+the reference renderer, the conversions, the preset tables); then Blender's side:
+``node_groups/`` (beside this folder: the node backends and the named groups),
+``scene/`` (reading Blender), ``trees/`` (shader trees), ``modifier/`` (Geometry Nodes),
+``refresh/`` (update, bake, live), ``files/`` (GL and glTF files) and ``interface/``
+(properties, operators, panels, menus). tests/test_scripts.py holds the order.
 
 Imported lazily, so that ``addon.lighting`` can be used without Blender. Registration is
 Blender's own bl_operators style: each module lists its bpy classes in ``classes`` (registered
@@ -12,8 +14,10 @@ menus, handlers, the preset path).
 
 import importlib
 
-MODULES = ("preferences", "properties", "operators", "notify", "io_operators", "manual_ops", "ui",
-           "presets", "convert", "gouraud_error_op", "gouraud_error_ui", "node_menu", "live")
+MODULES = ("interface.preferences", "interface.properties", "interface.operators",
+           "refresh.notify", "interface.io_operators", "interface.manual_ops", "interface.ui",
+           "interface.presets", "interface.convert", "interface.gouraud_error_op",
+           "interface.gouraud_error_ui", "interface.node_menu", "refresh.live")
 
 
 def _modules():

@@ -5,7 +5,7 @@ operations, float32), so the equation's operations are emitted exactly as for a 
 only the named term groups differ in kind: ``GeometryNodeTree`` groups instanced by
 ``GeometryNodeGroup`` nodes, built from the same term functions of ``equation.py``. No term
 group is made: every term's nodes go straight into the tree (the rewrites below cannot cross
-a group's boundary: see ``addon/modifier_tree.py``).
+a group's boundary: see ``addon/modifier/modifier_tree.py``).
 
 A Geometry Nodes tree is evaluated over every point, one node at a time, so each node costs
 a pass over the mesh (a vector node three times a scalar one). Two rewrites of the emitted

@@ -248,7 +248,7 @@ class NodeBackend(FoldingBackend):
 
     def light_sum(self, fn, *args):
         """Every light's part: one node group shared between materials of the same needs
-        where the sources can (``addon/light_groups.py``), else built here."""
+        where the sources can (``addon/trees/light_groups.py``), else built here."""
         shared = getattr(self.sources, "shared_light_sum", None)
         if shared is None:
             return fn(self, *args)
@@ -256,7 +256,7 @@ class NodeBackend(FoldingBackend):
 
     def light_part(self, fn, *args):
         """One light's share of a material: shared between materials as a node group where
-        the sources can (``addon/light_groups.py``), else built here."""
+        the sources can (``addon/trees/light_groups.py``), else built here."""
         shared = getattr(self.sources, "shared_light_part", None)
         if shared is None:
             return fn(self, *args)

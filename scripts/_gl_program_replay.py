@@ -95,7 +95,7 @@ def replay(doc, program, draws, width, height, mode=None, info=None, textures=No
     ``mode``) drawn by ``program`` (a ``glsl_program.Program``) with the camera of ``doc``;
     ``mode``: "pixel", "gouraud", "flat" or None (each material's own). The blended
     triangles are drawn in ``draws.back_to_front`` order (``gl_replay.Draws``)."""
-    from classic_shading.addon import draw_lists
+    from classic_shading.addon.files import draw_lists
     from classic_shading.addon.lighting import gl_export
 
     cam = doc["camera"]

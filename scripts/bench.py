@@ -68,7 +68,7 @@ def light_with_modifier(on):
     ships) or leaves every object to the numpy bake, as it does for a mesh the modifier
     cannot light (``shading_modifier.plan`` saying None: the benchmark's patch, not the
     extension's)."""
-    from classic_shading.addon import shading_modifier
+    from classic_shading.addon.modifier import shading_modifier
 
     if not _PLAN:
         _PLAN.append(shading_modifier.plan)
@@ -393,7 +393,8 @@ def memory_child(backend):
     evaluated mesh, attribute storage, field buffers, Cycles' scene and kernels)."""
     import bpy
 
-    from classic_shading.addon import live, shading_modifier, update
+    from classic_shading.addon.modifier import shading_modifier
+    from classic_shading.addon.refresh import live, update
 
     with live.suspended():
         light_with_modifier(backend == "modifier")
@@ -491,8 +492,9 @@ class Bench:
     def __init__(self, args):
         import bpy
 
-        from classic_shading.addon import bake, gather, update
         from classic_shading.addon.lighting import mesh_geometry, vertex_lighting
+        from classic_shading.addon.refresh import bake, update
+        from classic_shading.addon.scene import gather
         from harness import render_setup
 
         self.args, self.R = args, args.repeat
@@ -522,7 +524,7 @@ class Bench:
     def use_modifier(self, on):
         """Whether the extension lights Gouraud with the Classic Shading modifier (section 4)
         or in numpy (sections 1-3, and the numpy row of section 4)."""
-        from classic_shading.addon import shading_modifier
+        from classic_shading.addon.modifier import shading_modifier
 
         light_with_modifier(on)
         side = SIZES[MAIN_SIZE]
@@ -612,7 +614,7 @@ class Bench:
     def section_modifier(self):
         import numpy as np
 
-        from classic_shading.addon import shading_modifier
+        from classic_shading.addon.modifier import shading_modifier
 
         R = self.R
         light = self.lights[0]
@@ -987,7 +989,7 @@ def main(argv=None):
         return memory_child(args.memory_child)
     out = classic_loader.check_output(args.out, "bench.py")  # before any work
     classic_loader.ensure_registered()
-    from classic_shading.addon import live
+    from classic_shading.addon.refresh import live
 
     started = time.perf_counter()
     load0 = load_average()

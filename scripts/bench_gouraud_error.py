@@ -127,8 +127,8 @@ def measure(obj, repeat):
 
     import bpy
 
-    from classic_shading.addon import gather, gather_mesh
     from classic_shading.addon.lighting import gouraud_error
+    from classic_shading.addon.scene import gather, gather_mesh
 
     runs = []
     for _ in range(repeat):
@@ -153,7 +153,7 @@ def main(argv=None):
     if args.code:
         classic_loader.ROOT = os.path.abspath(args.code)
     classic_loader.ensure_registered()
-    from classic_shading.addon import live
+    from classic_shading.addon.refresh import live
     from harness.bench_host import machine
 
     code = classic_loader.ROOT

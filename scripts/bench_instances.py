@@ -57,7 +57,7 @@ def _evaluation(obj, repeat):
 
     import numpy as np
 
-    from classic_shading.addon import refresh_guard
+    from classic_shading.addon.refresh import refresh_guard
 
     mesh = obj.data
     co = np.empty(len(mesh.vertices) * 3, np.float32)
@@ -79,7 +79,8 @@ def _evaluation(obj, repeat):
 def stored_normals(vertices, repeat):
     import bpy
 
-    from classic_shading.addon import bake, shading_modifier, update
+    from classic_shading.addon.modifier import shading_modifier
+    from classic_shading.addon.refresh import bake, update
     from scenes import builders
 
     builders.clear()
@@ -118,7 +119,8 @@ def instanced(counts, repeat):
 
     import bpy
 
-    from classic_shading.addon import instances, refresh_guard, update
+    from classic_shading.addon.modifier import instances
+    from classic_shading.addon.refresh import refresh_guard, update
     from scenes import builders
 
     print("\n2. Collection instances of a Gouraud mesh (helpers) against real copies")

@@ -171,7 +171,8 @@ def main(argv=None):
     import bpy
 
     import bench
-    from classic_shading.addon import live, shading_modifier
+    from classic_shading.addon.modifier import shading_modifier
+    from classic_shading.addon.refresh import live
 
     load0 = bench.load_average()
     side = max(2, round(args.vertices ** 0.5))

@@ -50,7 +50,7 @@ def scene_and_material():
     import bpy
 
     import bench_trees
-    from classic_shading.addon import live
+    from classic_shading.addon.refresh import live
 
     with live.suspended():
         scene, mat = bench_trees.eight_light_scene()

@@ -267,7 +267,8 @@ def main(argv=None):
         return scaling(args, out_path)
     import bpy
 
-    from classic_shading.addon import gl_io, live
+    from classic_shading.addon.files import gl_io
+    from classic_shading.addon.refresh import live
     from harness import measure, render_setup
 
     repeat = 1 if args.quick else args.repeat

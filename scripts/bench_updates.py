@@ -95,7 +95,7 @@ def measure(materials, lights, moves):
     import bpy
     from bpy.app.handlers import persistent
 
-    from classic_shading.addon import live
+    from classic_shading.addon.refresh import live
     from scenes import scaling
 
     with live.suspended():

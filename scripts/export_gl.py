@@ -52,7 +52,7 @@ def main(argv=None):
     import bpy
 
     classic_loader.open_scene(args.scene, "export_gl.py")
-    from classic_shading.addon import gl_program_io
+    from classic_shading.addon.files import gl_program_io
     from classic_shading.addon.lighting.state import StateError
 
     try:

@@ -46,8 +46,9 @@ def main(argv=None):
 
     classic_loader.open_scene(args.scene, "export_gltf.py")
     scene = bpy.context.scene
-    from classic_shading.addon import gltf_export, update
+    from classic_shading.addon.files import gltf_export
     from classic_shading.addon.lighting.state import StateError
+    from classic_shading.addon.refresh import update
 
     try:
         if args.lighting:

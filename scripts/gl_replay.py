@@ -91,8 +91,8 @@ def scene_draws(scene, doc, mode=None):
     Group of the triangles' positions and normals in object space (and texture coordinates
     and colours for a version-2 material that needs them): Blender's triangles, or fans
     ending at each polygon's last vertex where the material is flat (``mode``: "pixel",
-    "gouraud" or "flat" for every material instead; ``addon/draw_lists.py``)."""
-    from classic_shading.addon import draw_lists
+    "gouraud" or "flat" for every material instead; ``addon/files/draw_lists.py``)."""
+    from classic_shading.addon.files import draw_lists
     from classic_shading.addon.lighting.state import StateError
 
     try:
@@ -312,7 +312,7 @@ def main(argv=None):
     if not ok:
         raise SystemExit(f"gl_replay.py: error: no OpenGL here: {why}")
     classic_loader.load()
-    from classic_shading.addon import gl_io
+    from classic_shading.addon.files import gl_io
     from classic_shading.addon.lighting.state import StateError
 
     try:

@@ -35,7 +35,8 @@ LEGEND_HEIGHT = 26
 
 def classic_objects(scene):
     """The rendered mesh objects with a classic material, by name."""
-    from classic_shading.addon import gather, gouraud_error_op
+    from classic_shading.addon.interface import gouraud_error_op
+    from classic_shading.addon.scene import gather
 
     return sorted((o for o in scene.objects if gouraud_error_op.has_classic(o)
                    and gather.renders(o, None)), key=lambda o: o.name)
@@ -46,7 +47,8 @@ def measure(scene, budget, search=None):
     the scene as it is (``search``: the estimate's settings, default its own)."""
     import bpy
 
-    from classic_shading.addon import gather, gouraud_error_op
+    from classic_shading.addon.interface import gouraud_error_op
+    from classic_shading.addon.scene import gather
 
     bpy.context.view_layer.update()
     gathered = gather.gather(scene)
@@ -113,7 +115,7 @@ def two_renders(scene, size=None):
 def ramp_colors(values):
     """The heatmap ramp (addon/heatmap_tree.RAMP, linear between its stops) at ``values``
     (fractions of the scale, clamped to [0, 1]): (..., 3)."""
-    from classic_shading.addon.heatmap_tree import RAMP
+    from classic_shading.addon.trees.heatmap_tree import RAMP
 
     x = np.clip(np.asarray(values, np.float64), 0.0, 1.0)
     stops = np.array([p for p, _ in RAMP])
@@ -224,7 +226,7 @@ def main(argv=None):
     from harness import png
 
     scene = classic_loader.open_camera_scene(args.scene, "gouraud_error.py")
-    from classic_shading.addon import gouraud_error_op
+    from classic_shading.addon.interface import gouraud_error_op
     from classic_shading.addon.lighting.gouraud_advice import MAX_LEVEL
     from classic_shading.addon.lighting.state import StateError
 

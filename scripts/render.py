@@ -51,8 +51,8 @@ def main(argv=None):
     import bpy
 
     scene = classic_loader.open_camera_scene(args.scene, "render.py")
-    from classic_shading.addon import update
     from classic_shading.addon.lighting.state import StateError
+    from classic_shading.addon.refresh import update
     from harness import render_setup
 
     saved_look = scene.classic_shading.opengl_look
@@ -60,7 +60,7 @@ def main(argv=None):
         if args.lighting:
             classic_loader.apply_lighting(scene, args.lighting, "render.py")
         if args.convert:
-            from classic_shading.addon import convert
+            from classic_shading.addon.interface import convert
 
             notes = []
             convert.convert_scene(scene, bpy.context.view_layer, notes)

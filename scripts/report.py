@@ -360,7 +360,7 @@ def measure_point(scene, spec, engine, mode, level, triangles, spp, repeat, refs
 
 def sweep(spec, args, eevee_state):
     """Every point of one scene: a list of Rows."""
-    from classic_shading.addon import gather
+    from classic_shading.addon.scene import gather
 
     scene = build_scene(spec, args.size)
     set_surface(spec, *args.levels[0])

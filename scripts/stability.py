@@ -321,7 +321,7 @@ def _figures(res: Result, got, ref, tol, mask=None):
 # --- the backends ---------------------------------------------------------------------------
 
 def _gathered(scene, case):
-    from classic_shading.addon import gather
+    from classic_shading.addon.scene import gather
 
     g = gather.gather(scene)
     if case.edit_state is not None:
@@ -333,7 +333,7 @@ def _gathered(scene, case):
 def _meshes(scene):
     import bpy
 
-    from classic_shading.addon import gather_mesh
+    from classic_shading.addon.scene import gather_mesh
 
     return gather_mesh.scene_meshes(scene, bpy.context.evaluated_depsgraph_get())
 
@@ -343,8 +343,8 @@ def guards_off():
     """Trees built without their clamp and HDR limit (``equation.finish``), so that a render
     shows the NaN and infinities a tree makes before its guards would store them as
     finite values."""
-    from classic_shading.addon import material_builder
     from classic_shading.addon.lighting import equation
+    from classic_shading.addon.trees import material_builder
 
     def unguarded(B, state, material, surface, full=False, fragment=None, lights=None,
                   switches=None):  # the stability cases have no texture and no fog
@@ -374,7 +374,7 @@ def run_render(case, scene, engine):
 
     import numpy as np
 
-    from classic_shading.addon import update
+    from classic_shading.addon.refresh import update
     from harness import measure
 
     res = Result(case.name, engine)
@@ -603,7 +603,7 @@ def run_export(case, scene):
     """The JSON export: finite, re-imports, every number the float32 rounding of the state's."""
     import numpy as np
 
-    from classic_shading.addon import gl_io
+    from classic_shading.addon.files import gl_io
     from classic_shading.addon.lighting import gl_export, gl_import, gl_writers
 
     res = Result(case.name, "export")

@@ -10,10 +10,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from classic_shading.addon import gather_mesh
 from classic_shading.addon.lighting import reference
 from classic_shading.addon.lighting.metrics import ErrorFigures, figures
-from classic_shading.addon.mesh_read import arrays_of
+from classic_shading.addon.scene import gather_mesh
+from classic_shading.addon.scene.mesh_read import arrays_of
 from harness import measure
 from harness.surface_mask import SurfaceMask, surface_mask
 
@@ -147,7 +147,7 @@ def against_mesa(scene, label):
 
     import gl_replay
     import mesa_rules
-    from classic_shading.addon import gl_io
+    from classic_shading.addon.files import gl_io
     from classic_shading.addon.lighting import gl_import
     from tolerances import FLOAT32_FLOOR, MESA_SNAP_PX, corpus_mesa_texture_allowance
 

@@ -15,7 +15,7 @@ import numpy as np
 
 import _gl_program_replay as gl_program_replay
 import gl_replay
-from classic_shading.addon import gl_program_io
+from classic_shading.addon.files import gl_program_io
 from classic_shading.addon.lighting import gl_import, gl_writers, reference, texturing
 from harness import measure
 

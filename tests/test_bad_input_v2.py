@@ -5,7 +5,7 @@ import json
 
 import pytest
 
-from classic_shading.addon import gl_io
+from classic_shading.addon.files import gl_io
 from classic_shading.addon.lighting.state import Fog, LightingState, StateError
 from scenes import v2
 

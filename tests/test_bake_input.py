@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from classic_shading.addon import bake
+from classic_shading.addon.refresh import bake
 from harness import measure
 from scenes import builders as scenes
 

@@ -43,8 +43,8 @@ def test_every_module_the_builders_use_changes_it_and_no_other(copy):
     # Geometry Nodes side
     assert {"addon/lighting/backend.py", "addon/lighting/equation.py",
             "addon/lighting/tree_keys.py", "node_groups/node_backend.py",
-            "node_groups/geometry_backend.py", "addon/modifier_tree.py",
-            "addon/material_builder.py", "addon/light_groups.py"} <= set(modules)
+            "node_groups/geometry_backend.py", "addon/modifier/modifier_tree.py",
+            "addon/trees/material_builder.py", "addon/trees/light_groups.py"} <= set(modules)
     before = tree_keys.code_fingerprint(str(copy))
     seen = {before}
     for rel in modules:
@@ -56,22 +56,24 @@ def test_every_module_the_builders_use_changes_it_and_no_other(copy):
         seen.add(got)
         path.write_text(text, encoding="utf-8")
     assert tree_keys.code_fingerprint(str(copy)) == before
-    for rel in ("addon/ui.py", "addon/operators.py", "addon/gl_io.py"):  # build no tree
+    # these build no tree
+    for rel in ("addon/interface/ui.py", "addon/interface/operators.py", "addon/files/gl_io.py"):
         assert rel not in modules
         _append(copy / rel)
         assert tree_keys.code_fingerprint(str(copy)) == before, rel
 
 
 def test_a_module_a_builder_starts_to_import_is_covered(copy):
-    (copy / "addon" / "planted.py").write_text("X = 1\n", encoding="utf-8")
+    (copy / "addon" / "trees" / "planted.py").write_text("X = 1\n", encoding="utf-8")
     before = tree_keys.code_fingerprint(str(copy))
-    assert "addon/planted.py" not in tree_keys.code_modules(str(copy), tree_keys.TREE_BUILDERS)
-    _append(copy / "addon" / "driven_sources.py", "\n\ndef _planted():\n"
+    assert "addon/trees/planted.py" not in tree_keys.code_modules(str(copy),
+                                                                  tree_keys.TREE_BUILDERS)
+    _append(copy / "addon" / "trees" / "driven_sources.py", "\n\ndef _planted():\n"
             "    from .planted import X  # inside a function: read all the same\n"
             "    return X\n")
-    assert "addon/planted.py" in tree_keys.code_modules(str(copy), tree_keys.TREE_BUILDERS)
+    assert "addon/trees/planted.py" in tree_keys.code_modules(str(copy), tree_keys.TREE_BUILDERS)
     after = tree_keys.code_fingerprint(str(copy))
-    _append(copy / "addon" / "planted.py", "Y = 2\n")
+    _append(copy / "addon" / "trees" / "planted.py", "Y = 2\n")
     assert len({before, after, tree_keys.code_fingerprint(str(copy))}) == 3
 
 

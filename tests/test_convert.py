@@ -11,7 +11,7 @@ import math
 import numpy as np
 import pytest
 
-from classic_shading.addon import convert
+from classic_shading.addon.interface import convert
 from classic_shading.addon.lighting import conversion
 from harness import measure, render_setup
 from scenes import builders as scenes

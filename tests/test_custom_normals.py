@@ -15,9 +15,10 @@ renders at Cycles' own sample point are float32 arithmetic (``SAMPLE_TOL``).
 import numpy as np
 import pytest
 
-from classic_shading.addon import bake, live, mesh_read
 from classic_shading.addon.lighting import mesh_geometry as mg, reference
 from classic_shading.addon.lighting.metrics import figures
+from classic_shading.addon.refresh import bake, live
+from classic_shading.addon.scene import mesh_read
 from harness import measure
 from scenes import builders as scenes, imported
 from tolerances import corpus_allowance
@@ -161,7 +162,7 @@ def test_linked_duplicates_share_their_normals(bpy_clean):
     twin.location, twin.rotation_euler = (1.1, 0.5, -0.2), (-0.4, 0.8, 2.0)
     twin.scale = (0.6, 0.6, 0.6)
     warnings, refused = [], []
-    from classic_shading.addon import update
+    from classic_shading.addon.refresh import update
 
     update.update_materials(scene, warnings=warnings, refused=refused)
     assert refused == [] and warnings == []
@@ -179,7 +180,7 @@ def test_a_move_needs_no_rebake_of_object_space_normals(bpy_clean):
     scene = imported.obj_with_normals("PIXEL")
     assert bpy.ops.classic_shading.update_materials() == {"FINISHED"}
     name = _the_mesh(bpy).name
-    from classic_shading.addon import shading_modifier
+    from classic_shading.addon.modifier import shading_modifier
 
     numpy_lit = not shading_modifier._corner_normals()
     assert live.numpy_baked(scene) == ([name] if numpy_lit else [])
@@ -204,7 +205,7 @@ def test_a_curve_falls_back_to_the_renderers_normal(bpy_clean):
     tube = bpy.data.objects.new("Tube", curve)
     scene.collection.objects.link(tube)
     warnings = []
-    from classic_shading.addon import update
+    from classic_shading.addon.refresh import update
 
     update.update_materials(scene, warnings=warnings)
     assert warnings == []

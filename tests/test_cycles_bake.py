@@ -10,7 +10,8 @@ from figures import hold
 
 def test_cycles_bake_agrees_with_ours(bpy_clean, monkeypatch):
     bpy = bpy_clean
-    from classic_shading.addon import bake, shading_modifier
+    from classic_shading.addon.modifier import shading_modifier
+    from classic_shading.addon.refresh import bake
     from harness import render_setup
 
     scene, obj, mat, _ = bench.build_scene(64)  # 4,096 vertices, 8 attenuated point lights

@@ -44,7 +44,7 @@ def _off_texel_boundaries(scene, result):
     """Pixels whose texture coordinate is not near a texel boundary (or centre line)."""
     import bpy
 
-    from classic_shading.addon import gather, gather_mesh
+    from classic_shading.addon.scene import gather, gather_mesh
 
     keep = np.ones(result.mask.shape, bool)
     meshes = gather_mesh.scene_meshes(scene, bpy.context.evaluated_depsgraph_get())
@@ -160,7 +160,7 @@ def test_the_numpy_bake_gives_the_same_colour_material(bpy_clean, mode, monkeypa
     modifier cannot light), colour material per vertex and per face."""
     import bpy
 
-    from classic_shading.addon import shading_modifier
+    from classic_shading.addon.modifier import shading_modifier
 
     monkeypatch.setattr(shading_modifier, "plan", lambda *a, **k: None)
     scene = scenes.fragment_scene(mode)
@@ -273,7 +273,7 @@ def test_why_the_tree_samples_a_twin(bpy_clean):
     gl = (c0 + c1) / 2
     assert abs(straight - decode(gl)) < 2e-3  # filtered, then decoded
     assert abs(straight - gl) > 0.2
-    tex.image = __import__("classic_shading.addon.fragment_nodes",
+    tex.image = __import__("classic_shading.addon.trees.fragment_nodes",
                            fromlist=["codes_image"]).codes_image(image)
     twin = float(np.median(measure.render_exr(scene)[..., 0]))
     print(f"\nbyte sRGB image, Linear, midpoint of codes {c0 * 255:.0f} and {c1 * 255:.0f}: "
@@ -388,7 +388,7 @@ def test_baked_vertex_alpha_in_cycles(bpy_clean, mode, case):
     lit), against the reference."""
     import bpy
 
-    from classic_shading.addon import bake, update
+    from classic_shading.addon.refresh import bake, update
 
     scene = _alpha_scene(mode, case)
     board = bpy.data.objects["Board"]
@@ -414,7 +414,8 @@ def test_numpy_bake_and_modifier_store_the_same_vertex_alpha(bpy_clean, mode, ru
     flat: the last corner's or the mean of the corners'), and against the modifier's."""
     import bpy
 
-    from classic_shading.addon import bake, gather
+    from classic_shading.addon.refresh import bake
+    from classic_shading.addon.scene import gather
 
     scene = _alpha_scene(mode, "cut-out, vertex alpha")
     board = bpy.data.objects["Board"]

@@ -9,8 +9,8 @@ object with the lights that reach it. Compared at Cycles' sample point, off tria
 
 import pytest
 
-from classic_shading.addon import fragment_nodes
 from classic_shading.addon.lighting.metrics import figures
+from classic_shading.addon.trees import fragment_nodes
 from harness import measure
 from scenes import builders as scenes
 from test_cycles_pixel import sample_point_tolerance

@@ -12,7 +12,7 @@ import tomllib
 
 import pytest
 
-from classic_shading.addon import manual
+from classic_shading.addon.interface import manual
 from harness import figures_table
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))

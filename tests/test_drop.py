@@ -6,7 +6,7 @@ import types
 
 import pytest
 
-from classic_shading.addon import io_operators
+from classic_shading.addon.interface import io_operators
 from scenes import builders as scenes
 from test_export import _valid, bad_file_beside_a_scene, scene_snapshot
 

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import needs
-from classic_shading.addon import gl_io
+from classic_shading.addon.files import gl_io
 from classic_shading.addon.lighting import gl_export, gl_import, gl_writers
 from scenes import builders as scenes
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import needs
-from classic_shading.addon import gl_io
+from classic_shading.addon.files import gl_io
 from classic_shading.addon.lighting import gl_import, gl_writers, png_codes
 from scenes import v2
 

@@ -12,7 +12,7 @@ import textwrap
 import numpy as np
 import pytest
 
-from classic_shading.addon.material_builder import GOURAUD_LABEL, GOURAUD_NOTE
+from classic_shading.addon.trees.material_builder import GOURAUD_LABEL, GOURAUD_NOTE
 from harness import measure, render_setup
 from scenes import builders as scenes
 

@@ -11,8 +11,8 @@ import math
 import numpy as np
 import pytest
 
-from classic_shading.addon import bake
 from classic_shading.addon.lighting.metrics import figures
+from classic_shading.addon.refresh import bake
 from figures import hold
 from harness import measure
 from scenes import builders as scenes

@@ -15,10 +15,12 @@ import math
 import numpy as np
 import pytest
 
-from classic_shading.addon import bake, gather, live, mesh_read, shading_modifier
 from classic_shading.addon.lighting import mesh_geometry as mg
 from classic_shading.addon.lighting.metrics import figures
 from classic_shading.addon.lighting.vertex_lighting import light_points
+from classic_shading.addon.modifier import shading_modifier
+from classic_shading.addon.refresh import bake, live
+from classic_shading.addon.scene import gather, mesh_read
 from figures import hold
 from harness import measure
 from scenes import builders as scenes
@@ -368,7 +370,7 @@ def test_vertex_normal_recipes_in_the_tree(bpy_clean, method):
 def _numpy_plan(bpy, obj, scene, arrays):
     """bake.plan's arrays for the evaluated mesh, its topology check bypassed (the base mesh
     has fewer corners): what the numpy bake would store if the mesh could hold it."""
-    from classic_shading.addon import bake as bake_module
+    from classic_shading.addon.refresh import bake as bake_module
 
     class Same:  # the evaluated topology, as the base's
         vertices = range(len(arrays.poly.positions))

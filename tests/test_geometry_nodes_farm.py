@@ -11,7 +11,7 @@ import math
 import numpy as np
 import pytest
 
-from classic_shading.addon import shading_modifier
+from classic_shading.addon.modifier import shading_modifier
 from harness import render_setup
 from scenes import builders as scenes
 from test_farm import error, run_frame

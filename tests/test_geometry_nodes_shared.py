@@ -8,7 +8,8 @@ import math
 
 import pytest
 
-from classic_shading.addon import light_groups, shading_modifier
+from classic_shading.addon.modifier import shading_modifier
+from classic_shading.addon.trees import light_groups
 from scenes import builders as scenes
 from test_geometry_nodes import check_against_numpy
 

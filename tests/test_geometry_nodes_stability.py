@@ -20,10 +20,12 @@ import warnings
 import numpy as np
 import pytest
 
-from classic_shading.addon import bake, gather, mesh_read, shading_modifier
 from classic_shading.addon.lighting.equation import CONST_LIMIT
 from classic_shading.addon.lighting.nonfinite import NonFinite, NonFiniteWarning
 from classic_shading.addon.lighting.vertex_lighting import light_points
+from classic_shading.addon.modifier import shading_modifier
+from classic_shading.addon.refresh import bake
+from classic_shading.addon.scene import gather, mesh_read
 from scenes import stability_cases
 
 U = 2.0 ** -24

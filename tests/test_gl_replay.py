@@ -17,7 +17,7 @@ import pytest
 
 import gl_replay
 import needs
-from classic_shading.addon import gl_io
+from classic_shading.addon.files import gl_io
 from classic_shading.addon.lighting import gl_import
 from figures import hold
 from harness import measure

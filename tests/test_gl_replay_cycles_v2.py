@@ -18,7 +18,7 @@ import pytest
 
 import gl_replay
 import needs
-from classic_shading.addon import gl_io
+from classic_shading.addon.files import gl_io
 from harness import measure
 from scenes import v2
 from test_gl_replay import allowed as version_1_allowed

@@ -27,7 +27,7 @@ import pytest
 import gl_replay
 import gl_spec
 import needs
-from classic_shading.addon import gl_io
+from classic_shading.addon.files import gl_io
 from scenes import v2
 from tolerances import FLOAT32_FLOOR, linear_filter_allowance
 

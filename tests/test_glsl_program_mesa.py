@@ -21,7 +21,7 @@ import _gl_program_replay as gl_program_replay
 import gl_replay
 import needs
 import program_check as pc
-from classic_shading.addon import gl_io, gl_program_io
+from classic_shading.addon.files import gl_io, gl_program_io
 from classic_shading.addon.lighting import gl_writers, glsl_program
 from figures import hold
 from scenes import builders as scenes, v2
@@ -348,7 +348,7 @@ def test_the_eye_frame_a_glsl_version_elsewhere_and_no_camera_are_refused(bpy_cl
 def test_gl_axes_draw_the_same(bpy_clean):
     """The program in OpenGL's axes (Y up: its constants and the model and view matrices
     turned) draws what the program in Blender's axes draws."""
-    from classic_shading.addon import gl_program_io
+    from classic_shading.addon.files import gl_program_io
     from classic_shading.addon.lighting import gl_import
 
     scene = sphere("pixel", two_side=True)

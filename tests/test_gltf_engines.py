@@ -30,7 +30,7 @@ def _errors(path):
 
 
 def test_the_khronos_validator_reports_no_error(bpy_clean, tmp_path):
-    from classic_shading.addon import gltf_export
+    from classic_shading.addon.files import gltf_export
     from scenes import v2
 
     files = []
@@ -56,7 +56,7 @@ def test_the_khronos_validator_reports_no_error(bpy_clean, tmp_path):
 
 
 def _blender_and_three(bpy, scene, tmp_path, linear=False, managed=False):
-    from classic_shading.addon import gltf_export
+    from classic_shading.addon.files import gltf_export
     from harness import measure
 
     path = tmp_path / "scene.glb"

@@ -1,4 +1,4 @@
-"""glTF with classic lighting (addon/gltf_export.py), read back by tests/gltf_read.py (the
+"""glTF with classic lighting (addon/files/gltf_export.py), read back by tests/gltf_read.py (the
 glTF specification in numpy, no glTF library) and by Blender's own glTF importer:
 
 - Gouraud: COLOR_0 is the scene's bake (``classic_shading_gouraud`` as the modifier or the
@@ -33,7 +33,7 @@ SMALL = (96, 54)  # no render here: the colours do not depend on it
 
 
 def _export(bpy, scene, path, **options):
-    from classic_shading.addon import gltf_export
+    from classic_shading.addon.files import gltf_export
 
     return gltf_export.export_gltf(scene, str(path), **options)
 
@@ -147,9 +147,9 @@ def test_a_corpus_model_exports_its_bake_bit_for_bit(bpy_clean, tmp_path):
 
 
 def test_flat_is_split_vertices_of_each_polygons_colour(bpy_clean, tmp_path):
-    from classic_shading.addon import gather
     from classic_shading.addon.lighting import mesh_geometry as mg
-    from classic_shading.addon.mesh_read import read_evaluated
+    from classic_shading.addon.scene import gather
+    from classic_shading.addon.scene.mesh_read import read_evaluated
 
     scene = builders.classic_demo("FLAT", resolution=SMALL)
     _export(bpy_clean, scene, tmp_path / "flat.glb")
@@ -238,7 +238,8 @@ def test_linear_colours_are_srgb_decoded(bpy_clean, tmp_path):
 
 
 def test_lights_are_the_fits_and_come_back_through_blenders_importer(bpy_clean, tmp_path):
-    from classic_shading.addon import convert, gather
+    from classic_shading.addon.interface import convert
+    from classic_shading.addon.scene import gather
 
     scene = builders.classic_demo(resolution=SMALL)
     original = gather.gather(scene).state
@@ -310,7 +311,7 @@ def test_lights_are_the_fits_and_come_back_through_blenders_importer(bpy_clean, 
 
 
 def test_bad_input_writes_nothing_and_leaves_the_scene(bpy_clean, tmp_path):
-    from classic_shading.addon import gltf_export
+    from classic_shading.addon.files import gltf_export
     from classic_shading.addon.lighting.state import StateError
 
     scene = builders.classic_demo(resolution=SMALL)
@@ -350,7 +351,7 @@ def test_the_operator_is_in_file_export(bpy_clean, tmp_path):
     assert len(g.json["meshes"]) == 3 and g.json["buffers"][0]["uri"] == "op.bin"
     import bpy
 
-    from classic_shading.addon import io_operators
+    from classic_shading.addon.interface import io_operators
 
     drawn = []
 
@@ -440,7 +441,7 @@ def test_a_per_pixel_scene_exported_gouraud_is_lit_as_the_bake(bpy_clean, tmp_pa
     """The operator's Mode Gouraud on per-pixel materials lights the vertices itself (numpy,
     per corner): the same colours as the Classic Shading modifier's bake of the scene made
     Gouraud, to float32's precision (two float32 evaluations of the equation)."""
-    from classic_shading.addon import update
+    from classic_shading.addon.refresh import update
 
     scene = builders.classic_demo("PIXEL", resolution=SMALL)
     report = _export(bpy_clean, scene, tmp_path / "lit.glb", mode="GOURAUD")

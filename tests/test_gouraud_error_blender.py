@@ -9,9 +9,11 @@ import numpy as np
 import pytest
 
 import gouraud_error as script
-from classic_shading.addon import gather, gather_mesh, gouraud_error_op, heatmap_tree
+from classic_shading.addon.interface import gouraud_error_op
 from classic_shading.addon.lighting import gouraud_error
-from classic_shading.addon.mesh_read import read_evaluated
+from classic_shading.addon.scene import gather, gather_mesh
+from classic_shading.addon.scene.mesh_read import read_evaluated
+from classic_shading.addon.trees import heatmap_tree
 from scenes import builders as scenes
 from test_gouraud_error import RATIO, dense_max, spec_error
 from test_saved_file import render_fresh
@@ -215,7 +217,7 @@ def test_heatmap_in_eevee(bpy_clean):
 
 
 def test_panels_show_the_legend_and_the_advice_line(bpy_clean):
-    from classic_shading.addon import gouraud_error_ui
+    from classic_shading.addon.interface import gouraud_error_ui
     from test_ui import draw
 
     scene = scenes.highlight_sphere_scene(8, 4)
@@ -336,7 +338,7 @@ def test_modal_measurement_reports_progress_and_esc_writes_nothing(bpy_clean, mo
     """In the interface the operator runs a step a timer event, with progress in the status
     bar and the cursor; Esc stops it with nothing written: no attribute on a mesh that had
     none, the old values on one that had them, no advice line."""
-    from classic_shading.addon import modal_steps
+    from classic_shading.addon.interface import modal_steps
 
     monkeypatch.setattr(modal_steps, "STEP_SECONDS", 0.0)  # one step an event
     scene = scenes.highlight_sphere_scene(32, 16)
@@ -372,7 +374,7 @@ def test_modal_measurement_reports_progress_and_esc_writes_nothing(bpy_clean, mo
 def test_modal_measurement_to_the_end_writes_what_execute_writes(bpy_clean, monkeypatch):
     """Timer events until it finishes: every stage's progress rises to its total, and the
     attribute and the advice line are the headless operator's, to the bit."""
-    from classic_shading.addon import modal_steps
+    from classic_shading.addon.interface import modal_steps
 
     monkeypatch.setattr(modal_steps, "STEP_SECONDS", 0.0)
     scene = scenes.highlight_sphere_scene(32, 16)
@@ -413,7 +415,7 @@ def test_invoked_in_background_mode_runs_to_the_end(bpy_clean):
 def test_a_mesh_changed_during_the_measurement_is_not_written(bpy_clean, monkeypatch):
     """The scene may change between timer events: a mesh whose faces changed is refused at
     the end, by name, and nothing is written."""
-    from classic_shading.addon import modal_steps
+    from classic_shading.addon.interface import modal_steps
 
     monkeypatch.setattr(modal_steps, "STEP_SECONDS", 0.0)
     scenes.highlight_sphere_scene(16, 8)
@@ -442,7 +444,7 @@ def test_a_mesh_changed_during_the_measurement_is_not_written(bpy_clean, monkeyp
 def test_another_scene_shown_at_the_end_is_not_written(bpy_clean, monkeypatch):
     """The measurement is of the scene it started in: if another is shown when it ends,
     nothing is written and the error names both."""
-    from classic_shading.addon import modal_steps
+    from classic_shading.addon.interface import modal_steps
 
     monkeypatch.setattr(modal_steps, "STEP_SECONDS", 0.0)
     scene = scenes.highlight_sphere_scene(8, 4)

@@ -11,7 +11,7 @@ import numpy as np
 
 import needs
 import program_check as pc
-from classic_shading.addon import draw_lists, gl_program_io
+from classic_shading.addon.files import draw_lists, gl_program_io
 from classic_shading.addon.lighting import gl_import, gl_writers, reference
 from figures import hold
 from harness import chromium, measure
@@ -83,7 +83,7 @@ def position_error(scene, tmp_path, state, meshes):
     (llvmpipe: 1e-7)."""
     import dataclasses
 
-    from classic_shading.addon import gl_program_io
+    from classic_shading.addon.files import gl_program_io
     from classic_shading.addon.lighting import html_page
 
     program, doc, textures = gl_program_io.export_program(scene, "300es")

@@ -16,8 +16,10 @@ point, off triangle edges: the same floor (tests/test_flat_gouraud.py).
 import numpy as np
 import pytest
 
-from classic_shading.addon import gather, instances, refresh_guard, update
 from classic_shading.addon.lighting.metrics import figures
+from classic_shading.addon.modifier import instances
+from classic_shading.addon.refresh import refresh_guard, update
+from classic_shading.addon.scene import gather
 from harness import measure
 from scenes import instanced
 from test_custom_normals import SAMPLE_TOL
@@ -212,7 +214,7 @@ def test_instanced_custom_normals_on_every_version(bpy_clean):
     the instance stays as its object lights it (the numpy bake), and a warning says so."""
     import bpy
 
-    from classic_shading.addon import shading_modifier
+    from classic_shading.addon.modifier import shading_modifier
     from scenes import imported
 
     with refresh_guard.suspended():

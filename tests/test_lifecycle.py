@@ -22,7 +22,7 @@ SCRIPT = textwrap.dedent('''
 
     def state():
         ours = lambda fn: getattr(fn, "__module__", "").startswith(KEY)
-        live = sys.modules.get(KEY + ".addon.live")
+        live = sys.modules.get(KEY + ".addon.refresh.live")
         return {
             "enabled": KEY in bpy.context.preferences.addons,
             "handlers": sum(ours(fn) for h in HANDLERS for fn in getattr(bpy.app.handlers, h)),

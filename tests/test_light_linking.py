@@ -4,7 +4,7 @@ object's centre pixel says whether that light reaches it."""
 
 import math
 
-from classic_shading.addon import gather
+from classic_shading.addon.scene import gather
 from harness import measure
 from scenes import builders as scenes
 

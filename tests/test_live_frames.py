@@ -12,7 +12,9 @@ TOL32 as in test_geometry_nodes.py.
 import numpy as np
 
 import core_reference
-from classic_shading.addon import bake, gather, live, shading_modifier, update
+from classic_shading.addon.modifier import shading_modifier
+from classic_shading.addon.refresh import bake, live, update
+from classic_shading.addon.scene import gather
 from scenes import builders as scenes
 from test_refused_per_object import TOL32, reference_colours
 

@@ -15,7 +15,7 @@ import types
 import numpy as np
 import pytest
 
-from classic_shading.addon import bake, live, update
+from classic_shading.addon.refresh import bake, live, update
 from scenes import builders as scenes
 
 pytestmark = pytest.mark.bpy

@@ -16,7 +16,9 @@ import math
 import numpy as np
 import pytest
 
-from classic_shading.addon import gather, live, shading_modifier, update
+from classic_shading.addon.modifier import shading_modifier
+from classic_shading.addon.refresh import live, update
+from classic_shading.addon.scene import gather
 from scenes import builders as scenes
 from test_live_frames import corner_reference, faceted_scene, stored
 from test_refused_per_object import TOL32, reference_colours

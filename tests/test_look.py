@@ -7,8 +7,9 @@ import pytest
 
 import gl_replay
 import needs
-from classic_shading.addon import gl_io, live
+from classic_shading.addon.files import gl_io
 from classic_shading.addon.lighting import gl_import
+from classic_shading.addon.refresh import live
 from harness import measure, render_setup
 from scenes import builders as scenes
 
@@ -138,7 +139,7 @@ def test_conversion_and_import_make_the_scene_look_like_opengl(bpy_clean, tmp_pa
 
 def one_object_around(scene, ref, margin=1):
     """Pixels whose neighbours (within ``margin``) all see the same object as they do."""
-    from classic_shading.addon import gather_mesh
+    from classic_shading.addon.scene import gather_mesh
 
     bpy = __import__("bpy")
     meshes = gather_mesh.scene_meshes(scene, bpy.context.evaluated_depsgraph_get())

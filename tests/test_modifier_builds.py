@@ -13,7 +13,8 @@ transcription of the specification (test_refused_per_object.reference_colours, T
 import numpy as np
 import pytest
 
-from classic_shading.addon import bake, shading_modifier
+from classic_shading.addon.modifier import shading_modifier
+from classic_shading.addon.refresh import bake
 from scenes import builders as scenes
 from test_refused_per_object import TOL32, reference_colours
 

@@ -4,7 +4,7 @@ import types
 
 import pytest
 
-from classic_shading.addon import node_menu
+from classic_shading.addon.interface import node_menu
 
 pytestmark = pytest.mark.bpy
 

@@ -213,7 +213,7 @@ facts["foreign_modules"] = sorted(
 if facts["enabled"]["enabled"]:
     # The preferences are found (``from .. import __package__``): a material made classic
     # starts in the mode they name, not in the checkout's default (PIXEL).
-    prefs_module = sys.modules[key + ".addon.preferences"]
+    prefs_module = sys.modules[key + ".addon.scene.settings"]
     facts["preferences_root"] = prefs_module.ROOT
     facts["preferences_found"] = prefs_module.get() is not prefs_module._Defaults
     bpy.context.preferences.addons[key].preferences.default_mode = "GOURAUD"
@@ -259,7 +259,7 @@ def test_installs_enables_and_disables(package, tmp_path):
     assert enabled["owners"] == ["Scene", "Light", "Material"], output
     assert enabled["handlers"], output
     assert enabled["menus"] == ["NODE_MT_classic_shading_add"], output
-    assert enabled["add_menu_entries"] == [key + ".addon.node_menu"], output
+    assert enabled["add_menu_entries"] == [key + ".addon.interface.node_menu"], output
     # Loaded from the installed copy under the temporary user folder, not from the checkout.
     installed = os.path.join(os.path.realpath(resources), "extensions", "user_default", EXT_ID)
     assert os.path.realpath(facts["module_file"]) == os.path.join(installed, "__init__.py"), output

@@ -13,7 +13,7 @@ import zipfile
 import numpy as np
 import pytest
 
-from classic_shading.addon import presets
+from classic_shading.addon.interface import presets
 from classic_shading.addon.lighting import preset_tables
 from harness import measure
 from scenes import builders as scenes
@@ -145,7 +145,7 @@ def test_preset_menus_list_the_presets(registered):
 
 def test_panels_show_the_preset_menus(bpy_clean):
     bpy = bpy_clean
-    from classic_shading.addon import ui
+    from classic_shading.addon.interface import ui
 
     scenes.three_lights_scene()
     scene = bpy.context.scene
@@ -297,7 +297,7 @@ def test_apply_reads_preset_files_without_running_them(bpy_clean, tmp_path, monk
 
 def test_headlight_follows_the_camera(bpy_clean):
     bpy = bpy_clean
-    from classic_shading.addon import gather
+    from classic_shading.addon.scene import gather
 
     assert not bpy.ops.classic_shading.add_headlight.poll()  # no camera yet
     cam = scenes.add_camera(location=(1.0, -6.0, 2.0),

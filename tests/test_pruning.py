@@ -9,10 +9,10 @@ import random
 import numpy as np
 import pytest
 
-from classic_shading.addon import light_groups
 from classic_shading.addon.lighting import equation
 from classic_shading.addon.lighting.backend import NumpyBackend
 from classic_shading.addon.lighting.state import Camera, Light, LightingState, LightModel, Material
+from classic_shading.addon.trees import light_groups
 from harness import measure
 from scenes import builders as scenes
 

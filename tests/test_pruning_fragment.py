@@ -7,7 +7,7 @@ import math
 
 import pytest
 
-from classic_shading.addon import fragment_nodes
+from classic_shading.addon.trees import fragment_nodes
 from scenes import builders as scenes
 
 FEATURE_NODES = {"ShaderNodeTexImage", "ShaderNodeUVMap"}

@@ -3,7 +3,7 @@ through the report operator in the status bar and the Info log when there is a w
 
 import pytest
 
-from classic_shading.addon import live, notify
+from classic_shading.addon.refresh import live, notify
 from scenes import builders as scenes
 
 

@@ -11,7 +11,9 @@ import numpy as np
 import pytest
 
 import core_reference
-from classic_shading.addon import bake, gather, shading_modifier
+from classic_shading.addon.modifier import shading_modifier
+from classic_shading.addon.refresh import bake
+from classic_shading.addon.scene import gather
 from scenes import builders as scenes
 
 TOL32 = 1e-5
@@ -108,7 +110,7 @@ def test_one_refused_object_two_updated(bpy_clean, capsys):
 
 def test_the_refresh_reports_the_refused_object_once_and_updates_the_rest(bpy_clean,
                                                                          monkeypatch, capfd):
-    from classic_shading.addon import live, notify
+    from classic_shading.addon.refresh import live, notify
 
     bpy = bpy_clean
     shown = []

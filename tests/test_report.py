@@ -8,7 +8,7 @@ import sys
 import numpy as np
 
 import report
-from classic_shading.addon import gather
+from classic_shading.addon.scene import gather
 from harness import measure
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))

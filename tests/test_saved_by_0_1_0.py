@@ -62,7 +62,7 @@ def test_settings_come_back_with_their_meaning(bpy_clean):
 
 def test_update_makes_the_tree_each_mode_says(bpy_clean):
     bpy = bpy_clean
-    from classic_shading.addon import bake
+    from classic_shading.addon.refresh import bake
 
     open_fixture(bpy)
     assert bpy.ops.classic_shading.update_materials(scope="ALL") == {"FINISHED"}
@@ -119,8 +119,8 @@ def test_the_old_file_renders_as_the_same_scene_made_now(bpy_clean, tmp_path):
 
 def material_pixels(bpy, scene, ref):
     """{material name: the pixels whose nearest hit has that material}."""
-    from classic_shading.addon import gather_mesh
     from classic_shading.addon.lighting import reference
+    from classic_shading.addon.scene import gather_mesh
 
     meshes = gather_mesh.scene_meshes(scene, bpy.context.evaluated_depsgraph_get())
     names, of_triangle = reference.material_indices(meshes)

@@ -31,7 +31,7 @@ def files(registered, tmp_path_factory):
     d = tmp_path_factory.mktemp("bad_input")
     scenes.three_lights_scene()
     bpy.ops.wm.save_as_mainfile(filepath=str(d / "good.blend"))
-    from classic_shading.addon import gl_io
+    from classic_shading.addon.files import gl_io
 
     gl_io.export_file(bpy.context.scene, str(d / "state.json"))
     bpy.data.objects.remove(bpy.data.objects["Camera"])

@@ -115,17 +115,18 @@ def test_pure_package_never_imports_bpy():
     assert r.returncode == 0 and r.stdout.strip() == "ok", r.stderr
 
 
-def _import_graph():
-    """{module: modules of the project it imports}, over addon/ (with addon/lighting/) and
-    node_groups/, read with ast: every import, at the top or inside a function, counts."""
+def _import_graph(root=ROOT):
+    """{module: modules of the project it imports}, over addon/ (with addon/lighting/),
+    node_groups/ and scripts/ under ``root``, read with ast: every import, at the top or
+    inside a function, relative or absolute (``classic_shading.addon.X``), counts."""
     import ast
 
     paths = {}
     # the extension's modules by their names in the package, the scripts' by theirs with
     # scripts/ on sys.path (bench_trees, harness.png, scenes.scaling): the two do not collide
-    scripts = os.path.join(ROOT, "scripts")
-    for top, base in ((os.path.join(ROOT, "addon"), ROOT),
-                      (os.path.join(ROOT, "node_groups"), ROOT), (scripts, scripts)):
+    scripts = os.path.join(root, "scripts")
+    for top, base in ((os.path.join(root, "addon"), root),
+                      (os.path.join(root, "node_groups"), root), (scripts, scripts)):
         for dirpath, _dirs, files in os.walk(top):
             for f in files:
                 if f.endswith(".py"):
@@ -154,15 +155,99 @@ def _import_graph():
     return graph
 
 
+# The extension's rooms, bottom to top: a module may import its own room and the rooms below
+# it, never one above (addon/__init__.py, which registers the interface, sits above them all).
+ROOMS = ("addon.lighting", "node_groups", "addon.scene", "addon.trees", "addon.modifier",
+         "addon.refresh", "addon.files", "addon.interface")
+
+
+def room_of(module, rooms=ROOMS):
+    """The room ``module`` (a dotted name under the extension) is in: its index in ``rooms``,
+    len(rooms) for the package itself (``addon``), None for a module in no room."""
+    if module == "addon":
+        return len(rooms)
+    for i, room in enumerate(rooms):
+        if module == room or module.startswith(room + "."):
+            return i
+    return None
+
+
+def layer_violations(graph, rooms=ROOMS) -> list:
+    """Every import of ``graph`` (``_import_graph``'s) that goes up the rooms, and every
+    module of the extension outside a room, as readable lines."""
+    found = []
+    for name in sorted(graph):
+        if not name.startswith(("addon", "node_groups")):
+            continue  # the scripts: they may use any room
+        here = room_of(name, rooms)
+        if here is None:
+            found.append(f"{name} is in no room (addon/<room>/)")
+            continue
+        for dep in sorted(graph[name]):
+            there = room_of(dep, rooms)
+            if there is not None and there > here:
+                found.append(f"{name} ({rooms[here]}) imports {dep} ({rooms[there]}), "
+                             "a room above it")
+    return found
+
+
+def test_every_room_imports_only_the_rooms_below_it():
+    """The rooms' order (ROOMS) holds for every import of the extension, inside functions
+    too: each room can be read, and changed, knowing only the rooms below it."""
+    graph = _import_graph()
+    assert {"addon.scene.gather", "addon.trees.fragment_nodes", "addon.refresh.bake",
+            "addon.interface.ui"} <= set(graph)
+    assert not layer_violations(graph), "\n".join(layer_violations(graph))
+    for room in ROOMS[2:]:  # each room says in one line what it holds
+        with open(os.path.join(ROOT, *room.split("."), "__init__.py"), encoding="utf-8") as f:
+            doc = f.read().strip()
+        assert doc.startswith('"""') and doc.endswith('"""') and "\n" not in doc, room
+
+
+def test_the_layer_check_catches_a_planted_upward_import(tmp_path):
+    """A tiny extension whose scene room imports the interface (inside a function, once
+    relative and once absolute) and has a module outside any room: the checker names all
+    three, and the same tree without them passes."""
+    files = {
+        "addon/__init__.py": "from .interface import panel\n",
+        "addon/lighting/__init__.py": "",
+        "addon/lighting/equation.py": "",
+        "addon/scene/__init__.py": "",
+        "addon/scene/reader.py": "from ..lighting import equation\n\n\ndef read():\n"
+                                 "    from ..interface import panel\n    return panel\n",
+        "addon/scene/other.py": "def f():\n    import classic_shading.addon.interface.panel\n",
+        "addon/interface/__init__.py": "",
+        "addon/interface/panel.py": "from ..scene import reader\n",
+        "addon/loose.py": "",
+    }
+    for rel, text in files.items():
+        (tmp_path / rel).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / rel).write_text(text, encoding="utf-8")
+    found = layer_violations(_import_graph(str(tmp_path)))
+    print("\n".join(found))  # the planted imports, as the checker reports them
+    assert found == [
+        "addon.loose is in no room (addon/<room>/)",
+        "addon.scene.other (addon.scene) imports addon.interface.panel (addon.interface), "
+        "a room above it",
+        "addon.scene.reader (addon.scene) imports addon.interface.panel (addon.interface), "
+        "a room above it"]
+    (tmp_path / "addon/loose.py").unlink()
+    (tmp_path / "addon/scene/other.py").write_text("", encoding="utf-8")
+    (tmp_path / "addon/scene/reader.py").write_text("from ..lighting import equation\n",
+                                                    encoding="utf-8")
+    assert layer_violations(_import_graph(str(tmp_path))) == []
+
+
 def test_no_module_imports_a_module_that_imports_it_back():
     """No import cycle among the extension's modules (addon/, node_groups/) and the scripts'
     (scripts/, its harness/ and scenes/), direct or through others, counting imports inside
     functions too: each module can be read, and tested, after the ones it uses."""
     graph = _import_graph()
-    assert {"addon.live", "addon.update", "addon.lighting.equation",
+    assert {"addon.refresh.live", "addon.refresh.update", "addon.lighting.equation",
             "node_groups.node_backend", "bench_trees", "harness.tree_counts",
             "scenes.scaling"} <= set(graph)
-    assert "addon.refresh_guard" in graph["addon.update"]  # relative imports are resolved
+    # relative imports are resolved
+    assert "addon.refresh.refresh_guard" in graph["addon.refresh.update"]
     assert "harness.tree_counts" in graph["scenes.scaling"]  # imports inside functions too
     cycles, done = [], set()
 

@@ -67,4 +67,4 @@ def test_manifest_permissions_say_only_files():
 def test_importer_reads_json_only():
     source = open(os.path.join(ROOT, "addon", "lighting", "gl_import.py")).read()
     assert "json.loads(" in source and "parse_constant" in source  # NaN/Infinity refused
-    assert "MAX_BYTES" in open(os.path.join(ROOT, "addon", "gl_io.py")).read()
+    assert "MAX_BYTES" in open(os.path.join(ROOT, "addon", "files", "gl_io.py")).read()

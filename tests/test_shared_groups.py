@@ -6,8 +6,9 @@ reference's, and undo restores each step."""
 
 import math
 
-from classic_shading.addon import light_groups, live
-from classic_shading.addon.update import TREE_KEY
+from classic_shading.addon.refresh import live
+from classic_shading.addon.refresh.update import TREE_KEY
+from classic_shading.addon.trees import light_groups
 from scenes import builders as scenes
 from test_cycles_pixel import check
 

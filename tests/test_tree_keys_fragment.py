@@ -88,9 +88,9 @@ def test_a_new_texture_environment_rebuilds_that_tree_alone_and_renders_it(bpy_c
     at test_cycles_fragment's tolerance; the reference of MODULATE is far off (the control)."""
     import bpy
 
-    from classic_shading.addon import update
     from classic_shading.addon.lighting.metrics import figures
-    from classic_shading.addon.update import TREE_KEY
+    from classic_shading.addon.refresh import update
+    from classic_shading.addon.refresh.update import TREE_KEY
     from harness import measure
 
     scene = scenes.fragment_scene("PIXEL")

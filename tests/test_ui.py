@@ -5,7 +5,7 @@ import types
 
 import pytest
 
-from classic_shading.addon import preferences, ui
+from classic_shading.addon.interface import preferences, ui
 from scenes import builders as scenes
 
 
@@ -136,7 +136,7 @@ def test_documentation_opens_the_shipped_manual_offline(bpy_clean, monkeypatch):
     import urllib.request
     import webbrowser
 
-    from classic_shading.addon import manual
+    from classic_shading.addon.interface import manual
 
     ctx = dict(scene=bpy_clean.context.scene, view_layer=bpy_clean.context.view_layer)
     prefs_log = []  # the preferences draw on themselves: their defaults stand in for them

@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from classic_shading.addon import bake, gl_io, live
+from classic_shading.addon.files import gl_io
+from classic_shading.addon.refresh import bake, live
 from scenes import builders as scenes
 
 

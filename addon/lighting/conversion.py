@@ -1,6 +1,6 @@
 """The conversion of Blender's material, light and world values to classic settings.
 
-Pure arithmetic on plain numbers (no bpy): ``addon/convert.py`` reads the values from
+Pure arithmetic on plain numbers (no bpy): ``addon/interface/convert.py`` reads the values from
 Blender and writes the results; tests check these formulas by hand.
 
 Materials (a Principled BSDF; a Diffuse BSDF; else the viewport display values), with

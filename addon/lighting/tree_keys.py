@@ -3,7 +3,7 @@
 Positions, directions and the spot cone reach the trees live (drivers), so they are left
 out: moving a light never regenerates anything. ``structure_key``: the whole state (any other
 change gives a new one). ``material_key``: one material's tree, which holds a group node per
-light of that light's shared part (``addon/light_groups.py``), so it changes only with the
+light of that light's shared part (``addon/trees/light_groups.py``), so it changes only with the
 material, the light model, the camera, and which part of each light (``variant``) it uses:
 a light's colour changed rebuilds that light's part, not the trees.
 
@@ -41,8 +41,9 @@ LIVE_LIGHT_KEYS = ("position", "direction", "spot_direction", "spot_cutoff")
 
 # The modules that build what a saved file keeps (paths from the extension's root): the
 # material trees, the shared light groups, the modifier's tree and the term groups.
-TREE_BUILDERS = ("addon/material_builder.py", "addon/light_groups.py",
-                 "addon/modifier_tree.py", "addon/shading_modifier.py", "node_groups/__init__.py")
+TREE_BUILDERS = ("addon/trees/material_builder.py", "addon/trees/light_groups.py",
+                 "addon/modifier/modifier_tree.py", "addon/modifier/shading_modifier.py",
+                 "node_groups/__init__.py")
 
 
 def code_modules(root, builders) -> list:

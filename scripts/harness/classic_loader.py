@@ -160,7 +160,7 @@ def atomic_output(path):
 def apply_lighting(scene, path, prog):
     """``--lighting STATE.json``: the OpenGL lighting file applied to ``scene`` (replacing its
     lights), each warning printed; one line naming the file on a bad one."""
-    from classic_shading.addon import gl_io
+    from classic_shading.addon.files import gl_io
     from classic_shading.addon.lighting.state import StateError
 
     try:

@@ -14,8 +14,8 @@ import bpy
 
 import numpy as np
 
-from classic_shading.addon import gather, gather_mesh
 from classic_shading.addon.lighting import reference
+from classic_shading.addon.scene import gather, gather_mesh
 
 from . import render_setup
 

@@ -160,7 +160,7 @@ def demo_scene(resolution=(480, 270)):
 def classic_demo(mode="GOURAUD", resolution=(480, 270), **scene_settings):
     """The demo with every material in ``mode`` and the scene's classic settings
     ``scene_settings`` (two_side, color_control, ...), its classic materials up to date."""
-    from classic_shading.addon import update
+    from classic_shading.addon.refresh import update
 
     scene = demo_scene(resolution=resolution)
     for mat in bpy.data.materials:

@@ -88,7 +88,7 @@ def measure_cell(materials, lights, render=True, eevee=False, renders_dir=None, 
     """One scene of the grid: returns a dict of figures (seconds, counts)."""
     import bpy
 
-    from classic_shading.addon import live
+    from classic_shading.addon.refresh import live
     from harness import render_setup
     from harness.tree_counts import node_count, per_pixel_count
 

@@ -1,0 +1,1 @@
+"""The files: GL lighting documents (export, import, apply), GL programs, glTF."""

@@ -1,0 +1,1 @@
+"""The Geometry Nodes side: the Classic Shading modifier, its tree, the instances it lights."""

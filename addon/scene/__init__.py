@@ -1,0 +1,1 @@
+"""Reading Blender: the scene gathered into the pure state, mesh attribute names, settings."""

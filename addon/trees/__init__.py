@@ -1,0 +1,1 @@
+"""The shader trees: classic materials' node trees, lights' shared groups, the heatmap."""
