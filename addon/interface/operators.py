@@ -47,7 +47,7 @@ class CLASSIC_SHADING_OT_bake_gouraud(bpy.types.Operator):
     materials. Esc cancels a long bake; an object is written whole or not at all"""
 
     bl_idname = "classic_shading.bake_gouraud"  # the id of 0.1.0 (it bakes flat too): kept
-    bl_label = "Bake Classic Lighting"
+    bl_label = "Bake Gouraud and Flat Lighting"
     bl_options = {"REGISTER", "UNDO"}
 
     scope: object_scope("that need a bake", "Every object with a classic Gouraud or flat material")
