@@ -104,7 +104,7 @@ FRESH = textwrap.dedent("""
     from harness import classic_loader
     classic_loader.ensure_registered()
     bpy.ops.wm.open_mainfile(filepath=sys.argv[1], load_ui=False)  # load_post refreshes
-    from classic_shading.addon import bake, update
+    from classic_shading.addon.refresh import bake, update
     obj = bpy.data.objects["Sphere"]
     layer = bpy.context.view_layer
     g = update.gather_mod.gather(bpy.context.scene, layer)
