@@ -362,7 +362,7 @@ def test_bench_measures_finite_figures_on_a_small_grid(bpy_clean):
     import math
 
     import bench
-    from classic_shading.addon import live
+    from classic_shading.addon.refresh import live
     from harness import bench_page
 
     b = bench.Bench(bench.parse(["--repeat", "1", "--sizes", "10k"]))
