@@ -366,10 +366,13 @@ def test_bench_measures_finite_figures_on_a_small_grid(bpy_clean):
     from harness import bench_page
 
     b = bench.Bench(bench.parse(["--repeat", "1", "--sizes", "10k"]))
-    with live.suspended():
-        b.setup(side=20)
-        bake = b.measure_bake()
-        scaling = b.measure_scaling()
+    try:
+        with live.suspended():
+            b.setup(side=20)
+            bake = b.measure_bake()
+            scaling = b.measure_scaling()
+    finally:
+        bench.light_with_modifier(True)  # the benchmark's patch of the modifier's plan undone
     assert bake["vertices"] == 400 and bake["repeat"] == 1
     assert set(bake["steps"]) == {"total", "gather", "read", "key", "light", "agree", "plan",
                                   "write", "rest"}
