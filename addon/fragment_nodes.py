@@ -13,7 +13,7 @@ texel and then filters (0.318, the mean of the decoded codes); Cycles also premu
 straight alpha. An inverse transform after sampling would undo Cycles' but not EEVEE's. So
 the tree samples a twin of the user's image, made once by the extension and named after it:
 the same pixels (a copy of the datablock, the same file), read as Non-Color with
-channel-packed alpha -- exactly the codes / 255 in both (tests/test_cycles_fragment.py). The
+channel-packed alpha -- exactly the codes / 255 in both (tests/renders/test_cycles_fragment.py). The
 user's image is never changed; a twin of an image painted in Blender is refreshed when the
 tree is rebuilt.
 """

@@ -2,7 +2,7 @@
 per-draw-call ``glEnable(GL_LIGHTi)``, for ``LightingState.objects``.
 
 The rules are the depsgraph's (source/blender/depsgraph/intern/depsgraph_light_linking.cc),
-which Cycles renders; tests/test_light_linking.py holds them against Cycles.
+which Cycles renders; tests/renders/test_light_linking.py holds them against Cycles.
 """
 
 from __future__ import annotations

@@ -6,7 +6,7 @@ own, and a browser shows a ``.md`` file as plain text; so the extension writes H
 pages it ships, once per version, into a folder of its own. The Markdown understood is the
 subset the manual is written in: headings, paragraphs, lists, tables, fenced code, block
 quotes, links, images, code spans, bold and italics. Heading anchors are GitHub's, so a link
-``page.md#a-heading`` works on GitHub and offline alike (``tests/test_docs.py`` checks every
+``page.md#a-heading`` works on GitHub and offline alike (``tests/project/test_docs.py`` checks every
 link of the pages against these anchors).
 """
 

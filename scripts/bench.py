@@ -54,7 +54,7 @@ CYCLES_ATTRIBUTE = "bench_cycles"
 # How far Cycles' own bake of the per-pixel tree may be from our bake at the vertices (RGB):
 # a measured ceiling, about twice the worst measured (2.6e-5 on 4.2.23, 4.8e-5 on 5.3.1, 1M
 # vertices): Cycles shades each vertex in float32 with its own stored normal (16-bit on 5.x).
-# tests/test_cycles_bake.py holds it on a small grid; section 2 shows it beside its figure.
+# tests/renders/test_cycles_bake.py holds it on a small grid; section 2 shows it beside its figure.
 CYCLES_BAKE_BOUND = 1e-4
 OWN_BYTES = 24  # per vertex: V x 3 float32 positions + V x 3 float32 normals
 MEMORY_BACKENDS = ("modifier", "numpy", "cycles")
@@ -906,7 +906,7 @@ class Bench:
              "(the process's first bake, a warm-up; its fixed cost)", f"{fmt_s(warm_s)} s",
              "", ""),
             (f"**max abs difference of the colours at the vertices** ({domain.lower()} "
-             f"domain, RGB; `tests/test_cycles_bake.py` holds it under {CYCLES_BAKE_BOUND:.2g})",
+             f"domain, RGB; `tests/renders/test_cycles_bake.py` holds it under {CYCLES_BAKE_BOUND:.2g})",
              f"**{diff.max():.2e}**", "", ""),
             ("mean abs difference", f"{diff.mean():.2e}", "", ""),
             ("our colours: range; share clamped at 1",

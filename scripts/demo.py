@@ -51,8 +51,8 @@ def main(argv=None):
 # point, 1/2048 px, times the image's slope: largest at silhouettes and the spot cone's edge,
 # a step, on 4.2.23 and 5.3.1 alike); through Cycles' sample point 3.7e-5 on 4.2.23, where only
 # float32 arithmetic is left, and 1.7e-4 on 5.3.1 (its 16-bit normals, magnified by the
-# highlights: tests/test_cycles_pixel.py).
-# tests/test_demo.py asserts them; the demo's page shows them beside the figures.
+# highlights: tests/renders/test_cycles_pixel.py).
+# tests/renders/test_demo.py asserts them; the demo's page shows them beside the figures.
 BOUNDS = {"covered": {"4": 1.5e-3, "5": 1.5e-3},
           "interior": {"4": 1.5e-3, "5": 1.5e-3},
           "sample_point": {"4": 1e-4, "5": 4e-4}}
@@ -118,7 +118,7 @@ def make(args, out):
         f"({', '.join(f'{k}: {v} nodes' for k, v in nodes.items())}); "
         f"Cycles render + EXR {m.seconds:.2f} s.",
         "",
-        "| comparison | pixels | max abs error | bound (`tests/test_demo.py` asserts it) |",
+        "| comparison | pixels | max abs error | bound (`tests/renders/test_demo.py` asserts it) |",
         "|---|---|---|---|",
     ]
     for key, label, f in rows:

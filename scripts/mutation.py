@@ -61,7 +61,7 @@ MODULES = ("equation", "backend", "block_backend", "vertex_lighting", "mesh_geom
 # Every test file whose tests run without bpy and reach a mutated module (mixed files run
 # their pure tests: the root conftest leaves out those with a bpy fixture).
 TESTS = ("test_core_mutants.py", "test_equation.py", "test_block_backend.py",
-         "test_vertex_normals.py", "test_nonfinite.py", "test_fragment.py", "test_state_v2.py",
+         "test_vertex_normals.py", "test_nonfinite.py", "test_fragment.py", "test_state_textures_fog.py",
          "test_stability_core.py", "test_reference_fragment.py", "test_equation_pruning.py",
          "test_folded_products.py")
 # The other files with tests that run without bpy, each with why it is not in the run (a
@@ -80,7 +80,7 @@ NOT_RUN = {
                                 "which is not mutated (tree keys are left to their tests)",
     "test_light_variant.py": "tests tree_keys' LightVariant and identity, which are not "
                              "mutated (tree keys are left to their tests)",
-    "test_tiers.py": "checks tests/conftest.py's tier table against the test files",
+    "test_tiers.py": "checks that every test file lies in a tier folder of tests/",
     "test_lint_config.py": "reads the lint's configuration (pyproject.toml, dev, the pins)",
     "test_gl_offscreen.py": "Mesa's offscreen context alone, no module of addon/lighting",
     "test_pyopengl_versions.py": "PyOpenGL's versions on Mesa, no module of addon/lighting",
@@ -99,9 +99,9 @@ NOT_RUN = {
     # they call (seconds a mutant, traced by mutmut's first pass); what they reach is
     # covered by the files above (the equation over its domain, state's every check)
     "test_gouraud_error.py": "30 s: the dense float64 grids (equation through shade only)",
-    "test_fuzz.py": "29 s: hypothesis (state's validation, which test_state_v2 kills whole)",
+    "test_fuzz.py": "29 s: hypothesis (state's validation, which test_state_textures_fog kills whole)",
 }
-HELPERS = ("gl_spec.py", "core_reference.py", "needs.py", "tolerances.py", "conftest.py")
+TIERS = ("pure", "blender", "renders", "opengl", "project")  # tests/TIER/test_*.py
 GATE_SAMPLE = 12  # --gate tests 1 mutant in 12 (about 420 of 5,000: minutes on 2 cores)
 
 EQUIVALENT_FILE = os.path.join(ROOT, "tests", "mutation_equivalent.json")
@@ -203,9 +203,8 @@ def unlisted(tests):
     if os.path.isdir(scratch):
         shutil.rmtree(scratch)
     shutil.copytree(WORK, scratch, ignore=shutil.ignore_patterns("mutants", "__pycache__"))
-    for name in os.listdir(os.path.join(ROOT, "tests")):
-        if name.startswith("test_") and name.endswith(".py"):
-            shutil.copy2(os.path.join(ROOT, "tests", name), os.path.join(scratch, "tests", name))
+    for name in _test_files():
+        _copy(test_path(name), os.path.join(scratch, "tests", test_path(name, under_tests=True)))
     run = subprocess.run([sys.executable, "-m", "pytest", "--collect-only", "-q",
                           "--continue-on-collection-errors", "-p", "no:cacheprovider",
                           "tests/"], cwd=scratch, capture_output=True, text=True)
@@ -219,13 +218,41 @@ def unlisted(tests):
     return errors
 
 
+def test_path(name, under_tests=False):
+    """tests/TIER/NAME, the test file named (TESTS, NOT_RUN and --tests name files alone);
+    relative to tests/ with ``under_tests``. None where no tier folder holds it."""
+    for tier in TIERS:
+        if os.path.isfile(os.path.join(ROOT, "tests", tier, name)):
+            return os.path.join(tier, name) if under_tests else \
+                os.path.join(ROOT, "tests", tier, name)
+    return None
+
+
+def _test_files():
+    return sorted(name for tier in TIERS for name in os.listdir(os.path.join(ROOT, "tests", tier))
+                  if name.startswith("test_") and name.endswith(".py"))
+
+
+def _helpers():
+    """The suite's helpers and conftest.py: every module at the top of tests/."""
+    top = os.path.join(ROOT, "tests")
+    return sorted(n for n in os.listdir(top) if n.endswith(".py") and not n.startswith("test_"))
+
+
+def _copy(src, dst):
+    os.makedirs(os.path.dirname(dst), exist_ok=True)
+    shutil.copy2(src, dst)
+
+
 def _copy_tests(tests, *folders):
-    for name in tuple(tests) + HELPERS:
-        src = os.path.join(ROOT, "tests", name)
-        if not os.path.isfile(src):
-            raise SystemExit(f"scripts/mutation.py: error: no test file tests/{name}")
+    for name in tests:
+        if test_path(name) is None:
+            raise SystemExit(f"scripts/mutation.py: error: no test file tests/TIER/{name}")
         for folder in folders:
-            shutil.copy2(src, os.path.join(folder, name))
+            _copy(test_path(name), os.path.join(folder, test_path(name, under_tests=True)))
+    for name in _helpers():
+        for folder in folders:
+            _copy(os.path.join(ROOT, "tests", name), os.path.join(folder, name))
 
 
 def _mutmut(*args, progress=False):

@@ -74,13 +74,13 @@ PAGES = {
 WRITTEN_ELSEWHERE = {"mutation": "scripts/mutation.py"}
 # The test files whose held figures make the accuracy page (tests/figures.py's hold):
 # Cycles, EEVEE, flat, Gouraud, the modifier, OpenGL, saved files, the demo, the bake.
-ACCURACY_TESTS = ("tests/test_demo.py", "tests/test_cycles_pixel.py", "tests/test_eevee.py",
-                  "tests/test_flat_gouraud.py", "tests/test_gl_replay.py",
-                  "tests/test_saved_file.py", "tests/test_cycles_fragment.py",
-                  "tests/test_cycles_bake.py", "tests/test_geometry_nodes.py",
-                  "tests/test_gltf_export.py", "tests/test_gltf_engines.py",
-                  "tests/test_glsl_program_mesa.py", "tests/test_glsl_program_stability.py",
-                  "tests/test_html_page.py")
+ACCURACY_TESTS = ("tests/renders/test_demo.py", "tests/renders/test_cycles_pixel.py", "tests/renders/test_eevee.py",
+                  "tests/renders/test_flat_gouraud.py", "tests/opengl/test_gl_replay.py",
+                  "tests/renders/test_saved_file.py", "tests/renders/test_cycles_fragment.py",
+                  "tests/renders/test_cycles_bake.py", "tests/renders/test_geometry_nodes.py",
+                  "tests/blender/test_gltf_export.py", "tests/opengl/test_gltf_engines.py",
+                  "tests/opengl/test_glsl_program_mesa.py", "tests/opengl/test_glsl_program_stability.py",
+                  "tests/opengl/test_html_page.py")
 
 
 def git(*args):
@@ -103,7 +103,7 @@ def python_of(version):
 
 
 def header(title, commands, versions, quick):
-    """The lines every page starts with (tests/test_docs.py checks them)."""
+    """The lines every page starts with (tests/project/test_docs.py checks them)."""
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     run = ("quick: the script's `--quick` options (fewer repeats or levels); "
            "`scripts/pages.py --full` runs the whole" if quick else "the script's whole run")

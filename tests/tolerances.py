@@ -32,13 +32,13 @@ def sample_offset_allowance(image, offset):
     return SLOPE_HEADROOM * (abs(ox) * gx + abs(oy) * gy) + FLOAT32_FLOOR
 
 
-# --- the real-asset corpus (tests/test_corpus.py), at Cycles' own sample point -------------
+# --- the real-asset corpus (tests/opengl/test_corpus.py), at Cycles' own sample point -------------
 # Cycles builds each camera ray in float32: its direction is off by a few roundings (taken
 # as 4) of 2^-24, an angle of 4 U radians, which on the image is 4 U / (the pixel's angle)
 # pixels; the colour there moves by that times its slope (``sample_offset_allowance``).
 RAY_ROUNDINGS = 4
 # Per-pixel mode: the tree's float32 arithmetic (normalising the interpolated normal, the
-# equation's powers): a measured ceiling, 3.6e-6 on the sphere (tests/test_cycles_pixel.py),
+# equation's powers): a measured ceiling, 3.6e-6 on the sphere (tests/renders/test_cycles_pixel.py),
 # 7.4e-6 on the corpus on 4.2.23 and 2.3e-5 on 5.3.1 (the glTF cube, six materials, colour
 # material: its axis-aligned normals are exact in 5.x's 16 bits), with headroom.
 PIXEL_FLOAT32 = 3e-5
@@ -86,7 +86,7 @@ def corpus_texture_allowance(looked, camera):
     return looked.gradient * position[..., None]
 
 
-# --- the corpus against Mesa (tests/test_corpus.py), both at pixel centres -----------------
+# --- the corpus against Mesa (tests/opengl/test_corpus.py), both at pixel centres -----------------
 # llvmpipe rasterises with vertices snapped to 1/2^8 px (lp_rast.h: FIXED_ORDER 8), each
 # coordinate rounded to the nearest, so a triangle edge moves by up to sqrt(2) / 2^9 px: a
 # centre that near an edge may be the next triangle's (flat: another polygon's colour;
@@ -123,8 +123,8 @@ def corpus_mesa_allowance(mode):
     return FLOAT32_FLOOR + (MESA_GOURAUD_FLOAT32 if mode == "GOURAUD" else 0.0)
 
 
-# --- Mesa's own latitude against the specification (tests/test_gl_replay_v2.py and
-# tests/test_gl_replay_cycles_v2.py; wt-claims, issue 24) ---
+# --- Mesa's own latitude against the specification (tests/opengl/test_gl_replay_textures_fog.py and
+# tests/opengl/test_gl_replay_cycles_textures_fog.py; wt-claims, issue 24) ---
 # llvmpipe filters LINEAR with 8-bit weights (measured 1.1/255 from the specification's
 # float weights): a weight off by at most 2^-8 on each axis moves the filtered texel by at
 # most 2^-8 x the step between the texels it weighs on that axis, and what follows (the
@@ -145,7 +145,7 @@ def linear_filter_allowance(codes, wrap):
     return float(FILTER_WEIGHT * (ds.max(axis=(0, 1)) + dt.max(axis=(0, 1))).max())
 
 
-# --- the program form (tests/test_glsl_program_mesa.py, test_glsl_program_stability.py) ----
+# --- the program form (tests/opengl/test_glsl_program_mesa.py, test_glsl_program_stability.py) ----
 # The issue's target for the program form (GLSL 1.20 and ES 3.00 shaders, float32) in Mesa
 # against the float64 reference at the same pixel centres, off triangle edges: 1e-4 (relative
 # above 1, for HDR colours). What is asserted is a measured ceiling: llvmpipe (LLVM 15, Mesa
@@ -157,6 +157,6 @@ PROGRAM_FLOAT32 = 3e-5
 # Against fixed-function Mesa (Gouraud and flat), both in 8 bits: the same colour a float32
 # rounding apart may round to neighbouring codes, never further: 1 code (1/255).
 PROGRAM_VS_FIXED_CODES = 1.0
-# The page (tests/test_html_page.py) in headless Chromium (SwiftShader through ANGLE) against
+# The page (tests/opengl/test_html_page.py) in headless Chromium (SwiftShader through ANGLE) against
 # Blender's render of the same scene and mode, off triangle edges: the issue's bound.
 PAGE_VS_BLENDER = 2.0 / 255.0

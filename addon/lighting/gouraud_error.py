@@ -24,7 +24,7 @@ the error has where a clamp or the max over RGB switches (it reached only 0.95 o
 maximum on a sphere's face); keeping whole cells does not. Every value is the error at a
 real point of the face, so the estimate never exceeds the true maximum (beyond float64
 rounding); how close it comes is measured against a dense float64 evaluation in
-``tests/test_gouraud_error.py`` (at least 0.998 of it on every face there).
+``tests/pure/test_gouraud_error.py`` (at least 0.998 of it on every face there).
 
 Cost: the 4 children's grids of a cell are its own 6-interval grid (28 points), 10 of which
 are its own 3-interval grid, sampled at the level before: 18 new points a kept cell, so 66 +

@@ -10,7 +10,7 @@ no reciprocal approximations): ``-fno-math-errno`` and ``-fno-trapping-math`` ch
 (errno and floating point exceptions are not looked at); ``-ffp-contract=fast`` lets a
 multiply and an add round once (fused), which only takes roundings away (the loop's worst
 difference from float64 went from 6.8e-7 to 5.9e-7) and made it 1.3 to 1.6 times faster.
-tests/test_limit_loop.py holds it to the float64 reference.
+tests/project/test_limit_loop.py holds it to the float64 reference.
 """
 
 import ctypes

@@ -2,7 +2,7 @@
  * lights, Blinn-Phong, infinite viewer, single colour, clamped, in float32, as a compiled
  * loop vectorized over the points and spread over all cores (OpenMP). It is a ruler for
  * scripts/bench.py, never shipped: scripts/harness/limit.py builds it at run time and
- * calls it through ctypes on numpy's arrays; tests/test_limit_loop.py holds it to the
+ * calls it through ctypes on numpy's arrays; tests/project/test_limit_loop.py holds it to the
  * float64 reference.
  *
  * The points come as numpy gives them (N x 3 positions, N x 3 unit normals, interleaved);

@@ -430,7 +430,7 @@ def spot_case(cutoff, exponent=2.0, name=None, stresses=None):
     (cutoff 0.5 to 90): smaller cutoffs and 180 are set on the gathered state (bake and
     export only). A cutoff of 1e-4 degrees is below what a float32 cosine can resolve
     (cos 1e-4 deg rounds to 1: every float32 backend's cone, and OpenGL's, is then 3.5e-4
-    rad wide): not made stable, stated (tests/test_stability.py KNOWN_LIMITS)."""
+    rad wide): not made stable, stated (tests/renders/test_stability.py KNOWN_LIMITS)."""
     blender_cutoff = min(max(cutoff, 0.5), 90.0) if cutoff != 180.0 else 45.0
     height = 1.0
     frame = 3.0 if blender_cutoff >= 45 else max(0.2, 3.0 * height *

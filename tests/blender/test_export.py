@@ -14,8 +14,8 @@ from classic_shading.addon import gl_io
 from classic_shading.addon.lighting import gl_export, gl_import, gl_writers
 from scenes import builders as scenes
 
-with open(os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
-                       "blender_manifest.toml"), "rb") as _f:
+with open(os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(
+    __file__)))), "blender_manifest.toml"), "rb") as _f:
     MANIFEST_VERSION = tomllib.load(_f)["version"]  # the one place the version is written
 
 

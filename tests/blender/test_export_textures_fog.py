@@ -78,7 +78,7 @@ def test_round_trip_export_import_export(bpy_clean, tmp_path, frame, axes):
     gl_io.export_file(scene, str(path), frame=frame, axes=axes)
     a, b = json.loads(first), json.loads(path.read_text())
     # the lights' directions go through a float32 rotation in Blender: 1 ulp (as for v1,
-    # tests/test_export.py); everything else, version 2's keys all included, is exact
+    # tests/blender/test_export.py); everything else, version 2's keys all included, is exact
     for la, lb in zip(a["lights"], b["lights"]):
         for key in ("position", "spot_direction"):
             assert np.allclose(la.pop(key), lb.pop(key), rtol=0, atol=3e-7), key

@@ -28,7 +28,7 @@ from figures import hold
 from scenes import builders
 from tolerances import FLOAT32_FLOOR
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SMALL = (96, 54)  # no render here: the colours do not depend on it
 
 

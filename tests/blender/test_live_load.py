@@ -19,7 +19,8 @@ from classic_shading.addon import bake, live, update
 from scenes import builders as scenes
 
 pytestmark = pytest.mark.bpy
-SCRIPTS = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "scripts")
+SCRIPTS = os.path.join(
+    os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "scripts")
 
 
 class InterfaceBpy:

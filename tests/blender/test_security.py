@@ -7,7 +7,7 @@ import tomllib
 
 from scenes import builders as scenes
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SHIPPED = ["__init__.py", "addon", "node_groups"]
 FORBIDDEN_CALLS = {"eval", "exec", "compile", "__import__", "execfile"}
 FORBIDDEN_MODULES = {"pickle", "marshal", "shelve", "subprocess", "ctypes"}

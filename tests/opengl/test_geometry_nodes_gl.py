@@ -1,7 +1,7 @@
 """The modifier's Cycles renders against real fixed-function OpenGL (Mesa, gl_replay.py) on
-the subdivided, armature-deformed, shape-keyed mesh of tests/test_geometry_nodes_farm.py, at
+the subdivided, armature-deformed, shape-keyed mesh of tests/renders/test_geometry_nodes_farm.py, at
 three frames. OpenGL lights the evaluated mesh's vertices itself from the exported state;
-target 2/255 off triangle edges, as tests/test_gl_replay.py."""
+target 2/255 off triangle edges, as tests/opengl/test_gl_replay.py."""
 
 import pytest
 

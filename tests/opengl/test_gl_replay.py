@@ -191,7 +191,7 @@ def test_c_form_draws_what_gl_replay_draws(bpy_clean, tmp_path, frame, version):
         scene = _v2_scene()
     text, _ = gl_io.export_text(scene, form="c", frame=frame)
     (tmp_path / "state.c").write_text(text)
-    harness = str(__import__("pathlib").Path(__file__).with_name("gl_c_harness.c"))
+    harness = str(__import__("pathlib").Path(__file__).parents[1] / "gl_c_harness.c")
     exe = tmp_path / "harness"
     build = subprocess.run(["cc", "-std=c99", "-O1", harness, str(tmp_path / "state.c"),
                             "-lEGL", "-lGL", "-o", str(exe)], capture_output=True, text=True)
@@ -220,7 +220,7 @@ def test_gl_replay_script(bpy_clean, tmp_path):
     blend, state = tmp_path / "s.blend", tmp_path / "s.json"
     bpy_clean.ops.wm.save_as_mainfile(filepath=str(blend))
     gl_io.export_file(scene, str(state))
-    root = __import__("pathlib").Path(__file__).parents[1]
+    root = __import__("pathlib").Path(__file__).parents[2]
     out = tmp_path / "gl.exr"
     r = subprocess.run([sys.executable, str(root / "scripts" / "gl_replay.py"), str(blend),
                         str(state), "--output", str(out)], capture_output=True, text=True,

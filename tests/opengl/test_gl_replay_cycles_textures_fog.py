@@ -2,10 +2,10 @@
 version 2: texture environments, colour material, fog, per-object lights, Gouraud and flat
 (provoking vertex), on the scene of the replay's own tests (scripts/scenes/v2.py).
 
-Compared where tests/test_gl_replay_v2.py compares Mesa with the specification: pixels off
+Compared where tests/opengl/test_gl_replay_textures_fog.py compares Mesa with the specification: pixels off
 triangle edges and off texel boundaries (five rays on the same triangle and texel or 2x2
 texel cell), fog of a colour sum past 1 masked (Mesa fogs it unclamped; the reference text's
-last paragraph). Asserted per pixel and channel as version 1 is (tests/test_gl_replay.py
+last paragraph). Asserted per pixel and channel as version 1 is (tests/opengl/test_gl_replay.py
 ``allowed``): Cycles' sample offset times the slope read off Mesa's image, plus two float32
 floors (measured 0.002/255); with a LINEAR texture plus the 8-bit filter weights' reach
 (tolerances.linear_filter_allowance; measured 1.1/255), Cycles filtering in float.
@@ -22,7 +22,7 @@ from classic_shading.addon import gl_io
 from harness import measure
 from scenes import v2
 from test_gl_replay import allowed as version_1_allowed
-from test_gl_replay_v2 import COLOR_MATERIALS, FOG_COLOR, FOG_IDS, FOGS, reference
+from test_gl_replay_textures_fog import COLOR_MATERIALS, FOG_COLOR, FOG_IDS, FOGS, reference
 from tolerances import linear_filter_allowance
 
 OK, WHY = gl_offscreen.available()
@@ -90,7 +90,7 @@ def test_fog(bpy_clean, tmp_path, fog, mode):
 @pytest.mark.parametrize("mode", ["GOURAUD", "FLAT"])
 @pytest.mark.parametrize("wrap", ["REPEAT", "CLAMP_TO_EDGE"])
 def test_linear_filter(bpy_clean, tmp_path, wrap, mode):
-    # Mesa filters with 8-bit weights (tests/test_gl_replay_v2.py: up to 1.1/255 from the
+    # Mesa filters with 8-bit weights (tests/opengl/test_gl_replay_textures_fog.py: up to 1.1/255 from the
     # specification), Cycles in float
     compare(tmp_path, f"texture MODULATE linear {wrap}, {mode}", mode=mode, filter="LINEAR",
             wrap=wrap, uv_scale=1.6)

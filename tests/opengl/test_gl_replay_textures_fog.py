@@ -287,7 +287,7 @@ def test_filters_and_wraps(bpy_clean, tmp_path, filt, wrap, mode):
 
 
 # glColorMaterial's modes, and a fog of each mode seen through the scene's depth range
-# (these tests and the Cycles ones of test_gl_replay_cycles_v2 run the same cases)
+# (these tests and the Cycles ones of test_gl_replay_cycles_textures_fog run the same cases)
 COLOR_MATERIALS = ["AMBIENT_AND_DIFFUSE", "AMBIENT", "DIFFUSE", "SPECULAR", "EMISSION"]
 FOGS = [{"mode": "LINEAR", "start": 4.0, "end": 9.0}, {"mode": "EXP", "density": 0.12},
         {"mode": "EXP2", "density": 0.15}]
@@ -349,7 +349,7 @@ def test_gl_replay_script_reads_the_png_beside_the_file(bpy_clean, tmp_path):
     bpy_clean.ops.wm.save_as_mainfile(filepath=str(blend))
     gl_io.export_file(scene, str(state))
     assert (tmp_path / "s.Checker.png").exists()
-    root = pathlib.Path(__file__).parents[1]
+    root = pathlib.Path(__file__).parents[2]
     out = tmp_path / "gl.exr"
     r = subprocess.run([sys.executable, str(root / "scripts" / "gl_replay.py"), str(blend),
                         str(state), "--output", str(out)], capture_output=True, text=True,

@@ -16,7 +16,8 @@ import needs
 
 OK, WHY = gl_offscreen.available()
 pytestmark = needs.mark(OK, needs.MESA, WHY)  # in CI a missing Mesa fails
-SCRIPTS = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "scripts")
+SCRIPTS = os.path.join(
+    os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "scripts")
 
 
 def run(code, **env):

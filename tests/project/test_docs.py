@@ -15,7 +15,7 @@ import pytest
 from classic_shading.addon import manual
 from harness import figures_table
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 DOCS = os.path.join(ROOT, "docs")
 MEASUREMENTS = os.path.join(DOCS, "measurements")
 
@@ -156,7 +156,7 @@ def test_markdown_subset_to_html():
      "the-classic-shading-modifier-blender-lights-them-itself"),
     ("Stability (stiff and extreme cases)", "stability-stiff-and-extreme-cases"),
     ("Blender's quirks, version by version", "blenders-quirks-version-by-version"),
-    ("`tests/test_demo.py`", "teststest_demopy"),
+    ("`tests/renders/test_demo.py`", "testsrenderstest_demopy"),
 ])
 def test_anchors_are_githubs(heading, anchor):
     assert manual.slug(heading) == anchor
@@ -225,7 +225,7 @@ def test_the_readme_summary_is_the_accuracy_pages():
 def test_nothing_points_outside_the_repository():
     offenders = []
     for path in tracked():
-        if path.endswith((".png", ".blend", ".exr")) or path == "tests/test_docs.py":
+        if path.endswith((".png", ".blend", ".exr")) or path == "tests/project/test_docs.py":
             continue
         with open(os.path.join(ROOT, path), errors="replace") as f:
             text = f.read()

@@ -10,7 +10,7 @@ import pytest
 
 from harness import mutant_verdicts as mv
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 ENTRIES = mv.load(os.path.join(ROOT, "tests", "mutation_equivalent.json"))
 
 
@@ -30,7 +30,7 @@ def test_the_run_and_the_test_lists_are_apart():
     for name in list(mutation.TESTS) + list(mutation.NOT_RUN):
         assert name.startswith("test_") and name.endswith(".py"), name
     for name in mutation.TESTS:
-        assert os.path.isfile(os.path.join(ROOT, "tests", name)), name
+        assert mutation.test_path(name) is not None, name  # in a tier folder
     assert all(len(why) > 10 for why in mutation.NOT_RUN.values())
 
 

@@ -17,7 +17,7 @@ def test_replay():
 
 def _run(tmp_path, ci):
     (tmp_path / "test_gl_missing.py").write_text(TEST)
-    env = dict(os.environ, PYTHONPATH=os.path.dirname(os.path.abspath(__file__)))
+    env = dict(os.environ, PYTHONPATH=os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
     env.pop("CI", None)
     if ci:
         env["CI"] = "true"

@@ -22,7 +22,7 @@ import needs
 
 pytestmark = pytest.mark.bpy
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 EXT_ID = "classic_shading"
 
 # Files and folders that ship; anything else in the zip is a leak.
@@ -147,7 +147,7 @@ def test_zip_holds_all_shipped_code(package):
 
 def test_zip_holds_the_manual(package):
     """The manual ships: every page and picture under docs/ that git keeps is in the zip
-    (the Documentation button opens it offline: tests/test_ui.py, and installed below)."""
+    (the Documentation button opens it offline: tests/blender/test_ui.py, and installed below)."""
     names = set(_names(package))
     tracked = subprocess.run(["git", "ls-files", "docs"], cwd=ROOT, capture_output=True,
                              text=True, check=True).stdout.split()

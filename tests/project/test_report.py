@@ -11,7 +11,7 @@ import report
 from classic_shading.addon import gather
 from harness import measure
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
 def _ideal_and_mesh(spec, segments, rings, width=64):

@@ -13,7 +13,7 @@ import pytest
 import needs
 from scenes import builders as scenes
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 GL_OK, GL_WHY = gl_offscreen.available()
 
 

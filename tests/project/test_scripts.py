@@ -10,7 +10,7 @@ import pytest
 from harness import measure
 from scenes import builders as scenes
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
 def run(*args, timeout=300):

@@ -6,7 +6,8 @@ features, not for a tool of the machine (read with ``ast``, not run)."""
 import ast
 import os
 
-TESTS = os.path.dirname(os.path.abspath(__file__))
+import suite_files
+
 SKIPS = {"skip", "skipif", "importorskip"}
 
 # (file, the function the skip is in): why it is no tool's skip. Each must still be there.
@@ -49,9 +50,10 @@ def _root(node):
 
 def _all_bare():
     found = {}
-    for name in sorted(os.listdir(TESTS)):
-        if name.endswith(".py") and name != "needs.py":
-            with open(os.path.join(TESTS, name), encoding="utf-8") as f:
+    for path in suite_files.python_files():
+        name = os.path.basename(path)
+        if name != "needs.py":
+            with open(os.path.join(suite_files.TESTS, path), encoding="utf-8") as f:
                 for function, line in bare_skips(f.read(), name):
                     found.setdefault((name, function), []).append(line)
     return found

@@ -7,7 +7,7 @@ the tolerance is absolute (read with ``ast``, not run)."""
 import ast
 import os
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 NUMPY = {"allclose": 3, "isclose": 3, "assert_allclose": 3}  # rtol's place when positional
 
 

@@ -13,7 +13,7 @@ import pytest
 
 from classic_shading.addon.lighting import tree_keys
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
 @pytest.fixture

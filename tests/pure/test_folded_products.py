@@ -32,7 +32,7 @@ BIG = 1e30  # the validator's largest colour (state.MAX_COLOR): products up to 1
 LIMIT = 1e37  # equation.CONST_LIMIT, as its comment gives it
 P = np.array([[0.0, 0.0, 0.0], [1.0, 0.5, 0.0], [-2.0, 1.0, 0.5]])
 N = np.array([[0.0, 0.0, 1.0], [0.0, 0.6, 0.8], [0.0, 0.0, 1.0]])
-FLOAT32 = 2e-5  # tests/test_core_mutants.py's float32 tolerance, over colours of at most 1
+FLOAT32 = 2e-5  # tests/pure/test_core_mutants.py's float32 tolerance, over colours of at most 1
 
 
 def _scene(scene_ambient, sun_ambient, clamp=True):

@@ -1,8 +1,8 @@
 """The program form's sources without a GL (lighting/glsl_program.py, glsl_backend.py): the
 interface they declare, what they leave out, the mode's #define, the light limit, literals,
 and a document read back into the state it was made from (document_state.py). What they
-draw is held against the reference in Mesa (tests/test_glsl_program_mesa.py) and Chromium
-(tests/test_html_page.py); that they compile in every mode, here too where Mesa is."""
+draw is held against the reference in Mesa (tests/opengl/test_glsl_program_mesa.py) and Chromium
+(tests/opengl/test_html_page.py); that they compile in every mode, here too where Mesa is."""
 
 import math
 import re

@@ -29,7 +29,7 @@ from classic_shading.addon.lighting.state import Camera, Light, LightingState, L
 # leaves it at most (curvature / 2) x (2^-16 / 3)^2 = 1.3e-8 above the best sample, for
 # curvatures below 1e3 (as GRID_SHORTFALL's); measured: ratio 1.0000000 in all 12.
 SEARCH_SHORTFALL = 0.5 * 1e3 * (2.0 ** -ge.LEVELS / ge.CELL) ** 2
-# A measured floor (tests/test_gouraud_error_blender.py: the float32 attribute of a sphere's
+# A measured floor (tests/renders/test_gouraud_error_blender.py: the float32 attribute of a sphere's
 # six worst faces against the dense maximum; measured min 1.000000, bpy 4.2.23).
 RATIO = 0.999
 # On the sphere's faces, some of whose maxima lie on a clamp's ridge (a kink, where the search

@@ -1,4 +1,4 @@
-"""The pure core's stiff cases from tests/test_stability.py that need no Blender: the sharp
+"""The pure core's stiff cases from tests/renders/test_stability.py that need no Blender: the sharp
 lobe within its bound, a power with exponent 0 and constants beyond float32 folded. Apart from
 that file (whose cases are built with bpy) so that the mutation run (scripts/mutation.py)
 runs them against every mutant of the backend and the equation."""

@@ -79,7 +79,7 @@ def snapshot(mesh):
 
 def test_shared_mesh_is_refused_by_name(bpy_clean):
     """The numpy bake stores colours on the mesh: a shared one is refused by name (the
-    modifier, per object, lights it: tests/test_geometry_nodes.py)."""
+    modifier, per object, lights it: tests/renders/test_geometry_nodes.py)."""
     bpy = bpy_clean
     gouraud_scene(bpy)
     mesh = bpy.data.objects["Sphere"].data
@@ -93,7 +93,7 @@ def test_shared_mesh_is_refused_by_name(bpy_clean):
 
 def test_topology_changing_modifier_is_refused(bpy_clean):
     """By the numpy bake (a bake lives on the mesh); the modifier lights the subdivided mesh
-    (tests/test_geometry_nodes.py)."""
+    (tests/renders/test_geometry_nodes.py)."""
     bpy = bpy_clean
     gouraud_scene(bpy)
     sphere = bpy.data.objects["Sphere"]

@@ -598,7 +598,7 @@ def test_the_conversion_reports_name_them_in_the_operator_and_render_py(bpy_clea
     capfd.readouterr()
     bpy.ops.classic_shading.convert_scene()
     reported = capfd.readouterr().out
-    root = pathlib.Path(__file__).parents[1]
+    root = pathlib.Path(__file__).parents[2]
     run = subprocess.run([sys.executable, str(root / "scripts" / "render.py"), str(blend),
                           "--convert", "--resolution", "16", "16", "--output",
                           str(tmp_path / "out.exr")], capture_output=True, text=True,

@@ -22,7 +22,7 @@ from harness import measure
 from scenes import builders as scenes, imported
 from tolerances import corpus_allowance
 
-TOL_NORMAL = 5e-6  # as tests/test_geometry_nodes.py derives it
+TOL_NORMAL = 5e-6  # as tests/renders/test_geometry_nodes.py derives it
 # At Cycles' sample point, per-pixel is float32 arithmetic on a stored float32 normal: the
 # highlight (shininess 30, k_s I_s up to 0.56) magnifies a normal's few float32 roundings
 # (1e-7) by about 2 n k_s I_s ~ 34: a few 1e-6; measured 2.6e-6 (4.2 and 5.3). Flat and
@@ -189,7 +189,7 @@ def test_a_move_needs_no_rebake_of_object_space_normals(bpy_clean):
 def test_a_curve_falls_back_to_the_renderers_normal(bpy_clean):
     """Per-pixel on an object that stores nothing (a curve) uses the renderer's normal: it
     renders as its own mesh conversion does, which stores Blender's normals (within what
-    the renderer's packed normals cost: tests/test_cycles_pixel.py)."""
+    the renderer's packed normals cost: tests/renders/test_cycles_pixel.py)."""
     bpy = bpy_clean
     scene = imported.obj_with_normals("PIXEL")
     bpy.data.objects.remove(_the_mesh(bpy))
@@ -223,13 +223,13 @@ def test_a_curve_falls_back_to_the_renderers_normal(bpy_clean):
     print(f"\ncurve (renderer's normal) against its mesh (stored normals) "
           f"({bpy.app.version_string}): {f}")
     assert f.pixels > 300 and float(image[..., :3][covered].mean()) > 0.05
-    assert f.max_abs <= 2.5e-4  # tests/test_cycles_pixel.py: 5.x's packed normals, x 2
+    assert f.max_abs <= 2.5e-4  # tests/renders/test_cycles_pixel.py: 5.x's packed normals, x 2
 
 
 def test_a_non_uniform_scale_interpolates_as_opengl(bpy_clean):
     """The imported mesh scaled (1, 2.5, 0.4), per-pixel: its stored normals (the modifier's
     on 4.5+, the numpy bake's on 4.2) interpolate as the unit world normals do (before:
-    0.03 off on a sphere scaled so, tests/test_stability.py's case).
+    0.03 off on a sphere scaled so, tests/renders/test_stability.py's case).
 
     Held to the corpus's per-pixel allowance (``tolerances.corpus_allowance``: the ray's
     float32 precision times the colour's slope, plus the per-pixel tree's float32 ceiling),

@@ -179,7 +179,7 @@ def test_the_numpy_bake_gives_the_same_colour_material(bpy_clean, mode, monkeypa
 def test_eevee_textures_colour_material_and_fog(bpy_clean):
     """EEVEE (one render): the same scene per-pixel with EXP fog, against the reference at
     pixel centres, off triangle edges and texel boundaries, within EEVEE's tolerance of
-    tests/test_eevee.py (half-float film, 10-bit normals: 1e-2), on the grids with NEAREST
+    tests/renders/test_eevee.py (half-float film, 10-bit normals: 1e-2), on the grids with NEAREST
     textures and colour material. LINEAR filtering is measured, not asserted: EEVEE is off
     there by 0.074 (0.15 without the fog; median 0.01), more than its slope times any
     sub-pixel offset explains (1.4x the allowance of half a pixel). Its Linear magnification
@@ -287,7 +287,7 @@ def test_why_the_tree_samples_a_twin(bpy_clean):
 def test_a_saved_file_renders_the_same_without_the_extension(bpy_clean, tmp_path, mode):
     """Textures (the packed twin), colour material (the Attribute node; Gouraud: the
     modifier's Named Attribute) and fog, saved and rendered in a fresh process with the
-    extension absent and auto-exec off (tests/test_saved_file.py's way): the same image."""
+    extension absent and auto-exec off (tests/renders/test_saved_file.py's way): the same image."""
     import bpy
 
     from test_saved_file import here_and_fresh

@@ -16,7 +16,7 @@ from classic_shading.addon.material_builder import GOURAUD_LABEL, GOURAUD_NOTE
 from harness import measure, render_setup
 from scenes import builders as scenes
 
-ROOT = __import__("pathlib").Path(__file__).parents[1]
+ROOT = __import__("pathlib").Path(__file__).parents[2]
 
 FRAME = textwrap.dedent("""
     import sys

@@ -190,7 +190,7 @@ def test_render_py_mode_override(bpy_clean, tmp_path):
     bpy_clean.ops.classic_shading.update_materials()
     blend = tmp_path / "s.blend"
     bpy_clean.ops.wm.save_as_mainfile(filepath=str(blend))
-    script = str(__import__("pathlib").Path(__file__).parents[1] / "scripts" / "render.py")
+    script = str(__import__("pathlib").Path(__file__).parents[2] / "scripts" / "render.py")
     for mode in ("FLAT", "GOURAUD"):
         out = tmp_path / f"{mode}.exr"
         r = subprocess.run([sys.executable, script, str(blend), "--mode", mode.lower(), "--output",

@@ -4,7 +4,7 @@ absent and auto-exec off, against the float64 reference of that frame's evaluate
 (pixels off triangle edges). Flat: the face's colour, made once in float32 and the same at
 any sample point inside the triangle, within two float32 floors (tolerances.FLOAT32_FLOOR,
 7.6e-6; measured 2.5e-6). Gouraud: 1e-4, the flat and Gouraud target of
-tests/test_flat_gouraud.py."""
+tests/renders/test_flat_gouraud.py."""
 
 import math
 
@@ -97,7 +97,7 @@ def test_eevee_renders_the_modifiers_gouraud_colours(bpy_clean):
     """EEVEE (the viewport's engine) reads the modifier's colour attribute as Cycles does:
     a subdivided Gouraud sphere against the float64 reference, off triangle edges. EEVEE's
     film is half float (2^-11 relative: 2.4e-4 below 1); Gouraud colours need no normal,
-    so the 10-bit normals of tests/test_eevee.py do not enter: tolerance 1e-3."""
+    so the 10-bit normals of tests/renders/test_eevee.py do not enter: tolerance 1e-3."""
     from classic_shading.addon.lighting.metrics import figures
     from harness import measure
 

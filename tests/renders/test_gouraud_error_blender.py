@@ -188,7 +188,7 @@ def test_advice_predicted_against_measured_after_subdivision(bpy_clean, segments
     assert rendered <= measured / RATIO + 1e-4
 
 
-HALF = 2.4e-4  # EEVEE's half-float film: rounding of a value below 1 (tests/test_eevee.py)
+HALF = 2.4e-4  # EEVEE's half-float film: rounding of a value below 1 (tests/renders/test_eevee.py)
 RAMP_SLOPE = 4.0  # the legend's ramp changes a channel by at most 4 per unit of error / scale
 
 

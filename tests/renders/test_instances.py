@@ -10,7 +10,7 @@ view layer a Gouraud instance was lit where the original stands.
 Tolerances: instances against real copies, every covered pixel: the two float32 floors
 (tests/tolerances.FLOAT32_FLOOR: a realized vertex is M p in float32, a copy's is p moved by
 its object matrix; measured 3.5e-6); against the float64 reference through Cycles' sample
-point, off triangle edges: the same floor (tests/test_flat_gouraud.py).
+point, off triangle edges: the same floor (tests/renders/test_flat_gouraud.py).
 """
 
 import numpy as np
@@ -96,7 +96,7 @@ def test_flat_and_pixel_instances_need_no_helper(bpy_clean, mode, kind):
     assert not any(instances.is_helper(o) for o in scene.objects)
     assert all(o.instance_type == "COLLECTION" for o in scene.objects if o.type == "EMPTY")
     # (per-pixel: the highlight magnifies two float32 normals' roundings, as in
-    # tests/test_custom_normals.py; on a silhouette a hit moved by a float32 rounding (an
+    # tests/renders/test_custom_normals.py; on a silhouette a hit moved by a float32 rounding (an
     # instance's transform against a copy's applied one) lands on a grazing normal, 3e-5)
     _against_copies(scene, drawn, f"{mode.lower()}, {kind}",
                     tol=SAMPLE_TOL if mode == "PIXEL" else FLOAT32_FLOOR,
@@ -155,7 +155,7 @@ def test_instances_render_the_same_without_the_extension(bpy_clean, tmp_path, ki
 @pytest.mark.slow
 def test_eevee_instances_match_real_copies(bpy_clean):
     """EEVEE (one scene: its shader compiles are slow here): the two float32 colours of an
-    instance and its copy may round to neighbouring half floats (tests/test_eevee.py)."""
+    instance and its copy may round to neighbouring half floats (tests/renders/test_eevee.py)."""
     scene, drawn = _built("collection")
     _converted(scene)
     _against_copies(scene, drawn, "Gouraud, collection", engine="eevee",
@@ -185,7 +185,7 @@ def test_render_script_converts_an_instanced_kit(bpy_clean, tmp_path):
     err = float(np.abs(image[..., :3] - ref.color)[inner].max())
     print(f"\nrender.py on the kit: {inner.sum()} px off triangle edges, {err:.3g} from the "
           "reference (pixel centres)")
-    assert inner.sum() > 250 and err <= 1e-4  # tests/test_flat_gouraud.py's TOL
+    assert inner.sum() > 250 and err <= 1e-4  # tests/renders/test_flat_gouraud.py's TOL
 
 
 @pytest.mark.parametrize("mode", ["GOURAUD", "FLAT", "PIXEL"])

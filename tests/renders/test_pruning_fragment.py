@@ -138,7 +138,7 @@ def test_lights_are_switched_per_object_only_where_they_differ(bpy_clean):
 @pytest.mark.parametrize("mode", ["PIXEL", "FLAT"])
 def test_every_term_renders_as_the_pruned_tree(bpy_clean, mode):
     """"Show Every Term" keeps every clamp of the texture, colour sum and fog: the same
-    image as the pruned tree (within 2e-6, as tests/test_pruning.py holds the lighting)."""
+    image as the pruned tree (within 2e-6, as tests/renders/test_pruning.py holds the lighting)."""
     import numpy as np
 
     from harness import measure

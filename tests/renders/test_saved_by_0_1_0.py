@@ -13,7 +13,7 @@ from fixtures import make_saved_by_0_1_0 as made
 
 pytestmark = pytest.mark.bpy
 
-FIXTURE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "fixtures",
+FIXTURE = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "fixtures",
                        "saved_by_0_1_0.blend")
 MODES = ("PIXEL", "GOURAUD", "FLAT")
 RESOLUTION = (144, 96)  # enough pixels off triangle edges on every low-poly object

@@ -83,7 +83,7 @@ def test_the_stability_page_counts_the_suites_cases():
     import os
     import re
 
-    page = open(os.path.join(os.path.dirname(__file__), "..", "docs", "measurements",
+    page = open(os.path.join(os.path.dirname(__file__), "..", "..", "docs", "measurements",
                              "stability.md"), encoding="utf-8").read()
     stated = re.findall(r"^(\d+) cases, \d+ evaluations", page, re.M)
     assert stated and set(stated) == {str(len(CASES))}, (stated, len(CASES))
