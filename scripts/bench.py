@@ -906,7 +906,8 @@ class Bench:
              "(the process's first bake, a warm-up; its fixed cost)", f"{fmt_s(warm_s)} s",
              "", ""),
             (f"**max abs difference of the colours at the vertices** ({domain.lower()} "
-             f"domain, RGB; `tests/renders/test_cycles_bake.py` holds it under {CYCLES_BAKE_BOUND:.2g})",
+             f"domain, RGB; `tests/renders/test_cycles_bake.py` holds it under "
+             f"{CYCLES_BAKE_BOUND:.2g})",
              f"**{diff.max():.2e}**", "", ""),
             ("mean abs difference", f"{diff.mean():.2e}", "", ""),
             ("our colours: range; share clamped at 1",

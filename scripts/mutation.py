@@ -61,7 +61,8 @@ MODULES = ("equation", "backend", "block_backend", "vertex_lighting", "mesh_geom
 # Every test file whose tests run without bpy and reach a mutated module (mixed files run
 # their pure tests: the root conftest leaves out those with a bpy fixture).
 TESTS = ("test_core_mutants.py", "test_equation.py", "test_block_backend.py",
-         "test_vertex_normals.py", "test_nonfinite.py", "test_fragment.py", "test_state_textures_fog.py",
+         "test_vertex_normals.py", "test_nonfinite.py", "test_fragment.py",
+         "test_state_textures_fog.py",
          "test_stability_core.py", "test_reference_fragment.py", "test_equation_pruning.py",
          "test_folded_products.py")
 # The other files with tests that run without bpy, each with why it is not in the run (a
@@ -99,7 +100,8 @@ NOT_RUN = {
     # they call (seconds a mutant, traced by mutmut's first pass); what they reach is
     # covered by the files above (the equation over its domain, state's every check)
     "test_gouraud_error.py": "30 s: the dense float64 grids (equation through shade only)",
-    "test_fuzz.py": "29 s: hypothesis (state's validation, which test_state_textures_fog kills whole)",
+    "test_fuzz.py": "29 s: hypothesis (state's validation, which test_state_textures_fog "
+                    "kills whole)",
 }
 TIERS = ("pure", "blender", "renders", "opengl", "project")  # tests/TIER/test_*.py
 GATE_SAMPLE = 12  # --gate tests 1 mutant in 12 (about 420 of 5,000: minutes on 2 cores)

@@ -74,12 +74,14 @@ PAGES = {
 WRITTEN_ELSEWHERE = {"mutation": "scripts/mutation.py"}
 # The test files whose held figures make the accuracy page (tests/figures.py's hold):
 # Cycles, EEVEE, flat, Gouraud, the modifier, OpenGL, saved files, the demo, the bake.
-ACCURACY_TESTS = ("tests/renders/test_demo.py", "tests/renders/test_cycles_pixel.py", "tests/renders/test_eevee.py",
+ACCURACY_TESTS = ("tests/renders/test_demo.py", "tests/renders/test_cycles_pixel.py",
+                  "tests/renders/test_eevee.py",
                   "tests/renders/test_flat_gouraud.py", "tests/opengl/test_gl_replay.py",
                   "tests/renders/test_saved_file.py", "tests/renders/test_cycles_fragment.py",
                   "tests/renders/test_cycles_bake.py", "tests/renders/test_geometry_nodes.py",
                   "tests/blender/test_gltf_export.py", "tests/opengl/test_gltf_engines.py",
-                  "tests/opengl/test_glsl_program_mesa.py", "tests/opengl/test_glsl_program_stability.py",
+                  "tests/opengl/test_glsl_program_mesa.py",
+                  "tests/opengl/test_glsl_program_stability.py",
                   "tests/opengl/test_html_page.py")
 
 

@@ -75,6 +75,15 @@ def bpy_clean(registered, tmp_path):
     scenes.clear()
 
 
+@pytest.fixture(scope="module")
+def package(tmp_path_factory):
+    """The zip built from the checkout into a temporary folder (never into the repo), once
+    per test module (tests/packages.py)."""
+    from packages import build_package
+
+    return build_package(tmp_path_factory.mktemp("dist"))
+
+
 _status = {"code": 0}
 
 

@@ -4,6 +4,7 @@ modules lie (tests/TIER/) and where the helpers they share lie (the top of tests
 import os
 
 TESTS = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(TESTS)
 NOT_SUITE = {"__pycache__", "web", "fixtures"}  # npm's packages; scripts that made fixtures
 
 

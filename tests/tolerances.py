@@ -160,3 +160,30 @@ PROGRAM_VS_FIXED_CODES = 1.0
 # The page (tests/opengl/test_html_page.py) in headless Chromium (SwiftShader through ANGLE) against
 # Blender's render of the same scene and mode, off triangle edges: the issue's bound.
 PAGE_VS_BLENDER = 2.0 / 255.0
+
+
+# EEVEE writes half floats (11-bit mantissa: up to 2.4e-4 of rounding on values below 1,
+# 4.9e-4 below 2). The tree reads the normals the modifier stores (float32), not EEVEE's own
+# vertex normals, packed to 10 bits per component (steps of 1/511, about 2e-3 rad, which this
+# sphere's highlight of shininess 40 turned into max 4.8e-3, RMSE 7.8e-4 before): for the
+# lighting alone what is left is the half floats. Measured: max 4.9e-4, RMSE 1.6e-4 (4.2 and
+# 5.3, software GL).
+EEVEE_LIGHTING_TOL = 1e-3
+
+
+EEVEE_LIGHTING_RMSE_TOL = 3e-4
+
+
+# Scenes with textures, cut-outs and blending add EEVEE's own filtering and half-float
+# blending (the cut-out and blend scene below: 1.05e-3, RMSE 1.9e-4): looser bounds.
+EEVEE_TOL = 1e-2
+
+
+EEVEE_RMSE_TOL = 1.5e-3
+
+
+# At Cycles' sample point, per-pixel is float32 arithmetic on a stored float32 normal: the
+# highlight (shininess 30, k_s I_s up to 0.56) magnifies a normal's few float32 roundings
+# (1e-7) by about 2 n k_s I_s ~ 34: a few 1e-6; measured 2.6e-6 (4.2 and 5.3). Flat and
+# Gouraud: two float32 evaluations (tests/tolerances.FLOAT32_FLOOR, 7.6e-6) and the highlight.
+SAMPLE_TOL = 2e-5

@@ -6,8 +6,8 @@ A verdict names the file, the function, the mutated lines (``diff``: ``-`` the o
 lines in one function with other neighbours are two places, each judged on its own, and a
 verdict follows its code when the function gains a line (mutmut's mutant numbers move then).
 A verdict whose place is no longer in the code, or that has no reason, is refused. Pure
-Python: scripts/mutation.py applies the verdicts to a run, and tests/project/test_mutation_verdicts.py
-checks them against the source without one.
+Python: scripts/mutation.py applies the verdicts to a run, and
+tests/project/test_mutation_verdicts.py checks them against the source without one.
 """
 
 from __future__ import annotations

@@ -7,8 +7,8 @@ import types
 import pytest
 
 from classic_shading.addon import io_operators
+from export_files import bad_file_beside_a_scene, scene_snapshot, valid_document
 from scenes import builders as scenes
-from test_export import _valid, bad_file_beside_a_scene, scene_snapshot
 
 FH = io_operators.CLASSIC_SHADING_FH_gl_lighting
 
@@ -45,7 +45,7 @@ def _drop(bpy, path, split=False):
 @pytest.mark.parametrize("split", [False, True], ids=["filepath", "directory+files"])
 def test_a_dropped_file_is_imported(bpy_clean, tmp_path, split):
     scenes.three_lights_scene()
-    doc = _valid()
+    doc = valid_document()
     doc["lights"][0]["diffuse"] = [0.25, 0.5, 0.75, 1.0]
     doc["materials"][0].update(shininess=17.0)
     path = tmp_path / "dropped.json"
@@ -60,7 +60,7 @@ def test_a_dropped_file_is_imported(bpy_clean, tmp_path, split):
 
 @pytest.mark.parametrize("text, fragment", [
     ("glLightfv(GL_LIGHT0, GL_DIFFUSE, white);", "is not JSON"),
-    (json.dumps({**_valid(), "version": 4}), "version = 4"),
+    (json.dumps({**valid_document(), "version": 4}), "version = 4"),
 ])
 def test_a_dropped_bad_file_is_refused_and_changes_nothing(bpy_clean, tmp_path, text,
                                                            fragment):
@@ -82,7 +82,7 @@ def test_a_dropped_directory_is_refused(bpy_clean, tmp_path):
 def test_of_two_dropped_files_a_bad_one_stops_both(bpy_clean, tmp_path):
     scenes.three_lights_scene()
     good, bad = tmp_path / "a_good.json", tmp_path / "b_bad.json"
-    good.write_text(json.dumps(_valid()))
+    good.write_text(json.dumps(valid_document()))
     bad.write_text("{")
     before = scene_snapshot(bpy_clean)
     with pytest.raises(RuntimeError, match="b_bad.json"):

@@ -9,8 +9,8 @@ import math
 import pytest
 
 from classic_shading.addon import light_groups, shading_modifier
+from mesh_references import check_against_numpy
 from scenes import builders as scenes
-from test_geometry_nodes import check_against_numpy
 
 
 def gn_groups(bpy, prefix):

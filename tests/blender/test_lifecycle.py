@@ -9,8 +9,6 @@ import textwrap
 
 import pytest
 
-from test_packaging import package  # noqa: F401  (the built zip, a fixture)
-
 SCRIPT = textwrap.dedent('''
     import json, os, sys
     os.environ["BLENDER_USER_RESOURCES"] = sys.argv[2]
@@ -61,7 +59,7 @@ SCRIPT = textwrap.dedent('''
 
 
 @pytest.mark.slow
-def test_fifty_enable_disable_cycles_and_a_reload(package, tmp_path):  # noqa: F811
+def test_fifty_enable_disable_cycles_and_a_reload(package, tmp_path):
     script = tmp_path / "cycle.py"
     script.write_text(SCRIPT)
     proc = subprocess.run([sys.executable, str(script), str(package), str(tmp_path / "user")],

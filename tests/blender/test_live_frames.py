@@ -11,56 +11,9 @@ TOL32 as in test_geometry_nodes.py.
 
 import numpy as np
 
-import core_reference
-from classic_shading.addon import bake, gather, live, shading_modifier, update
+from classic_shading.addon import live, shading_modifier, update
+from mesh_references import TOL32, corner_reference, faceted_scene, reference_colours, stored
 from scenes import builders as scenes
-from test_refused_per_object import TOL32, reference_colours
-
-
-def corner_reference(bpy, obj):
-    dg = bpy.context.evaluated_depsgraph_get()
-    state = gather.gather(bpy.context.scene).state
-    mesh = obj.evaluated_get(dg).data
-    co = np.empty(len(mesh.vertices) * 3, np.float32)
-    mesh.vertices.foreach_get("co", co)
-    corner_vert = np.empty(len(mesh.loops), np.int32)
-    mesh.loops.foreach_get("vertex_index", corner_vert)
-    cn = np.empty(len(mesh.loops) * 3, np.float32)
-    mesh.corner_normals.foreach_get("vector", cn)
-    M = np.array(obj.matrix_world, dtype=np.float64)
-    P = co.reshape(-1, 3).astype(np.float64)[corner_vert] @ M[:3, :3].T + M[:3, 3]
-    n = cn.reshape(-1, 3).astype(np.float64) @ np.linalg.inv(M[:3, :3])
-    n /= np.linalg.norm(n, axis=1)[:, None]
-    mat = state.material(obj.material_slots[0].material.name)
-    return np.array([core_reference.color(state, mat, p, q) for p, q in zip(P, n)])
-
-
-def stored(bpy, obj):
-    mesh = obj.evaluated_get(bpy.context.evaluated_depsgraph_get()).data
-    attr = mesh.attributes[bake.GOURAUD]
-    out = np.empty(len(attr.data) * 4, np.float32)
-    attr.data.foreach_get("color", out)
-    return attr.domain, out.reshape(-1, 4)[:, :3]
-
-
-def faceted_scene(bpy):
-    """The coarse Gouraud sphere (smooth: the modifier's) beside a copy whose every third
-    edge is sharp (split normals), under a Point light animated from frame 1 to 5."""
-    scene = scenes.coarse_sphere_scene("GOURAUD")
-    sphere = bpy.data.objects["Sphere"]
-    faceted = bpy.data.objects.new("Faceted", sphere.data.copy())
-    scene.collection.objects.link(faceted)
-    faceted.location = (1.4, 0.5, 0.0)
-    sharp = faceted.data.attributes.new("sharp_edge", "BOOLEAN", "EDGE")
-    sharp.data.foreach_set("value", [i % 3 == 0 for i in range(len(faceted.data.edges))])
-    faceted.data.update()
-    point = bpy.data.objects["Point"]
-    point.keyframe_insert("location", frame=1)
-    point.location.x -= 3.0
-    point.keyframe_insert("location", frame=5)
-    scene.frame_set(1)
-    bpy.ops.classic_shading.update_materials()
-    return scene, sphere, faceted
 
 
 def test_frames_run_python_only_for_meshes_the_modifier_cannot_light(bpy_clean, monkeypatch):

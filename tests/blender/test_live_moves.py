@@ -17,9 +17,8 @@ import numpy as np
 import pytest
 
 from classic_shading.addon import gather, live, shading_modifier, update
+from mesh_references import TOL32, corner_reference, faceted_scene, reference_colours, stored
 from scenes import builders as scenes
-from test_live_frames import corner_reference, faceted_scene, stored
-from test_refused_per_object import TOL32, reference_colours
 
 
 @pytest.fixture

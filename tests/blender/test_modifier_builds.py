@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 
 from classic_shading.addon import bake, shading_modifier
+from mesh_references import TOL32, reference_colours
 from scenes import builders as scenes
-from test_refused_per_object import TOL32, reference_colours
 
 
 @pytest.fixture

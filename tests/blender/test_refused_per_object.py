@@ -10,11 +10,9 @@ a few float32 roundings magnified by a shininess of 40) bounds the difference.
 import numpy as np
 import pytest
 
-import core_reference
-from classic_shading.addon import bake, gather, shading_modifier
+from classic_shading.addon import bake, shading_modifier
+from mesh_references import TOL32, reference_colours
 from scenes import builders as scenes
-
-TOL32 = 1e-5
 
 
 def _values(attr):
@@ -38,24 +36,6 @@ def snapshot(obj):
         mats.append((m.name, m.classic_shading.use, m.classic_shading.mode, tree))
     return dict(attrs=attrs, modifiers=[(m.name, m.type) for m in obj.modifiers],
                 mesh_props=sorted(mesh.keys()), obj_props=sorted(obj.keys()), mats=mats)
-
-
-def reference_colours(bpy, obj):
-    """Per vertex, float64: core_reference.color at the evaluated world positions and unit
-    world normals (Blender's vertex normals through the inverse transpose)."""
-    dg = bpy.context.evaluated_depsgraph_get()
-    state = gather.gather(bpy.context.scene).state
-    mesh = obj.evaluated_get(dg).data
-    V = len(mesh.vertices)
-    co, vn = np.empty(V * 3, np.float32), np.empty(V * 3, np.float32)
-    mesh.vertices.foreach_get("co", co)
-    mesh.vertex_normals.foreach_get("vector", vn)
-    M = np.array(obj.matrix_world, dtype=np.float64)
-    P = co.reshape(-1, 3).astype(np.float64) @ M[:3, :3].T + M[:3, 3]
-    n = vn.reshape(-1, 3).astype(np.float64) @ np.linalg.inv(M[:3, :3])
-    n /= np.linalg.norm(n, axis=1)[:, None]
-    mat = state.material(obj.material_slots[0].material.name)
-    return np.array([core_reference.color(state, mat, p, q) for p, q in zip(P, n)])
 
 
 def three_objects(bpy):

@@ -8,8 +8,8 @@ import math
 
 from classic_shading.addon import light_groups, live
 from classic_shading.addon.update import TREE_KEY
+from pixel_checks import check
 from scenes import builders as scenes
-from test_cycles_pixel import check
 
 # what each light's live values need, counted from the equation's inputs (not from the code):
 # a sun its +Z axis (3 components), a point its position (3), a spot its position, its axis

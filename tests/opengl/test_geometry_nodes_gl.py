@@ -6,8 +6,8 @@ target 2/255 off triangle edges, as tests/opengl/test_gl_replay.py."""
 import pytest
 
 import needs
-from test_geometry_nodes_farm import deformed_scene
-from test_gl_replay import OK, WHY, compare
+from farm_frames import deformed_scene
+from mesa_compare import OK, WHY, compare
 
 pytestmark = needs.mark(OK, needs.MESA, WHY)  # in CI a missing Mesa fails
 

@@ -2,8 +2,8 @@
 version 2: texture environments, colour material, fog, per-object lights, Gouraud and flat
 (provoking vertex), on the scene of the replay's own tests (scripts/scenes/v2.py).
 
-Compared where tests/opengl/test_gl_replay_textures_fog.py compares Mesa with the specification: pixels off
-triangle edges and off texel boundaries (five rays on the same triangle and texel or 2x2
+Compared where tests/opengl/test_gl_replay_textures_fog.py compares Mesa with the specification:
+pixels off triangle edges and off texel boundaries (five rays on the same triangle and texel or 2x2
 texel cell), fog of a colour sum past 1 masked (Mesa fogs it unclamped; the reference text's
 last paragraph). Asserted per pixel and channel as version 1 is (tests/opengl/test_gl_replay.py
 ``allowed``): Cycles' sample offset times the slope read off Mesa's image, plus two float32
@@ -20,9 +20,9 @@ import gl_replay
 import needs
 from classic_shading.addon import gl_io
 from harness import measure
+from mesa_compare import allowed as version_1_allowed
 from scenes import v2
-from test_gl_replay import allowed as version_1_allowed
-from test_gl_replay_textures_fog import COLOR_MATERIALS, FOG_COLOR, FOG_IDS, FOGS, reference
+from textures_fog_reference import COLOR_MATERIALS, FOG_COLOR, FOG_IDS, FOGS, reference
 from tolerances import linear_filter_allowance
 
 OK, WHY = gl_offscreen.available()
@@ -90,8 +90,8 @@ def test_fog(bpy_clean, tmp_path, fog, mode):
 @pytest.mark.parametrize("mode", ["GOURAUD", "FLAT"])
 @pytest.mark.parametrize("wrap", ["REPEAT", "CLAMP_TO_EDGE"])
 def test_linear_filter(bpy_clean, tmp_path, wrap, mode):
-    # Mesa filters with 8-bit weights (tests/opengl/test_gl_replay_textures_fog.py: up to 1.1/255 from the
-    # specification), Cycles in float
+    # Mesa filters with 8-bit weights (tests/opengl/test_gl_replay_textures_fog.py: up to 1.1/255
+    # from the specification), Cycles in float
     compare(tmp_path, f"texture MODULATE linear {wrap}, {mode}", mode=mode, filter="LINEAR",
             wrap=wrap, uv_scale=1.6)
 
@@ -103,7 +103,7 @@ def test_opengl_look_png_is_the_framebuffer(bpy_clean, tmp_path, mode):
     float, the framebuffer Mesa's; they differ by 0.002/255 before rounding)."""
     import bpy
 
-    from test_look import render_look_png
+    from look_render import render_look_png
 
     scene = v2.textured_scene(resolution=(128, 128), mode=mode, color_material="DIFFUSE",
                               fog={"mode": "EXP", "density": 0.12,

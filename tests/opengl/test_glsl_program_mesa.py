@@ -2,9 +2,9 @@
 as a GL program runs it (scripts/_gl_program_replay.py), against the float64 reference at the
 same pixel centres, off triangle edges and texel boundaries, per mode; Gouraud and flat also
 against fixed-function Mesa replaying the same document, in 8 bits. The scenes are the
-replay's (tests/opengl/test_gl_replay.py, tests/opengl/test_gl_replay_textures_fog.py); the stiff cases are in
-tests/opengl/test_glsl_program_stability.py. Before and after: the GLSL form's emulation function
-run the same way on a Phong material and two-sided lighting."""
+replay's (tests/opengl/test_gl_replay.py, tests/opengl/test_gl_replay_textures_fog.py); the stiff
+cases are in tests/opengl/test_glsl_program_stability.py. Before and after: the GLSL form's
+emulation function run the same way on a Phong material and two-sided lighting."""
 
 import json
 import math
@@ -238,7 +238,8 @@ V2_CASES = {  # each with the mode it is drawn in (the three modes in turn)
 def test_textures_colour_material_fog_and_alpha(bpy_clean, case):
     mode, options = V2_CASES[case]
     # Mesa's fixed-function fog of a colour sum past 1 and its interpolated radial distance
-    # are its own (tests/opengl/test_gl_replay_textures_fog.py): the program is held to the reference there
+    # are its own (tests/opengl/test_gl_replay_textures_fog.py): the program is held to the
+    # reference there
     fixed = "fog" not in options and options.get("env_mode") != "ADD"
     check(textured(mode, **options), case, mode, fixed=fixed, min_pixels=500)
 

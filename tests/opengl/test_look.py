@@ -10,30 +10,10 @@ import needs
 from classic_shading.addon import gl_io, live
 from classic_shading.addon.lighting import gl_import
 from harness import measure, render_setup
+from look_render import read_png_bytes, render_look_png
 from scenes import builders as scenes
 
 OK, WHY = gl_offscreen.available()
-
-
-def read_png_bytes(bpy, path):
-    image = bpy.data.images.load(str(path))
-    image.colorspace_settings.name = "Non-Color"
-    w, h = image.size
-    px = np.empty(w * h * 4, np.float32)
-    image.pixels.foreach_get(px)
-    bpy.data.images.remove(image)
-    return np.round(px.reshape(h, w, 4)[::-1] * 255.0)  # Blender's rows start at the bottom
-
-
-def render_look_png(bpy, scene, tmp_path):
-    """``scene`` made classic and rendered by Cycles to an 8-bit PNG through the OpenGL look
-    (over Standard, which the look must undo): its bytes, rows from the top."""
-    scene.view_settings.view_transform = "Standard"  # what the look must undo
-    scene.classic_shading.opengl_look = True
-    bpy.ops.classic_shading.update_materials()
-    render_setup.configure(scene, "cycles", exr=False)
-    render_setup.render_to(scene, str(tmp_path / "blender.png"))
-    return read_png_bytes(bpy, tmp_path / "blender.png")
 
 
 @needs.mark(OK, needs.MESA, WHY)  # in CI a missing Mesa fails

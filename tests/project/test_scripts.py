@@ -9,13 +9,9 @@ import pytest
 
 from harness import measure
 from scenes import builders as scenes
+from script_runs import run
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-
-
-def run(*args, timeout=300):
-    return subprocess.run([sys.executable, os.path.join(ROOT, "scripts", args[0]), *args[1:]],
-                          capture_output=True, text=True, timeout=timeout, cwd=ROOT)
 
 
 @pytest.fixture

@@ -10,7 +10,7 @@ import pytest
 
 import gl_spec
 from classic_shading.addon.lighting import vertex_lighting
-from test_equation import random_state
+from random_states import random_state
 
 TOL64 = 1e-9  # float64 against float64 (test_equation's bound)
 

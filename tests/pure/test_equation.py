@@ -11,16 +11,10 @@ import pytest
 import gl_spec
 from classic_shading.addon.lighting import equation
 from classic_shading.addon.lighting.backend import NumpyBackend
-from classic_shading.addon.lighting.state import Camera, Light, LightingState, LightModel, Material
+from classic_shading.addon.lighting.state import Light, LightingState, LightModel, Material
+from random_states import eye_camera, random_light, random_state, spec_lights
 
 TOL = 1e-12  # float64 against float64: only rounding differs
-
-
-def eye_camera(eye=(0.0, -5.0, 0.0)):
-    # Camera at ``eye`` looking down +Y (its local -Z), +Z up: rotation X by 90 degrees.
-    M = ((1.0, 0.0, 0.0, eye[0]), (0.0, 0.0, -1.0, eye[1]), (0.0, 1.0, 0.0, eye[2]),
-         (0.0, 0.0, 0.0, 1.0))
-    return Camera("Camera", M, (-0.36, 0.36, -0.36, 0.36))
 
 
 def shade_points(state, material, P, n):
@@ -111,38 +105,6 @@ def test_clamping_and_separate_specular():
                        atol=TOL, rtol=0)
 
 
-def _random_case(rng):
-    kind = rng.choice(["DIRECTIONAL", "POINT", "SPOT"])
-    rand3 = lambda lo, hi: tuple(rng.uniform(lo, hi) for _ in range(3))  # noqa: E731
-    rgba = lambda: rand3(0, 1) + (1.0,)  # noqa: E731
-    light = Light(f"L{rng.random()}", kind, ambient=rgba(), diffuse=rgba(), specular=rgba(),
-                  position=rand3(-4, 4), direction=rand3(-1, 1), spot_direction=rand3(-1, 1),
-                  constant_attenuation=rng.uniform(0.2, 2), linear_attenuation=rng.uniform(0, 1),
-                  quadratic_attenuation=rng.uniform(0, 1))
-    if kind == "SPOT":
-        light.spot_cutoff = rng.choice([rng.uniform(1, 89), 90.0])
-        light.spot_exponent = rng.choice([0.0, rng.uniform(0, 128)])
-    else:
-        light.constant_attenuation = 1.0 if kind == "DIRECTIONAL" else light.constant_attenuation
-    return light
-
-
-def random_state(rng, model_name, max_lights=4, specular=((0.7, 0.8, 0.9, 1.0),), **model):
-    """1..max_lights random lights, a material of the given specular model, a light model
-    with the keywords ``model``."""
-    lights = [_random_case(rng) for _ in range(rng.randint(1, max_lights))]
-    for light in lights:
-        if light.type == "DIRECTIONAL":
-            light.linear_attenuation = light.quadratic_attenuation = 0.0
-    mat = Material("M", emission=(rng.uniform(0, 0.2),) * 3 + (1.0,),
-                   ambient=(0.2, 0.3, 0.1, 1.0), diffuse=(0.6, 0.5, 0.9, 1.0),
-                   specular=rng.choice(specular),
-                   shininess=rng.choice([0.0, 1.0, rng.uniform(0.5, 128)]),
-                   specular_model=model_name)
-    lm = LightModel(ambient=(0.1, 0.2, 0.3, 1.0), **model)
-    return LightingState(lights, [mat], lm, eye_camera()).validate(), mat
-
-
 @pytest.mark.parametrize("model_name", ["BLINN_PHONG", "PHONG"])
 @pytest.mark.parametrize("local_viewer", [False, True])
 def test_against_the_gl_specification(model_name, local_viewer):
@@ -178,7 +140,7 @@ def test_against_the_gl_specification(model_name, local_viewer):
 
 def test_pruning_leaves_the_result_unchanged():
     rng = random.Random(3)
-    lights = [_random_case(rng) for _ in range(4)]
+    lights = [random_light(rng) for _ in range(4)]
     lights[0].diffuse = (0, 0, 0, 1)
     lights[1].specular = (0, 0, 0, 1)
     mat = Material("M", specular=(0.5, 0.5, 0.5, 1), shininess=12.0)
@@ -287,16 +249,6 @@ def _lobe_points(rng, state, mat, count):
     return np.array(P), np.array(n)
 
 
-def _spec_lights(lights):
-    return [dict(position=(tuple(L.position) + (1.0,)) if L.positional else
-                 (tuple(L.direction) + (0.0,)),
-                 ambient=L.ambient, diffuse=L.diffuse, specular=L.specular,
-                 spot_direction=L.spot_direction, spot_exponent=L.spot_exponent,
-                 spot_cutoff=L.spot_cutoff if L.type == "SPOT" else 180.0,
-                 k0=L.constant_attenuation, k1=L.linear_attenuation,
-                 k2=L.quadratic_attenuation) for L in lights]
-
-
 def sharp_tolerance(state, mat):
     """What equation.py and gl_spec may differ by, per channel, in float64:
 
@@ -360,7 +312,7 @@ def test_whole_domain_against_the_gl_specification(model_name, flags):
             normal = -n[i] if back is not None and back[i] else n[i]
             want_p, want_s = gl_spec.gl_color(
                 list(P[i]), list(normal), list(eye), list(state.camera.axis_z),
-                _spec_lights(lights),
+                spec_lights(lights),
                 dict(emission=mat.emission, ambient=mat.ambient, diffuse=mat.diffuse,
                      specular=mat.specular, shininess=mat.shininess),
                 dict(ambient=lm.ambient, local_viewer=lm.local_viewer),
@@ -414,7 +366,7 @@ def test_sharp_lobes_against_gl_spec(model_name, s):
     P = np.zeros_like(n)
     got, _ = shade_points(state, mat, P, n)
     want = np.array([gl_spec.gl_color(list(P[i]), list(n[i]), [0, -5, 0], list(v),
-                                      _spec_lights([sun]),
+                                      spec_lights([sun]),
                                       dict(emission=mat.emission, ambient=mat.ambient,
                                            diffuse=mat.diffuse, specular=mat.specular,
                                            shininess=s),
@@ -440,7 +392,7 @@ def test_sharp_lobes_against_gl_spec(model_name, s):
     up = np.tile([0.0, 0.0, 1.0], (len(P), 1))
     got, _ = shade_points(state, matte, P, up)
     want = np.array([gl_spec.gl_color(list(P[i]), [0.0, 0.0, 1.0], [0, -5, 0], list(v),
-                                      _spec_lights([spot]),
+                                      spec_lights([spot]),
                                       dict(emission=matte.emission, ambient=matte.ambient,
                                            diffuse=matte.diffuse, specular=matte.specular,
                                            shininess=0.0),

@@ -1,7 +1,8 @@
 """What the trees leave out, decided in equation.py without Blender: the lights that reach a
 tree's objects (light linking) and fog that changes no fragment. Against values worked out by
 hand here, so that the mutation run (scripts/mutation.py) tests these decisions too; the trees
-that use them are tested in Blender (tests/renders/test_pruning_fragment.py, test_tree_keys_fragment.py).
+that use them are tested in Blender (tests/renders/test_pruning_fragment.py,
+test_tree_keys_fragment.py).
 """
 
 import math

@@ -24,7 +24,7 @@ from classic_shading.addon.lighting.state import (
     Material,
     Texture,
 )
-from test_equation import _spec_lights, random_state
+from random_states import random_state, spec_lights
 
 TOL = 1e-12  # float64 against float64: only rounding differs
 
@@ -64,7 +64,7 @@ def _spec_rgba(state, mat, P, n, vc, va, texel):
             alpha = 1.0 if va is None else va[i]
             m = gl_spec.color_material(spec_mat, list(vc[i]) + [alpha], mat.color_material.mode)
         pri, sec = gl_spec.gl_color(list(P[i]), list(n[i]), list(cam.location),
-                                    list(cam.axis_z), _spec_lights(state.lights), m,
+                                    list(cam.axis_z), spec_lights(state.lights), m,
                                     dict(ambient=lm.ambient, local_viewer=lm.local_viewer),
                                     phong=mat.specular_model == "PHONG")
         tex = None if mat.texture is None else dict(

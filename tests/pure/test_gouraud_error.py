@@ -18,20 +18,15 @@ import math
 import numpy as np
 import pytest
 
-import core_reference
 from classic_shading.addon.lighting import gouraud_error as ge
-from classic_shading.addon.lighting.backend import NumpyBackend
-from classic_shading.addon.lighting.equation import Surface, finish, shade
 from classic_shading.addon.lighting.state import Camera, Light, LightingState, LightModel, Material
+from gouraud_error_reference import dense_max, spec_error, unit, unit_rows
 
 # The estimate's own shortfall at a smooth maximum (the 12 peak cases): its last cells are
 # 2^-LEVELS of the edges, sampled every 1/CELL of that, so a kept cell holding the maximum
 # leaves it at most (curvature / 2) x (2^-16 / 3)^2 = 1.3e-8 above the best sample, for
 # curvatures below 1e3 (as GRID_SHORTFALL's); measured: ratio 1.0000000 in all 12.
 SEARCH_SHORTFALL = 0.5 * 1e3 * (2.0 ** -ge.LEVELS / ge.CELL) ** 2
-# A measured floor (tests/renders/test_gouraud_error_blender.py: the float32 attribute of a sphere's
-# six worst faces against the dense maximum; measured min 1.000000, bpy 4.2.23).
-RATIO = 0.999
 # On the sphere's faces, some of whose maxima lie on a clamp's ridge (a kink, where the search
 # falls short linearly, not quadratically): a measured floor, min 0.99961, median 1.000000.
 SPHERE_RATIO = 0.998
@@ -57,11 +52,6 @@ def camera_at(eye):
     return Camera("Camera", M, (-0.4, 0.4, -0.4, 0.4))
 
 
-def unit(v):
-    v = np.asarray(v, float)
-    return v / np.linalg.norm(v)
-
-
 def sphere_triangle(spread=0.35):
     """A triangle with its corners on the unit sphere around +Z, normals = positions."""
     a = [unit((math.sin(spread) * math.cos(t), math.sin(spread) * math.sin(t),
@@ -82,78 +72,6 @@ def peak_state(normals, b_peak, shininess=60.0, local=False, clamp=True):
     mat = Material("Shiny", diffuse=(0.6, 0.3, 0.2, 1), specular=(0.9, 0.9, 0.9, 1),
                    shininess=shininess, mode="GOURAUD")
     return LightingState([sun], [mat], LightModel(local_viewer=local, clamp=clamp), cam), mat
-
-
-def _color(state, mat, P, n, back):
-    """The rendered colour at points P with unit normals n (the float64 model, straight)."""
-    B = NumpyBackend(state, np.float64)
-    v = unit_rows(np.asarray(state.camera.location) - P)
-    primary, secondary = shade(B, state, mat, Surface(P=P, n=n, v=v, backfacing=back))
-    c = finish(B, primary, secondary, state.light_model.clamp)
-    return np.broadcast_to(np.asarray(c, float), P.shape)
-
-
-def unit_rows(v):
-    return v / np.linalg.norm(v, axis=1, keepdims=True)
-
-
-def dense_error(state, mat, P3, N3, b):
-    """Error at barycentric points ``b`` (K, 3) of one triangle, written without the module:
-    per-pixel at the interpolated point and normal against the corners' colours
-    interpolated."""
-    ng = np.cross(P3[1] - P3[0], P3[2] - P3[0])
-    back = float(ng @ (P3[0] - np.asarray(state.camera.location)) > 0)
-    lm = state.light_model
-    sep = lm.color_control == "SEPARATE_SPECULAR_COLOR"
-    B = NumpyBackend(state, np.float64)
-    n_c = N3 * (-1.0 if (lm.two_side and back) else 1.0)
-    v_c = unit_rows(np.asarray(state.camera.location) - P3)
-    pri, sec = shade(B, state, mat, Surface(P=P3, n=n_c, v=v_c))
-    pri = np.broadcast_to(np.asarray(pri, float), (3, 3))
-    clip = (lambda c: np.clip(c, 0, 1)) if lm.clamp else (lambda c: c)
-    corner = clip(pri)
-    if sep:
-        corner_s = clip(np.broadcast_to(np.asarray(sec, float), (3, 3)))
-        g = b @ corner + b @ corner_s
-        g = clip(g)
-    else:
-        g = b @ corner
-    pix = _color(state, mat, b @ P3, unit_rows(b @ N3), np.full(len(b), back))
-    return np.abs(pix - g).max(axis=1)
-
-
-def dense_max(state, mat, P3, N3, m=600, fine=60000):
-    """The largest error on the triangle: a 1/m grid, then a 1/fine grid around its best."""
-    b = ge.barycentric_grid(m)
-    e = dense_error(state, mat, P3, N3, b)
-    best = b[e.argmax()]
-    r = int(2 * fine / m)
-    i, j = np.meshgrid(np.arange(-r, r + 1), np.arange(-r, r + 1), indexing="ij")
-    local = best[None, :] + (i.reshape(-1, 1) * np.array([-1, 1, 0])
-                             + j.reshape(-1, 1) * np.array([-1, 0, 1])) / fine
-    local = local[(local >= 0).all(axis=1)]
-    return max(float(e.max()), float(dense_error(state, mat, P3, N3, local).max()))
-
-
-def spec_error(state, mat, P3, N3, b):
-    """The error at one barycentric point from tests/core_reference.py (gl_spec) alone."""
-    ng = np.cross(P3[1] - P3[0], P3[2] - P3[0])
-    back = bool(ng @ (P3[0] - np.asarray(state.camera.location)) > 0)
-    P = b @ P3
-    n = unit(b @ N3)
-    pix = core_reference.color(state, mat, P, n, back)
-    lm = state.light_model
-    clamp = (lambda c: np.clip(c, 0, 1)) if lm.clamp else (lambda c: c)
-    front, spec = [], []
-    for k in range(3):
-        nk = -N3[k] if (lm.two_side and back) else N3[k]
-        pri, sec = core_reference.parts(state, mat, P3[k], nk)
-        front.append(clamp(np.array(pri)))
-        spec.append(clamp(np.array(sec)) if sec is not None else np.zeros(3))
-    g = b @ np.array(front) + b @ np.array(spec)
-    if sec is not None:
-        g = clamp(g)
-    return float(np.abs(np.array(pix) - g).max())
 
 
 CASES = {

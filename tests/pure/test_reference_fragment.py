@@ -24,7 +24,7 @@ from classic_shading.addon.lighting.state import (
     ObjectLights,
     Texture,
 )
-from test_equation import _spec_lights
+from random_states import spec_lights
 
 TOL = 1e-12
 
@@ -82,7 +82,7 @@ def _spec_image(state, mesh, result, mode, material=None, rgba=False):
     hits only."""
     material = material or state.materials[0]
     cam, lm = state.camera, state.light_model
-    lights = _spec_lights(state.lights_reaching(mesh.name))
+    lights = spec_lights(state.lights_reaching(mesh.name))
     M = np.asarray(cam.matrix_world)
     base = dict(emission=material.emission, ambient=material.ambient, diffuse=material.diffuse,
                 specular=material.specular, shininess=material.shininess)

@@ -6,8 +6,8 @@ The expectations come from docs/gl-lighting-json.md (texture: `image`, `uv_map`,
 `distance`, `density` >= 0, LINEAR `end` != `start` compared as the float32 values glFogf
 receives, `color` RGBA; `color_material` `attribute` and `mode`; an object's `lights` and
 `materials` name the state's) and the message form of StateError, "OWNER: KEY = VALUE WHY". No bpy:
-tests/blender/test_bad_input_textures_fog.py checks the same through Blender's export and import; this file is
-what scripts/mutation.py runs against the mutants of these checks.
+tests/blender/test_bad_input_textures_fog.py checks the same through Blender's export and import;
+this file is what scripts/mutation.py runs against the mutants of these checks.
 """
 
 import math

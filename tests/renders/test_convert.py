@@ -401,9 +401,9 @@ def test_a_converted_textured_scene_renders_its_texture(bpy_clean):
     assert mat.classic_shading.texture.use and mat.classic_shading.use
     m = measure.measure(scene, "cycles")
     at_sample = measure.reference_of(scene, measure.cycles_sample_offset())
-    from test_cycles_fragment import _off_texel_boundaries, sample_point_tolerance
+    from fragment_checks import off_texel_boundaries, sample_point_tolerance
 
-    sel = m.off_edges & at_sample.mask & _off_texel_boundaries(scene, at_sample)
+    sel = m.off_edges & at_sample.mask & off_texel_boundaries(scene, at_sample)
     err = np.abs(m.image[..., :3] - at_sample.color)[sel]
     spread = np.ptp(at_sample.color[sel], axis=0).max()  # the texture shows: not flat grey
     print(f"\nconverted textured Principled: {sel.sum()} px, max {err.max():.3g}, "
@@ -633,12 +633,12 @@ def _against_the_reference(scene):
     """Cycles against the float64 reference at Cycles' sample point, off triangle edges,
     texel boundaries and cut edges: (the reference, pixels compared, those seen through a
     cut, the differences there)."""
-    from test_cycles_fragment import _layers_agree, _off_texel_boundaries
+    from fragment_checks import layers_agree, off_texel_boundaries
 
     m = measure.measure(scene, "cycles")
     at_sample = measure.reference_of(scene, measure.cycles_sample_offset())
     sel = m.off_edges & at_sample.mask & at_sample.triangle_interior() & \
-        _off_texel_boundaries(scene, at_sample) & _layers_agree(scene, at_sample)
+        off_texel_boundaries(scene, at_sample) & layers_agree(scene, at_sample)
     cut = sel & (at_sample.layers[..., 1] >= 0)
     return at_sample, sel, cut, np.abs(m.image[..., :3] - at_sample.color)[sel]
 
@@ -654,7 +654,7 @@ def test_a_converted_gltf_cut_out_renders_as_the_reference(bpy_clean, tmp_path):
     print(f"\nconverted glTF cut-out: {int(sel.sum())} px, {int(cut.sum())} cut, max "
           f"{err.max():.3g}")
     assert cut.sum() > 100 and (sel & ~cut).sum() > 100
-    from test_cycles_fragment import sample_point_tolerance
+    from fragment_checks import sample_point_tolerance
 
     assert err.max() <= sample_point_tolerance("PIXEL")
 
@@ -801,7 +801,7 @@ def test_a_converted_gltf_color_0_cut_out_renders_as_the_reference(bpy_clean, tm
     Factor, Mix Vertex Alpha, Alpha Factor and clip), converted and rendered by Cycles over
     an opaque plane, against the float64 reference at Cycles' sample point (off edges,
     texel boundaries and cut edges): the vertex colours, the texture and what is cut show."""
-    from test_cycles_fragment import sample_point_tolerance
+    from fragment_checks import sample_point_tolerance
 
     mats, scene = _leaf_over_a_wall(bpy_clean, tmp_path, {
         "alphaMode": "MASK", "alphaCutoff": 0.2,

@@ -20,14 +20,9 @@ from classic_shading.addon.lighting import mesh_geometry as mg, reference
 from classic_shading.addon.lighting.metrics import figures
 from harness import measure
 from scenes import builders as scenes, imported
-from tolerances import corpus_allowance
+from tolerances import SAMPLE_TOL, corpus_allowance
 
 TOL_NORMAL = 5e-6  # as tests/renders/test_geometry_nodes.py derives it
-# At Cycles' sample point, per-pixel is float32 arithmetic on a stored float32 normal: the
-# highlight (shininess 30, k_s I_s up to 0.56) magnifies a normal's few float32 roundings
-# (1e-7) by about 2 n k_s I_s ~ 34: a few 1e-6; measured 2.6e-6 (4.2 and 5.3). Flat and
-# Gouraud: two float32 evaluations (tests/tolerances.FLOAT32_FLOOR, 7.6e-6) and the highlight.
-SAMPLE_TOL = 2e-5
 
 
 def evaluated(bpy, obj):

@@ -15,55 +15,16 @@ arithmetic, in the nodes and in the texture's filter.
 import numpy as np
 import pytest
 
-from classic_shading.addon.lighting import texturing
 from classic_shading.addon.lighting.metrics import figures
 from figures import hold
+from fragment_checks import (
+    SAMPLE_POINT_TOL,
+    layers_agree,
+    off_texel_boundaries,
+    sample_point_tolerance,
+)
 from harness import measure
 from scenes import builders as scenes
-
-# float32 through a longer program than the lighting alone (texture environment, colour sum,
-# fog: about 12 more steps) and Cycles' bilinear filter on float32 UVs: a UV off by 1 ulp
-# (6e-8) moves a linear texel by |dtexel| w 6e-8 <= 6 x 6e-8; 4 x the lighting's floor
-SAMPLE_POINT_TOL = 4 * 2 * 64 * 2.0 ** -24  # 3.1e-5
-# bpy 5.x per-pixel: Cycles stores smooth normals as 2 x 16-bit octahedral values, off by up
-# to 6.5e-5 (scripts/stability.py), which the lighting turns into at most 6.5e-5 x
-# (k_d I_d + n_shiny k_s I_s summed over the lights) = 6.5e-5 x (1.25 + 12 x 0.7) = 6.3e-4
-# for fragment_scene's material and lights (texture and fog only scale it by <= 1)
-NORMAL_5X = 6.5e-5 * (1.25 + 12 * 0.7)
-
-
-def sample_point_tolerance(mode):
-    import bpy
-
-    if mode == "PIXEL" and bpy.app.version >= (5, 0, 0):
-        return SAMPLE_POINT_TOL + NORMAL_5X
-    return SAMPLE_POINT_TOL
-
-
-def _off_texel_boundaries(scene, result):
-    """Pixels whose texture coordinate is not near a texel boundary (or centre line)."""
-    import bpy
-
-    from classic_shading.addon import gather, gather_mesh
-
-    keep = np.ones(result.mask.shape, bool)
-    meshes = gather_mesh.scene_meshes(scene, bpy.context.evaluated_depsgraph_get())
-    state = gather.gather(scene).state
-    offset = 0
-    for mesh in meshes:
-        T = len(mesh.corners)
-        sel = result.mask & (result.triangle >= offset) & (result.triangle < offset + T)
-        material = state.material(mesh.material_names[0])
-        if material.texture is not None and sel.any():
-            material.texture.texels = gather.texels_of(bpy.data.images[material.texture.image])
-            t = result.triangle[sel] - offset
-            uv = np.einsum("pk,pki->pi", result.bary[sel], mesh.uvs[t])
-            near = texturing.near_texel_boundary(material.texture, uv)
-            ys, xs = np.nonzero(sel)
-            keep[ys[near], xs[near]] = False
-        offset += T
-    return keep
-
 
 FOGS = {"LINEAR": dict(mode="LINEAR", start=6.0, end=12.0),
         "EXP": dict(mode="EXP", density=0.08, distance="EYE_RADIAL"),
@@ -88,7 +49,7 @@ def test_textures_colour_material_and_fog_in_cycles(bpy_clean, mode, fog, hdr=Fa
     m = measure.measure(scene, "cycles")
     at_sample = measure.reference_of(scene, measure.cycles_sample_offset())
     sel = m.off_edges & at_sample.mask & at_sample.triangle_interior() & \
-        _off_texel_boundaries(scene, at_sample)
+        off_texel_boundaries(scene, at_sample)
     got = figures(m.image, at_sample.color, sel)
     centre = figures(m.image, m.reference.color, m.off_edges)
     # every material is measured: each grid keeps pixels off its edges and texel boundaries
@@ -169,7 +130,7 @@ def test_the_numpy_bake_gives_the_same_colour_material(bpy_clean, mode, monkeypa
     m = measure.measure(scene, "cycles")
     at_sample = measure.reference_of(scene, measure.cycles_sample_offset())
     sel = m.off_edges & at_sample.mask & at_sample.triangle_interior() & \
-        _off_texel_boundaries(scene, at_sample)
+        off_texel_boundaries(scene, at_sample)
     got = figures(m.image, at_sample.color, sel)
     print(f"\n{mode}, numpy bake (bpy {bpy.app.version_string}): {got}")
     assert got.pixels > 1500 and got.max_abs <= SAMPLE_POINT_TOL, got
@@ -189,14 +150,14 @@ def test_eevee_textures_colour_material_and_fog(bpy_clean):
     resolved: EEVEE's own filtering, or llvmpipe's."""
     import bpy
 
-    from test_eevee import EEVEE_TOL
+    from tolerances import EEVEE_TOL
 
     scene = scenes.fragment_scene("PIXEL")
     f = scene.classic_shading.fog
     f.use, f.mode, f.density, f.color = True, "EXP", 0.08, (0.55, 0.6, 0.7, 1.0)
     bpy.ops.classic_shading.update_materials()
     m = measure.measure(scene, "eevee")
-    sel = m.off_edges & _off_texel_boundaries(scene, m.reference)
+    sel = m.off_edges & off_texel_boundaries(scene, m.reference)
     grid = m.reference.triangle // 8  # 8 triangles a grid, in fragment_scene's order
     linear = [i for i, case in enumerate(scenes.ENV_CASES) if case[2] == "LINEAR"]
     asserted = sel & ~np.isin(grid, linear)
@@ -290,7 +251,7 @@ def test_a_saved_file_renders_the_same_without_the_extension(bpy_clean, tmp_path
     extension absent and auto-exec off (tests/renders/test_saved_file.py's way): the same image."""
     import bpy
 
-    from test_saved_file import here_and_fresh
+    from fresh_process import here_and_fresh
 
     scene = scenes.fragment_scene(mode, resolution=(100, 40))
     f = scene.classic_shading.fog
@@ -347,7 +308,7 @@ def test_alpha_test_and_blending_in_cycles(bpy_clean, mode, case):
     assert at_sample.layers is not None
     through = at_sample.layers[..., 1] >= 0  # something is seen behind the first hit
     sel = m.off_edges & at_sample.mask & at_sample.triangle_interior() & \
-        _off_texel_boundaries(scene, at_sample) & _layers_agree(scene, at_sample)
+        off_texel_boundaries(scene, at_sample) & layers_agree(scene, at_sample)
     got = figures(m.image, at_sample.color, sel)
     seen_through = figures(m.image, at_sample.color, sel & through)
     # the comparison can fail: the same reference with every alpha off is far off there
@@ -364,21 +325,6 @@ def test_alpha_test_and_blending_in_cycles(bpy_clean, mode, case):
         assert (sel & (at_sample.layers[..., 2] >= 0)).sum() > 300  # three layers composited
     assert opaque.max_abs > 0.05
     assert got.max_abs <= sample_point_tolerance(mode), got
-
-
-def _layers_agree(scene, at_sample):
-    """Pixels whose layers (what is seen through cut-outs and blends) stay the same a third
-    of a pixel either way: off the edges of what the alpha test cuts, which a sub-pixel
-    shift moves."""
-    x, y = measure.cycles_sample_offset()
-    keep = np.ones(at_sample.mask.shape, bool)
-    for dx, dy in ((0.3, 0.0), (-0.3, 0.0), (0.0, 0.3), (0.0, -0.3)):
-        moved = measure.reference_of(scene, (x + dx, y + dy)).layers
-        k = min(moved.shape[2], at_sample.layers.shape[2])
-        keep &= np.all(moved[..., :k] == at_sample.layers[..., :k], axis=2)
-        for extra in (moved[..., k:], at_sample.layers[..., k:]):
-            keep &= np.all(extra == -1, axis=2)
-    return keep
 
 
 @pytest.mark.parametrize("case", ["cut-out, vertex alpha", "blend, vertex alpha"])
@@ -398,7 +344,7 @@ def test_baked_vertex_alpha_in_cycles(bpy_clean, mode, case):
     m = measure.measure(scene, "cycles")
     at_sample = measure.reference_of(scene, measure.cycles_sample_offset())
     sel = m.off_edges & at_sample.mask & at_sample.triangle_interior() & \
-        _layers_agree(scene, at_sample)
+        layers_agree(scene, at_sample)
     got = figures(m.image, at_sample.color, sel)
     seen_through = figures(m.image, at_sample.color, sel & (at_sample.layers[..., 1] >= 0))
     print(f"\n{case}, {mode}, baked (bpy {bpy.app.version_string}): {got}; seen "

@@ -12,8 +12,8 @@ import pytest
 from classic_shading.addon import fragment_nodes
 from classic_shading.addon.lighting.metrics import figures
 from harness import measure
+from pixel_checks import sample_point_tolerance
 from scenes import builders as scenes
-from test_cycles_pixel import sample_point_tolerance
 from tolerances import FLOAT32_FLOOR
 
 
@@ -69,7 +69,7 @@ def test_the_switch_works_in_a_saved_file_without_the_extension(bpy_clean, tmp_p
     process without the extension, auto-exec off, renders the same image."""
     import bpy
 
-    from test_saved_file import here_and_fresh
+    from fresh_process import here_and_fresh
 
     scene = _scene("PIXEL")
     bpy.ops.classic_shading.update_materials()

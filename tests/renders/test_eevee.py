@@ -7,19 +7,7 @@ from classic_shading.addon.lighting.metrics import figures
 from figures import hold
 from harness import measure
 from scenes import builders as scenes
-
-# EEVEE writes half floats (11-bit mantissa: up to 2.4e-4 of rounding on values below 1,
-# 4.9e-4 below 2). The tree reads the normals the modifier stores (float32), not EEVEE's own
-# vertex normals, packed to 10 bits per component (steps of 1/511, about 2e-3 rad, which this
-# sphere's highlight of shininess 40 turned into max 4.8e-3, RMSE 7.8e-4 before): for the
-# lighting alone what is left is the half floats. Measured: max 4.9e-4, RMSE 1.6e-4 (4.2 and
-# 5.3, software GL).
-EEVEE_LIGHTING_TOL = 1e-3
-EEVEE_LIGHTING_RMSE_TOL = 3e-4
-# Scenes with textures, cut-outs and blending add EEVEE's own filtering and half-float
-# blending (the cut-out and blend scene below: 1.05e-3, RMSE 1.9e-4): looser bounds.
-EEVEE_TOL = 1e-2
-EEVEE_RMSE_TOL = 1.5e-3
+from tolerances import EEVEE_LIGHTING_RMSE_TOL, EEVEE_LIGHTING_TOL, EEVEE_RMSE_TOL, EEVEE_TOL
 
 
 @pytest.mark.slow
@@ -47,8 +35,8 @@ def test_eevee_shows_cut_outs_and_blends(bpy_clean):
     exact for its 0 and 1; Blended for a blend) against the reference's compositing, on
     pixels off every layer's triangle edges and the texture's cut edges."""
     bpy = bpy_clean
+    from fragment_checks import layers_agree, off_texel_boundaries
     from scenes import v2
-    from test_cycles_fragment import _layers_agree, _off_texel_boundaries
 
     for label, options, method in (("cut-out", dict(alpha_test=("GREATER", 0.55)), "DITHERED"),
                                    ("blend", dict(blend=True), "BLENDED")):
@@ -58,7 +46,7 @@ def test_eevee_shows_cut_outs_and_blends(bpy_clean):
         assert mat.surface_render_method == method and mat.use_transparent_shadow
         m = measure.measure(scene, "eevee")
         sel = m.interior & m.reference.triangle_interior() & \
-            _off_texel_boundaries(scene, m.reference) & _layers_agree(scene, m.reference)
+            off_texel_boundaries(scene, m.reference) & layers_agree(scene, m.reference)
         through = sel & (m.reference.layers[..., 1] >= 0)
         f, t = figures(m.image, m.reference.color, sel), figures(m.image, m.reference.color,
                                                                  through)

@@ -5,49 +5,16 @@ Per-pixel and flat trees follow animated lights by themselves (drivers); Gouraud
 come from the Classic Shading modifier, which reads the lights live: every frame is lit
 from that frame, the extension present or not, also in an animation render."""
 
-import subprocess
-import sys
-import textwrap
 
 import numpy as np
 import pytest
 
 from classic_shading.addon.material_builder import GOURAUD_LABEL, GOURAUD_NOTE
+from farm_frames import error, run_frame
 from harness import measure, render_setup
 from scenes import builders as scenes
 
 ROOT = __import__("pathlib").Path(__file__).parents[2]
-
-FRAME = textwrap.dedent("""
-    import sys
-    with_extension, autoexec = sys.argv[4] == "1", sys.argv[5] == "1"
-    if with_extension:
-        sys.path.insert(0, sys.argv[6])
-        from harness import classic_loader
-        classic_loader.ensure_registered()
-    import bpy
-    bpy.context.preferences.filepaths.use_scripts_auto_execute = autoexec
-    bpy.ops.wm.open_mainfile(filepath=sys.argv[1], load_ui=False)
-    assert with_extension == hasattr(bpy.types.Scene, "classic_shading")
-    scene = bpy.context.scene
-    if sys.argv[2] == "all":  # blender -b file.blend -a
-        scene.render.filepath = sys.argv[3]
-        bpy.ops.render.render(animation=True)
-    else:                      # blender -b file.blend -f N
-        scene.frame_set(int(sys.argv[2]))
-        scene.render.filepath = sys.argv[3]
-        bpy.ops.render.render(write_still=True)
-    import os
-    sys.stdout.flush()
-    os._exit(0)
-""")
-
-
-def run_frame(blend, frame, out, extension=False, autoexec=False):
-    r = subprocess.run([sys.executable, "-c", FRAME, str(blend), str(frame), str(out),
-                        "1" if extension else "0", "1" if autoexec else "0",
-                        str(ROOT / "scripts")], capture_output=True, text=True, timeout=300)
-    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
 
 
 def animated_scene(bpy, mode):
@@ -57,15 +24,6 @@ def animated_scene(bpy, mode):
     bpy.ops.classic_shading.update_materials()
     render_setup.configure(scene, "cycles")
     return scene
-
-
-def error(bpy, scene, image, frame, mode):
-    scene.frame_set(frame)
-    ref = measure.reference_of(scene)
-    mask = (ref.triangle_interior() if mode != "PIXEL" else ref.interior()) & \
-        (image[..., 3] > 0.999)
-    assert mask.sum() > 500
-    return float(np.abs(image[..., :3] - ref.color)[mask].max())
 
 
 @pytest.mark.slow

@@ -18,66 +18,14 @@ import pytest
 from classic_shading.addon import bake, gather, live, mesh_read, shading_modifier
 from classic_shading.addon.lighting import mesh_geometry as mg
 from classic_shading.addon.lighting.metrics import figures
-from classic_shading.addon.lighting.vertex_lighting import light_points
 from figures import hold
 from harness import measure
+from mesh_references import check_against_numpy, evaluated, numpy_vertex_colours, values
 from scenes import builders as scenes
 
 TOL32 = 1e-5
 TOL_FLAT = 1e-6
 TOL_NORMAL = 5e-6
-
-
-def evaluated(bpy, obj):
-    return obj.evaluated_get(bpy.context.evaluated_depsgraph_get()).data
-
-
-def values(mesh, name):
-    attr = mesh.attributes[name]
-    width = 4 if attr.data_type == "FLOAT_COLOR" else 3
-    out = np.empty(len(attr.data) * width, np.float32)
-    attr.data.foreach_get("color" if width == 4 else "vector", out)
-    return attr.domain, out.reshape(-1, width)
-
-
-def numpy_vertex_colours(bpy, obj, dtype):
-    """The bake's per-vertex lighting of ``obj``'s evaluated mesh (any topology), by
-    ``light_points`` with Blender's vertex normals: what VertexBake computes."""
-    dg = bpy.context.evaluated_depsgraph_get()
-    state = gather.gather(bpy.context.scene).state
-    arrays = mesh_read.read_evaluated(obj, dg)
-    normals = np.zeros_like(arrays.poly.positions)
-    normals[arrays.poly.corner_vert] = arrays.corner_normals
-    material = state.material(obj.material_slots[0].material.name)
-    return light_points(state, material, arrays.poly.positions.astype(dtype),
-                        normals.astype(dtype), dtype=dtype, matrix=arrays.matrix_world)
-
-
-def check_against_numpy(bpy, obj, label):
-    mesh = evaluated(bpy, obj)
-    lm = bpy.context.scene.classic_shading
-    worst = {}
-    for dtype in (np.float32, np.float64):
-        lit = numpy_vertex_colours(bpy, obj, dtype)
-        expected = {bake.GOURAUD: lit.front, bake.GOURAUD_BACK: lit.back,
-                    bake.GOURAUD_SPECULAR: lit.specular,
-                    bake.GOURAUD_BACK_SPECULAR: lit.back_specular}
-        for name, ref in expected.items():
-            if ref is None:
-                assert name not in mesh.attributes, name
-                continue
-            domain, got = values(mesh, name)
-            assert domain == "POINT"
-            assert np.isfinite(got).all(), name
-            assert np.all(got[:, 3] == 1.0)
-            err = float(np.abs(got[:, :3] - ref).max())
-            worst[(name, np.dtype(dtype).name)] = err
-            assert err <= TOL32, (label, name, dtype, err)
-    print(f"\n{label} (two_side={lm.two_side}, {lm.color_control}, local_viewer="
-          f"{lm.local_viewer}, clamp={lm.clamp}): modifier vs numpy, worst per vertex: "
-          + ", ".join(f"{n[0].replace('classic_shading_', '')}/{n[1]} {e:.2g}"
-                      for n, e in worst.items()))
-    return worst
 
 
 def gouraud_sphere(bpy, **light_model):

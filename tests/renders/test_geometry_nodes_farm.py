@@ -12,49 +12,12 @@ import numpy as np
 import pytest
 
 from classic_shading.addon import shading_modifier
+from farm_frames import deformed_scene, error, run_frame
 from harness import render_setup
 from scenes import builders as scenes
-from test_farm import error, run_frame
 from tolerances import FLOAT32_FLOOR
 
 TOL = {"GOURAUD": 1e-4, "FLAT": FLOAT32_FLOOR}
-
-
-def deformed_scene(bpy, mode, **material):
-    """A coarse sphere: a shape key (bulge), an armature bending it, a Subdivision, all
-    animated over frames 1..3 with the Point light and the Sun."""
-    scene = scenes.coarse_sphere_scene(mode, resolution=(192, 192), segments=8, rings=4,
-                                       **material)
-    scene.frame_start, scene.frame_end = 1, 3
-    obj = bpy.data.objects["Sphere"]
-    obj.shape_key_add(name="Basis")
-    bulge = obj.shape_key_add(name="Bulge", from_mix=False)
-    for i, v in enumerate(obj.data.vertices):
-        bulge.data[i].co = v.co * (1.0 + 0.15 * v.co.z)
-    for frame, value in ((1, 0.0), (3, 1.0)):
-        bulge.value = value
-        bulge.keyframe_insert("value", frame=frame)
-    arm = bpy.data.objects.new("Rig", bpy.data.armatures.new("Rig"))
-    scene.collection.objects.link(arm)
-    bpy.context.view_layer.objects.active = arm
-    bpy.ops.object.mode_set(mode="EDIT")
-    bone = arm.data.edit_bones.new("Bone")
-    bone.head, bone.tail = (0.0, 0.0, -1.0), (0.0, 0.0, 1.0)
-    bpy.ops.object.mode_set(mode="OBJECT")
-    group = obj.vertex_groups.new(name="Bone")
-    for v in obj.data.vertices:
-        group.add([v.index], 0.5 + 0.25 * v.co.z, "REPLACE")
-    obj.modifiers.new("Armature", "ARMATURE").object = arm
-    sub = obj.modifiers.new("Subdivision", "SUBSURF")
-    sub.levels = sub.render_levels = 1  # the reference lights the viewport's evaluated mesh
-    pose = arm.pose.bones["Bone"]
-    pose.rotation_mode = "XYZ"
-    for frame, angle in ((1, 0.0), (3, 0.6)):
-        pose.rotation_euler = (angle, 0.0, 0.3 * angle)
-        pose.keyframe_insert("rotation_euler", frame=frame)
-    scenes.animate_point_and_sun((1, 3))
-    scene.frame_set(1)
-    return scene, obj
 
 
 @pytest.mark.slow

@@ -12,9 +12,9 @@ import gouraud_error as script
 from classic_shading.addon import gather, gather_mesh, gouraud_error_op, heatmap_tree
 from classic_shading.addon.lighting import gouraud_error
 from classic_shading.addon.mesh_read import read_evaluated
+from fresh_process import render_fresh
+from gouraud_error_reference import RATIO, dense_max, spec_error
 from scenes import builders as scenes
-from test_gouraud_error import RATIO, dense_max, spec_error
-from test_saved_file import render_fresh
 from tolerances import FLOAT32_FLOOR
 
 
@@ -216,7 +216,7 @@ def test_heatmap_in_eevee(bpy_clean):
 
 def test_panels_show_the_legend_and_the_advice_line(bpy_clean):
     from classic_shading.addon import gouraud_error_ui
-    from test_ui import draw
+    from panel_draw import draw
 
     scene = scenes.highlight_sphere_scene(8, 4)
     mat = bpy_clean.data.materials["Shiny"]

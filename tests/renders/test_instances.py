@@ -18,12 +18,10 @@ import pytest
 
 from classic_shading.addon import gather, instances, refresh_guard, update
 from classic_shading.addon.lighting.metrics import figures
+from fresh_process import here_and_fresh
 from harness import measure
 from scenes import instanced
-from test_custom_normals import SAMPLE_TOL
-from test_eevee import EEVEE_LIGHTING_TOL
-from test_saved_file import here_and_fresh
-from tolerances import FLOAT32_FLOOR
+from tolerances import EEVEE_LIGHTING_TOL, FLOAT32_FLOOR, SAMPLE_TOL
 
 
 def _built(kind, mode="GOURAUD", excluded=True):
@@ -167,7 +165,7 @@ def test_render_script_converts_an_instanced_kit(bpy_clean, tmp_path):
     instanced): the materials are found and converted (before: "no classic materials")."""
     import bpy
 
-    from test_scripts import run
+    from script_runs import run
 
     scene, _ = _built("collection", "PIXEL")  # classic, not converted yet
     blend = tmp_path / "kit.blend"

@@ -379,7 +379,7 @@ os._exit(0)
 def test_installed_extension_ships_and_finds_its_presets(tmp_path):
     """The zip built by Blender's extension tool holds presets/, and the installed
     extension finds and applies them (register_preset_path on the installed folder)."""
-    from test_packaging import build_package, installed_facts
+    from packages import build_package, installed_facts
 
     dist = tmp_path / "dist"
     dist.mkdir()

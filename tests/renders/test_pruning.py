@@ -258,7 +258,7 @@ def test_a_bright_scene_keeps_its_clamp(bpy_clean):
 def test_scaled_and_turned_lights_are_followed_without_rebuilding(bpy_clean):
     """The light and camera axes are their world matrices' Z columns (driven), normalized in
     the tree: a scaled light or camera shades as the state says."""
-    from test_cycles_pixel import check
+    from pixel_checks import check
 
     scene = scenes.three_lights_scene()
     scene.classic_shading.local_viewer = False  # the camera's axis is used too

@@ -17,8 +17,8 @@ from classic_shading.addon.lighting.state import (
     Texture,
 )
 from classic_shading.addon.lighting.tree_keys import material_key
+from fragment_checks import off_texel_boundaries, sample_point_tolerance
 from scenes import builders as scenes
-from test_cycles_fragment import _off_texel_boundaries, sample_point_tolerance
 
 
 def _state(material, **kw):
@@ -111,7 +111,7 @@ def test_a_new_texture_environment_rebuilds_that_tree_alone_and_renders_it(bpy_c
     at_sample = measure.reference_of(scene, measure.cycles_sample_offset())
     grid = at_sample.triangle // 8 == 0  # Grid 0: the first material, 8 triangles
     sel = m.off_edges & at_sample.mask & at_sample.triangle_interior() & grid & \
-        _off_texel_boundaries(scene, at_sample)
+        off_texel_boundaries(scene, at_sample)
     got = figures(m.image, at_sample.color, sel)
     mat.classic_shading.texture.env_mode = "MODULATE"  # the control: the old mode's reference
     old = figures(m.image, measure.reference_of(scene, measure.cycles_sample_offset()).color, sel)
