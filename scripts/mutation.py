@@ -212,10 +212,10 @@ def unlisted(tests):
                           "tests/"], cwd=scratch, capture_output=True, text=True)
     pure = {line.split("::")[0].rpartition("/")[2] for line in run.stdout.splitlines()
             if line.startswith("tests/") and "::" in line}
-    errors = [f"tests/{name} has tests that run without bpy: add it to TESTS or to NOT_RUN "
+    errors = [f"tests/TIER/{name} has tests that run without bpy: add it to TESTS or to NOT_RUN "
               "(with why) in scripts/mutation.py" for name in sorted(pure - set(tests) -
                                                                       set(NOT_RUN))]
-    errors += [f"tests/{name} is in the run but has no test that runs without bpy"
+    errors += [f"tests/{test_path(name, True)} is in the run but has no test that runs without bpy"
                for name in sorted(set(tests) - pure)]
     return errors
 
@@ -481,7 +481,8 @@ def write_page(lines, commands, jobs, seconds, title, commit, retested):
           f"- tools: Python {platform.python_version()}, mutmut {version('mutmut')}, "
           f"pytest {version('pytest')}, numpy {version('numpy')}",
           f"- mutated: {', '.join(f'`addon/lighting/{m}.py`' for m in MODULES)}",
-          f"- tests: {', '.join(f'`tests/{t}`' for t in TESTS)} (their tests without bpy), "
+          f"- tests: {', '.join(f'`tests/{test_path(t, True)}`' for t in TESTS)} (their tests "
+          "without bpy), "
           "with the suite's `tests/conftest.py`", "",
           "Made: the mutants mutmut writes; killed: a test fails on it; judged equivalent: no "
           "test can fail on it, and `tests/mutation_equivalent.json` says why, pinned to its "

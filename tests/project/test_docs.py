@@ -5,6 +5,7 @@ links only inside docs/ (the copy that ships is whole); every measurement page s
 came from; the figures on the accuracy page are held by tests and the README's summary is
 that page's; nothing points outside the checkout; the license is the manifest's."""
 
+import ast
 import os
 import re
 import subprocess
@@ -193,16 +194,31 @@ def test_every_measurement_page_says_where_it_came_from():
         assert rows["run"].startswith(("quick", "the script's whole run")), name
 
 
+def with_helpers(path):
+    """The source of the test file at ``path`` and of the helpers (tests/NAME.py) it imports."""
+    source = read(path)
+    names = set()
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+            names.add(node.module)
+        elif isinstance(node, ast.Import):
+            names.update(alias.name for alias in node.names)
+    helpers = [f"tests/{name}.py" for name in sorted(names)
+               if os.path.isfile(os.path.join(ROOT, "tests", f"{name}.py"))]
+    return "\n".join([source] + [read(helper) for helper in helpers])
+
+
 def test_every_figure_of_the_accuracy_page_is_held_by_a_test():
     """A row of the accuracy page names a test file of the page's set that holds figures
-    (tests/figures.py), and every figure on it satisfies the relation to its bound."""
+    (tests/figures.py; itself or through a helper it imports, such as
+    tests/pixel_checks.py), and every figure on it satisfies the relation to its bound."""
     import pages
 
     rows = figures_table.parse(read("docs/measurements/accuracy.md"))
     assert len(rows) >= 20, len(rows)
     for claim, row in rows.items():
         assert row["test"] in pages.ACCURACY_TESTS, (claim, row["test"])
-        source = read(row["test"])
+        source = with_helpers(row["test"])
         assert "hold(" in source and claim.split(".")[0] in source, (claim, row["test"])
         for version, cell in row["cells"].items():
             if cell is None:
