@@ -3,6 +3,7 @@ tests/opengl/test_geometry_nodes_gl.py): a saved file's frame rendered in a fres
 (extension absent, auto-exec off), its error against the float64 reference, and the
 subdivided, armature-deformed, shape-keyed scene."""
 
+import os
 import subprocess
 import sys
 import textwrap
@@ -41,7 +42,7 @@ FRAME = textwrap.dedent("""
 def run_frame(blend, frame, out, extension=False, autoexec=False):
     r = subprocess.run([sys.executable, "-c", FRAME, str(blend), str(frame), str(out),
                         "1" if extension else "0", "1" if autoexec else "0",
-                        str(ROOT / "scripts")], capture_output=True, text=True, timeout=300)
+                        os.path.join(ROOT, "scripts")], capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
 
 

@@ -14,8 +14,6 @@ from farm_frames import error, run_frame
 from harness import measure, render_setup
 from scenes import builders as scenes
 
-ROOT = __import__("pathlib").Path(__file__).parents[2]
-
 
 def animated_scene(bpy, mode):
     scene = scenes.coarse_sphere_scene(mode, flat_rule="PROVOKING")
