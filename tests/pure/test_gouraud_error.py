@@ -265,7 +265,11 @@ def test_steps_report_progress_and_return_the_result():
         except StopIteration as stop:
             result = stop.value
             break
-    assert [p.done for p in seen] == [200, 400, 528]  # two chunks a round, then the last
+    # chunks of 100 of the lit triangles, then of the unlit ones (``unlit``), two a round
+    dark = int(ge.unlit(state, mat, P, N).sum())
+    sizes = [min(100, n - i) for n in (528 - dark, dark) for i in range(0, n, 100)]
+    assert 0 < dark < 528 and sizes[-1] < 100
+    assert [p.done for p in seen] == [sum(sizes[:i + 2]) for i in range(0, len(sizes), 2)]
     assert {(p.stage, p.total) for p in seen} == {("tris", 528)}
     whole = ge.triangle_errors(state, mat, P, N)
     assert (result.error == whole.error).all()
@@ -288,10 +292,13 @@ def test_the_search_spends_the_evaluations_it_counts(monkeypatch):
         return real(self, sl, cells, grid)
 
     monkeypatch.setattr(ge._Triangles, "error", counting)
+    dark = int(ge.unlit(state, mat, P, N).sum())  # sampled on the first grid only
+    assert 0 < dark < len(P)
     for search in ({}, piece_search(1), piece_search(4)):
         counted.clear()
         ge.triangle_errors(state, mat, P, N, **search)
-        assert sum(counted) == len(P) * ge.evaluations(**search), search
+        assert sum(counted) == ((len(P) - dark) * ge.evaluations(**search)
+                                + dark * ge.evaluations(**{**search, "levels": 0})), search
     assert ge.evaluations() == 66 + 28 + 4 * 18 + 14 * 6 * 18
 
 
@@ -328,3 +335,104 @@ def test_advice_first_samples_change_no_decision(monkeypatch):
         assert (f_err[~under] > 0.07).all() and (f_err[~under] <= w_err[~under]).all()
         decided += int((f_err[~under] < w_err[~under]).sum())
     assert decided > 0  # the first samples did decide faces
+
+
+def _advice_sphere(light):
+    """An 8x4 sphere (two triangles a face) under ``light``, a shiny material, local viewer:
+    (state, mesh, tri_poly, faces)."""
+    from types import SimpleNamespace
+
+    P, N = sphere_mesh(8, 4)
+    cam = camera_at((0.0, -6.0, 0.0))
+    mat = Material("Shiny", ambient=(0.2, 0.2, 0.2, 1), diffuse=(0.7, 0.25, 0.15, 1),
+                   specular=(0.9, 0.9, 0.9, 1), shininess=40.0)
+    state = LightingState([light], [mat], LightModel(local_viewer=True), cam)
+    mesh = SimpleNamespace(corners=P, normals=N, material=np.zeros(len(P), int),
+                           material_names=["Shiny"])
+    return state, mesh, np.arange(len(P)) // 2, len(P) // 2
+
+
+@pytest.mark.parametrize("cone", [180.0, 6.0])
+def test_operator_advice_has_the_level_of_the_whole_advice(cone):
+    """The operator's advice (``uniform_level_steps``) against the whole advice: where a level
+    brings every face under (no spot cone) it is the whole advice, every figure the same;
+    where a spot cone's edge crosses faces (a step no subdivision resolves) it stops at the
+    first faces shown beyond level 4, each of which the whole advice also finds beyond, with
+    the same uniform level and a predicted error over the budget and no more than the whole
+    advice's."""
+    from classic_shading.addon.lighting import gouraud_advice, steps
+
+    light = Light("Light", "SPOT" if cone < 180 else "POINT", position=(-3.0, -5.0, 3.0),
+                  diffuse=(0.9, 0.9, 0.9, 1), specular=(1, 1, 1, 1),
+                  spot_direction=tuple(unit((3.0, 5.0, -3.0))), spot_cutoff=cone)
+    state, mesh, tri_poly, faces = _advice_sphere(light)
+    budget = 0.07
+    level0 = ge.mesh_triangle_errors(state, mesh).error
+    whole = gouraud_advice.advise(state, mesh, tri_poly, faces, budget, level0=level0)
+    line = steps.run(gouraud_advice.uniform_level_steps(state, mesh, tri_poly, faces, budget,
+                                                        level0=level0))
+    beyond = line.face_level > gouraud_advice.MAX_LEVEL
+    print(f"\ncone {cone}: whole advice level {whole.level}, predicted {whole.predicted:.6g}, "
+          f"{(whole.face_level > gouraud_advice.MAX_LEVEL).sum()} faces beyond; the line's: "
+          f"level {line.level}, predicted {line.predicted:.6g}, complete {line.complete}, "
+          f"{beyond.sum()} faces shown beyond")
+    assert line.level == whole.level and len(whole.over) > 4
+    if cone == 180.0:
+        assert line.complete and 2 <= line.level <= gouraud_advice.MAX_LEVEL
+        assert line.predicted == whole.predicted
+        assert (line.face_level == whole.face_level).all()
+        assert all((a == b).all() for a, b in zip(line.errors, whole.errors))
+    else:
+        assert not line.complete and line.level == gouraud_advice.MAX_LEVEL + 1
+        assert beyond.any() and (whole.face_level[beyond] == line.level).all()
+        assert (line.face_level[~beyond] == -1).all()
+        assert budget < line.predicted <= whole.predicted
+
+
+def test_triangles_no_light_reaches_are_proven_and_have_no_error():
+    """``unlit`` claims a triangle only where every light's n.l is below 0 on all of it: on
+    the sphere under a sun and a point light, the claimed ones (the side turned away from
+    both) have no error in the dense float64 evaluation (rounding only), and the search
+    (first grid only there) says so; the triangles beside them, which a light reaches, are
+    not claimed and keep the whole search. A light whose ambient part varies (attenuated),
+    or two-sided lighting, claims nothing."""
+    import dataclasses
+
+    P, N = sphere_mesh(10, 5)
+    state, mat = _sphere_state()
+    dark = ge.unlit(state, mat, P, N)
+    r = ge.triangle_errors(state, mat, P, N)
+    dense = np.array([dense_max(state, mat, P[t], N[t], m=60, fine=600)
+                      for t in range(len(P))])
+    print(f"\nsphere 10x5: {dark.sum()} of {len(P)} triangles unlit; dense maximum there "
+          f"{dense[dark].max():.3g}, estimate {r.error[dark].max():.3g}; elsewhere the "
+          f"smallest dense maximum {dense[~dark].min():.3g}")
+    assert 10 <= dark.sum() <= len(P) - 10
+    assert dense[dark].max() <= 1e-15 and r.error[dark].max() <= 1e-15
+    assert (r.error[~dark] == ge.triangle_errors(state, mat, P[~dark], N[~dark]).error).all()
+    ambient = dataclasses.replace(state.lights[1], ambient=(0.1, 0.1, 0.1, 1.0))
+    varying = dataclasses.replace(state, lights=[state.lights[0], ambient])
+    assert not ge.unlit(varying, mat, P, N).any()
+    two_sided = dataclasses.replace(state, light_model=LightModel(local_viewer=True,
+                                                                   two_side=True))
+    assert not ge.unlit(two_sided, mat, P, N).any()
+
+
+def test_threads_follow_the_idle_cores(monkeypatch):
+    """``steps.workers``: the cores the load average leaves idle (at least 1, at most 4);
+    a number given is kept; no load average (Windows): every core up to 4."""
+    from classic_shading.addon.lighting import steps
+
+    monkeypatch.setattr(steps.os, "cpu_count", lambda: 2)
+    for load, want in ((0.2, 2), (0.6, 1), (3.9, 1)):
+        monkeypatch.setattr(steps.os, "getloadavg", lambda load=load: (load, load, load))
+        assert steps.workers() == want, load
+    assert steps.workers(3) == 3
+    monkeypatch.setattr(steps.os, "cpu_count", lambda: 16)
+    assert steps.workers() == 4  # load 3.9: 12 idle, at most 4
+
+    def no_load():
+        raise OSError("no load average")
+
+    monkeypatch.setattr(steps.os, "getloadavg", no_load)
+    assert steps.workers() == 4
