@@ -123,7 +123,8 @@ def section_cycles(f):
          "(the process's first bake, a warm-up; its fixed cost)", f"{fmt_s(f['warmup_s'])} s",
          "", ""),
         (f"**max abs difference of the colours at the vertices** ({f['domain'].lower()} "
-         f"domain, RGB; `tests/test_cycles_bake.py` holds it under {f['bound']:.2g})",
+         f"domain, RGB; `tests/renders/test_cycles_bake.py` holds it under "
+         f"{f['bound']:.2g})",
          f"**{f['diff_max']:.2e}**", "", ""),
         ("mean abs difference", f"{f['diff_mean']:.2e}", "", ""),
         ("our colours: range; share clamped at 1",
