@@ -16,7 +16,7 @@ operations, each exact up to float32 rounding, keep the passes few and cheap (th
   specular gate);
 - a whole exponent (shininess 30) is repeated squaring, not a Power node;
 - a colour term, a constant colour times a scalar field (every term of the equation), stays a
-  ``ColourSum`` until a vector is needed: attenuation scales its fields (scalar nodes, not
+  ``ColorSum`` until a vector is needed: attenuation scales its fields (scalar nodes, not
   vector ones), fields of equal colours (the same light colours, lights alike) are added as
   scalars, and each distinct colour costs one vector Multiply Add at the end.
 """
@@ -26,7 +26,7 @@ from __future__ import annotations
 from .node_backend import NodeBackend, NodeValue, socket_by_id
 
 
-class ColourSum:
+class ColorSum:
     """``const + base + sum_k colour_k * field_k``: a constant RGB 3-tuple, (colour, scalar
     NodeValue) terms, and ``base`` a vector NodeValue or None."""
 
@@ -60,18 +60,18 @@ class GeometryNodeBackend(NodeBackend):
     def __init__(self, tree, sources=None, full=False, version=""):
         super().__init__(tree, sources=sources, full=full, version=version)
         self._memo = {}  # (node type, operation, operands) -> the NodeValue made for them
-        self.colours = set()  # _key of values that may stand as a ColourSum's colour
+        self.colors = set()  # _key of values that may stand as a ColourSum's colour
 
-    def mark_colour(self, value):
+    def mark_color(self, value):
         """``value`` (a group's colour input: a material's colour) may be a ColourSum's colour
         like a constant one: its products with fields are deferred and summed as scalars.
         Exact for any value (the sum is the same); it saves passes where it is one value."""
-        self.colours.add(_key(value))
+        self.colors.add(_key(value))
         return value
 
-    def _colour(self, x) -> bool:
+    def _color(self, x) -> bool:
         return isinstance(x, tuple) or (isinstance(x, NodeValue) and x.kind == "V"
-                                        and _key(x) in self.colours)
+                                        and _key(x) in self.colors)
 
     def group(self, name, fn, *args):
         return fn(self, *args)  # inline: see the module's docstring
@@ -83,10 +83,10 @@ class GeometryNodeBackend(NodeBackend):
         if key not in self._memo:
             self._memo[key] = value = super()._vmath(op, a, b, s, out)
             if out == "Vector" and op in ("MULTIPLY", "ADD", "SUBTRACT", "SCALE") and all(
-                    x is None or isinstance(x, (int, float)) or self._colour(x)
-                    for x in (a, b, s)) and (self._colour(a) or self._colour(b)) and not (
+                    x is None or isinstance(x, (int, float)) or self._color(x)
+                    for x in (a, b, s)) and (self._color(a) or self._color(b)) and not (
                     isinstance(a, tuple) and (b is None or isinstance(b, tuple))):
-                self.colours.add(_key(value))  # a product of colours (k_d I_d): one too
+                self.colors.add(_key(value))  # a product of colours (k_d I_d): one too
         return self._memo[key]
 
     def _math(self, op, a, b=None, clamp=False, c=None):
@@ -125,55 +125,55 @@ class GeometryNodeBackend(NodeBackend):
 
     # --- colour terms kept as sums of constant colours times fields -------------------------
     def materialize(self, x):
-        """A ``ColourSum`` as nodes (a vector NodeValue, or a constant); anything else as it
+        """A ``ColorSum`` as nodes (a vector NodeValue, or a constant); anything else as it
         is. Fields of one colour are summed first; then one Multiply Add per colour."""
-        if not isinstance(x, ColourSum):
+        if not isinstance(x, ColorSum):
             return x
-        by_colour = {}
-        for colour, field in x.terms:
-            by_colour.setdefault(_key(colour), (colour, []))[1].append(field)
+        by_color = {}
+        for color, field in x.terms:
+            by_color.setdefault(_key(color), (color, []))[1].append(field)
         acc = x.base
         if any(x.const):
             acc = x.const if acc is None else self._vmath("ADD", acc, x.const)
-        for colour, fields in by_colour.values():
+        for color, fields in by_color.values():
             total = fields[0]
             for f in fields[1:]:
                 total = self._math("ADD", total, f)
             if acc is None:
-                acc = self._vmath("SCALE", colour, s=total)
+                acc = self._vmath("SCALE", color, s=total)
                 continue
             node = self.node("ShaderNodeVectorMath", operation="MULTIPLY_ADD")
             node.label = "colour x field +"
-            self._wire(node, [(socket_by_id(node.inputs, "Vector"), colour),
+            self._wire(node, [(socket_by_id(node.inputs, "Vector"), color),
                               (socket_by_id(node.inputs, "Vector_001"), total),
                               (socket_by_id(node.inputs, "Vector_002"), acc)])
             acc = NodeValue(socket_by_id(node.outputs, "Vector"), "V")
         return (0.0, 0.0, 0.0) if acc is None else acc
 
     def _add(self, a, b):
-        ca, cb = isinstance(a, ColourSum), isinstance(b, ColourSum)
+        ca, cb = isinstance(a, ColorSum), isinstance(b, ColorSum)
         if not (ca or cb):
             return super()._add(a, b)
         if not ca:
             a, b = b, a
-        if isinstance(b, ColourSum):
+        if isinstance(b, ColorSum):
             base = a.base if b.base is None else (
                 b.base if a.base is None else self._vmath("ADD", a.base, b.base))
-            return ColourSum(_tadd(a.const, b.const), a.terms + b.terms, base)
+            return ColorSum(_tadd(a.const, b.const), a.terms + b.terms, base)
         if isinstance(b, tuple):
-            return ColourSum(_tadd(a.const, b), a.terms, a.base)
+            return ColorSum(_tadd(a.const, b), a.terms, a.base)
         if isinstance(b, NodeValue) and b.kind == "V":
             base = b if a.base is None else self._vmath("ADD", a.base, b)
-            return ColourSum(a.const, a.terms, base)
+            return ColorSum(a.const, a.terms, base)
         return super()._add(self.materialize(a), b)
 
     def _scale(self, v, s):
-        if self._colour(v) and _is_field(s):
-            return ColourSum((0.0, 0.0, 0.0), [(v, s)])
-        if isinstance(v, ColourSum):
+        if self._color(v) and _is_field(s):
+            return ColorSum((0.0, 0.0, 0.0), [(v, s)])
+        if isinstance(v, ColorSum):
             if isinstance(s, (float, int)):
                 base = None if v.base is None else super()._scale(v.base, s)
-                return ColourSum(tuple(c * s for c in v.const),
+                return ColorSum(tuple(c * s for c in v.const),
                                  [(tuple(c * s for c in k), f) if isinstance(k, tuple) else
                                   (k, self._math("MULTIPLY", f, s)) for k, f in v.terms], base)
             if _is_field(s):
@@ -181,10 +181,10 @@ class GeometryNodeBackend(NodeBackend):
                 if any(v.const):
                     terms.append((v.const, s))
                 base = v.base
-                if base is not None and self._colour(base):
+                if base is not None and self._color(base):
                     terms.append((base, s))  # (k_a I_a of a group's input): a term too
                     base = None
                 base = None if base is None else super()._scale(base, s)
-                return ColourSum((0.0, 0.0, 0.0), terms, base)
+                return ColorSum((0.0, 0.0, 0.0), terms, base)
             v = self.materialize(v)
         return super()._scale(v, s)

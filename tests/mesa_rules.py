@@ -24,7 +24,7 @@ import numpy as np
 import core_reference
 import gl_spec
 
-NO_COLOUR = (0.0, 0.0, 0.0, 1.0)
+NO_COLOR = (0.0, 0.0, 0.0, 1.0)
 
 
 def departs(light):
@@ -47,7 +47,7 @@ def sums(state, mat, P, n):
     pri, sec = core_reference.sums(state, mat, P, n)
     if mat.shininess != 0.0:
         return pri, sec
-    specular_only = replace(mat, emission=NO_COLOUR, ambient=NO_COLOUR, diffuse=NO_COLOUR)
+    specular_only = replace(mat, emission=NO_COLOR, ambient=NO_COLOR, diffuse=NO_COLOR)
     for L in state.lights:
         if not departs(L):
             continue

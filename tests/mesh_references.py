@@ -13,7 +13,7 @@ from scenes import builders as scenes
 TOL32 = 1e-5
 
 
-def reference_colours(bpy, obj):
+def reference_colors(bpy, obj):
     """Per vertex, float64: core_reference.color at the evaluated world positions and unit
     world normals (Blender's vertex normals through the inverse transpose)."""
     dg = bpy.context.evaluated_depsgraph_get()
@@ -82,7 +82,7 @@ def check_against_numpy(bpy, obj, label):
     lm = bpy.context.scene.classic_shading
     worst = {}
     for dtype in (np.float32, np.float64):
-        lit = numpy_vertex_colours(bpy, obj, dtype)
+        lit = numpy_vertex_colors(bpy, obj, dtype)
         expected = {bake.GOURAUD: lit.front, bake.GOURAUD_BACK: lit.back,
                     bake.GOURAUD_SPECULAR: lit.specular,
                     bake.GOURAUD_BACK_SPECULAR: lit.back_specular}
@@ -116,7 +116,7 @@ def values(mesh, name):
     return attr.domain, out.reshape(-1, width)
 
 
-def numpy_vertex_colours(bpy, obj, dtype):
+def numpy_vertex_colors(bpy, obj, dtype):
     """The bake's per-vertex lighting of ``obj``'s evaluated mesh (any topology), by
     ``light_points`` with Blender's vertex normals: what VertexBake computes."""
     dg = bpy.context.evaluated_depsgraph_get()

@@ -122,11 +122,11 @@ def reference(doc, draws, latitude=None):
                 lit.append((cf, cs, gl_spec.lit_alpha(m)))
             for k in range(0, len(P), 3):
                 tris.append(P[k:k + 3])
-                colours = lit[k:k + 3]
+                colors = lit[k:k + 3]
                 if e["shade_model"] == "FLAT":  # the last vertex provokes
-                    colours = [lit[k + 2]] * 3
+                    colors = [lit[k + 2]] * 3
                 uv = None if g.uvs is None else np.asarray(g.uvs[k:k + 3], np.float64)
-                verts.append((colours, uv, t, e))
+                verts.append((colors, uv, t, e))
     hits = [ray_hits(tris, pixel_rays(doc, o)) for o in OFFSETS]
     ts, bary = hits[0]
     image = np.zeros((h, w, 4))
@@ -176,16 +176,16 @@ def drawn_layers(tris, verts, fog, ts, bary, cells=False):
     for k in np.argsort(ts, kind="stable"):
         if not np.isfinite(ts[k]):
             break
-        colours, uv, t, e = verts[k]
+        colors, uv, t, e = verts[k]
         moved = np.zeros(3)
         b1, b2 = bary[k]
         wts = (1 - b1 - b2, b1, b2)
         if e["shade_model"] == "FLAT":  # the provoking vertex's, as it is (not a weighted sum
-            cf, cs, a = colours[2]  # of three equal values: EQUAL needs the value exactly)
+            cf, cs, a = colors[2]  # of three equal values: EQUAL needs the value exactly)
         else:
-            cf = [sum(wts[v] * colours[v][0][c] for v in range(3)) for c in range(3)]
-            cs = [sum(wts[v] * colours[v][1][c] for v in range(3)) for c in range(3)]
-            a = sum(wts[v] * colours[v][2] for v in range(3))
+            cf = [sum(wts[v] * colors[v][0][c] for v in range(3)) for c in range(3)]
+            cs = [sum(wts[v] * colors[v][1][c] for v in range(3)) for c in range(3)]
+            a = sum(wts[v] * colors[v][2] for v in range(3))
         unclamped = [cf[c] + cs[c] for c in range(3)]
         cell = None
         if t is not None:

@@ -10,7 +10,7 @@ folding, no plan, values dropped after their last use.
 While recording, less work per light is asked for than a plain evaluation would do:
 
 - a colour term (a constant colour times a scalar field: every term of the equation) stays a
-  ``ColourSum`` -- a constant plus colours times (N,) fields -- until the RGB rows are
+  ``ColorSum`` -- a constant plus colours times (N,) fields -- until the RGB rows are
   needed: adding terms and scaling them by attenuation cost one row operation per field
   instead of three, and the sum is one small matrix product at the end;
 - a dot product of the same two values (n.l feeds the diffuse term and the specular gate) is
@@ -34,14 +34,14 @@ class Sym:
         self.index, self.rows = index, rows
 
 
-class ColourSum:
+class ColorSum:
     """``const + base + sum_k colours[k] * fields[k]``: constant RGB 3-tuples, symbolic
     fields, ``base`` symbolic RGB rows or None (what earlier fields were combined into)."""
 
-    __slots__ = ("const", "colours", "fields", "base")
+    __slots__ = ("const", "colors", "fields", "base")
 
-    def __init__(self, const, colours, fields, base=None):
-        self.const, self.colours, self.fields, self.base = const, colours, fields, base
+    def __init__(self, const, colors, fields, base=None):
+        self.const, self.colors, self.fields, self.base = const, colors, fields, base
 
 
 FIELDS = 4  # fields a ColourSum holds before they are combined (memory: 4 B per point each)
@@ -68,10 +68,10 @@ class BlockOps(NumpyBackend):
         np.divide(1.0, n, out=inv, where=n > 0)  # finite: n = sqrt(.) >= 3.7e-23 when > 0
         return a * inv
 
-    def combine(self, colours, const, base, *fields):
-        """``const + base + colours @ fields``: RGB rows (3, N) of a ``ColourSum``. einsum,
+    def combine(self, colors, const, base, *fields):
+        """``const + base + colours @ fields``: RGB rows (3, N) of a ``ColorSum``. einsum,
         not matmul: BLAS's own threads fight the bake's (measured 1.6x slower)."""
-        rows = np.einsum("ck,kn->cn", colours, np.stack(fields))
+        rows = np.einsum("ck,kn->cn", colors, np.stack(fields))
         if base is not None:
             rows += base
         if const is not None:
@@ -136,7 +136,7 @@ class Recorder(NumpyBackend):
 
     def _c(self, x):
         """An argument as a step takes it: a ``Sym``, or a constant in the dtype."""
-        if isinstance(x, ColourSum):
+        if isinstance(x, ColorSum):
             return self.materialize(x)
         if isinstance(x, tuple):
             a = self._consts.get(x)
@@ -149,61 +149,61 @@ class Recorder(NumpyBackend):
 
     @staticmethod
     def _rows(*args):
-        return any(isinstance(a, tuple) or isinstance(a, ColourSum) or
+        return any(isinstance(a, tuple) or isinstance(a, ColorSum) or
                    (isinstance(a, Sym) and a.rows) for a in args)
 
     def materialize(self, x):
-        """A ``ColourSum`` as one step (or a constant); anything else as it is."""
-        if not isinstance(x, ColourSum):
+        """A ``ColorSum`` as one step (or a constant); anything else as it is."""
+        if not isinstance(x, ColorSum):
             return x
         if not x.fields:
             return x.const if x.base is None else self.add(x.base, x.const)
-        colours = np.asarray([limited(c) for c in x.colours], dtype=self.dtype).T  # (3, K)
+        colors = np.asarray([limited(c) for c in x.colors], dtype=self.dtype).T  # (3, K)
         const = np.asarray(limited(x.const), dtype=self.dtype)[:, None] if any(x.const) \
             else None
-        self.steps.append((self.ops.combine, (colours, const, x.base) + tuple(x.fields)))
+        self.steps.append((self.ops.combine, (colors, const, x.base) + tuple(x.fields)))
         return Sym(self.n_inputs + len(self.steps) - 1, True)
 
-    def _sum(self, const, colours, fields, bases):
-        """A ``ColourSum`` of these parts; past ``FIELDS`` fields they are combined into
+    def _sum(self, const, colors, fields, bases):
+        """A ``ColorSum`` of these parts; past ``FIELDS`` fields they are combined into
         the base, so that a block holds a few fields at a time, not two per light."""
         bases = [b for b in bases if b is not None]
         base = bases[0] if bases else None
         for b in bases[1:]:
             base = self._emit(self.ops._add, True, base, b)
         if len(fields) > FIELDS:
-            base = self.materialize(ColourSum((0.0, 0.0, 0.0), colours, fields, base))
-            colours, fields = [], []
-        return ColourSum(const, colours, fields, base)
+            base = self.materialize(ColorSum((0.0, 0.0, 0.0), colors, fields, base))
+            colors, fields = [], []
+        return ColorSum(const, colors, fields, base)
 
     # the equation's operations, recorded
     def _add(self, a, b):
-        ca, cb = isinstance(a, ColourSum), isinstance(b, ColourSum)
+        ca, cb = isinstance(a, ColorSum), isinstance(b, ColorSum)
         if ca and cb:
-            return self._sum(_tuple_add(a.const, b.const), a.colours + b.colours,
+            return self._sum(_tuple_add(a.const, b.const), a.colors + b.colors,
                              a.fields + b.fields, (a.base, b.base))
         if ca and isinstance(b, tuple):
-            return ColourSum(_tuple_add(a.const, b), a.colours, a.fields, a.base)
+            return ColorSum(_tuple_add(a.const, b), a.colors, a.fields, a.base)
         if cb and isinstance(a, tuple):
-            return ColourSum(_tuple_add(a, b.const), b.colours, b.fields, b.base)
+            return ColorSum(_tuple_add(a, b.const), b.colors, b.fields, b.base)
         return self._emit(self.ops._add, self._rows(a, b), a, b)
 
     def _scale(self, v, s):
         if isinstance(v, tuple) and _is_field(s):
-            return ColourSum((0.0, 0.0, 0.0), [v], [s])
-        if isinstance(v, ColourSum):
+            return ColorSum((0.0, 0.0, 0.0), [v], [s])
+        if isinstance(v, ColorSum):
             if isinstance(s, (float, int)):
                 base = None if v.base is None else self._emit(self.ops._scale, True, v.base, s)
-                return ColourSum(tuple(c * s for c in v.const),
-                                 [tuple(c * s for c in k) for k in v.colours], v.fields, base)
+                return ColorSum(tuple(c * s for c in v.const),
+                                 [tuple(c * s for c in k) for k in v.colors], v.fields, base)
             if _is_field(s):
-                colours = list(v.colours)
+                colors = list(v.colors)
                 fields = [self._emit(self.ops._mul, False, f, s) for f in v.fields]
                 if any(v.const):
-                    colours.append(v.const)
+                    colors.append(v.const)
                     fields.append(s)
                 base = None if v.base is None else self._emit(self.ops._scale, True, v.base, s)
-                return self._sum((0.0, 0.0, 0.0), colours, fields, (base,))
+                return self._sum((0.0, 0.0, 0.0), colors, fields, (base,))
         return self._emit(self.ops._scale, True, v, s)
 
     def _dot(self, a, b):

@@ -273,7 +273,7 @@ class GeometryGroups(light_groups.SharedGroups):
             got = light_groups.group_inputs(tree, gin)
             for name in ("color", "k_a", "k_d", "k_s"):
                 if name in got:
-                    B.mark_colour(got[name])
+                    B.mark_color(got[name])
             unused = (0.0, 0.0, 0.0)
             primary, secondary = light_sum(
                 B, plans, material, separate, full, got.get("P"), got.get("n"),
@@ -306,7 +306,7 @@ def _weights(B, values):
     ``_AXES`` (one axis per term): each term's colour is a multiple of its axis, so its field
     (times that multiple) is the term's weight. A weight that is a constant is a node too
     (a group output)."""
-    from ...node_groups.geometry_backend import ColourSum
+    from ...node_groups.geometry_backend import ColorSum
 
     out = {}
 
@@ -317,15 +317,15 @@ def _weights(B, values):
     for value in values:
         if value is None or (isinstance(value, tuple) and not any(value)):
             continue
-        if not isinstance(value, ColourSum) or value.base is not None:
+        if not isinstance(value, ColorSum) or value.base is not None:
             raise RuntimeError(f"a light's part is not a sum of its terms: {value!r}")
-        for colour, field in value.terms + [(value.const, 1.0)]:
-            axes = [i for i, c in enumerate(colour) if c != 0.0]
+        for color, field in value.terms + [(value.const, 1.0)]:
+            axes = [i for i, c in enumerate(color) if c != 0.0]
             if not axes:
                 continue
-            if len(axes) != 1 or not isinstance(colour, tuple):
-                raise RuntimeError(f"a light's term mixes colours: {colour!r}")
-            add(axes[0], B.mul(field, colour[axes[0]]))
+            if len(axes) != 1 or not isinstance(color, tuple):
+                raise RuntimeError(f"a light's term mixes colours: {color!r}")
+            add(axes[0], B.mul(field, color[axes[0]]))
     for name, value in out.items():
         if isinstance(value, (int, float)):  # (att spot = 1: the ambient weight)
             out[name] = B.math("ADD", float(value), 0.0)
@@ -335,23 +335,23 @@ def _weights(B, values):
 class WeightSources(light_groups.PartSources):
     """Inside a ``Classic Lights`` sum: each light's part as its shared group (one node),
     its weights times the colours k I (the light's colours: constants of the sum), kept as
-    a ``ColourSum`` so that lights of equal colours add their weights as scalars."""
+    a ``ColorSum`` so that lights of equal colours add their weights as scalars."""
 
     def part_node(self, B, plan, material, var, P, n, view, k_a, I_a, k_d, I_d, k_s, I_s,
                   n_shiny):
-        from ...node_groups.geometry_backend import ColourSum
+        from ...node_groups.geometry_backend import ColorSum
 
         tree = self.groups.gn_part(plan, material, var, n_shiny)
         weights = zip(part_weights(plan, var),
                       light_groups.group_node(B, tree, {"P": P, "n": n}, view))
-        colours = {"ambient": (k_a, I_a), "diffuse": (k_d, I_d), "specular": (k_s, I_s)}
+        colors = {"ambient": (k_a, I_a), "diffuse": (k_d, I_d), "specular": (k_s, I_s)}
         primary, spec = [], []
         for name, w in weights:
-            k, I = colours[name]
+            k, I = colors[name]
             (spec if name == "specular" and var.separate else primary).append(
                 (B.mul(k, I), w))
         zero = (0.0, 0.0, 0.0)
-        return ColourSum(zero, primary), (ColourSum(zero, spec) if spec else None)
+        return ColorSum(zero, primary), (ColorSum(zero, spec) if spec else None)
 
 
 class SharedGeometrySources(light_groups.LightSumSources, GeometrySources):

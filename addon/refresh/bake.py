@@ -336,7 +336,7 @@ def _plan_gouraud(bake, arrays, state, mats, slots, corner_slot, corner_normals,
     single = len(slots) == 1 and (len(mats) == 1 or np.all(corner_slot == slots[0]))
     method = mats[slots[0]].classic_shading.vertex_normals
     per_vertex = single and (method != "BLENDER" or _normals_agree(arrays)) and \
-        not _corner_colour_material(bake.obj, mats[slots[0]])
+        not _corner_color_material(bake.obj, mats[slots[0]])
     sep = state.light_model.color_control == SEPARATE_SPECULAR_COLOR
     two = state.light_model.two_side
     names = [GOURAUD] + ([GOURAUD_SPECULAR] if sep else []) + ([GOURAUD_BACK] if two else []) \
@@ -388,7 +388,7 @@ def _plan_gouraud(bake, arrays, state, mats, slots, corner_slot, corner_normals,
         bake.add(GOURAUD_ALPHA, "FLOAT", domain, np.nan_to_num(alpha, nan=0.0)[:, None])
 
 
-def _corner_colour_material(obj, mat) -> bool:
+def _corner_color_material(obj, mat) -> bool:
     cm = mat.classic_shading.color_material
     attr = obj.data.attributes.get(cm.attribute) if cm.use else None
     return attr is not None and attr.domain == "CORNER"

@@ -322,7 +322,7 @@ def code_image(name="Codes", size=(6, 4), seed=3):
     return img
 
 
-def _uv_and_colours(obj, seed):
+def _uv_and_colors(obj, seed):
     """A UV map running a little past [0, 1] (REPEAT against CLAMP_TO_EDGE) and a random
     per-vertex float colour attribute 'Col'."""
     import numpy as np
@@ -372,7 +372,7 @@ def fragment_scene(mode="PIXEL", resolution=(200, 80)):
         obj = add_grid(f"Grid {index}", location=(-3.2 + 1.6 * col, 0.0, 0.8 - 1.6 * row),
                        size=1.4, cuts=2, rotation=(math.radians(75), math.radians(10 * col - 20),
                                                    0.0), material=mat)
-        _uv_and_colours(obj, seed=index)
+        _uv_and_colors(obj, seed=index)
     return scene
 
 

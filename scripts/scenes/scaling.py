@@ -227,7 +227,7 @@ def plot(rows, path, size=(480, 360)):
     pad = 30
     series = [(PALETTE[i], sorted((r["materials"] * r["lights"], r[k]) for r in rows
                                   if r.get(k, 0) > 0)) for i, k in enumerate(FITTED)]
-    series = [(colour, p) for colour, p in series if p]
+    series = [(color, p) for color, p in series if p]
     if not series:
         return
     xs = [x for _, p in series for x, _ in p]
@@ -249,7 +249,7 @@ def plot(rows, path, size=(480, 360)):
         img[max(py, 0):py + 1, pad:w - pad] = 0.8
     img[h - pad:h - pad + 1, pad:w - pad] = 0.0
     img[pad:h - pad, pad:pad + 1] = 0.0
-    for colour, pts in series:
+    for color, pts in series:
         prev = None
         for x, y in pts:
             px, py = at(x, y)
@@ -258,9 +258,9 @@ def plot(rows, path, size=(480, 360)):
                     qx = int(round(prev[0] + t * (px - prev[0])))
                     qy = int(round(prev[1] + t * (py - prev[1])))
                     if 0 <= qx < w and 0 <= qy < h:
-                        img[qy, qx] = colour
+                        img[qy, qx] = color
             ix, iy = int(round(px)), int(round(py))
-            img[max(iy - 3, 0):iy + 4, max(ix - 3, 0):ix + 4] = colour
+            img[max(iy - 3, 0):iy + 4, max(ix - 3, 0):ix + 4] = color
             prev = (px, py)
     _png.write_png(path, img)
 

@@ -279,7 +279,7 @@ def attenuation_case(name, stresses, k, light_colors, notes="", clamp=True):
     return Case(name, stresses, build, notes=notes)
 
 
-def colour_case(name, stresses, material, light, clamp=True, eevee=False):
+def color_case(name, stresses, material, light, clamp=True, eevee=False):
     """Colours at the ends of the float32 range on a smooth sphere half in the dark (n.l <
     0 on its far side: a 1e60 product times max(n.l, 0) = 0 is NaN in float32 unless the
     folded constant is kept inside the float32 range)."""
@@ -535,18 +535,18 @@ def all_cases():
         attenuation_case("k_q = 1e38", "a quadratic term at the top of float32: k_q d^2 "
                          "overflows float32 (att = 0 there)", (1.0, 1e20, 1e38),
                          dict(diffuse=(1e30, 1e30, 1e30, 1.0))),
-        colour_case("colours 1e30", "material and light colours of 1e30 (products 1e60)",
+        color_case("colours 1e30", "material and light colours of 1e30 (products 1e60)",
                     dict(diffuse=(1e30, 1e30, 1e30, 1.0), specular=(1e30, 0.0, 0.0, 1.0),
                          ambient=(1e30, 1e30, 0.0, 1.0)),
                     dict(diffuse=(1e30, 1e30, 1e30, 1.0), specular=(1e30, 1e30, 1e30, 1.0),
                          ambient=(1e-30, 1e-30, 1e-30, 1.0)), eevee=True),
-        colour_case("colours 1e30, HDR", "colours of 1e30 and 1e-30 whose products are 1, "
+        color_case("colours 1e30, HDR", "colours of 1e30 and 1e-30 whose products are 1, "
                     "and 1e60 products, unclamped",
                     dict(diffuse=(1e30, 1e-30, 1e30, 1.0), specular=(1e30, 0.0, 0.0, 1.0),
                          ambient=(0.2, 0.2, 0.2, 1.0)),
                     dict(diffuse=(1e-30, 1e30, 1e-30, 1.0), specular=(1e-30, 1.0, 1.0, 1.0)),
                     clamp=False),
-        colour_case("colours 1e-30", "colours of 1e-30 (products 1e-60, below float32)",
+        color_case("colours 1e-30", "colours of 1e-30 (products 1e-60, below float32)",
                     dict(diffuse=(1e-30, 1e-30, 1e-30, 1.0), specular=(1e-30, 1e-30, 1e-30, 1),
                          ambient=(1e-30, 1e-30, 1e-30, 1.0), emission=(1e-30, 0.0, 0.0, 1.0)),
                     dict(diffuse=(1e-30, 1.0, 1.0, 1.0)), clamp=False),

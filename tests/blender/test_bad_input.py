@@ -34,7 +34,7 @@ def expect_refusal(bpy, *fragments):
     return message
 
 
-def test_nan_colour_is_refused(built):
+def test_nan_color_is_refused(built):
     built.data.lights["Point"].classic_shading.diffuse = (float("nan"), 0.5, 0.5, 1.0)
     print(expect_refusal(built, "Point", "diffuse[0]", "nan"))
 

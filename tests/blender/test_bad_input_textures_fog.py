@@ -74,7 +74,7 @@ def test_active_uv_map_of_a_mesh_without_one(painted, tmp_path):
     ("FLOAT_COLOR", "FACE", "FaceCol", "color_material.attribute = 'FaceCol' is on the FACE "
                                        "domain; a vertex colour is per point or per face corner"),
 ])
-def test_colour_attribute_missing_or_of_the_wrong_kind(painted, tmp_path, kind, domain, name,
+def test_color_attribute_missing_or_of_the_wrong_kind(painted, tmp_path, kind, domain, name,
                                                        fragment):
     mesh = painted.data.objects["Board"].data
     if kind is not None:
@@ -97,7 +97,7 @@ def test_fog_nan(painted, tmp_path, key):
     refused_export(painted, tmp_path, f"fog: {key} = nan is not finite")
 
 
-def test_nan_in_the_texture_environment_colour(painted, tmp_path):
+def test_nan_in_the_texture_environment_color(painted, tmp_path):
     t = painted.data.materials["Painted"].classic_shading.texture
     t.env_color = (0.5, float("nan"), 0.5, 1.0)
     refused_export(painted, tmp_path, "Painted: texture.env_color[1] = nan is not finite")

@@ -286,7 +286,7 @@ BAD_FILES = [
     ("missing lights", _with(lambda d: d.pop("lights")), "lights = None is missing"),
     ("missing light key", _with(lambda d: d["lights"][0].pop("diffuse")),
      "lights[0].diffuse = None is missing"),
-    ("unknown key", _with(lambda d: d["lights"][0].update(colour=[1, 1, 1, 1])),
+    ("unknown key", _with(lambda d: d["lights"][0].update(color=[1, 1, 1, 1])),
      "lights[0].colour"),
     ("NaN", '{"schema": NaN}', "NaN"),
     ("negative attenuation", _with(lambda d: d["lights"][0].update(linear_attenuation=-1)),

@@ -45,7 +45,7 @@ def test_a_tree_is_a_handful_of_nodes_and_each_light_a_group(bpy_clean, extra):
     check_against_numpy(bpy, obj, f"{len(lights)} lights as shared groups")
 
 
-def test_a_light_colour_rebuilds_its_sum_in_place_and_no_part(bpy_clean):
+def test_a_light_color_rebuilds_its_sum_in_place_and_no_part(bpy_clean):
     bpy = bpy_clean
     scene, obj, tree = scene_with(bpy, 2)
     parts, sums = gn_groups(bpy, "gn light part|"), gn_groups(bpy, "gn lights|")

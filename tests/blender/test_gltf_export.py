@@ -146,7 +146,7 @@ def test_a_corpus_model_exports_its_bake_bit_for_bit(bpy_clean, tmp_path):
          "material), 32-bit floats", "==")
 
 
-def test_flat_is_split_vertices_of_each_polygons_colour(bpy_clean, tmp_path):
+def test_flat_is_split_vertices_of_each_polygons_color(bpy_clean, tmp_path):
     from classic_shading.addon.lighting import mesh_geometry as mg
     from classic_shading.addon.scene import gather
     from classic_shading.addon.scene.mesh_read import read_evaluated
@@ -223,7 +223,7 @@ def test_two_sided_and_separate_specular_as_they_render(bpy_clean, tmp_path):
             assert np.array_equal(rgb[i], want[index[keys[i].tobytes()]]), (sign, i)
 
 
-def test_linear_colours_are_srgb_decoded(bpy_clean, tmp_path):
+def test_linear_colors_are_srgb_decoded(bpy_clean, tmp_path):
     scene = builders.classic_demo(resolution=SMALL)
     _export(bpy_clean, scene, tmp_path / "gl.glb")
     _export(bpy_clean, scene, tmp_path / "lin.glb", linear=True)

@@ -13,7 +13,7 @@ import numpy as np
 
 from classic_shading.addon.modifier import shading_modifier
 from classic_shading.addon.refresh import live, update
-from mesh_references import TOL32, corner_reference, faceted_scene, reference_colours, stored
+from mesh_references import TOL32, corner_reference, faceted_scene, reference_colors, stored
 from scenes import builders as scenes
 
 
@@ -44,7 +44,7 @@ def test_frames_run_python_only_for_meshes_the_modifier_cannot_light(bpy_clean, 
     assert calls == []
     domain, got = stored(bpy, sphere)  # lit from frame 3 by Blender alone
     assert domain == "POINT"
-    assert float(np.abs(got - reference_colours(bpy, sphere)).max()) <= TOL32
+    assert float(np.abs(got - reference_colors(bpy, sphere)).max()) <= TOL32
 
 
 def test_an_animated_classic_setting_is_followed(bpy_clean):
@@ -62,4 +62,4 @@ def test_an_animated_classic_setting_is_followed(bpy_clean):
     sphere = bpy.data.objects["Sphere"]
     domain, got = stored(bpy, sphere)
     assert domain == "POINT"
-    assert float(np.abs(got - reference_colours(bpy, sphere)).max()) <= TOL32
+    assert float(np.abs(got - reference_colors(bpy, sphere)).max()) <= TOL32

@@ -19,7 +19,7 @@ import pytest
 from classic_shading.addon.modifier import shading_modifier
 from classic_shading.addon.refresh import live, update
 from classic_shading.addon.scene import gather
-from mesh_references import TOL32, corner_reference, faceted_scene, reference_colours, stored
+from mesh_references import TOL32, corner_reference, faceted_scene, reference_colors, stored
 from scenes import builders as scenes
 
 
@@ -68,7 +68,7 @@ def test_a_move_runs_no_refresh_where_nothing_is_baked(refreshes):
         assert update.stale_materials(scene, layer) == [], name
         assert update.plan_bakes(scene, gather.gather(scene, layer), layer) == [], name
         domain, got = stored(bpy, sphere)
-        err = float(np.abs(got - reference_colours(bpy, sphere)).max())
+        err = float(np.abs(got - reference_colors(bpy, sphere)).max())
         assert domain == "POINT" and err <= TOL32, (name, err)
 
 
@@ -96,7 +96,7 @@ def test_what_is_not_a_move_still_refreshes(refreshes):
     assert live.last_error == ""
     assert count(lambda: setattr(point, "location", (1.2, -2.0, 1.0))) == 0
     sphere = bpy.data.objects["Sphere"]
-    err = float(np.abs(stored(bpy, sphere)[1] - reference_colours(bpy, sphere)).max())
+    err = float(np.abs(stored(bpy, sphere)[1] - reference_colors(bpy, sphere)).max())
     assert err <= TOL32, err
     assert scene.classic_shading is not None
 
@@ -130,5 +130,5 @@ def test_a_move_rebakes_what_the_numpy_bake_lights(refreshes, monkeypatch):
     bpy.data.objects["Point"].location = (1.0, -2.0, 1.5)
     layer.update()
     assert calls == []
-    assert float(np.abs(stored(bpy, sphere)[1] - reference_colours(bpy, sphere)).max()) \
+    assert float(np.abs(stored(bpy, sphere)[1] - reference_colors(bpy, sphere)).max()) \
         <= TOL32

@@ -15,7 +15,7 @@ import pytest
 
 from classic_shading.addon.modifier import shading_modifier
 from classic_shading.addon.refresh import bake
-from mesh_references import TOL32, reference_colours
+from mesh_references import TOL32, reference_colors
 from scenes import builders as scenes
 
 
@@ -36,7 +36,7 @@ def counted(bpy_clean, monkeypatch):
     return bpy_clean, calls
 
 
-def colours(bpy, obj):
+def colors(bpy, obj):
     mesh = obj.evaluated_get(bpy.context.evaluated_depsgraph_get()).data
     out = np.empty(len(mesh.vertices) * 4, np.float32)
     mesh.attributes[bake.GOURAUD].data.foreach_get("color", out)
@@ -63,19 +63,19 @@ def test_moves_and_frames_build_nothing_a_setting_builds_once(counted):
     for name in calls:
         calls[name] = 0
 
-    first = colours(bpy, sphere).copy()
+    first = colors(bpy, sphere).copy()
     point.location.x += 0.7  # a light moved in a script
     bpy.context.view_layer.update()
     camera.location.x += 0.3  # the camera (local viewer: v changes)
     camera.rotation_euler[2] += 0.05
     bpy.context.view_layer.update()
     scene.frame_set(5)  # the animation moves the light again
-    moved = colours(bpy, sphere)
+    moved = colors(bpy, sphere)
     assert calls == {"build": 0, "prepare": 0, "plan": 0, "light_points": 0}, calls
     tree = sphere.modifiers[shading_modifier.MODIFIER].node_group
     assert (tree.as_pointer(), len(tree.nodes)) == (pointer, nodes)
     assert np.abs(moved - first).max() > 0.01  # the colours followed
-    assert float(np.abs(moved - reference_colours(bpy, sphere)).max()) <= TOL32
+    assert float(np.abs(moved - reference_colors(bpy, sphere)).max()) <= TOL32
 
     bpy.data.materials["Shiny"].classic_shading.shininess = 12.0  # a classic setting
     bpy.context.view_layer.update()
@@ -83,5 +83,5 @@ def test_moves_and_frames_build_nothing_a_setting_builds_once(counted):
     assert calls["build"] == 1 and calls["light_points"] == 0, calls
     tree = sphere.modifiers[shading_modifier.MODIFIER].node_group
     assert tree.as_pointer() == pointer  # rebuilt in place: the same datablock
-    assert float(np.abs(colours(bpy, sphere) - reference_colours(bpy, sphere)).max()) <= TOL32
+    assert float(np.abs(colors(bpy, sphere) - reference_colors(bpy, sphere)).max()) <= TOL32
 

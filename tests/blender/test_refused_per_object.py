@@ -12,7 +12,7 @@ import pytest
 
 from classic_shading.addon.modifier import shading_modifier
 from classic_shading.addon.refresh import bake
-from mesh_references import TOL32, reference_colours
+from mesh_references import TOL32, reference_colors
 from scenes import builders as scenes
 
 
@@ -80,7 +80,7 @@ def test_one_refused_object_two_updated(bpy_clean, capsys):
         got = np.empty(len(mesh.vertices) * 4, np.float32)
         mesh.attributes[bake.GOURAUD].data.foreach_get("color", got)
         got = got.reshape(-1, 4)
-        ref = reference_colours(bpy, obj)
+        ref = reference_colors(bpy, obj)
         err = float(np.abs(got[:, :3] - ref).max())
         print(f"\n{name}: modifier vs core_reference (float64), per vertex: {err:.2g}")
         assert np.isfinite(got).all() and err <= TOL32
@@ -112,7 +112,7 @@ def test_the_refresh_reports_the_refused_object_once_and_updates_the_rest(bpy_cl
     mesh = sphere.evaluated_get(bpy.context.evaluated_depsgraph_get()).data
     got = np.empty(len(mesh.vertices) * 4, np.float32)
     mesh.attributes[bake.GOURAUD].data.foreach_get("color", got)
-    err = float(np.abs(got.reshape(-1, 4)[:, :3] - reference_colours(bpy, sphere)).max())
+    err = float(np.abs(got.reshape(-1, 4)[:, :3] - reference_colors(bpy, sphere)).max())
     assert err <= TOL32, err
 
 

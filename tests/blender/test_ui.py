@@ -114,7 +114,7 @@ def test_documentation_opens_the_shipped_manual_offline(bpy_clean, monkeypatch):
     assert pages <= written, pages - written
 
 
-def test_texture_colour_material_and_fog_panels(bpy_clean):
+def test_texture_color_material_and_fog_panels(bpy_clean):
     bpy = bpy_clean
     scenes.coarse_sphere_scene("GOURAUD")
     mat, obj = bpy.data.materials["Shiny"], bpy.data.objects["Sphere"]

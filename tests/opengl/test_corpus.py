@@ -83,7 +83,7 @@ def test_the_cut_outs_are_cut(bpy_clean, mode):
     assert not (drawn & cut & ~r.ties).any() and (drawn | cut | r.ties)[hit].all()
 
 
-def test_the_gltf_colour_attribute_is_the_colour_material(bpy_clean):
+def test_the_gltf_color_attribute_is_the_color_material(bpy_clean):
     """glTF's COLOR_0 times baseColorFactor (the importer's Color Factor Mix over a Color
     Attribute node on 4.2, an Attribute node on 5.3) is converted, not set by hand, to colour
     material AMBIENT_AND_DIFFUSE naming the mesh's attribute, on each of the cube's six

@@ -72,9 +72,9 @@ def test_info_and_platform():
 
 
 def test_facing_triangle_diffuse_and_coverage():
-    colour = (0.5, 0.25, 0.125)
+    color = (0.5, 0.25, 0.125)
     with gl_offscreen.Offscreen(W, H) as gl:
-        lit(gl, colour + (1.0,))
+        lit(gl, color + (1.0,))
         gl.draw_triangles(TRI, UP)
         image = gl.read()
     assert image.shape == (H, W, 4) and image.dtype == np.float32
@@ -83,21 +83,21 @@ def test_facing_triangle_diffuse_and_coverage():
     assert covered[coverage(TRI, margin=1.0)].all()
     assert not covered[~coverage(TRI, margin=-1.0)].any()
     assert abs(int(covered.sum()) - int(coverage(TRI).sum())) <= 2 * (W + H)
-    assert np.allclose(image[covered][:, :3], colour, atol=TOL, rtol=0)
+    assert np.allclose(image[covered][:, :3], color, atol=TOL, rtol=0)
     assert np.allclose(image[covered][:, 3], 1.0, atol=TOL, rtol=0)
     assert np.all(image[~covered] == 0.0)
 
 
 def test_normal_at_60_degrees_halves_the_diffuse():
-    colour = np.array([0.8, 0.6, 0.4])
+    color = np.array([0.8, 0.6, 0.4])
     n = (math.sin(math.radians(60)), 0.0, math.cos(math.radians(60)))
     with gl_offscreen.Offscreen(W, H) as gl:
-        lit(gl, tuple(colour) + (1.0,))
+        lit(gl, tuple(color) + (1.0,))
         gl.draw_triangles(TRI, np.tile(n, (3, 1)))
         image = gl.read()
     covered = image[..., 3] > 0
     assert covered.sum() > 100
-    assert np.allclose(image[covered][:, :3], 0.5 * colour, atol=TOL, rtol=0)
+    assert np.allclose(image[covered][:, :3], 0.5 * color, atol=TOL, rtol=0)
 
 
 @pytest.mark.parametrize("hdr, expected", [(False, 1.0), (True, 2.0)])
@@ -116,23 +116,23 @@ def test_clamping(hdr, expected):
 
 
 def test_flat_shading_uses_the_last_vertex():
-    colour = np.array([1.0, 0.5, 0.25])
+    color = np.array([1.0, 0.5, 0.25])
     cos = (1.0, 0.8, 0.5)  # each vertex's dot(n, L)
     normals = np.array([[0.0, 0.0, 1.0], [0.6, 0.0, 0.8],
                         [math.sin(math.radians(60)), 0.0, 0.5]])
     with gl_offscreen.Offscreen(W, H) as gl:
-        lit(gl, tuple(colour) + (1.0,))
+        lit(gl, tuple(color) + (1.0,))
         gl.call("glShadeModel", "GL_FLAT")
         gl.draw_triangles(TRI, normals)
         flat = gl.read()
     with gl_offscreen.Offscreen(W, H) as gl:
-        lit(gl, tuple(colour) + (1.0,))
+        lit(gl, tuple(color) + (1.0,))
         gl.call("glShadeModel", "GL_SMOOTH")
         gl.draw_triangles(TRI, normals)
         smooth = gl.read()
     covered = flat[..., 3] > 0
     assert covered.sum() > 100
-    assert np.allclose(flat[covered][:, :3], cos[2] * colour, atol=TOL, rtol=0)
+    assert np.allclose(flat[covered][:, :3], cos[2] * color, atol=TOL, rtol=0)
     # smooth shading, for contrast, varies between the corners' values
     values = smooth[smooth[..., 3] > 0][:, 0]
     assert values.max() - values.min() > 0.2

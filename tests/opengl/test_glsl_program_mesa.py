@@ -235,7 +235,7 @@ V2_CASES = {  # each with the mode it is drawn in (the three modes in turn)
 
 
 @pytest.mark.parametrize("case", list(V2_CASES))
-def test_textures_colour_material_fog_and_alpha(bpy_clean, case):
+def test_textures_color_material_fog_and_alpha(bpy_clean, case):
     mode, options = V2_CASES[case]
     # Mesa's fixed-function fog of a colour sum past 1 and its interpolated radial distance
     # are its own (tests/opengl/test_gl_replay_textures_fog.py): the program is held to the

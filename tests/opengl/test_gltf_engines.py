@@ -84,7 +84,7 @@ def test_threejs_draws_what_blender_renders(bpy_clean, tmp_path, mode):
          f"{mode.lower()}, off triangle edges")
 
 
-def test_linear_colours_in_a_colour_managed_threejs(bpy_clean, tmp_path):
+def test_linear_colors_in_a_color_managed_threejs(bpy_clean, tmp_path):
     """What the linear option shows in a colour-managed engine, against OpenGL: the same at
     the vertices, lighter inside triangles where colours vary across them (the issue's
     0.2 to 0.8: 0.5 in OpenGL, 0.60 interpolated in linear light)."""

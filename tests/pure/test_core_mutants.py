@@ -61,7 +61,7 @@ def random_camera(rng):
     return Camera("Camera", M, (-0.4, 0.4, -0.3, 0.3))
 
 
-def _colour(rng, top=1.0, negative=False):
+def _color(rng, top=1.0, negative=False):
     kind = rng.random()
     if kind < 0.15:
         return (0.0, 0.0, 0.0, 1.0)
@@ -75,8 +75,8 @@ def random_light(rng, i):
     kind = rng.choice(["DIRECTIONAL", "POINT", "SPOT", "SPOT"])
     r3 = lambda lo, hi: tuple(rng.uniform(lo, hi) for _ in range(3))  # noqa: E731
     top = rng.choice([1.0, 2.0])
-    light = Light(f"L{i}", kind, ambient=_colour(rng, top, True), diffuse=_colour(rng, top, True),
-                  specular=_colour(rng, top, True), position=r3(-4, 4),
+    light = Light(f"L{i}", kind, ambient=_color(rng, top, True), diffuse=_color(rng, top, True),
+                  specular=_color(rng, top, True), position=r3(-4, 4),
                   direction=r3(-1, 1), spot_direction=r3(-1, 1))
     if kind != "DIRECTIONAL":
         light.constant_attenuation, light.linear_attenuation, light.quadratic_attenuation = \
@@ -92,11 +92,11 @@ def random_light(rng, i):
 
 def random_case(rng, max_lights=6):
     lights = [random_light(rng, i) for i in range(rng.randint(1, max_lights))]
-    mat = Material("M", emission=_colour(rng, 0.3, True), ambient=_colour(rng),
-                   diffuse=_colour(rng), specular=_colour(rng),
+    mat = Material("M", emission=_color(rng, 0.3, True), ambient=_color(rng),
+                   diffuse=_color(rng), specular=_color(rng),
                    shininess=rng.choice(EXPONENTS),
                    specular_model=rng.choice(["PHONG", "BLINN_PHONG"]))
-    lm = LightModel(ambient=_colour(rng, 0.5), local_viewer=rng.random() < 0.5,
+    lm = LightModel(ambient=_color(rng, 0.5), local_viewer=rng.random() < 0.5,
                     two_side=rng.random() < 0.5,
                     color_control=rng.choice(["SINGLE_COLOR", "SEPARATE_SPECULAR_COLOR"]),
                     clamp=rng.random() < 0.6)
@@ -393,7 +393,7 @@ def test_a_point_at_the_light_gets_emission_and_ambient_only():
     assert np.allclose(near, [1.76, 1.77, 1.78], atol=1e-12, rtol=0)
 
 
-def test_a_zero_attenuation_is_floored_and_the_colour_kept_inside_the_limit():
+def test_a_zero_attenuation_is_floored_and_the_color_kept_inside_the_limit():
     # k = (0, 0, 0): 1 / max(0, 1e-30) = 1e30; the ambient 0.25e30 and more stay finite, and
     # the HDR limit holds the sum at 1e37 at the most
     state, mat = _plain(constant_attenuation=0.0, position=(0.0, 0.0, 1.0))
@@ -1190,7 +1190,7 @@ def test_the_recorder_records_every_operation_the_backend_has():
         assert np.allclose(got, want, atol=1e-15, equal_nan=False, rtol=0), name
 
 
-def test_colour_sums_of_random_expressions():
+def test_color_sums_of_random_expressions():
     """The recorder's ColourSum algebra (constants, colours times fields, bases once more than
     FIELDS fields were combined) against the same expression in plain numpy, by components:
     sums of sums, constants on either side, scaling by numbers and by fields, and a sum read
@@ -1203,20 +1203,20 @@ def test_colour_sums_of_random_expressions():
         rec = Recorder(None, np.float64, origin=(0.0, 0.0, 0.0))
         fields = [rec.input(rows=False) for _ in data]
 
-        def colour():
+        def color():
             return tuple(rng.uniform(-1, 1) for _ in range(3))
 
         def term(depth, rec=rec, fields=fields):  # bound: a trial's own
             kind = rng.random()
             if depth > 3 or kind < 0.3:  # a sum of 1..8 colours times fields (past 4: a base)
-                c, i = colour(), rng.randrange(len(data))
+                c, i = color(), rng.randrange(len(data))
                 x, xv = rec.scale(c, fields[i]), np.array(c)[:, None] * data[i]
                 for _ in range(rng.choice([0, 0, 3, 4, 5, 7])):
-                    c, i = colour(), rng.randrange(len(data))
+                    c, i = color(), rng.randrange(len(data))
                     x, xv = rec.add(x, rec.scale(c, fields[i])), xv + np.array(c)[:, None] * data[i]
                 return x, xv
             if kind < 0.4:
-                c = colour()
+                c = color()
                 return c, np.array(c)[:, None] * np.ones(7)
             if kind < 0.7:
                 (x, xv), (y, yv) = term(depth + 1), term(depth + 1)
@@ -1401,7 +1401,7 @@ def _bake_inputs(rng, n=40):
 
 
 @pytest.mark.parametrize("two_side, separate", LIGHT_MODELS)
-def test_the_bake_returns_only_the_colours_its_light_model_makes(two_side, separate):
+def test_the_bake_returns_only_the_colors_its_light_model_makes(two_side, separate):
     """back under two-sided lighting, specular under SEPARATE_SPECULAR_COLOR, back_specular
     under both, each None otherwise; those returned are the float64 evaluation's (rounded to
     float32: 2e-5 relative, the file's float32 tolerance), not memory left as it was."""
@@ -1538,8 +1538,8 @@ def test_an_rgb_texture_has_alpha_one_whatever_its_texels_say():
     texels = np.full((2, 2, 4), 0.3)
     for fmt, alpha in (("RGB", 1.0), ("RGBA", 0.3)):
         tex = Texture("T", texels=texels, format=fmt, filter="NEAREST")
-        colour, a = texturing.texel_of(tex, [(0.25, 0.25), (0.75, 0.75)])
-        assert colour.tolist() == [[0.3] * 3] * 2 and a.tolist() == [alpha, alpha]
+        color, a = texturing.texel_of(tex, [(0.25, 0.25), (0.75, 0.75)])
+        assert color.tolist() == [[0.3] * 3] * 2 and a.tolist() == [alpha, alpha]
     with pytest.raises(ValueError, match="texture 'Checker' has no texels"):
         texturing.texel_of(Texture("Checker"), [(0.5, 0.5)])
 
@@ -1556,7 +1556,7 @@ def test_flat_face_values_are_means_in_float64():
     assert got.dtype == np.float64 and (got == float(np.float32(0.1))).all()
 
 
-def test_evaluate_takes_the_vertex_colours_and_the_lights_it_is_given():
+def test_evaluate_takes_the_vertex_colors_and_the_lights_it_is_given():
     """evaluate (the straight-through float64 path) lights with the colours and only the
     lights given, as the bake does (light_points, by blocks)."""
     from classic_shading.addon.lighting.state import ColorMaterial
@@ -1731,7 +1731,7 @@ def test_fog_in_finish_only_with_fog_and_in_hdr_too():
         assert np.abs(np.asarray(got) - want).max() <= 1e-15, bounds
 
 
-def test_a_colour_material_without_vertex_colours_is_refused_naming_it():
+def test_a_color_material_without_vertex_colors_is_refused_naming_it():
     from classic_shading.addon.lighting.state import ColorMaterial
 
     state, mat = _plain()
@@ -1755,7 +1755,7 @@ def test_linear_fog_of_constant_start_and_end_is_one_multiply_add():
     assert out.run(np.array([0.0, 6.0, 12.0], np.float32))[0].tolist() == [1.0, 0.5, 0.0]
 
 
-def test_nothing_is_proven_of_a_colour_material_and_lit_color_passes_its_lights_on():
+def test_nothing_is_proven_of_a_color_material_and_lit_color_passes_its_lights_on():
     """Under colour material a vertex colour is any float: no bound (inf, not nonnegative);
     lit_color lights with the lights and switches it is given, as shade and finish do."""
     from classic_shading.addon.lighting.state import ColorMaterial
@@ -1813,7 +1813,7 @@ def test_finish_textures_and_fogs_in_hdr_too_in_the_fog_group(clamp):
 
 
 @pytest.mark.parametrize("mode", ["MODULATE", "DECAL", "BLEND", "REPLACE", "ADD"])
-def test_only_add_clamps_the_textured_colour_again(mode):
+def test_only_add_clamps_the_textured_color_again(mode):
     """Texels and the clamped primary colour are in [0, 1]: every environment but ADD keeps
     the textured colour there, so finish clamps it again only under ADD (one clamp before
     the texture, one after ADD: the tree's nodes)."""

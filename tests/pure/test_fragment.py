@@ -150,7 +150,7 @@ def test_fog_after_texture_and_color_sum_against_gl_spec(fog_mode, distance):
     assert worst < TOL, worst
 
 
-def test_fog_moves_the_colour_towards_the_fog_colour():
+def test_fog_moves_the_color_towards_the_fog_color():
     # hand-worked: EXP fog, density ln 2 / 5, a fragment 5 units in front: f = 1/2
     rng = random.Random(1)
     state, mat, P, n, vc, _ = _case(rng, "SINGLE_COLOR")
@@ -188,11 +188,11 @@ def test_a_textured_material_needs_its_texel():
     _refused_without("texel", equation.lit_color, env_mode="MODULATE")
 
 
-def test_color_material_needs_the_vertex_colour():
+def test_color_material_needs_the_vertex_color():
     _refused_without("vertex colour", equation.shade, cm_mode="DIFFUSE")
 
 
-def test_color_material_keeps_terms_a_zero_material_colour_would_prune():
+def test_color_material_keeps_terms_a_zero_material_color_would_prune():
     # the material's diffuse is black, but the vertex colour replaces it: the diffuse term stays
     rng = random.Random(4)
     state, mat, P, n, vc, _ = _case(rng, "SINGLE_COLOR", cm_mode="DIFFUSE")
@@ -201,7 +201,7 @@ def test_color_material_keeps_terms_a_zero_material_colour_would_prune():
     assert np.abs(got - _spec(state, mat, P, n, vc, None)).max() < TOL
 
 
-def test_flat_colour_material_takes_the_face_value_by_its_rule():
+def test_flat_color_material_takes_the_face_value_by_its_rule():
     """mesh_geometry.face_values: a quad and a triangle, corner colours by hand."""
     from classic_shading.addon.lighting import mesh_geometry as mg
 
@@ -220,7 +220,7 @@ def test_flat_colour_material_takes_the_face_value_by_its_rule():
 
 
 @pytest.mark.parametrize("cm_mode", COLOR_MATERIAL_MODES)
-def test_the_float32_bake_lights_vertex_colours_and_linked_lights(cm_mode):
+def test_the_float32_bake_lights_vertex_colors_and_linked_lights(cm_mode):
     """vertex_lighting.light_points (the recorded float32 program, in blocks) with vertex
     colours and a subset of the lights, against the float64 equation: within float32's
     rounding of a few dozen steps on colours <= 1 (64 u per sum, 1e-5)."""
@@ -348,7 +348,7 @@ def test_alpha_needs_nothing_where_unused_and_is_folded_where_constant():
     assert equation.material_coverage(B, mat, surface) == 0.3
 
 
-def test_vertex_alpha_is_needed_where_colour_material_gives_it():
+def test_vertex_alpha_is_needed_where_color_material_gives_it():
     state, mat, P, n, vc, _ = _case(random.Random(6), "SINGLE_COLOR", cm_mode="DIFFUSE")
     mat.blend = Blend()
     with pytest.raises(ValueError) as info:

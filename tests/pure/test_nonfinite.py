@@ -58,7 +58,7 @@ def test_a_healthy_bake_makes_none_and_warns_nothing():
     assert np.allclose(out.front[lit:], AMBIENT, atol=1e-7, rtol=0)  # n.l <= 0: ambient only
 
 
-def test_a_nan_light_colour_is_counted_and_warned_not_stored_silently():
+def test_a_nan_light_color_is_counted_and_warned_not_stored_silently():
     """A NaN colour (the validator refuses it) poisons every point, also where n.l <= 0:
     NaN * max(n.l, 0) = NaN * 0 = NaN. The guard stores 0 (black) where the colour without
     the diffuse term is the ambient 0.1: the count and the warning are all that show it."""

@@ -214,7 +214,7 @@ def test_float32_rounds_as_glfogf_receives():
      "Painted: color_material.mode = 'SHININESS' is not one of AMBIENT_AND_DIFFUSE, AMBIENT, "
      "DIFFUSE, SPECULAR, EMISSION"),
 ])
-def test_a_bad_colour_material_is_refused(attribute, mode, key, message):
+def test_a_bad_color_material_is_refused(attribute, mode, key, message):
     m = Material("Painted", color_material=ColorMaterial(attribute, mode))
     e = _refused(st.validate_material, message, m)
     assert e.owner == "Painted" and e.key == key
@@ -222,7 +222,7 @@ def test_a_bad_colour_material_is_refused(attribute, mode, key, message):
 
 @pytest.mark.parametrize("mode", ["AMBIENT_AND_DIFFUSE", "AMBIENT", "DIFFUSE", "SPECULAR",
                                   "EMISSION"])
-def test_each_colour_material_mode_passes(mode):
+def test_each_color_material_mode_passes(mode):
     assert st.validate_material(Material("Painted", color_material=ColorMaterial("Col", mode))) \
         is None
     assert st.validate_material(Material("Painted", color_material=ColorMaterial("Col"))) is None

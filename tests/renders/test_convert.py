@@ -713,7 +713,7 @@ def test_gltf_texture_times_factor_is_the_texture_and_the_factor_in_the_diffuse(
         w for w in warnings if "of the image" in w and "left out (black)" in w] != []
 
 
-def test_gltf_color_0_is_colour_material(bpy_clean, tmp_path):
+def test_gltf_color_0_is_color_material(bpy_clean, tmp_path):
     """COLOR_0 (a Color Attribute node naming no attribute on 4.2, an Attribute node naming
     "Color" on 5.3) becomes colour material naming the mesh's attribute: AMBIENT_AND_DIFFUSE
     (the Principled's diffuse and, through k_a = k_d, its world ambient follow the base
@@ -769,7 +769,7 @@ def test_gltf_color_0_is_colour_material(bpy_clean, tmp_path):
                for w in warnings)
 
 
-def test_a_colour_attribute_colour_material_cannot_name_is_said(bpy_clean, tmp_path):
+def test_a_color_attribute_color_material_cannot_name_is_said(bpy_clean, tmp_path):
     """A colour attribute node naming an attribute the mesh lacks: no colour material (the
     update would refuse it), said with the mesh and the attribute; a Mix that is not a
     product (Mix at factor 0.5) is not read as one."""

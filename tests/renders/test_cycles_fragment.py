@@ -36,7 +36,7 @@ MODE_WORDS = {"PIXEL": "per-pixel", "GOURAUD": "Gouraud", "FLAT": "flat (provoki
 
 @pytest.mark.parametrize("fog", ["LINEAR", "EXP", "EXP2"])
 @pytest.mark.parametrize("mode", ["PIXEL", "GOURAUD", "FLAT"])
-def test_textures_colour_material_and_fog_in_cycles(bpy_clean, mode, fog, hdr=False):
+def test_textures_color_material_and_fog_in_cycles(bpy_clean, mode, fog, hdr=False):
     import bpy
 
     scene = scenes.fragment_scene(mode)
@@ -86,11 +86,11 @@ def test_textures_colour_material_and_fog_in_cycles(bpy_clean, mode, fog, hdr=Fa
 
 
 @pytest.mark.parametrize("mode", ["PIXEL", "GOURAUD"])
-def test_hdr_textures_colour_material_and_fog(bpy_clean, mode):
+def test_hdr_textures_color_material_and_fog(bpy_clean, mode):
     """The scene unclamped (HDR): nothing is clamped, ADD and the colour sum pass 1. The
     specification has no HDR fixed-function pipeline to hold it against: this is the trees
     against the reference (one equation, two backends), at the same tolerance."""
-    test_textures_colour_material_and_fog_in_cycles(bpy_clean, mode, "EXP", hdr=True)
+    test_textures_color_material_and_fog_in_cycles(bpy_clean, mode, "EXP", hdr=True)
 
 
 def test_the_users_image_is_not_changed(bpy_clean):
@@ -116,7 +116,7 @@ def test_the_users_image_is_not_changed(bpy_clean):
 
 
 @pytest.mark.parametrize("mode", ["GOURAUD", "FLAT"])
-def test_the_numpy_bake_gives_the_same_colour_material(bpy_clean, mode, monkeypatch):
+def test_the_numpy_bake_gives_the_same_color_material(bpy_clean, mode, monkeypatch):
     """Without the modifier (no object its job: what the numpy bake does for meshes the
     modifier cannot light), colour material per vertex and per face."""
     import bpy
@@ -137,7 +137,7 @@ def test_the_numpy_bake_gives_the_same_colour_material(bpy_clean, mode, monkeypa
 
 
 @pytest.mark.slow
-def test_eevee_textures_colour_material_and_fog(bpy_clean):
+def test_eevee_textures_color_material_and_fog(bpy_clean):
     """EEVEE (one render): the same scene per-pixel with EXP fog, against the reference at
     pixel centres, off triangle edges and texel boundaries, within EEVEE's tolerance of
     tests/renders/test_eevee.py (half-float film, 10-bit normals: 1e-2), on the grids with NEAREST
@@ -169,7 +169,7 @@ def test_eevee_textures_colour_material_and_fog(bpy_clean):
     assert got.pixels > 1500 and got.max_abs <= EEVEE_TOL, got
 
 
-def test_a_vertex_colour_that_is_not_finite_is_refused(bpy_clean):
+def test_a_vertex_color_that_is_not_finite_is_refused(bpy_clean):
     import bpy
 
     scenes.fragment_scene("GOURAUD", resolution=(20, 8))

@@ -72,7 +72,7 @@ def test_gouraud_clamped_and_hdr(bpy_clean, clamp):
 
 
 @pytest.mark.parametrize("rule", ["CENTER", "PROVOKING"])
-def test_flat_both_rules_one_colour_per_polygon(bpy_clean, rule):
+def test_flat_both_rules_one_color_per_polygon(bpy_clean, rule):
     scene = scenes.coarse_sphere_scene("FLAT", flat_rule=rule)
     bpy_clean.ops.classic_shading.update_materials()
     m = check(scene, f"flat, {rule}", claim="flat",
@@ -132,7 +132,7 @@ def test_gouraud_two_sided_and_separate_specular(bpy_clean, two_side, separate):
     check(scene, f"Gouraud two_side={two_side} separate={separate}")
 
 
-def test_user_colour_attributes_are_kept(bpy_clean):
+def test_user_color_attributes_are_kept(bpy_clean):
     scene = scenes.coarse_sphere_scene("GOURAUD")
     mesh = bpy_clean.data.objects["Sphere"].data
     mine = mesh.color_attributes.new("Paint", "FLOAT_COLOR", "POINT")

@@ -22,7 +22,7 @@ from classic_shading.addon.refresh import bake, live
 from classic_shading.addon.scene import gather, mesh_read
 from figures import hold
 from harness import measure
-from mesh_references import check_against_numpy, evaluated, numpy_vertex_colours, values
+from mesh_references import check_against_numpy, evaluated, numpy_vertex_colors, values
 from scenes import builders as scenes
 
 TOL32 = 1e-5
@@ -262,7 +262,7 @@ def test_bake_operator_copies_what_the_current_modifier_lit(bpy_clean, monkeypat
 
     monkeypatch.setattr(bake, "light_points", not_again)
     assert bpy.ops.classic_shading.bake_gouraud(scope="ALL") == {"FINISHED"}
-    ref = numpy_vertex_colours(bpy, obj, np.float64)
+    ref = numpy_vertex_colors(bpy, obj, np.float64)
     for name, expected in ((bake.GOURAUD, ref.front), (bake.GOURAUD_BACK, ref.back)):
         domain, stored = values(obj.data, name)
         assert domain == "POINT" and np.array_equal(stored, values(evaluated(bpy, obj), name)[1])
@@ -272,7 +272,7 @@ def test_bake_operator_copies_what_the_current_modifier_lit(bpy_clean, monkeypat
     assert bpy.ops.classic_shading.bake_gouraud(scope="ALL") == {"FINISHED"}
     after = values(obj.data, bake.GOURAUD)[1]
     assert np.abs(after - before).max() > 0.01
-    assert float(np.abs(after[:, :3] - numpy_vertex_colours(bpy, obj, np.float64).front)
+    assert float(np.abs(after[:, :3] - numpy_vertex_colors(bpy, obj, np.float64).front)
                  .max()) <= TOL32
 
 

@@ -56,7 +56,7 @@ def test_deformed_animated_mesh_renders_each_frame_without_the_extension(
 
 
 @pytest.mark.slow
-def test_eevee_renders_the_modifiers_gouraud_colours(bpy_clean):
+def test_eevee_renders_the_modifiers_gouraud_colors(bpy_clean):
     """EEVEE (the viewport's engine) reads the modifier's colour attribute as Cycles does:
     a subdivided Gouraud sphere against the float64 reference, off triangle edges. EEVEE's
     film is half float (2^-11 relative: 2.4e-4 below 1); Gouraud colours need no normal,

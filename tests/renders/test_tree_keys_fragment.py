@@ -123,7 +123,7 @@ def test_a_new_texture_environment_rebuilds_that_tree_alone_and_renders_it(bpy_c
     assert got.max_abs <= sample_point_tolerance("PIXEL"), got
 
 
-def test_colour_material_feeds_the_shared_sum_per_point(bpy_clean):
+def test_color_material_feeds_the_shared_sum_per_point(bpy_clean):
     """Colour material makes k_a, k_d, k_s or the emission per-point values: the material's
     colour attribute is linked into the shared ``Classic Lights`` group's input of the
     colours its mode names (the emission into the colour so far), the other inputs hold the
