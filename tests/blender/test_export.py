@@ -287,7 +287,7 @@ BAD_FILES = [
     ("missing light key", _with(lambda d: d["lights"][0].pop("diffuse")),
      "lights[0].diffuse = None is missing"),
     ("unknown key", _with(lambda d: d["lights"][0].update(color=[1, 1, 1, 1])),
-     "lights[0].colour"),
+     "lights[0].color"),
     ("NaN", '{"schema": NaN}', "NaN"),
     ("negative attenuation", _with(lambda d: d["lights"][0].update(linear_attenuation=-1)),
      "lights[0] (L).linear_attenuation = -1 is below 0"),
