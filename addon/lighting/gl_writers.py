@@ -100,6 +100,14 @@ def to_c(doc, keep_strongest=False, textures=None) -> str:
         if textures is None or m["texture"]["image"] not in textures:
             raise gl_export.ExportError(m["name"], "texture.image", m["texture"]["image"],
                                         "has no texels to write into the C form")
+    lines = _c_header(doc, v3) + _c_data(doc, textured, tex_index, textures)
+    lines += _c_lighting(doc, v2, textured, textures) + _C_FRONT_FACE
+    lines += _c_materials(doc, v2, v3, tex_index) + _c_objects(doc)
+    return "\n".join(lines) + "\n"
+
+
+def _c_header(doc, v3) -> list:
+    """The file's opening comment (how to call it) and its includes."""
     lines = [
         "/* OpenGL fixed-function lighting state, written by Classic Shading.",
         f" * {doc['generator']}; frame: {doc['frame']}; axes: {doc['axes']}.",
@@ -122,7 +130,7 @@ def to_c(doc, keep_strongest=False, textures=None) -> str:
             " * their material call turns depth writes off (glDepthMask) and back on after.",
         ]
     lines += [f" * warning: {w}".replace("*/", "* /") for w in doc["warnings"]]
-    lines += [
+    return lines + [
         " */",
         "#define GL_GLEXT_PROTOTYPES 1",
         "#include <GL/gl.h>",
@@ -130,6 +138,11 @@ def to_c(doc, keep_strongest=False, textures=None) -> str:
         "#include <string.h>",
         "",
     ]
+
+
+def _c_data(doc, textured, tex_index, textures) -> list:
+    """The camera's matrices and resolution, and the textures' texels, as C arrays."""
+    lines = []
     if doc["camera"] is not None:
         cam = doc["camera"]
         for key in ("view_matrix", "projection_matrix"):
@@ -146,14 +159,17 @@ def to_c(doc, keep_strongest=False, textures=None) -> str:
     if textured:
         lines.append(f"static GLuint classic_shading_textures[{len(textured)}];")
         lines.append("")
-    lines.append("void classic_shading_lighting(void)\n{")
-    for name, args in gl_export.clamp_calls(True):
-        lines.append(f"    {name}({_c_args(args)});")
-    for name, args in gl_export.lighting_calls(doc):
-        lines.append(f"    {name}({_c_args(args)});")
+    return lines
+
+
+def _c_lighting(doc, v2, textured, textures) -> list:
+    """classic_shading_lighting(): clamping, the lights and light model, fog, and the
+    textures' upload once per context."""
+    lines = ["void classic_shading_lighting(void)\n{"]
+    calls = list(gl_export.clamp_calls(True)) + list(gl_export.lighting_calls(doc))
     if v2:
-        for name, args in gl_export.fog_calls(doc):
-            lines.append(f"    {name}({_c_args(args)});")
+        calls += list(gl_export.fog_calls(doc))
+    lines += [f"    {name}({_c_args(args)});" for name, args in calls]
     if textured:
         sizes = {m["texture"]["image"]: textures[m["texture"]["image"]].shape[1::-1]
                  for m in textured}
@@ -163,18 +179,25 @@ def to_c(doc, keep_strongest=False, textures=None) -> str:
             lines.append(f"        {name}({_c_args(args)});")
         lines.append("    }")
     lines.append("}\n")
-    lines += [
-        "void classic_shading_front_face(const GLfloat model[16])",
-        "{",
-        "    float det = model[0] * (model[5] * model[10] - model[9] * model[6])",
-        "              - model[4] * (model[1] * model[10] - model[9] * model[2])",
-        "              + model[8] * (model[1] * model[6] - model[5] * model[2]);",
-        "    glFrontFace(det < 0.0f ? GL_CW : GL_CCW);",
-        "}",
-        "",
-    ]
-    taken = set()
-    idents = []
+    return lines
+
+
+# a mirroring model matrix (negative determinant) turns the front faces clockwise
+_C_FRONT_FACE = [
+    "void classic_shading_front_face(const GLfloat model[16])",
+    "{",
+    "    float det = model[0] * (model[5] * model[10] - model[9] * model[6])",
+    "              - model[4] * (model[1] * model[10] - model[9] * model[2])",
+    "              + model[8] * (model[1] * model[6] - model[5] * model[2]);",
+    "    glFrontFace(det < 0.0f ? GL_CW : GL_CCW);",
+    "}",
+    "",
+]
+
+
+def _c_materials(doc, v2, v3, tex_index) -> list:
+    """A function per material, and classic_shading_material(name) choosing one."""
+    lines, taken, idents = [], set(), []
     for entry in doc["materials"]:
         ident = c_identifier(entry["name"], taken)
         idents.append((entry["name"], ident))
@@ -195,10 +218,14 @@ def to_c(doc, keep_strongest=False, textures=None) -> str:
                      f"{{ classic_shading_material_{ident}(); return 1; }}")
     lines.append("    return 0;\n}")
     lines.append("")
-    lines.append("/* Switch on the lights that reach an object (by its Blender name), "
-                 "off the others;")
-    lines.append(" * returns 0 for an object the file does not list (all lights reach it). */")
-    lines.append("int classic_shading_object(const char *name)\n{")
+    return lines
+
+
+def _c_objects(doc) -> list:
+    """classic_shading_object(name): the lights that reach an object on, the others off."""
+    lines = ["/* Switch on the lights that reach an object (by its Blender name), off the others;",
+             " * returns 0 for an object the file does not list (all lights reach it). */",
+             "int classic_shading_object(const char *name)\n{"]
     if not doc.get("objects"):
         lines.append("    (void)name;  /* every light reaches every object */")
     for entry in doc.get("objects") or []:
@@ -210,7 +237,7 @@ def to_c(doc, keep_strongest=False, textures=None) -> str:
     if body:
         lines.append(f"    {body}")
     lines.append("    return 0;\n}")
-    return "\n".join(lines) + "\n"
+    return lines
 
 
 def _glsl_vec(v) -> str:
