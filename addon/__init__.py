@@ -4,7 +4,7 @@ the reference renderer, the conversions, the preset tables); then Blender's side
 ``node_groups/`` (beside this folder: the node backends and the named groups),
 ``scene/`` (reading Blender), ``trees/`` (shader trees), ``modifier/`` (Geometry Nodes),
 ``refresh/`` (update, bake, live), ``files/`` (GL and glTF files) and ``interface/``
-(properties, operators, panels, menus). tests/test_scripts.py holds the order.
+(properties, operators, panels, menus). tests/project/test_scripts.py holds the order.
 
 Imported lazily, so that ``addon.lighting`` can be used without Blender. Registration is
 Blender's own bl_operators style: each module lists its bpy classes in ``classes`` (registered
