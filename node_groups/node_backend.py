@@ -13,7 +13,15 @@ from ..addon.lighting.backend import FoldingBackend, is_const, limited
 from ..addon.lighting.tree_keys import CODE_FINGERPRINT
 from . import group_sockets
 
-PREFIX = "Classic:"  # every node the extension makes is named so; the user's nodes are kept
+PREFIX = "Classic:"  # the names of the nodes of a group's live values (drivers name them)
+GENERATED = "classic_shading_node"  # a custom property on every node the extension makes
+
+
+def generated(node) -> bool:
+    """Whether ``node`` is one the extension made (regenerating replaces it; the user's
+    nodes in the same tree are kept): it carries ``GENERATED``, or is named ``Classic:...``
+    (every generated node of a file saved by version 0.2.0 or earlier)."""
+    return node.get(GENERATED) is not None or node.name.startswith(PREFIX)
 
 
 class NodeValue:
@@ -59,10 +67,13 @@ class NodeBackend(FoldingBackend):
     TREE_TYPE = "ShaderNodeTree"
     GROUP_NODE = "ShaderNodeGroup"
     GROUP_SUFFIX = ""  # added to a group's datablock name (both kinds live in node_groups)
-    NAMED = True  # nodes named "Classic:...": the user's nodes in the same tree are kept
+    NAMED = True  # nodes named "Classic:..." (besides ``GENERATED``, which every node has)
 
-    def __init__(self, tree, sources=None, full=False, version=""):
+    def __init__(self, tree, sources=None, full=False, version="", named=None):
         self.tree = tree
+        # ``named`` False: Blender's own node names (a rename walks every datablock of the
+        # file to fix animation paths: a cost that grew with the scene, for each node)
+        self.named = self.NAMED if named is None else named
         self.sources = sources
         self.full = full
         self.version = version
@@ -74,7 +85,8 @@ class NodeBackend(FoldingBackend):
     # --- making nodes -----------------------------------------------------------------------
     def node(self, bl_idname, label="", inputs=(), **props):
         node = self.tree.nodes.new(bl_idname)
-        if self.NAMED:
+        node[GENERATED] = 1  # (a custom property: no update of the tree)
+        if self.named:
             node.name = f"{PREFIX}{label or bl_idname}"
         if label:
             node.label = label
@@ -159,7 +171,9 @@ class NodeBackend(FoldingBackend):
     def begin_light(self, plan):
         self.end_light()
         frame = self.tree.nodes.new("NodeFrame")
-        frame.name = f"{PREFIX}{plan.light.name} frame"
+        frame[GENERATED] = 1
+        if self.named:
+            frame.name = f"{PREFIX}{plan.light.name} frame"
         frame.label = light_label(plan)
         frame.label_size = 14
         self._frame = (frame, [])
@@ -283,13 +297,18 @@ class NodeBackend(FoldingBackend):
         return values[0] if len(values) == 1 else values
 
     # --- layout -----------------------------------------------------------------------------
-    def layout(self, x0=0.0, y0=0.0, dx=220.0, dy=-170.0):
+    def layout(self, x0=0.0, y0=0.0, dx=220.0, dy=-170.0, also=None):
         """Left to right by dependency depth, one column per depth; each light's nodes in a
-        band of rows of their own, inside their frame."""
+        band of rows of their own, inside their frame. ``also``: {node: location} for nodes
+        placed by hand (a group's input and output).
+
+        The locations are written in one ``foreach_set`` over the tree: a location set one
+        node at a time re-runs the tree's update each time (``place_all``)."""
         self.end_light()
         framed = {n.name: i for i, (_, nodes) in enumerate(self.frames) for n in nodes}
         bands = [[n for n in self.made if framed.get(n.name) is None]] + \
             [nodes for _, nodes in self.frames]
+        where = {}
         top = y0
         for band in bands:
             rows = {}
@@ -297,13 +316,26 @@ class NodeBackend(FoldingBackend):
                 d = self.depth.get(node.name, 0)
                 row = rows.get(d, 0)
                 rows[d] = row + 1
-                node.location = (x0 + d * dx, top + row * dy)
+                where[node.name] = (x0 + d * dx, top + row * dy)
             top += (max(rows.values(), default=0) + 1) * dy
         for frame, nodes in self.frames:
-            for node in nodes:
-                location = node.location.copy()
-                node.parent = frame
-                node.location = location
+            for node in nodes:  # (framed while every one of them is at the origin, as the
+                node.parent = frame  # frame is: where it is inside the frame is where it is)
+        where.update({node.name: tuple(loc) for node, loc in (also or {}).items()})
+        place_all(self.tree, where)
+
+
+def place_all(tree, where):
+    """Move the nodes named in ``where`` ({name: (x, y)}) there, all in one ``foreach_set``
+    (no update of the tree: a location changes nothing it computes)."""
+    nodes = tree.nodes
+    flat = [0.0] * (2 * len(nodes))
+    nodes.foreach_get("location", flat)
+    for i, name in enumerate(nodes.keys()):
+        loc = where.get(name)
+        if loc is not None:
+            flat[2 * i], flat[2 * i + 1] = loc
+    nodes.foreach_set("location", flat)
 
 
 MATH_LABELS = {
@@ -389,9 +421,8 @@ def ensure_group(name, fn, version="", backend=None):
         result = (result,)
     for item, value in zip(_interface_sockets(tree, "OUTPUT"), result):
         inner.feed(socket_by_id(gout.inputs, item.identifier), value)
-    inner.layout(x0=220.0)
-    gin.location = (0.0, 0.0)
-    gout.location = (220.0 + (max(inner.depth.values(), default=0) + 1) * 220.0, 0.0)
+    inner.layout(x0=220.0, also={gin: (0.0, 0.0), gout: (
+        220.0 + (max(inner.depth.values(), default=0) + 1) * 220.0, 0.0)})
     tree[VERSION_KEY] = version
     tree[GROUP_KEY] = name
     return tree

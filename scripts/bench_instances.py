@@ -99,9 +99,9 @@ def stored_normals(vertices, repeat):
     bpy.context.view_layer.update()
     mesh = obj.evaluated_get(bpy.context.evaluated_depsgraph_get()).data
     attr = mesh.attributes[bake.NORMAL]
-    from classic_shading.node_groups.node_backend import PREFIX
+    from classic_shading.node_groups.node_backend import generated
 
-    tree_nodes = [n for n in mat.node_tree.nodes if n.name.startswith(PREFIX)]
+    tree_nodes = [n for n in mat.node_tree.nodes if generated(n)]
     return {"vertices": len(mesh.vertices), "corners": len(mesh.loops), "repeat": repeat,
             "with_modifier": with_modifier, "without": without, "domain": attr.domain,
             "stored": len(attr.data), "tree_nodes": len(tree_nodes),

@@ -7,14 +7,14 @@ silence). ``convert.py`` calls these; the words and the table of inputs are
 
 from __future__ import annotations
 
-from ...node_groups.node_backend import PREFIX
+from ...node_groups.node_backend import generated
 from ..lighting.conversion import LEFT_OUT
 from .base_color import ALPHA, Product, describe, product, render_attribute
 
 
 def user_nodes(tree, idname):
     """The user's nodes of type ``idname`` in ``tree`` (not the extension's own)."""
-    return [n for n in tree.nodes if n.bl_idname == idname and not n.name.startswith(PREFIX)]
+    return [n for n in tree.nodes if n.bl_idname == idname and not generated(n)]
 
 
 def source_of(socket, depth=4):

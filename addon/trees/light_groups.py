@@ -10,10 +10,14 @@ plus its materials, not with their product.
   ``equation.light_part`` built once per light and kind of material (which terms it needs,
   which specular lobe, whether "show every term"): its inputs are the material's colours and
   shininess and the shaded point, the light's colours and attenuation are its constants.
-  Each material's tree holds one group node of it per light, framed and labelled as before.
+- ``Classic Lights: <names>``: every light's part added to a material's colour, one frame
+  and group node of its part per light; a material's tree holds one node of it. Of more than
+  ``CHUNK`` (8) lights, a chain of such sums of 8 lights each.
 
-Blender's node editing costs grow with a tree's size (every socket value, link or location
-written re-checks the whole tree), so small trees are what makes updating fast. Each group
+Blender's node editing costs grow with a tree's size (every socket value or link written
+re-checks the whole tree, and every group nested in it), so small trees are what makes
+updating fast: nodes are placed in one ``foreach_set``, and the groups' nodes keep Blender's
+names (``NodeBackend.named``). Each group
 records what it was built from (``BUILD_KEY``); it is rebuilt only when that changes, in
 place, so materials that use it keep their links. Groups nothing uses any more are removed.
 """
@@ -69,7 +73,8 @@ DESCRIPTIONS = {
 }
 SUM_DESCRIPTIONS = dict(
     DESCRIPTIONS, color="The material's colour: in, so far (emission + scene ambient); out, "
-    "with every light's part added", specular="The separate specular colour: every light's")
+    "with every light's part added", specular="The separate specular colour: in, the lights' "
+    "before (a sum after another); out, with every light's added")
 
 
 def _light_fields(light) -> str:
@@ -196,7 +201,7 @@ class SharedGroups:
 
         def fill(tree):
             B = NodeBackend(tree, sources=LightSources(self, light), full=var.full,
-                            version=self.version)
+                            version=self.version, named=False)
             gin = tree.nodes.new("NodeGroupInput")
             B.place(gin, 0)
             got = group_inputs(tree, gin)
@@ -213,16 +218,25 @@ class SharedGroups:
                            "(Classic Shading)")
 
     def lights(self, plans, material, separate, full, variants, color_in=True, switched=(),
-               n_shiny=None):
+               n_shiny=None, specular_in=False):
         """``Classic Lights: ...``: every light's part added to a material's colour
         (``equation.light_sum``), shared by the materials that need the same of each light.
         ``switched``: the lights whose part is multiplied by a per-object switch (light
         linking), each an input ``switch <light>``. The shininess is an input (``n_shiny``:
-        for registries that make it a constant)."""
+        for registries that make it a constant). ``specular_in``: the separate specular sum
+        so far is an input too (a chunk after the first, below).
+
+        More than ``CHUNK`` lights: a chain of sums of ``CHUNK`` lights each (groups of their
+        own, the same adds in the same order), so that no tree grows with the scene's lights
+        (Blender's cost of each node, link or value made grows with the tree's size)."""
         idents = [identity(plan.light, var) for plan, var in zip(plans, variants)]
-        ident = "lights|" + key_hash(repr((idents, separate, full, color_in, tuple(switched))))
+        ident = "lights|" + key_hash(repr((idents, separate, full, color_in, tuple(switched))
+                                          + (("specular in",) if specular_in else ())))
         if ident in self.ensured:
             return self.ensured[ident]
+        if len(plans) > CHUNK:
+            return self._chained(ident, plans, material, separate, full, variants, color_in,
+                                 switched, n_shiny, specular_in)
         for plan, var in zip(plans, variants):  # its parts current, even where it is
             light = plan.light
             self.part(plan, material, var, rgb(light.ambient), rgb(light.diffuse),
@@ -230,25 +244,22 @@ class SharedGroups:
         key = key_hash(self.version, CODE_FINGERPRINT, ident)
         needed = [name for plan, var in zip(plans, variants)
                   for name, _ in inputs_of(plan.light, var)]
-        order = [("P", VECTOR), ("n", VECTOR), ("v", VECTOR), ("color", COLOR), ("k_a", COLOR),
-                 ("k_d", COLOR), ("k_s", COLOR), ("n_shiny", FLOAT)]
-        ins = [(name, kind) for name, kind in order
-               if name in needed or (name == "color" and color_in)]
-        ins += [(switch_socket(name), FLOAT) for name in switched]
-        outs = [("color", COLOR)] + ([("specular", COLOR)] if separate else [])
+        ins, outs = _sum_sockets(needed, color_in, switched, separate, specular_in)
 
         def fill(tree):
             from ..lighting.equation import light_sum
 
-            B = NodeBackend(tree, sources=PartSources(self), full=full, version=self.version)
+            B = NodeBackend(tree, sources=PartSources(self), full=full, version=self.version,
+                            named=False)
             gin = tree.nodes.new("NodeGroupInput")
             B.place(gin, 0)
             got = group_inputs(tree, gin)
             unused = (0.0, 0.0, 0.0)
             primary, secondary = light_sum(
                 B, plans, material, separate, full, got.get("P"), got.get("n"),
-                lambda: got["v"], got.get("color", unused), unused, got.get("k_a", unused),
-                got.get("k_d", unused), got.get("k_s", unused), got.get("n_shiny", 0.0),
+                lambda: got["v"], got.get("color", unused), got.get("specular", unused),
+                got.get("k_a", unused), got.get("k_d", unused), got.get("k_s", unused),
+                got.get("n_shiny", 0.0),
                 {name: got[switch_socket(name)] for name in switched})
             finish_group(B, tree, [primary] + ([secondary] if separate else []), gin=gin)
 
@@ -257,23 +268,80 @@ class SharedGroups:
                            f"Every light's part added to a material's colour ({names}); "
                            "each light framed inside (Classic Shading)", SUM_DESCRIPTIONS)
 
+    def _chained(self, ident, plans, material, separate, full, variants, color_in, switched,
+                 n_shiny, specular_in):
+        """``lights`` of more than ``CHUNK`` lights: their sums of ``CHUNK`` each, one after
+        the other, the colour (and separate specular) so far handed on."""
+        chunks = []
+        for at in range(0, len(plans), CHUNK):
+            part = plans[at:at + CHUNK]
+            names = {plan.light.name for plan in part}
+            chunks.append(self.lights(
+                part, material, separate, full, variants[at:at + CHUNK],
+                color_in or at > 0, [name for name in switched if name in names], n_shiny,
+                specular_in or (separate and at > 0)))
+        key = key_hash(self.version, CODE_FINGERPRINT, ident,
+                       repr([t.get(OWNER_KEY) for t in chunks]))
+        needed = [name for plan, var in zip(plans, variants)
+                  for name, _ in inputs_of(plan.light, var)]
+        ins, outs = _sum_sockets(needed, color_in, switched, separate, specular_in)
+
+        def fill(tree):
+            B = NodeBackend(tree, full=full, version=self.version, named=False)
+            gin = tree.nodes.new("NodeGroupInput")
+            B.place(gin, 0)
+            given = dict(group_inputs(tree, gin))
+            for chunk in chunks:
+                made = group_node(B, chunk, given, lambda: given["v"])
+                given["color"] = made[0]
+                if separate:
+                    given["specular"] = made[1]
+            finish_group(B, tree, [given["color"]] + ([given["specular"]] if separate else []),
+                         gin=gin)
+
+        names = ", ".join(plan.light.name for plan in plans)
+        return self.ensure(ident, f"Classic Lights: {names}", key, ins, outs, fill,
+                           f"Every light's part added to a material's colour ({names}), "
+                           f"{CHUNK} lights a group (Classic Shading)", SUM_DESCRIPTIONS)
+
     def prune(self):
         """Remove the shared groups that nothing uses (users first: sums use parts, parts
         use the lights' live values)."""
         import bpy
 
         for level in self.PRUNE_LEVELS:
-            for ident, tree in list(self.index.items()):
-                if level and not ident.startswith(level):
-                    continue
-                if tree.users == 0 and not tree.use_fake_user and ident not in self.ensured:
-                    del self.index[ident]
-                    bpy.data.node_groups.remove(tree)
+            removed = True
+            while removed:  # (a sum of sums: the chunks' last user goes first)
+                removed = False
+                for ident, tree in list(self.index.items()):
+                    if level and not ident.startswith(level):
+                        continue
+                    if tree.users == 0 and not tree.use_fake_user and \
+                            ident not in self.ensured:
+                        del self.index[ident]
+                        bpy.data.node_groups.remove(tree)
+                        removed = True
         for ident, name in self.renamed.items():
             tree = self.index.get(ident)
             if tree is not None and name not in bpy.data.node_groups:
                 tree.name = name
         self.renamed.clear()
+
+
+CHUNK = 8  # lights a sum group adds at most (OpenGL's least GL_MAX_LIGHTS): see ``lights``
+
+
+def _sum_sockets(needed, color_in, switched, separate, specular_in) -> tuple:
+    """(inputs, outputs) of a sum group: of the material's values only what its lights'
+    parts read (``needed``), the colour (and separate specular) so far, the switches."""
+    order = [("P", VECTOR), ("n", VECTOR), ("v", VECTOR), ("color", COLOR), ("k_a", COLOR),
+             ("k_d", COLOR), ("k_s", COLOR), ("n_shiny", FLOAT)]
+    ins = [(name, kind) for name, kind in order
+           if name in needed or (name == "color" and color_in)]
+    ins += [("specular", COLOR)] if specular_in else []
+    ins += [(switch_socket(name), FLOAT) for name in switched]
+    outs = [("color", COLOR)] + ([("specular", COLOR)] if separate else [])
+    return ins, outs
 
 
 def switch_socket(light_name) -> str:
@@ -325,10 +393,10 @@ def finish_group(B, tree, values, gin=None):
     gout = tree.nodes.new("NodeGroupOutput")
     for item, value in zip(_interface_sockets(tree, "OUTPUT"), values):
         B.feed(socket_by_id(gout.inputs, item.identifier), value)
-    B.layout(x0=220.0 if gin is not None else 0.0)
+    also = {gout: (220.0 + B.columns() * 220.0, 0.0)}
     if gin is not None:
-        gin.location = (0.0, 0.0)
-    gout.location = (220.0 + B.columns() * 220.0, 0.0)
+        also[gin] = (0.0, 0.0)
+    B.layout(x0=220.0 if gin is not None else 0.0, also=also)
 
 
 class LightSources:

@@ -11,7 +11,14 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from ...node_groups.node_backend import PREFIX, NodeBackend, NodeValue, socket_by_id, socket_by_name
+from ...node_groups.node_backend import (
+    PREFIX,
+    NodeBackend,
+    NodeValue,
+    generated,
+    socket_by_id,
+    socket_by_name,
+)
 from ..lighting.equation import Surface, finish, lit_color
 from ..lighting.state import SEPARATE_SPECULAR_COLOR
 from ..scene import attributes
@@ -21,13 +28,14 @@ from . import fragment_nodes, heatmap_tree, light_groups
 def remove_generated(tree):
     """Remove the extension's nodes and their drivers; the user's nodes stay. A tree of only
     the extension's nodes is cleared at once (each removal re-checks the whole tree)."""
+    nodes = tree.nodes
+    ours = [node for node in nodes if generated(node)]
     anim = tree.animation_data
     if anim is not None:
+        paths = tuple(f'nodes["{node.name}"]' for node in ours) + (f'nodes["{PREFIX}',)
         for fcurve in list(anim.drivers):
-            if f'nodes["{PREFIX}' in fcurve.data_path:
+            if fcurve.data_path.startswith(paths):
                 anim.drivers.remove(fcurve)
-    nodes = tree.nodes
-    ours = [node for node in nodes if node.name.startswith(PREFIX)]
     if len(ours) == len(nodes):
         nodes.clear()
         return
@@ -197,7 +205,8 @@ def build_material_tree(mat, gathered, version, full=False, groups=None):
     material = state.material(mat.name)
     groups = groups or light_groups.SharedGroups(gathered, version)
     sources = light_groups.MaterialSources(groups)
-    B = NodeBackend(tree, sources=sources, full=full, version=version)
+    # (the user's nodes kept beside, told apart by ``GENERATED``; not renamed: see NAMED)
+    B = NodeBackend(tree, sources=sources, full=full, version=version, named=False)
     if material.mode == "GOURAUD" and heatmap_tree.shows(mat):
         # |per-pixel - Gouraud| of the lighting alone (addon/trees/heatmap_tree.py): no texture, fog
         pixel = replace(material, mode="PIXEL", vertex_normals="BLENDER", texture=None)

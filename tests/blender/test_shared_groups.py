@@ -206,3 +206,41 @@ def test_undo_restores_each_step(bpy_clean):
     with live.suspended():  # else the refresh would make the restored materials classic again
         bpy.ops.ed.undo()
         assert state_of(bpy) == steps[0]
+
+
+def light_names(tree):
+    """The lights a sum group adds, in order, read from its frames' labels ('Point "P": ...')."""
+    frames = [n for n in tree.nodes if n.bl_idname == "NodeFrame"]
+    return [n.label.split('"')[1] for n in sorted(frames, key=lambda n: -n.location.y)]
+
+
+def test_more_than_eight_lights_are_summed_eight_a_group_and_match_the_reference(bpy_clean):
+    """Of more than 8 lights a material's sum is a chain of sums of at most 8 each
+    (``light_groups.CHUNK``), so that no tree grows with the scene's lights; the colour so
+    far, and the separate specular sum, handed on: the renders stay the reference's."""
+    bpy = bpy_clean
+    for control in ("SINGLE_COLOR", "SEPARATE_SPECULAR_COLOR"):
+        with live.suspended():
+            scene = shared_scene(materials=2, spheres=4)
+            for k in range(7):  # 11 lights in all
+                scenes.add_light(f"Extra{k}", "SPOT" if k % 3 == 0 else "POINT",
+                                 (-3.0 + k, -2.5, 1.0 + 0.2 * k),
+                                 rotation=(math.radians(60), 0.0, 0.0),
+                                 diffuse=(0.08, 0.07, 0.06, 1.0),
+                                 specular=(0.15, 0.15, 0.15, 1.0), linear_attenuation=0.1)
+            scene.classic_shading.color_control = control
+        bpy.ops.classic_shading.update_materials()
+        top = sum_group(bpy.data.materials["M0"])
+        chunks = [n.node_tree for n in top.nodes if n.bl_idname == "ShaderNodeGroup"]
+        assert [len(light_names(c)) for c in chunks] == [8, 3], control
+        everyone = sorted(o.name for o in bpy.data.objects if o.type == "LIGHT")
+        assert sorted(light_names(chunks[0]) + light_names(chunks[1])) == everyone
+        # the second sum takes the first's colour (and specular) in
+        inputs = [i.name for i in chunks[1].interface.items_tree
+                  if i.item_type == "SOCKET" and i.in_out == "INPUT"]
+        assert "color" in inputs and ("specular" in inputs) == (control != "SINGLE_COLOR")
+        # no tree of the file holds more than a sum of 8 lights does (a frame, a part and an
+        # add a light, a second add for the separate specular; the group's input and output)
+        biggest = max(len(g.nodes) for g in bpy.data.node_groups)
+        assert biggest <= (4 if control != "SINGLE_COLOR" else 3) * 8 + 2, biggest
+        check(scene, f"two materials, 11 lights ({control})")

@@ -13,6 +13,7 @@ import pytest
 
 from classic_shading.addon.interface import convert
 from classic_shading.addon.lighting import conversion
+from classic_shading.node_groups.node_backend import generated
 from harness import measure, render_setup
 from scenes import builders as scenes
 
@@ -82,7 +83,7 @@ def test_principled_material_by_hand(bpy_clean):
     # e_m = (1, 0.5, 0) * 2
     assert rgba(cs, "emission") == approx((2.0, 1.0, 0.0, 1.0))
     # made classic, with a tree; the Principled BSDF is still there and converts again
-    assert cs.use and any(n.name.startswith("Classic:") for n in mat.node_tree.nodes)
+    assert cs.use and any(generated(n) for n in mat.node_tree.nodes)
     cs.diffuse = (0.0, 0.0, 0.0, 1.0)
     bpy.ops.classic_shading.convert_materials(scope="ALL")
     assert rgba(cs, "diffuse") == approx((0.6, 0.3, 0.15, 1.0))

@@ -15,6 +15,7 @@ import pytest
 
 from classic_shading.addon.interface import presets
 from classic_shading.addon.lighting import preset_tables
+from classic_shading.node_groups.node_backend import generated
 from harness import measure
 from scenes import builders as scenes
 
@@ -189,7 +190,7 @@ def test_apply_material_preset_to_the_active_object_and_make_classic(bpy_clean):
     mat = sphere.active_material
     expect_material(mat.classic_shading, "Pewter")
     assert mat.classic_shading.use
-    assert any(n.name.startswith("Classic:") for n in mat.node_tree.nodes)
+    assert any(generated(n) for n in mat.node_tree.nodes)
     # the tree is the preset's: Cycles renders what the reference computes for it
     m = measure.measure(scene, "cycles")
     at_sample = measure.reference_of(scene, measure.cycles_sample_offset())

@@ -13,6 +13,7 @@ from classic_shading.addon.lighting import equation
 from classic_shading.addon.lighting.backend import NumpyBackend
 from classic_shading.addon.lighting.state import Camera, Light, LightingState, LightModel, Material
 from classic_shading.addon.trees import light_groups
+from classic_shading.node_groups.node_backend import generated
 from harness import measure
 from scenes import builders as scenes
 
@@ -194,7 +195,7 @@ def _generated(tree):
     computes, as one list."""
     out = []
     for n in tree.nodes:
-        if not n.name.startswith("Classic:"):
+        if not generated(n):
             continue
         if n.bl_idname == "ShaderNodeGroup" and n.node_tree.get(light_groups.OWNER_KEY):
             out += _generated(n.node_tree)

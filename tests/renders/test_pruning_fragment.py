@@ -8,6 +8,7 @@ import math
 import pytest
 
 from classic_shading.addon.trees import fragment_nodes
+from classic_shading.node_groups.node_backend import generated
 from scenes import builders as scenes
 
 FEATURE_NODES = {"ShaderNodeTexImage", "ShaderNodeUVMap"}
@@ -33,7 +34,7 @@ def _scene(bpy, mode):
 
 def _nodes(mat):
     nodes = [n for n in mat.node_tree.nodes
-             if n.name.startswith("Classic:") and n.bl_idname != "NodeFrame"]
+             if generated(n) and n.bl_idname != "NodeFrame"]
     kinds = sorted(n.bl_idname for n in nodes if n.bl_idname in FEATURE_NODES or (
         n.bl_idname == "ShaderNodeAttribute" and (n.attribute_name in FEATURE_ATTRIBUTES
                                                   or n.attribute_type == "OBJECT")))
