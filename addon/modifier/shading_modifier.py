@@ -50,12 +50,15 @@ class ModifierPlan:
                      for m in slots)
         h = hashlib.sha1((structure_key(gathered.state, extra=extra) if lights else extra)
                          .encode())
-        h.update(repr([(m.name, m.classic_shading.mode, m.classic_shading.flat_rule,
-                        m.classic_shading.vertex_normals, m.classic_shading.use,
-                        m.classic_shading.color_material.use,
+        # a tree that lights nothing and holds one material in every slot (no material
+        # selection) is the same for every such material of the same settings: shared
+        named = lights or not _one_material(gathered, slots)
+        h.update(repr([(m.name if named else "(every slot)", m.classic_shading.mode,
+                        m.classic_shading.flat_rule, m.classic_shading.vertex_normals,
+                        m.classic_shading.use, m.classic_shading.color_material.use,
                         m.classic_shading.color_material.attribute,
-                        attributes.pixel_normals(m)) if m else None
-                       for m in slots]).encode())
+                        attributes.needs_vertex_alpha(m), attributes.pixel_normals(m))
+                       if m else None for m in slots]).encode())
         h.update(f"{gouraud_domain}:{normals_domain}".encode())
         if source is not None:
             h.update(repr(source.key()).encode())
@@ -114,6 +117,14 @@ class RemovePlan:
 
     def write(self):
         remove(self.obj)
+
+
+def _one_material(gathered, slots) -> bool:
+    """Whether one classic material fills every slot (``modifier_tree.build_tree``'s case
+    without a material selection)."""
+    known = {m.name for m in gathered.state.materials}
+    names = {m.name for m in slots if m is not None and m.classic_shading.use and m.name in known}
+    return len(names) == 1 and all(m is not None and m.name in names for m in slots)
 
 
 def _built(key):

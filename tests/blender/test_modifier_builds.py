@@ -85,3 +85,45 @@ def test_moves_and_frames_build_nothing_a_setting_builds_once(counted):
     assert tree.as_pointer() == pointer  # rebuilt in place: the same datablock
     assert float(np.abs(colors(bpy, sphere) - reference_colors(bpy, sphere)).max()) <= TOL32
 
+
+
+def test_a_tree_that_lights_nothing_is_shared_whatever_the_material(counted):
+    """A modifier whose tree lights nothing (per-pixel's normals, flat's points and normals)
+    is one tree for the objects of every material of the same settings, built once; Gouraud
+    objects of different materials get a tree each (their colours are its constants). The
+    render stays the float64 reference's."""
+    bpy, calls = counted
+    from classic_shading.addon.lighting.metrics import figures
+    from classic_shading.addon.refresh import live
+    from harness import measure
+    from pixel_checks import sample_point_tolerance
+
+    with live.suspended():
+        scenes.clear()
+        scenes.add_camera(location=(7.7, -19.0, 0.0), resolution=(512, 128), lens=40.0)
+        scenes.add_light("Point", "POINT", (7.0, -4.0, 2.0), specular=(0.5, 0.5, 0.5, 1.0))
+        spheres = {}
+        for mode, count in (("PIXEL", 3), ("FLAT", 2), ("GOURAUD", 2)):
+            for i in range(count):
+                mat = scenes.add_material(f"{mode}{i}", use=True, mode=mode,
+                                          diffuse=(0.3 + 0.2 * i, 0.5, 0.4, 1.0))
+                for j in range(2):
+                    name = f"{mode}{i}.{j}"
+                    spheres.setdefault(mode, []).append(scenes.add_sphere(
+                        name, location=(1.1 * len(sum(spheres.values(), [])), 0.0, 0.0),
+                        radius=0.5, segments=8, rings=4, material=mat))
+    calls["build"] = 0
+    bpy.ops.classic_shading.update_materials()
+    trees = {mode: {o.modifiers[shading_modifier.MODIFIER].node_group.name for o in objs}
+             for mode, objs in spheres.items()}
+    assert [len(trees[m]) for m in ("PIXEL", "FLAT", "GOURAUD")] == [1, 1, 2], trees
+    assert calls["build"] == 4, calls
+    # Cycles against the float64 reference at its own sample point, off triangle edges (where
+    # flat and Gouraud are exact), within the float32 floor of per-pixel's stored normals
+    m = measure.measure(bpy.context.scene, "cycles")
+    at_sample = measure.reference_of(bpy.context.scene, measure.cycles_sample_offset())
+    sample = figures(m.image, at_sample.color, m.off_edges & at_sample.mask)
+    print(f"\nper-pixel, flat and Gouraud spheres, modifiers shared (bpy "
+          f"{bpy.app.version_string}): at Cycles' sample point, off edges: {sample}")
+    assert np.isfinite(m.image).all() and sample.pixels > 300
+    assert sample.max_abs <= sample_point_tolerance()
