@@ -253,20 +253,21 @@ def plan_helpers(scene, view_layer, depsgraph, warnings=None):
     """The helpers ``scene`` needs now: a HelperPlan for each collection instancer whose
     collection draws a Gouraud mesh (where the helper is missing or out of date), a
     RestorePlan for each helper with no job left. Nothing is changed here."""
-    from ..scene.gather import renders
+    from ..scene.gather import render_test
 
+    renders = render_test(view_layer)
     plans = []
     for obj in sorted(scene.objects, key=lambda o: o.name):
         if is_helper(obj):
             instancer = obj.parent
             if instancer is None or instanced_collection(instancer) is None or \
-                    not renders(instancer, view_layer):
+                    not renders(instancer):
                 plans.append(RestorePlan(obj, instancer))
             continue
-        if renders(obj, view_layer):
+        if renders(obj):
             _particle_warnings(obj, warnings)
         coll = instanced_collection(obj)
-        if coll is None or not renders(obj, view_layer):
+        if coll is None or not renders(obj):
             continue
         objects = collection_objects(coll)
         mats = materials_of(objects)

@@ -175,9 +175,7 @@ def _tell(notes, warnings):
 def _materials_only_on(scene, view_layer, names):
     """Names of the materials that only the objects ``names`` use (of the rendered ones)."""
     on_refused, elsewhere = set(), set()
-    for obj in scene.objects:
-        if not gather_mod.renders(obj, view_layer):
-            continue
+    for obj in gather_mod.rendered_objects(scene, view_layer):
         for slot in getattr(obj, "material_slots", ()):
             if slot.material is not None:
                 (on_refused if obj.name in names else elsewhere).add(slot.material.name)
@@ -237,8 +235,8 @@ def plan_bakes(scene, gathered, view_layer, objects=None, force=False, warnings=
     candidates = objects if objects is not None else gather_mod.drawn_objects(
         scene, view_layer, depsgraph)
     fragment_nodes.check_vertex_colors(candidates, gathered.state)  # NaN refused first
-    unevaluated = instance_sources.unevaluated(
-        [o for o in scene.objects if gather_mod.renders(o, view_layer)], view_layer)
+    unevaluated = instance_sources.unevaluated(gather_mod.rendered_objects(scene, view_layer),
+                                               view_layer)
     for obj in sorted(candidates, key=lambda o: o.name):
         try:
             planned = _plan_object(obj, gathered, depsgraph, force, warnings, use_modifier,

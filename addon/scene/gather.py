@@ -44,7 +44,8 @@ class Gathered:
 
 
 def renders(obj, view_layer) -> bool:
-    """Whether ``obj`` takes part in a render of ``view_layer``."""
+    """Whether ``obj`` takes part in a render of ``view_layer`` (one object: for many,
+    ``render_test``)."""
     if obj.hide_render:
         return False
     if view_layer is not None and obj.name not in view_layer.objects:
@@ -55,11 +56,41 @@ def renders(obj, view_layer) -> bool:
     return True
 
 
+def render_test(view_layer):
+    """``renders`` for many objects of ``view_layer``: the view layer's objects and those of
+    the collections hidden from rendering looked up once (through Blender's API each is a
+    walk over every object, for each object: a cost that grew with the square of the
+    scene)."""
+    import bpy
+
+    def members(objects):
+        return {o.as_pointer() for o in objects}
+
+    layer = None if view_layer is None else members(view_layer.objects)
+    hidden = set()
+    for coll in list(bpy.data.collections) + [s.collection for s in bpy.data.scenes]:
+        if coll.hide_render:
+            hidden |= members(coll.objects)
+
+    def test(obj) -> bool:
+        if obj.hide_render:
+            return False
+        key = obj.as_pointer()
+        return (layer is None or key in layer) and key not in hidden
+    return test
+
+
+def rendered_objects(scene, view_layer) -> list:
+    """The scene's objects that a render of ``view_layer`` renders (``renders``)."""
+    test = render_test(view_layer)
+    return [o for o in scene.objects if test(o)]
+
+
 def drawn_objects(scene, view_layer, depsgraph=None):
     """The objects a render of ``view_layer`` draws: those it renders, and those it draws
     only through instances (``instance_sources.drawn_sources``: a collection excluded from
     the view layer and only instanced, say), in name order."""
-    rendered = [o for o in scene.objects if renders(o, view_layer)]
+    rendered = rendered_objects(scene, view_layer)
     return sorted(rendered + instance_sources.drawn_sources(rendered, view_layer, depsgraph),
                   key=lambda o: o.name)
 
@@ -205,7 +236,7 @@ def classic_materials(scene, view_layer=None):
     """Classic materials used by the objects a render draws (instances' included), in name
     order."""
     found = {}
-    rendered = [o for o in scene.objects if renders(o, view_layer)]
+    rendered = rendered_objects(scene, view_layer)
     for mat in instance_sources.tree_materials(rendered, view_layer):
         if mat.classic_shading.use:
             found[mat.name] = mat
@@ -285,10 +316,11 @@ def gather(scene, view_layer=None, materials=None) -> Gathered:
     camera_obj = scene.camera
     result = Gathered(state=LightingState(light_model=light_model_from_scene(scene),
                                           fog=fog_from_scene(scene)))
+    rendered = render_test(view_layer)
     for obj in sorted(scene.objects, key=lambda o: o.name):
         if obj.type != "LIGHT":
             continue
-        if not renders(obj, view_layer):
+        if not rendered(obj):
             result.excluded.append((obj.name, "is hidden or disabled for rendering"))
             continue
         if obj.data is not None and not obj.data.classic_shading.use:

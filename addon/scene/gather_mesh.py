@@ -6,7 +6,7 @@ import numpy as np
 
 from ..lighting import mesh_geometry as mg
 from ..lighting.reference import MeshData, mesh_data_of
-from .gather import renders
+from .gather import render_test
 from .mesh_read import arrays_of
 
 
@@ -91,8 +91,9 @@ def scene_meshes(scene, depsgraph, view_layer=None) -> list:
     Nodes and particle instances: the depsgraph's, with their own transforms)."""
     meshes = []
     view_layer = view_layer or depsgraph.view_layer
+    rendered = render_test(view_layer)
     for obj in sorted(scene.objects, key=lambda o: o.name):
-        if obj.type == "MESH" and renders(obj, view_layer):
+        if obj.type == "MESH" and rendered(obj):
             data = mesh_data(obj, depsgraph)
             if data is not None:
                 meshes.append(data)

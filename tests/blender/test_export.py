@@ -323,3 +323,33 @@ def test_huge_file_is_refused_unread(bpy_clean, tmp_path):
     with pytest.raises(RuntimeError, match="is larger than the 16777216 bytes"):
         bpy_clean.ops.import_scene.classic_gl_lighting(filepath=str(path))
     assert scene_snapshot(bpy_clean) == before
+
+
+def test_the_many_objects_render_test_agrees_with_renders(bpy_clean):
+    """``gather.render_test`` (every object at once: the view layer and the collections hidden
+    from rendering looked up once) says what ``gather.renders`` says of each object."""
+    from classic_shading.addon.scene import gather
+
+    bpy = bpy_clean
+    scenes.clear()
+    scene = bpy.context.scene
+    plain = scenes.add_sphere("Plain")
+    scenes.add_sphere("Off").hide_render = True
+    hidden, excluded, inner = (bpy.data.collections.new(n) for n in ("Hidden", "Out", "Inner"))
+    for coll in (hidden, excluded):
+        scene.collection.children.link(coll)
+    hidden.children.link(inner)
+    hidden.hide_render = True
+    both = scenes.add_sphere("Both")  # in the scene's collection and in a hidden one
+    hidden.objects.link(both)
+    for name, coll in (("Away", excluded), ("Nested", inner)):
+        obj = bpy.data.objects.new(name, plain.data)
+        coll.objects.link(obj)
+    layer = bpy.context.view_layer
+    layer.layer_collection.children["Out"].exclude = True
+    layer.update()
+    test = gather.render_test(layer)
+    seen = {o.name: (gather.renders(o, layer), test(o)) for o in scene.objects}
+    assert all(a == b for a, b in seen.values()), seen
+    assert {n for n, (a, _) in seen.items() if a} == {"Plain", "Nested"}, seen
+    assert all(gather.render_test(None)(o) == gather.renders(o, None) for o in scene.objects)
