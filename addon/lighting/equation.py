@@ -110,9 +110,10 @@ def factors(k, I) -> tuple:
     form it at run time: 1e30 * 1e30 = inf, and inf * max(n.l, 0) = NaN where n.l <= 0), the
     product folded in float64 and kept inside +-CONST_LIMIT, with I = 1."""
     p = cmul(k, I)
-    if all(abs(x) <= CONST_LIMIT for x in tuple(k) + tuple(I) + p):
-        return k, I
-    return tuple(min(max(x, -CONST_LIMIT), CONST_LIMIT) for x in p), (1.0, 1.0, 1.0)
+    for x in (*k, *I, *p):  # (a loop, not all(...): this runs per material and light)
+        if not abs(x) <= CONST_LIMIT:  # (a NaN too)
+            return tuple(min(max(x, -CONST_LIMIT), CONST_LIMIT) for x in p), (1.0, 1.0, 1.0)
+    return k, I
 
 
 # --- the terms: each one is a named node group in the node backend ------------------------
@@ -256,18 +257,25 @@ class LightPlan:
 
 def plan_light(light: Light, material: Material, full: bool = False):
     """The parts of ``light`` that ``material`` needs, or None when it gives nothing."""
-    ka_Ia = cmul(rgb(material.ambient), rgb(light.ambient))
-    plan = LightPlan(
+    return _plan(light, rgb(material.ambient), rgb(material.diffuse), rgb(material.specular),
+                 full)
+
+
+def _plan(light: Light, k_a, k_d, k_s, full):
+    """``plan_light`` of the material's colours ``k_a``, ``k_d``, ``k_s`` (RGB)."""
+    ka_Ia = cmul(k_a, rgb(light.ambient))
+    diffuse = full or not is_zero(cmul(k_d, rgb(light.diffuse)))
+    specular = full or not is_zero(cmul(k_s, rgb(light.specular)))
+    if not full and not diffuse and not specular and is_zero(ka_Ia):
+        return None
+    return LightPlan(
         light=light,
         ambient=ka_Ia,
-        diffuse=full or not is_zero(cmul(rgb(material.diffuse), rgb(light.diffuse))),
-        specular=full or not is_zero(cmul(rgb(material.specular), rgb(light.specular))),
+        diffuse=diffuse,
+        specular=specular,
         attenuated=light.positional and (full or light.attenuated),
         cone=light.has_cone,  # even in full: a cutoff of 180 has no spot factor (1)
     )
-    if not full and is_zero(ka_Ia) and not plan.diffuse and not plan.specular:
-        return None
-    return plan
 
 
 def plan_material(state: LightingState, material: Material, full: bool = False, lights=None):
@@ -275,7 +283,8 @@ def plan_material(state: LightingState, material: Material, full: bool = False, 
     the object, under light linking) that give ``material`` something."""
     planned = planned_material(material)
     lights = state.lights if lights is None else lights
-    return [p for p in (plan_light(light, planned, full) for light in lights) if p]
+    k_a, k_d, k_s = rgb(planned.ambient), rgb(planned.diffuse), rgb(planned.specular)
+    return [p for p in (_plan(light, k_a, k_d, k_s, full) for light in lights) if p]
 
 
 def light_reach(state: LightingState, object_names) -> tuple:
@@ -344,7 +353,7 @@ class Surface:
 
 
 def shade(B, state: LightingState, material: Material, surface: Surface, full: bool = False,
-          lights=None, switches=None):
+          lights=None, switches=None, plans=None):
     """The lit colour (RGB) of ``material`` at ``surface``: (primary, secondary).
 
     ``secondary`` is the specular sum under SEPARATE_SPECULAR_COLOR and None otherwise.
@@ -380,7 +389,9 @@ def shade(B, state: LightingState, material: Material, surface: Surface, full: b
     primary = B.add(coefficient("emission"), scene_term)
     secondary = (0.0, 0.0, 0.0)
 
-    primary, secondary = B.light_sum(light_sum, plan_material(state, material, full, lights),
+    if plans is None:  # (``plan_material``'s, when the caller has them)
+        plans = plan_material(state, material, full, lights)
+    primary, secondary = B.light_sum(light_sum, plans,
                                      material, separate, full, surface.P, n, view, primary,
                                      secondary, k_a, k_d, k_s, float(material.shininess),
                                      switches or None)
@@ -536,9 +547,10 @@ class ColorBounds:
     magnitude: float
 
 
-def color_bounds(state: LightingState, material: Material) -> ColorBounds:
-    """The bounds of ``material``'s colour under ``state`` (the pruned plans'). Under colour
-    material nothing is proven: a vertex colour is any float."""
+def color_bounds(state: LightingState, material: Material, plans=None) -> ColorBounds:
+    """The bounds of ``material``'s colour under ``state`` (the pruned plans': ``plans``,
+    ``plan_material(state, material)``'s when the caller has them). Under colour material
+    nothing is proven: a vertex colour is any float."""
     lm = state.light_model
     if color_material_targets(material):
         return ColorBounds((math.inf,) * 3, (math.inf,) * 3, False, math.inf)
@@ -546,7 +558,7 @@ def color_bounds(state: LightingState, material: Material) -> ColorBounds:
     k_a, k_d, k_s = rgb(material.ambient), rgb(material.diffuse), rgb(material.specular)
     base = [rgb(material.emission), cmul(k_a, rgb(lm.ambient))]
     primary, secondary = [], []
-    for plan in plan_material(state, material):
+    for plan in plan_material(state, material) if plans is None else plans:
         light = plan.light
         att = 1.0
         if light.positional and plan.attenuated:
@@ -557,8 +569,8 @@ def color_bounds(state: LightingState, material: Material) -> ColorBounds:
         specular = [cmul(k_s, rgb(light.specular))] if plan.specular else []
         if not separate:
             parts, specular = parts + specular, []
-        primary += [tuple(att * c for c in p) for p in parts]
-        secondary += [tuple(att * c for c in p) for p in specular]
+        primary += [(att * p[0], att * p[1], att * p[2]) for p in parts]
+        secondary += [(att * p[0], att * p[1], att * p[2]) for p in specular]
     terms = base + primary + secondary
     return ColorBounds(
         primary=tuple(sum(t[i] for t in base + primary) for i in range(3)),
@@ -787,10 +799,12 @@ def lit_color(B, state: LightingState, material: Material, surface: Surface,
     """``shade`` then ``finish``: the colour a backend writes out, with the clamps the scene
     needs (``full`` keeps them all, for teaching); the material's texture and the scene's
     fog where ``fragment`` supplies their inputs."""
+    # the plans of every light (no light linking): the same for the bounds, made once
+    plans = plan_material(state, material) if lights is None and not full else None
     primary, secondary = shade(B, state, material, surface, full=full, lights=lights,
-                               switches=switches)
+                               switches=switches, plans=plans)
     return finish(B, primary, secondary, state.light_model.clamp,
-                  None if full else color_bounds(state, material),
+                  None if full else color_bounds(state, material, plans),
                   texture=material.texture, fragment=fragment, fog=state.fog)
 
 

@@ -134,11 +134,11 @@ def variant(plan, material, separate, full, I_a, I_d, I_s) -> LightVariant:
     if plan.specular:
         lobe = "gate" if material.shininess == 0.0 else material.specular_model + (
             " sharp" if material.shininess > SHARP_EXPONENT else "")
-    folded = tuple(I != rgb(c) for I, c in ((I_a, light.ambient), (I_d, light.diffuse),
-                                            (I_s, light.specular)))
-    return LightVariant(ambient=full or not all(c == 0.0 for c in plan.ambient),
-                        diffuse=plan.diffuse, lobe=lobe, attenuated=plan.attenuated,
-                        cone=plan.cone, separate=separate, full=full, folded=folded)
+    folded = (I_a != rgb(light.ambient), I_d != rgb(light.diffuse), I_s != rgb(light.specular))
+    a = plan.ambient
+    # (positional: this runs per material and light; the fields' order is LightVariant's)
+    return LightVariant(full or not (a[0] == 0.0 and a[1] == 0.0 and a[2] == 0.0),
+                        plan.diffuse, lobe, plan.attenuated, plan.cone, separate, full, folded)
 
 
 
@@ -149,11 +149,11 @@ def light_variants(plans, material, separate, full, k_a, k_d, k_s):
     variants = []
     for plan in plans:
         light = plan.light
-        pairs = [(k, rgb(c)) for k, c in ((k_a, light.ambient), (k_d, light.diffuse),
-                                           (k_s, light.specular))]
-        if any(isinstance(k, tuple) and factors(k, I) != (k, I) for k, I in pairs):
-            return None
-        variants.append(variant(plan, material, separate, full, *(I for _, I in pairs)))
+        I_a, I_d, I_s = rgb(light.ambient), rgb(light.diffuse), rgb(light.specular)
+        for k, I in ((k_a, I_a), (k_d, I_d), (k_s, I_s)):
+            if isinstance(k, tuple) and factors(k, I) != (k, I):
+                return None
+        variants.append(variant(plan, material, separate, full, I_a, I_d, I_s))
     return variants
 
 def inputs_of(light, var) -> list:
