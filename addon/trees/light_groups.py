@@ -304,6 +304,17 @@ class SharedGroups:
                            f"Every light's part added to a material's colour ({names}), "
                            f"{CHUNK} lights a group (Classic Shading)", SUM_DESCRIPTIONS)
 
+    def made_of(self, ident, name, outputs, make, description, descriptions=DESCRIPTIONS):
+        """A group of no inputs whose ``outputs`` ([(name, kind)]) are the values ``make(B)``
+        builds: what every material reads alike (``Classic Surface``), made once for all."""
+        key = key_hash(self.version, CODE_FINGERPRINT, ident)
+
+        def fill(tree):
+            B = NodeBackend(tree, version=self.version, named=False)
+            finish_group(B, tree, make(B))
+
+        return self.ensure(ident, name, key, [], outputs, fill, description, descriptions)
+
     def prune(self):
         """Remove the shared groups that nothing uses (users first: sums use parts, parts
         use the lights' live values)."""

@@ -21,6 +21,7 @@ from ...node_groups.node_backend import (
 )
 from ..lighting.equation import Surface, finish, lit_color
 from ..lighting.state import SEPARATE_SPECULAR_COLOR
+from ..lighting.tree_keys import FLOAT, VECTOR
 from ..scene import attributes
 from . import fragment_nodes, heatmap_tree, light_groups
 
@@ -113,6 +114,35 @@ def _attribute_normal_surface(B, two_side):
                    backfacing=backfacing if two_side else None)
 
 
+SURFACE_OUTPUTS = [("P", VECTOR), ("n", VECTOR), ("v", VECTOR), ("backfacing", FLOAT)]
+SURFACE_DESCRIPTIONS = {
+    "P": "Shaded point, world space",
+    "n": "Unit normal OpenGL interpolates (the stored corner normal, to world, front face)",
+    "v": "Unit vector from the point towards the viewer (the ray's)",
+    "backfacing": "1 where the viewer sees the back face",
+}
+
+
+def _pixel_surface(B, groups, two_side):
+    """Per-pixel's surface (``_attribute_normal_surface``) from ``Classic Surface``, a group
+    every material shares: one node of a material's tree, not a dozen, made once."""
+    def make(inner):
+        made = _attribute_normal_surface(inner, True)
+        return [made.P, made.n, made.v, made.backfacing]
+
+    tree = groups.made_of(
+        "surface|per-pixel", "Classic Surface", SURFACE_OUTPUTS, make,
+        "What a per-pixel material reads of the shaded point: its position, the normal "
+        "OpenGL would interpolate, the direction to the viewer (Classic Shading)",
+        SURFACE_DESCRIPTIONS)
+    node = B.node("ShaderNodeGroup", label="Classic Surface")
+    node.node_tree = tree
+    B.place(node, 0)
+    out = {o.name: NodeValue(o, "S" if o.name == "backfacing" else "V") for o in node.outputs}
+    return Surface(P=out["P"], n=out["n"], v=out["v"],
+                   backfacing=out["backfacing"] if two_side else None)
+
+
 def _flat_surface(B, sources, two_side, local_viewer):
     """Flat: the polygon's lighting point and normal (face attributes), lit live."""
     P = _to_world(B, _attribute(B, attributes.FACE_POINT, label="face point"), "POINT",
@@ -170,7 +200,7 @@ def pixel_color(B, sources, state, material, mat, full=False, fragment=None):
     if material.mode == "FLAT":
         surface = _flat_surface(B, sources, two_side, state.light_model.local_viewer)
     else:
-        surface = _attribute_normal_surface(B, two_side)
+        surface = _pixel_surface(B, sources.groups, two_side)
     _color_material(B, material, surface)
     lights, switches = fragment_nodes.light_switches(
         B, state, mat.name, fragment_nodes.users(mat) if state.objects else [])
@@ -232,7 +262,9 @@ def build_material_tree(mat, gathered, version, full=False, groups=None):
 
     emission = B.node("ShaderNodeEmission", label="Classic Emission")
     B.wire(emission, [(socket_by_name(emission.inputs, "Color"), color)])
-    socket_by_name(emission.inputs, "Strength").default_value = 1.0
+    strength = socket_by_name(emission.inputs, "Strength")
+    if strength.default_value != 1.0:  # (Blender's default: a set is a tree update)
+        strength.default_value = 1.0
     surface = NodeValue(socket_by_name(emission.outputs, "Emission"), "V")
     if covered != 1.0:  # alpha: the fragment over what is behind it, by its coverage
         surface = _over_what_is_behind(B, surface, covered)

@@ -101,8 +101,15 @@ def test_materials_of_the_same_needs_share_the_lights_and_match_the_reference(bp
     sources = [g for g in bpy.data.node_groups
                if (g.get(light_groups.OWNER_KEY) or "").startswith("light|")]
     assert len(sources) == 4 and len(parts) == 8  # shiny and matte parts of each light
-    # a handful, whatever the number of lights (11 of them the stored normal and its fallback)
-    assert len(m0.node_tree.nodes) <= 27
+    # a handful, whatever the number of lights: the shaded point (the stored normal and its
+    # fallback) is one group every per-pixel material shares, ``Classic Surface``
+    surfaces = [[n.node_tree for n in m.node_tree.nodes if n.bl_idname == "ShaderNodeGroup"
+                 and n.node_tree.get(light_groups.OWNER_KEY) == "surface|per-pixel"]
+                for m in (m0, m1, matte)]
+    assert all(len(s) == 1 for s in surfaces) and len({s[0] for s in surfaces}) == 1
+    print(f"\nnodes in a material's tree: {len(m0.node_tree.nodes)} (2 of them the user's); "
+          f"in Classic Surface {len(surfaces[0][0].nodes)}")
+    assert len(m0.node_tree.nodes) <= 15
     for g in parts + sources + [sum_group(m0)]:  # read as the term groups are
         items = [i for i in g.interface.items_tree if i.item_type == "SOCKET"]
         assert g.description and items and all(i.description for i in items), g.name
