@@ -127,3 +127,35 @@ def test_a_tree_that_lights_nothing_is_shared_whatever_the_material(counted):
           f"{bpy.app.version_string}): at Cycles' sample point, off edges: {sample}")
     assert np.isfinite(m.image).all() and sample.pixels > 300
     assert sample.max_abs <= sample_point_tolerance()
+
+
+def test_a_flat_materials_vertex_alpha_turned_on_rebuilds_its_modifier(counted):
+    """A flat material whose colour material gives the alpha (DIFFUSE from 'Col') stores the
+    face's alpha once its alpha matters (blending on): the modifier's tree is rebuilt for it
+    (its key holds whether the alpha is stored), and the attribute is there."""
+    bpy, calls = counted
+    from classic_shading.addon.refresh import live
+    from classic_shading.addon.scene import attributes
+
+    with live.suspended():
+        scenes.clear()
+        scenes.add_camera()
+        scenes.add_light("Point", "POINT", (2.0, -3.0, 2.0))
+        mat = scenes.add_material("Flat", use=True, mode="FLAT")
+        cm = mat.classic_shading.color_material
+        cm.use, cm.mode, cm.attribute = True, "DIFFUSE", "Col"
+        sphere = scenes.add_sphere("Sphere", segments=8, rings=4, material=mat)
+        col = sphere.data.color_attributes.new("Col", "FLOAT_COLOR", "POINT")
+        for i, d in enumerate(col.data):
+            d.color = (0.5, 0.4, 0.3, 0.25 + 0.5 * (i % 2))
+    bpy.ops.classic_shading.update_materials()
+
+    def stored():
+        mesh = sphere.evaluated_get(bpy.context.evaluated_depsgraph_get()).data
+        return attributes.FACE_ALPHA in mesh.attributes
+
+    assert not stored()
+    calls["build"] = 0
+    mat.classic_shading.alpha.blend = True
+    bpy.ops.classic_shading.update_materials()
+    assert calls["build"] >= 1 and stored(), calls

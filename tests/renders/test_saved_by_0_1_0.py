@@ -25,8 +25,18 @@ def open_fixture(bpy):
 
 
 def attributes_read(tree):
-    """The attribute names the tree's Attribute nodes read: what kind of tree it is."""
-    return {n.attribute_name for n in tree.nodes if n.bl_idname == "ShaderNodeAttribute"}
+    """The attribute names the tree's Attribute nodes read, those of the shared groups it
+    holds (``Classic Surface``...) included: what kind of tree it is."""
+    from classic_shading.addon.trees import light_groups
+
+    names = set()
+    for n in tree.nodes:
+        if n.bl_idname == "ShaderNodeAttribute":
+            names.add(n.attribute_name)
+        elif n.bl_idname == "ShaderNodeGroup" and n.node_tree is not None and \
+                n.node_tree.get(light_groups.OWNER_KEY):
+            names |= attributes_read(n.node_tree)
+    return names
 
 
 def test_the_fixture_is_a_small_compressed_file():
