@@ -577,6 +577,11 @@ def test_color_bounds_by_hand():
     assert b.primary == pytest.approx((0.8, 0.8, 0.9), abs=1e-15, rel=0)
     assert b.secondary == pytest.approx((0.3, 0.3, 0.3), abs=1e-15, rel=0)
     assert b.magnitude == pytest.approx(1.2, abs=1e-15, rel=0)
+    # each channel its own: k_s I_s = (0.3, 0.2, 0.1) (1, 0.5, 0.25), the sun's alone
+    sun.specular, mat.specular = (1.0, 0.5, 0.25, 1), (0.3, 0.2, 0.1, 1)
+    assert equation.color_bounds(state, mat).secondary == pytest.approx((0.3, 0.1, 0.025),
+                                                                        abs=1e-15, rel=0)
+    sun.specular, mat.specular = (1, 1, 1, 1), (0.3, 0.3, 0.3, 1)
     sun.constant_attenuation = 4.0  # ignored by a directional light (w = 0): same bounds
     assert equation.color_bounds(state, mat).primary == pytest.approx((0.8, 0.8, 0.9), abs=1e-15,
                                                                       rel=0)
@@ -585,6 +590,29 @@ def test_color_bounds_by_hand():
     assert not b.nonnegative and b.magnitude == pytest.approx(1.2, abs=1e-15, rel=0)
     lamp.constant_attenuation = 0.0  # no useful bound: 1 / ATTENUATION_FLOOR
     assert equation.color_bounds(state, mat).magnitude == pytest.approx(0.2e30, rel=1e-12)
+
+
+@pytest.mark.parametrize("full, linked", [(False, False), (True, False), (False, True)])
+def test_a_trees_lights_are_planned_once(monkeypatch, full, linked):
+    """``lit_color`` plans the lights once for the shading and the bounds (every light, the
+    plain tree): the same plans, made once; under light linking (``lights``) the shading
+    plans its own lights and the bounds all of them; the full tree has no bounds."""
+    state, mat = _plain()
+    real, calls = equation.plan_material, []
+
+    def counted(*args, **kwargs):
+        calls.append(args)
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(equation, "plan_material", counted)
+    B = NumpyBackend(state, np.float64)
+    surface = equation.Surface(P=(0.0, 0.0, 0.0), n=(0.0, 0.0, 1.0), v=(0.0, 0.0, 1.0))
+    got = equation.lit_color(B, state, mat, surface, full=full,
+                             lights=list(state.lights) if linked else None)
+    assert len(calls) == (2 if linked else 1), calls
+    monkeypatch.setattr(equation, "plan_material", real)
+    want = equation.lit_color(B, state, mat, surface, full=full)
+    assert got == want
 
 
 class Counting(NumpyBackend):
