@@ -64,7 +64,7 @@ PAGES = {
               (["scripts/bench_pixel.py", "--repeat", "3", "--out", "{work}/pixel.md"],
                ["scripts/bench_pixel.py", "--out", "{work}/pixel.md"]), "pixel.md", "each"),
     "updates": ("Updates as scenes grow",
-                (["scripts/bench_updates.py", "--rounds", "3", "--out", "{work}/updates.md"],
+                (["scripts/bench_updates.py", "--rounds", "5", "--out", "{work}/updates.md"],
                  ["scripts/bench_updates.py", "--out", "{work}/updates.md"]),
                 "updates.md", "each"),
     "accuracy": ("Accuracy: the figures the tests assert", None, None, "each"),
